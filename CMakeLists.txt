@@ -1,0 +1,174 @@
+cmake_minimum_required(VERSION 3.16)
+project(ppos VERSION 0.1.0 LANGUAGES C CXX)
+
+# ---------------------------------------------------------------------------------------------------
+# Build settings
+# ---------------------------------------------------------------------------------------------------
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Eigen's speed depends on the vector instructions it may use. x86-64-v3 (AVX2 + FMA, 2013+ CPUs)
+# is the deliberate default: every machine this project runs on has it, and results stay
+# bit-identical between machines of that level. Set PPOS_MARCH to "native", "x86-64-v4" or
+# "x86-64" (SSE2 only) to override; an empty value adds no -march flag.
+set(PPOS_MARCH "x86-64-v3" CACHE STRING "Value passed to -march for the project's code")
+if(PPOS_MARCH)
+  add_compile_options(-march=${PPOS_MARCH})
+endif()
+# No -ffast-math: it would let the compiler reorder sums, and seeds must reproduce bit for bit.
+
+# Warnings are errors on the project's own targets (not on generated or third-party code).
+function(ppos_strict_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+endfunction()
+
+# ---------------------------------------------------------------------------------------------------
+# Dependencies
+# ---------------------------------------------------------------------------------------------------
+find_package(catkin REQUIRED COMPONENTS roscpp)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(mujoco 2.2 REQUIRED)
+find_package(Threads REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ppos_core ppos_envs
+  CATKIN_DEPENDS roscpp
+  DEPENDS EIGEN3
+)
+
+# Where the tasks find their MJCF files when no directory is given (source tree; the install
+# rule below copies them, and PPOS_MODEL_DIR in the environment overrides both).
+set(PPOS_SOURCE_MODEL_DIR "${PROJECT_SOURCE_DIR}/models")
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_core: the ROS-free learning core (Eigen and the standard library only)
+# ---------------------------------------------------------------------------------------------------
+add_library(ppos_core
+  src/core/clip.cpp
+  src/core/rng.cpp
+  src/core/mlp.cpp
+  src/core/gaussian_policy.cpp
+  src/core/gae.cpp
+  src/core/running_mean_std.cpp
+  src/core/reward_scaler.cpp
+  src/core/adam.cpp
+  src/core/rollout_buffer.cpp
+  src/core/ppo_loss.cpp
+  src/core/ppo_config.cpp
+  src/core/ppo_agent.cpp
+  src/core/checkpoint.cpp
+  src/core/deterministic_policy.cpp
+  src/core/binary_io.cpp
+  src/core/linear_quadratic_regulator.cpp
+)
+target_include_directories(ppos_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_core PUBLIC Eigen3::Eigen)
+target_compile_definitions(ppos_core PUBLIC PPOS_VERSION="${PROJECT_VERSION}")
+ppos_strict_warnings(ppos_core)
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only)
+# ---------------------------------------------------------------------------------------------------
+# BEGIN envs (owned by the task-suite work; keep edits inside this block)
+add_library(ppos_envs
+  src/envs/mujoco_task.cpp
+  src/envs/task_registry.cpp
+  src/envs/half_cheetah.cpp
+  src/envs/ant.cpp
+  src/envs/humanoid.cpp
+  src/envs/swimmer.cpp
+  src/envs/reacher.cpp
+  src/envs/hopper.cpp
+  src/envs/walker2d.cpp
+  src/envs/inverted_pendulum.cpp
+  src/envs/env_pool.cpp
+)
+target_include_directories(ppos_envs PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads)
+target_compile_definitions(ppos_envs PRIVATE PPOS_SOURCE_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}"
+  PPOS_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
+ppos_strict_warnings(ppos_envs)
+install(TARGETS ppos_envs
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # catkin_add_gtest links GTest::gtest only; test_envs_main.cpp provides main().
+  catkin_add_gtest(test_envs
+    test/envs/test_envs_main.cpp
+    test/envs/test_tasks.cpp
+    test/envs/test_env_pool.cpp
+  )
+  if(TARGET test_envs)
+    target_link_libraries(test_envs ppos_envs)
+    ppos_strict_warnings(test_envs)
+  endif()
+endif()
+
+# Env throughput against raw mj_step (a binary that prints a table; never run as a test).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(ppos_bench_envs benchmark/bench_envs.cpp)
+  target_link_libraries(ppos_bench_envs ppos_envs)
+  ppos_strict_warnings(ppos_bench_envs)
+endif()
+# END envs
+
+# ---------------------------------------------------------------------------------------------------
+# Executables
+# ---------------------------------------------------------------------------------------------------
+# Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
+add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
+target_link_libraries(ppos_train_lqr ppos_core)
+ppos_strict_warnings(ppos_train_lqr)
+
+# ---------------------------------------------------------------------------------------------------
+# Benchmarks (binaries that print figures; never run as tests)
+# ---------------------------------------------------------------------------------------------------
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(ppos_bench_core benchmark/bench_core.cpp)
+  target_link_libraries(ppos_bench_core ppos_core benchmark::benchmark)
+  ppos_strict_warnings(ppos_bench_core)
+endif()
+
+# ---------------------------------------------------------------------------------------------------
+# Tests (gtest; no roscore)
+# ---------------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_core
+    test/core/test_main.cpp
+    test/core/test_clip.cpp
+    test/core/test_mlp.cpp
+    test/core/test_gaussian_policy.cpp
+    test/core/test_gae.cpp
+    test/core/test_normalization.cpp
+    test/core/test_adam.cpp
+    test/core/test_ppo_loss_gradient.cpp
+    test/core/test_checkpoint.cpp
+    test/core/test_determinism.cpp
+    test/core/test_lqr_learning.cpp
+  )
+  target_link_libraries(test_core ppos_core)
+  ppos_strict_warnings(test_core)
+endif()
+
+# ---------------------------------------------------------------------------------------------------
+# Install
+# ---------------------------------------------------------------------------------------------------
+install(TARGETS ppos_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS ppos_train_lqr RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY models config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// A diagonal Gaussian policy whose mean is an MLP of the observation and whose log standard
+/// deviation is a learned vector that does not depend on the observation.
+
+#include "ppos/core/mlp.hpp"
+#include "ppos/core/rng.hpp"
+#include "ppos/core/types.hpp"
+
+namespace ppos::core {
+
+/// pi(a|s) = N(a; mu(s), diag(exp(log_std))^2).
+class GaussianPolicy {
+ public:
+  GaussianPolicy() = default;
+  /// `mean_net` maps observations to means; `initial_log_std` fills the log std vector.
+  GaussianPolicy(Mlp mean_net, double initial_log_std);
+
+  int obs_dim() const { return mean_net_.input_size(); }
+  int act_dim() const { return mean_net_.output_size(); }
+
+  Mlp& mean_net() { return mean_net_; }
+  const Mlp& mean_net() const { return mean_net_; }
+  Vector& log_std() { return log_std_; }
+  const Vector& log_std() const { return log_std_; }
+
+  /// Means of a batch: obs [obs_dim x batch] -> mean [act_dim x batch].
+  void mean(const Matrix& obs, Matrix& mean, MlpCache& cache) const;
+
+  /// actions = mean + exp(log_std) .* noise, noise ~ N(0, I) drawn column by column.
+  void sample(const Matrix& mean, Rng& rng, Matrix& actions) const;
+
+  /// log pi(a|s) per sample: mean and actions [act_dim x batch] -> log_prob [batch].
+  void log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob) const;
+
+  /// Given dLoss/dlog_prob per sample [batch], the gradients with respect to the means
+  /// [act_dim x batch] and to log_std [act_dim].
+  void log_prob_backward(const Matrix& mean, const Matrix& actions, const Vector& d_log_prob,
+                         Matrix& d_mean, Vector& d_log_std) const;
+
+  /// Differential entropy (nats); the same for every state because log std is
+  /// state-independent: sum(log_std) + act_dim/2 * (1 + log(2 pi)).
+  double entropy() const;
+
+ private:
+  Mlp mean_net_;
+  Vector log_std_;
+};
+
+}  // namespace ppos::core

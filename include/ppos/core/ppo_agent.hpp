@@ -1,0 +1,154 @@
+#pragma once
+/// @file
+/// An online PPO / PPORB / PPOS learner for N environments that step together.
+
+#include <cstdint>
+
+#include "ppos/core/adam.hpp"
+#include "ppos/core/binary_io.hpp"
+#include "ppos/core/gaussian_policy.hpp"
+#include "ppos/core/mlp.hpp"
+#include "ppos/core/ppo_config.hpp"
+#include "ppos/core/ppo_loss.hpp"
+#include "ppos/core/reward_scaler.hpp"
+#include "ppos/core/rng.hpp"
+#include "ppos/core/rollout_buffer.hpp"
+#include "ppos/core/running_mean_std.hpp"
+#include "ppos/core/types.hpp"
+
+namespace ppos::core {
+
+/// Statistics of one update (means over its minibatches unless said otherwise).
+struct UpdateStats {
+  long update_index = 0;    ///< 1 for the first update
+  long env_steps = 0;       ///< environment steps collected so far (all envs)
+  long samples = 0;         ///< transitions in the rollout
+  int minibatches = 0;      ///< gradient steps taken
+  double policy_loss = 0.0;
+  double value_loss = 0.0;
+  double entropy = 0.0;               ///< policy entropy after the update (nats)
+  double approx_kl = 0.0;
+  double clip_fraction = 0.0;         ///< fraction of samples with |r - 1| > eps
+  double max_ratio_deviation = 0.0;   ///< largest |r - 1| over the whole update
+  double learning_rate = 0.0;         ///< rate used by this update
+  double grad_norm = 0.0;             ///< mean global gradient norm before clipping
+  double explained_variance = 0.0;    ///< 1 - Var(returns - V) / Var(returns), before the update
+};
+
+/// The learner. Use it as a stepping loop:
+///
+///     agent.reset(obs);                 // first observation of every env
+///     loop:
+///       const Matrix& a = agent.act();  // actions to send, [act_dim x N]
+///       ... step the environments ...
+///       agent.observe(rewards, terminated, truncated, next_obs, final_obs);
+///       if (agent.ready_to_update()) agent.update();
+///
+/// Observations are raw (the agent normalises them); actions are mapped into the action
+/// bounds; the unclipped samples are what the learner trains on.
+class PpoAgent {
+ public:
+  /// action_low/high: [act_dim] bounds of the environments' action space.
+  PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vector& action_low,
+           const Vector& action_high);
+
+  const PpoConfig& config() const { return config_; }
+  int obs_dim() const { return obs_dim_; }
+  int act_dim() const { return act_dim_; }
+  int num_envs() const { return config_.num_envs; }
+  double alpha() const { return loss_settings_.clip.alpha; }
+  const Vector& action_low() const { return action_low_; }
+  const Vector& action_high() const { return action_high_; }
+
+  /// Starts (or restarts) every environment's stream with its first observation,
+  /// raw_obs [obs_dim x N]. A pending action is dropped and the last stored step of each
+  /// environment is marked truncated, so nothing is bootstrapped across the restart.
+  void reset(const Matrix& raw_obs);
+
+  /// Samples the actions for the current observations. Returns the environment actions
+  /// [act_dim x N] (within the bounds). Throws std::logic_error before reset() or when the
+  /// previous actions have not been answered by observe().
+  const Matrix& act();
+
+  /// The outcome of the last act(): rewards, terminated, truncated [N];
+  /// raw_next_obs [obs_dim x N], the observation each env is in now (after an automatic
+  /// reset); raw_final_obs [obs_dim x N], the last observation of the episode where one ended
+  /// (other columns are ignored). Non-finite values throw std::invalid_argument and store
+  /// nothing.
+  void observe(const Vector& rewards, const Vector& terminated, const Vector& truncated,
+               const Matrix& raw_next_obs, const Matrix& raw_final_obs);
+
+  /// True when the rollout holds config().rollout_steps steps.
+  bool ready_to_update() const { return buffer_.full(); }
+  /// Runs config().repeat passes of minibatch updates over the stored rollout and clears it.
+  UpdateStats update();
+
+  /// Deterministic actions (means, mapped to the bounds) for raw observations
+  /// [obs_dim x B], with the normaliser's statistics as they are (not updated).
+  void deterministic_action(const Matrix& raw_obs, Matrix& env_actions) const;
+
+  /// Maps policy outputs [act_dim x B] to environment actions (clip, then scale).
+  void to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const;
+
+  long env_steps() const { return env_steps_; }
+  long updates() const { return updates_; }
+  double learning_rate() const { return learning_rate_; }
+  /// Steps stored in the current rollout (per environment).
+  int rollout_size() const { return buffer_.size(); }
+
+  GaussianPolicy& policy() { return policy_; }
+  const GaussianPolicy& policy() const { return policy_; }
+  Mlp& critic() { return critic_; }
+  const Mlp& critic() const { return critic_; }
+  ObservationNormalizer& obs_normalizer() { return obs_norm_; }
+  const ObservationNormalizer& obs_normalizer() const { return obs_norm_; }
+  const RewardScaler& reward_scaler() const { return reward_scaler_; }
+  const Adam& optimizer() const { return adam_; }
+  const Rng& rng() const { return rng_; }
+  const LossSettings& loss_settings() const { return loss_settings_; }
+
+  /// Writes every part of the learner's state (not the partly collected rollout).
+  void serialize(BinaryWriter& out) const;
+  /// Rebuilds a learner from serialize() output; throws std::runtime_error naming the reader's
+  /// source and the field at fault.
+  static PpoAgent deserialize(BinaryReader& in);
+
+ private:
+  void compute_advantages(Vector& values, Vector& advantages, Vector& returns);
+  void gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,
+              const Vector& advantages, const Vector& returns, const Vector& values);
+
+  PpoConfig config_;
+  int obs_dim_;
+  int act_dim_;
+  Vector action_low_, action_high_;
+  LossSettings loss_settings_;
+
+  GaussianPolicy policy_;
+  Mlp critic_;
+  Adam adam_;
+  ObservationNormalizer obs_norm_;
+  RewardScaler reward_scaler_;
+  Rng rng_;
+  RolloutBuffer buffer_;
+
+  Matrix obs_;  ///< current normalised observations [obs_dim x N]
+  bool has_obs_ = false;
+  bool pending_ = false;
+  Matrix sampled_actions_;  ///< [act_dim x N], unclipped
+  Vector sampled_log_prob_;
+  Matrix env_actions_;
+  MlpCache act_cache_;
+  Matrix mean_;
+
+  long env_steps_ = 0;
+  long updates_ = 0;
+  double learning_rate_;
+
+  // Update scratch space.
+  Minibatch minibatch_;
+  LossWorkspace workspace_;
+  LossGradients grads_;
+};
+
+}  // namespace ppos::core

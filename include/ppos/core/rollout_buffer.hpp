@@ -1,0 +1,54 @@
+#pragma once
+/// @file
+/// Storage for one on-policy rollout of N environments over T steps.
+
+#include "ppos/core/types.hpp"
+
+namespace ppos::core {
+
+/// Transitions of `steps` steps of `num_envs` environments. Sample k = t * num_envs + i is step
+/// t of environment i; matrices hold one sample per column.
+class RolloutBuffer {
+ public:
+  RolloutBuffer() = default;
+  RolloutBuffer(int steps, int num_envs, int obs_dim, int act_dim);
+
+  int capacity() const { return steps_; }      ///< steps per environment
+  int size() const { return filled_; }         ///< steps stored so far
+  bool full() const { return filled_ == steps_; }
+  int num_envs() const { return num_envs_; }
+  int num_samples() const { return filled_ * num_envs_; }
+
+  /// Appends one step of all environments. obs, next_obs: [obs_dim x N] (normalised as the
+  /// policy saw them; next_obs is the final observation where the episode ended);
+  /// actions: [act_dim x N], the unclipped samples; the others [N].
+  void add(const Matrix& obs, const Matrix& actions, const Vector& log_prob,
+           const Vector& rewards, const Vector& terminated, const Vector& truncated,
+           const Matrix& next_obs);
+
+  /// Marks the last stored step of every environment as truncated, so that GAE neither
+  /// bootstraps across nor mixes the episodes on either side of a break in the stream.
+  void truncate_last();
+  void clear() { filled_ = 0; }
+
+  /// [obs_dim x steps*N] (only the first num_samples() columns are valid).
+  const Matrix& obs() const { return obs_; }
+  const Matrix& next_obs() const { return next_obs_; }
+  const Matrix& actions() const { return actions_; }
+  const Vector& log_prob() const { return log_prob_; }
+  /// [steps x N] views of the per-sample scalars, as compute_gae() takes them.
+  Matrix rewards() const { return as_steps_by_envs(rewards_); }
+  Matrix terminated() const { return as_steps_by_envs(terminated_); }
+  Matrix truncated() const { return as_steps_by_envs(truncated_); }
+  /// Turns a per-sample vector (index t * N + i) into [filled steps x N].
+  Matrix as_steps_by_envs(const Vector& per_sample) const;
+
+ private:
+  int steps_ = 0;
+  int num_envs_ = 0;
+  int filled_ = 0;
+  Matrix obs_, next_obs_, actions_;
+  Vector log_prob_, rewards_, terminated_, truncated_;
+};
+
+}  // namespace ppos::core

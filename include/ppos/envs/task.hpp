@@ -1,0 +1,169 @@
+#pragma once
+
+/// @file
+/// The MuJoCo task interface: one environment instance (one mjData) of a Gym-style locomotion or
+/// control task. The task logic follows /work/shared/spec/tasks.md ("v3 rules where v3 exists,
+/// v2 otherwise", v2 observation layouts).
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ppos/envs/random.hpp"
+
+namespace ppos::envs {
+
+/// Outcome of one environment step.
+struct StepOutcome {
+  double reward = 0;        ///< sum of Task::reward_terms()
+  bool terminated = false;  ///< the task's health rule failed (never set by the time limit)
+  bool truncated = false;   ///< elapsed_steps() reached max_episode_steps()
+};
+
+/// Options common to all tasks; a task ignores the ones that do not concern it.
+struct TaskOptions {
+  /// Ant, Humanoid: report the external contact forces `cfrc_ext` as zeros (in the observation
+  /// and the contact cost), as mujoco-py 2.x did under the paper's "-v2" stack. The default
+  /// (false) computes them with mj_rnePostConstraint after the substeps, as Gymnasium v4 does.
+  bool zero_contact_forces = false;
+  /// Time limit in steps; 0 keeps the task's default (1000; Reacher 50).
+  int max_episode_steps = 0;
+};
+
+/// A compiled MJCF model, shared read-only by every Task built from it, with the file it was
+/// loaded from (named in error messages).
+struct LoadedModel {
+  std::shared_ptr<const mjModel> model;
+  std::string path;
+};
+
+/// Facts a concrete task declares to the Task base class.
+struct TaskSpec {
+  std::string name;            ///< "HalfCheetah", ...
+  int nq = 0, nv = 0, nu = 0;  ///< expected model sizes; a model that differs is rejected
+  int nbody = 0;               ///< expected body count incl. world; 0 = not checked
+  int obs_dim = 0;
+  int frame_skip = 1;  ///< mj_step calls per env step
+  int max_episode_steps = 1000;
+  std::vector<std::string> reward_term_names;
+  /// Whether the task reads cfrc_ext (then mj_rnePostConstraint runs after the substeps).
+  bool uses_contact_forces = false;
+};
+
+/// One MuJoCo task instance (one mjData; the mjModel may be shared between instances).
+///
+/// Until the first reset() the state is the model's qpos0 with zero velocity. Not thread-safe:
+/// one instance is used by one thread at a time (distinct instances may run concurrently, also
+/// when they share the mjModel).
+class Task {
+ public:
+  virtual ~Task();
+  Task(const Task&) = delete;
+  Task& operator=(const Task&) = delete;
+
+  const std::string& name() const { return spec_.name; }
+  int obs_dim() const { return spec_.obs_dim; }
+  int act_dim() const { return spec_.nu; }
+  /// Lower action bounds [act_dim], from actuator_ctrlrange (-inf for an actuator without a
+  /// control range).
+  const std::vector<double>& action_low() const { return action_low_; }
+  /// Upper action bounds [act_dim], from actuator_ctrlrange (+inf without a range).
+  const std::vector<double>& action_high() const { return action_high_; }
+  /// Duration of one env step in seconds: opt.timestep * frame_skip.
+  double dt() const { return dt_; }
+  int frame_skip() const { return spec_.frame_skip; }
+  /// Time limit in steps (1000; Reacher 50; or TaskOptions::max_episode_steps).
+  int max_episode_steps() const { return max_episode_steps_; }
+  /// Steps since the last reset().
+  int elapsed_steps() const { return elapsed_steps_; }
+
+  /// Names of the reward terms, e.g. {"forward", "ctrl_cost"}. Every term is stored as the signed
+  /// amount it adds to the reward: costs are negative (or zero), bonuses positive.
+  const std::vector<std::string>& reward_term_names() const { return spec_.reward_term_names; }
+  /// The last step's terms, in reward_term_names() order; their sum (in that order) is the reward.
+  /// All zeros after reset().
+  const std::vector<double>& reward_terms() const { return reward_terms_; }
+
+  /// Restarts the task's random stream (reset noise, Reacher goal) from `seed`.
+  void seed(std::uint64_t seed) { rng_.seed(seed); }
+
+  /// Starts an episode: mj_resetData, the task's reset noise, mj_forward. Writes the first
+  /// observation to `obs_out` [obs_dim] unless it is null.
+  void reset(double* obs_out);
+
+  /// Throws std::invalid_argument unless `action` holds act_dim() finite values, naming the task
+  /// and the entry at fault ("HalfCheetah: action[3] is NaN").
+  void validate_action(const double* action, int action_size) const;
+
+  /// One env step: validates `action` [action_size] (size and finiteness; on failure nothing is
+  /// changed), clips a copy to [action_low, action_high] (the caller's array is not modified),
+  /// writes it to ctrl, runs frame_skip mj_step calls (no mj_forward afterwards, as Gym), computes
+  /// reward, termination and truncation, and writes the new observation to `obs_out` [obs_dim]
+  /// unless it is null. Control costs use the clipped action.
+  StepOutcome step(const double* action, int action_size, double* obs_out);
+
+  /// Writes the observation of the current mjData to `obs_out` [obs_dim].
+  void observation(double* obs_out) const { observe(obs_out); }
+
+  /// Sets qpos [nq] and qvel [nv] and runs mj_forward (Gym's set_state); elapsed_steps() is kept.
+  void set_state(const double* qpos, const double* qvel);
+
+  /// Read-only access, e.g. for tf body poses.
+  const mjModel* model() const { return model_.model.get(); }
+  const mjData* data() const { return data_.get(); }
+  /// The MJCF file the model was loaded from.
+  const std::string& model_path() const { return model_.path; }
+  const TaskOptions& options() const { return options_; }
+
+ protected:
+  /// Checks the model's sizes against `spec` (throws std::runtime_error naming the model file).
+  Task(TaskSpec spec, LoadedModel model, const TaskOptions& options);
+
+  /// Adds the task's reset noise. On entry qpos [nq] = qpos0 and qvel [nv] = 0 (they are mjData's
+  /// arrays); mj_forward runs afterwards.
+  virtual void reset_model(TaskRng& rng, double* qpos, double* qvel) = 0;
+
+  /// Called after ctrl is written and before the substeps, e.g. to record the pre-step position.
+  /// `ctrl` [act_dim] is the clipped action; `terms` [num_terms] may be filled here (Reacher).
+  virtual void before_step(const double* ctrl, double* terms) {
+    (void)ctrl;
+    (void)terms;
+  }
+
+  /// Called after the substeps (and mj_rnePostConstraint where used): fills `terms` [num_terms]
+  /// and returns whether the episode terminates.
+  virtual bool after_step(const double* ctrl, double* terms) = 0;
+
+  /// Writes the observation of the current mjData to `obs` [obs_dim].
+  virtual void observe(double* obs) const = 0;
+
+  /// Id of the body `body_name`; throws std::runtime_error naming the task and the model file if
+  /// the model has no such body.
+  int body_id(const char* body_name) const;
+
+  /// Whether cfrc_ext holds real contact forces (false under TaskOptions::zero_contact_forces).
+  bool contact_forces_computed() const {
+    return spec_.uses_contact_forces && !options_.zero_contact_forces;
+  }
+
+ private:
+  struct DataDeleter {
+    void operator()(mjData* d) const { mj_deleteData(d); }
+  };
+
+  TaskSpec spec_;
+  LoadedModel model_;
+  TaskOptions options_;
+  std::unique_ptr<mjData, DataDeleter> data_;
+  TaskRng rng_;
+  std::vector<double> action_low_, action_high_;
+  std::vector<double> reward_terms_;
+  double dt_ = 0;
+  int max_episode_steps_ = 0;
+  int elapsed_steps_ = 0;
+};
+
+}  // namespace ppos::envs

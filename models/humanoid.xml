@@ -1,0 +1,154 @@
+<!--
+  Humanoid: 3-D bipedal humanoid, torso on a free joint, 17 hinges (nq 24, nv 23, nu 17).
+  Reproduces the Gym v2/v3 task "Humanoid" (humanoid.xml) as described in the project's
+  spec (shared/spec/tasks.md, section 3); written from that spec's facts.
+  Notable quirks:
+    * The only model here using the PGS solver (50 iterations); RK4, timestep 0.003.
+    * Geoms collide with each other (non-adjacent bodies) as well as with the floor:
+      robot geoms have condim 1 (frictionless self-contacts), the floor condim 3 with
+      friction (1 .1 .1), so robot-floor contacts are condim 3.
+    * Asymmetries kept from the original for fidelity: right_hip_y armature 0.008 vs
+      left_hip_y 0.01; right_knee stiffness 0 vs left_knee stiffness 1.
+    * Actuator (action) order abdomen_y, abdomen_z, abdomen_x, ... differs from the qpos
+      order (abdomen_z, abdomen_y, abdomen_x, ...).
+    * The fixed tendons left_hipknee / right_hipknee have no stiffness, damping or limits
+      and therefore no dynamic effect. size nkey=5 / nuser_geom=1 as in the original
+      (keyframes default to qpos0; geom user values are unused).
+    * Angles in degrees; geom density is the MuJoCo default 1000 (total mass 42.116 kg).
+-->
+<mujoco model="humanoid">
+  <compiler angle="degree" inertiafromgeom="true"/>
+  <option integrator="RK4" iterations="50" solver="PGS" timestep="0.003"/>
+  <size nkey="5" nuser_geom="1"/>
+
+  <default>
+    <joint armature="1" damping="1" limited="true"/>
+    <geom conaffinity="1" condim="1" contype="1" margin="0.001" rgba="0.8 0.6 .4 1"/>
+    <motor ctrllimited="true" ctrlrange="-.4 .4"/>
+  </default>
+
+  <worldbody>
+    <light cutoff="100" diffuse="1 1 1" dir="-0 0 -1.3" directional="true" exponent="1"
+           pos="0 0 1.3" specular=".1 .1 .1"/>
+    <geom name="floor" type="plane" pos="0 0 0" size="20 20 .125" condim="3" friction="1 .1 .1"
+          rgba="0.8 0.9 0.8 1"/>
+
+    <body name="torso" pos="0 0 1.4">
+      <joint name="root" type="free" pos="0 0 0" armature="0" damping="0" stiffness="0"
+             limited="false"/>
+      <geom name="torso1" type="capsule" fromto="0 -.07 0 0 .07 0" size="0.07"/>
+      <geom name="head" type="sphere" pos="0 0 .19" size=".09"/>
+      <geom name="uwaist" type="capsule" fromto="-.01 -.06 -.12 -.01 .06 -.12" size="0.06"/>
+
+      <body name="lwaist" pos="-.01 0 -0.260" quat="1.000 0 -0.002 0">
+        <geom name="lwaist" type="capsule" fromto="0 -.06 0 0 .06 0" size="0.06"/>
+        <joint name="abdomen_z" type="hinge" pos="0 0 0.065" axis="0 0 1" range="-45 45"
+               stiffness="20" damping="5" armature="0.02"/>
+        <joint name="abdomen_y" type="hinge" pos="0 0 0.065" axis="0 1 0" range="-75 30"
+               stiffness="10" damping="5" armature="0.02"/>
+
+        <body name="pelvis" pos="0 0 -0.165" quat="1.000 0 -0.002 0">
+          <joint name="abdomen_x" type="hinge" pos="0 0 0.1" axis="1 0 0" range="-35 35"
+                 stiffness="10" damping="5" armature="0.02"/>
+          <geom name="butt" type="capsule" fromto="-.02 -.07 0 -.02 .07 0" size="0.09"/>
+
+          <body name="right_thigh" pos="0 -0.1 -0.04">
+            <joint name="right_hip_x" type="hinge" pos="0 0 0" axis="1 0 0" range="-25 5"
+                   stiffness="10" damping="5" armature="0.01"/>
+            <joint name="right_hip_z" type="hinge" pos="0 0 0" axis="0 0 1" range="-60 35"
+                   stiffness="10" damping="5" armature="0.01"/>
+            <joint name="right_hip_y" type="hinge" pos="0 0 0" axis="0 1 0" range="-110 20"
+                   stiffness="20" damping="5" armature="0.008"/>
+            <geom name="right_thigh1" type="capsule" fromto="0 0 0 0 0.01 -.34" size="0.06"/>
+            <body name="right_shin" pos="0 0.01 -0.403">
+              <joint name="right_knee" type="hinge" pos="0 0 .02" axis="0 -1 0" range="-160 -2"
+                     stiffness="0" damping="1" armature="0.006"/>
+              <geom name="right_shin1" type="capsule" fromto="0 0 0 0 0 -.3" size="0.049"/>
+              <body name="right_foot" pos="0 0 -0.45">
+                <geom name="right_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
+              </body>
+            </body>
+          </body>
+
+          <body name="left_thigh" pos="0 0.1 -0.04">
+            <joint name="left_hip_x" type="hinge" pos="0 0 0" axis="-1 0 0" range="-25 5"
+                   stiffness="10" damping="5" armature="0.01"/>
+            <joint name="left_hip_z" type="hinge" pos="0 0 0" axis="0 0 -1" range="-60 35"
+                   stiffness="10" damping="5" armature="0.01"/>
+            <joint name="left_hip_y" type="hinge" pos="0 0 0" axis="0 1 0" range="-110 20"
+                   stiffness="20" damping="5" armature="0.01"/>
+            <geom name="left_thigh1" type="capsule" fromto="0 0 0 0 -0.01 -.34" size="0.06"/>
+            <body name="left_shin" pos="0 -0.01 -0.403">
+              <joint name="left_knee" type="hinge" pos="0 0 .02" axis="0 -1 0" range="-160 -2"
+                     stiffness="1" damping="1" armature="0.006"/>
+              <geom name="left_shin1" type="capsule" fromto="0 0 0 0 0 -.3" size="0.049"/>
+              <body name="left_foot" pos="0 0 -0.45">
+                <geom name="left_foot" type="sphere" pos="0 0 0.1" size="0.075"/>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+
+      <body name="right_upper_arm" pos="0 -0.17 0.06">
+        <joint name="right_shoulder1" type="hinge" pos="0 0 0" axis="2 1 1" range="-85 60"
+               stiffness="1" damping="1" armature="0.0068"/>
+        <joint name="right_shoulder2" type="hinge" pos="0 0 0" axis="0 -1 1" range="-85 60"
+               stiffness="1" damping="1" armature="0.0051"/>
+        <geom name="right_uarm1" type="capsule" fromto="0 0 0 .16 -.16 -.16" size="0.04"/>
+        <body name="right_lower_arm" pos=".18 -.18 -.18">
+          <joint name="right_elbow" type="hinge" pos="0 0 0" axis="0 -1 1" range="-90 50"
+                 stiffness="0" damping="1" armature="0.0028"/>
+          <geom name="right_larm" type="capsule" fromto="0.01 0.01 0.01 .17 .17 .17" size="0.031"/>
+          <geom name="right_hand" type="sphere" pos=".18 .18 .18" size="0.04"/>
+        </body>
+      </body>
+
+      <body name="left_upper_arm" pos="0 0.17 0.06">
+        <joint name="left_shoulder1" type="hinge" pos="0 0 0" axis="2 -1 1" range="-60 85"
+               stiffness="1" damping="1" armature="0.0068"/>
+        <joint name="left_shoulder2" type="hinge" pos="0 0 0" axis="0 1 1" range="-60 85"
+               stiffness="1" damping="1" armature="0.0051"/>
+        <geom name="left_uarm1" type="capsule" fromto="0 0 0 .16 .16 -.16" size="0.04"/>
+        <body name="left_lower_arm" pos=".18 .18 -.18">
+          <joint name="left_elbow" type="hinge" pos="0 0 0" axis="0 -1 -1" range="-90 50"
+                 stiffness="0" damping="1" armature="0.0028"/>
+          <geom name="left_larm" type="capsule" fromto="0.01 -0.01 0.01 .17 -.17 .17" size="0.031"/>
+          <geom name="left_hand" type="sphere" pos=".18 -.18 .18" size="0.04"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+
+  <tendon>
+    <fixed name="left_hipknee">
+      <joint joint="left_hip_y" coef="-1"/>
+      <joint joint="left_knee" coef="1"/>
+    </fixed>
+    <fixed name="right_hipknee">
+      <joint joint="right_hip_y" coef="-1"/>
+      <joint joint="right_knee" coef="1"/>
+    </fixed>
+  </tendon>
+
+  <!-- action order as in the spec's table (a[0] .. a[16]) -->
+  <actuator>
+    <motor name="abdomen_y"       joint="abdomen_y"       gear="100"/>
+    <motor name="abdomen_z"       joint="abdomen_z"       gear="100"/>
+    <motor name="abdomen_x"       joint="abdomen_x"       gear="100"/>
+    <motor name="right_hip_x"     joint="right_hip_x"     gear="100"/>
+    <motor name="right_hip_z"     joint="right_hip_z"     gear="100"/>
+    <motor name="right_hip_y"     joint="right_hip_y"     gear="300"/>
+    <motor name="right_knee"      joint="right_knee"      gear="200"/>
+    <motor name="left_hip_x"      joint="left_hip_x"      gear="100"/>
+    <motor name="left_hip_z"      joint="left_hip_z"      gear="100"/>
+    <motor name="left_hip_y"      joint="left_hip_y"      gear="300"/>
+    <motor name="left_knee"       joint="left_knee"       gear="200"/>
+    <motor name="right_shoulder1" joint="right_shoulder1" gear="25"/>
+    <motor name="right_shoulder2" joint="right_shoulder2" gear="25"/>
+    <motor name="right_elbow"     joint="right_elbow"     gear="25"/>
+    <motor name="left_shoulder1"  joint="left_shoulder1"  gear="25"/>
+    <motor name="left_shoulder2"  joint="left_shoulder2"  gear="25"/>
+    <motor name="left_elbow"      joint="left_elbow"      gear="25"/>
+  </actuator>
+</mujoco>

@@ -1,0 +1,116 @@
+#include "ppos/core/checkpoint.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "ppos/core/binary_io.hpp"
+
+namespace ppos::core {
+
+namespace {
+constexpr char kMagic[8] = {'P', 'P', 'O', 'S', 'C', 'K', 'P', 'T'};
+constexpr std::size_t kHeaderBytes = 28;
+}  // namespace
+
+void save_checkpoint(const std::string& path, const PpoAgent& agent,
+                     const CheckpointMetadata& metadata) {
+  BinaryWriter payload;
+  payload.str(PPOS_VERSION);
+  payload.u64(metadata.size());
+  for (const auto& [key, value] : metadata) {
+    payload.str(key);
+    payload.str(value);
+  }
+  agent.serialize(payload);
+
+  BinaryWriter header;
+  header.u32(kCheckpointFormatVersion);
+  header.u64(payload.bytes().size());
+  header.u64(fnv1a64(payload.bytes()));
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("checkpoint '" + path + "': cannot open '" + tmp + "' for writing");
+    out.write(kMagic, sizeof(kMagic));
+    out.write(header.bytes().data(), static_cast<std::streamsize>(header.bytes().size()));
+    out.write(payload.bytes().data(), static_cast<std::streamsize>(payload.bytes().size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("checkpoint '" + path + "': writing '" + tmp + "' failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("checkpoint '" + path + "': cannot rename '" + tmp + "' into place");
+  }
+}
+
+LoadedCheckpoint load_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("checkpoint '" + path + "': cannot open file");
+  std::stringstream content;
+  content << in.rdbuf();
+  const std::string bytes = content.str();
+  const std::string source = "checkpoint '" + path + "'";
+  if (bytes.size() < kHeaderBytes) {
+    throw std::runtime_error(source + ": file is " + std::to_string(bytes.size()) +
+                             " bytes, shorter than the " + std::to_string(kHeaderBytes) +
+                             "-byte header");
+  }
+  if (bytes.compare(0, sizeof(kMagic), kMagic, sizeof(kMagic)) != 0) {
+    throw std::runtime_error(source + ": not a ppos checkpoint (bad magic)");
+  }
+  const std::string header_bytes = bytes.substr(sizeof(kMagic), kHeaderBytes - sizeof(kMagic));
+  BinaryReader header(header_bytes, source);
+  const std::uint32_t version = header.u32();
+  if (version != kCheckpointFormatVersion) {
+    throw std::runtime_error(source + ": format version " + std::to_string(version) +
+                             " is not supported (this build reads version " +
+                             std::to_string(kCheckpointFormatVersion) + ")");
+  }
+  const std::uint64_t length = header.u64();
+  const std::uint64_t hash = header.u64();
+  if (length != bytes.size() - kHeaderBytes) {
+    throw std::runtime_error(source + ": truncated or padded: header says " +
+                             std::to_string(length) + " payload bytes, file has " +
+                             std::to_string(bytes.size() - kHeaderBytes));
+  }
+  const std::string payload_bytes = bytes.substr(kHeaderBytes);
+  if (fnv1a64(payload_bytes) != hash) {
+    throw std::runtime_error(source + ": corrupted (payload hash does not match the header)");
+  }
+  BinaryReader payload(payload_bytes, source);
+  std::string ppos_version = payload.str();
+  CheckpointMetadata metadata;
+  const std::uint64_t entries = payload.u64();
+  for (std::uint64_t k = 0; k < entries; ++k) {
+    std::string key = payload.str();
+    metadata[key] = payload.str();
+  }
+  PpoAgent agent = PpoAgent::deserialize(payload);
+  if (!payload.at_end()) {
+    throw std::runtime_error(source + ": " + std::to_string(payload_bytes.size() - payload.offset()) +
+                             " unexpected bytes after the learner state");
+  }
+  return LoadedCheckpoint{std::move(agent), std::move(metadata), std::move(ppos_version)};
+}
+
+CheckpointMetadata restore_checkpoint(const std::string& path, PpoAgent& agent) {
+  LoadedCheckpoint loaded = load_checkpoint(path);
+  if (loaded.agent.obs_dim() != agent.obs_dim() || loaded.agent.act_dim() != agent.act_dim()) {
+    throw std::runtime_error("checkpoint '" + path + "': dimensions obs " +
+                             std::to_string(loaded.agent.obs_dim()) + " / act " +
+                             std::to_string(loaded.agent.act_dim()) +
+                             " do not match the running learner's obs " +
+                             std::to_string(agent.obs_dim()) + " / act " +
+                             std::to_string(agent.act_dim()));
+  }
+  agent = std::move(loaded.agent);
+  return std::move(loaded.metadata);
+}
+
+}  // namespace ppos::core

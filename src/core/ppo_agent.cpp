@@ -1,0 +1,382 @@
+#include "ppos/core/ppo_agent.hpp"
+
+#include "ppos/core/gae.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace ppos::core {
+
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730950488;
+
+void require_shape(const char* what, const Matrix& m, Eigen::Index rows, Eigen::Index cols) {
+  if (m.rows() != rows || m.cols() != cols) {
+    throw std::invalid_argument(std::string("PpoAgent: ") + what + " is " +
+                                std::to_string(m.rows()) + "x" + std::to_string(m.cols()) +
+                                ", expected " + std::to_string(rows) + "x" +
+                                std::to_string(cols));
+  }
+}
+
+void require_finite(const char* what, const Matrix& m) {
+  if (!m.allFinite()) {
+    Eigen::Index row = 0, col = 0;
+    for (col = 0; col < m.cols(); ++col)
+      for (row = 0; row < m.rows(); ++row)
+        if (!std::isfinite(m(row, col))) {
+          throw std::invalid_argument(std::string("PpoAgent: ") + what + " has a non-finite value at [" +
+                                      std::to_string(row) + ", " + std::to_string(col) + "]");
+        }
+  }
+}
+
+std::vector<double> layer_gains(std::size_t hidden_layers, double output_gain) {
+  std::vector<double> gains(hidden_layers, kSqrt2);
+  gains.push_back(output_gain);
+  return gains;
+}
+
+}  // namespace
+
+PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vector& action_low,
+                   const Vector& action_high)
+    : config_(config),
+      obs_dim_(obs_dim),
+      act_dim_(act_dim),
+      action_low_(action_low),
+      action_high_(action_high),
+      rng_(config.seed),
+      learning_rate_(config.learning_rate) {
+  config_.validate();
+  if (obs_dim <= 0 || act_dim <= 0) {
+    throw std::invalid_argument("PpoAgent: obs_dim and act_dim must be positive, got " +
+                                std::to_string(obs_dim) + " and " + std::to_string(act_dim));
+  }
+  if (action_low.size() != act_dim || action_high.size() != act_dim) {
+    throw std::invalid_argument("PpoAgent: action bounds have " + std::to_string(action_low.size()) +
+                                "/" + std::to_string(action_high.size()) + " values, expected " +
+                                std::to_string(act_dim));
+  }
+  if (!action_low.allFinite() || !action_high.allFinite() ||
+      (action_high.array() <= action_low.array()).any()) {
+    throw std::invalid_argument("PpoAgent: action bounds must be finite with low < high");
+  }
+  loss_settings_.clip = {config_.method, config_.eps, config_.resolved_alpha(obs_dim)};
+  loss_settings_.vf_coef = config_.vf_coef;
+  loss_settings_.ent_coef = config_.ent_coef;
+  loss_settings_.value_clip = config_.value_clip;
+
+  Mlp actor(obs_dim, config_.actor_hidden, act_dim, config_.activation);
+  actor.init_orthogonal(rng_, layer_gains(config_.actor_hidden.size(), 0.01));
+  policy_ = GaussianPolicy(std::move(actor), config_.initial_log_std);
+  critic_ = Mlp(obs_dim, config_.critic_hidden, 1, config_.activation);
+  critic_.init_orthogonal(rng_, layer_gains(config_.critic_hidden.size(), 1.0));
+  adam_ = Adam({policy_.mean_net().num_params(), act_dim, critic_.num_params()});
+  obs_norm_ = ObservationNormalizer(obs_dim, config_.obs_norm, config_.obs_clip);
+  reward_scaler_ = RewardScaler(config_.num_envs, config_.gamma, config_.reward_scale);
+  buffer_ = RolloutBuffer(config_.rollout_steps, config_.num_envs, obs_dim, act_dim);
+}
+
+void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const {
+  if (config_.action_scaling) {
+    // [-1, 1] -> [low, high], after clipping to [-1, 1].
+    const Eigen::ArrayXd half_range = 0.5 * (action_high_ - action_low_).array();
+    env_actions = ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range)
+                      .colwise() + action_low_.array();
+  } else {
+    const Eigen::Index n = policy_actions.cols();
+    env_actions = policy_actions.cwiseMax(action_low_.replicate(1, n))
+                      .cwiseMin(action_high_.replicate(1, n));
+  }
+}
+
+void PpoAgent::reset(const Matrix& raw_obs) {
+  require_shape("reset observation", raw_obs, obs_dim_, num_envs());
+  require_finite("reset observation", raw_obs);
+  obs_norm_.update(raw_obs);
+  obs_norm_.normalize(raw_obs, obs_);
+  // Episodes in progress end here as far as the learner is concerned.
+  buffer_.truncate_last();
+  reward_scaler_.discounted_returns().setZero();
+  has_obs_ = true;
+  pending_ = false;
+}
+
+const Matrix& PpoAgent::act() {
+  if (!has_obs_) throw std::logic_error("PpoAgent::act: call reset() with the first observations");
+  if (pending_) throw std::logic_error("PpoAgent::act: the previous actions await observe()");
+  if (buffer_.full()) throw std::logic_error("PpoAgent::act: the rollout is full; call update()");
+  policy_.mean(obs_, mean_, act_cache_);
+  policy_.sample(mean_, rng_, sampled_actions_);
+  policy_.log_prob(mean_, sampled_actions_, sampled_log_prob_);
+  to_env_actions(sampled_actions_, env_actions_);
+  pending_ = true;
+  return env_actions_;
+}
+
+void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Vector& truncated,
+                       const Matrix& raw_next_obs, const Matrix& raw_final_obs) {
+  if (!pending_) throw std::logic_error("PpoAgent::observe: no actions are pending; call act()");
+  const int n = num_envs();
+  require_shape("rewards", rewards, n, 1);
+  require_shape("terminated", terminated, n, 1);
+  require_shape("truncated", truncated, n, 1);
+  require_shape("next observation", raw_next_obs, obs_dim_, n);
+  require_shape("final observation", raw_final_obs, obs_dim_, n);
+  require_finite("rewards", rewards);
+  require_finite("next observation", raw_next_obs);
+  Vector done(n);
+  for (int i = 0; i < n; ++i) {
+    done(i) = (terminated(i) > 0.5 || truncated(i) > 0.5) ? 1.0 : 0.0;
+    if (done(i) > 0.5 && !raw_final_obs.col(i).allFinite()) {
+      throw std::invalid_argument("PpoAgent: final observation of env " + std::to_string(i) +
+                                  " is not finite");
+    }
+  }
+  obs_norm_.update(raw_next_obs);
+  Matrix next_obs;
+  obs_norm_.normalize(raw_next_obs, next_obs);
+  Matrix bootstrap_obs = next_obs;
+  for (int i = 0; i < n; ++i) {
+    if (done(i) > 0.5) {
+      Matrix column;
+      obs_norm_.normalize(raw_final_obs.col(i), column);
+      bootstrap_obs.col(i) = column;
+    }
+  }
+  Vector scaled = rewards;
+  reward_scaler_.scale(scaled, done);
+  buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled, terminated.cwiseMin(1.0),
+              truncated.cwiseMin(1.0), bootstrap_obs);
+  obs_ = std::move(next_obs);
+  pending_ = false;
+  env_steps_ += n;
+}
+
+void PpoAgent::compute_advantages(Vector& values, Vector& advantages, Vector& returns) {
+  const Eigen::Index samples = buffer_.num_samples();
+  Matrix v, next_v;
+  MlpCache cache;
+  critic_.forward(buffer_.obs().leftCols(samples), v, cache);
+  critic_.forward(buffer_.next_obs().leftCols(samples), next_v, cache);
+  values = v.transpose();
+  const Vector next_values = next_v.transpose();
+  Matrix adv, ret;
+  compute_gae(buffer_.rewards(), buffer_.as_steps_by_envs(values),
+              buffer_.as_steps_by_envs(next_values), buffer_.terminated(), buffer_.truncated(),
+              config_.gamma, config_.gae_lambda, adv, ret);
+  // Back to sample order t * N + i (row-major [steps x N]).
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMajor adv_rows = adv;
+  const RowMajor ret_rows = ret;
+  advantages = Eigen::Map<const Vector>(adv_rows.data(), samples);
+  returns = Eigen::Map<const Vector>(ret_rows.data(), samples);
+}
+
+void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,
+                      const Vector& advantages, const Vector& returns, const Vector& values) {
+  const Eigen::Index b = static_cast<Eigen::Index>(end - begin);
+  minibatch_.obs.resize(obs_dim_, b);
+  minibatch_.actions.resize(act_dim_, b);
+  minibatch_.old_log_prob.resize(b);
+  minibatch_.advantages.resize(b);
+  minibatch_.returns.resize(b);
+  minibatch_.old_values.resize(b);
+  for (Eigen::Index k = 0; k < b; ++k) {
+    const Eigen::Index j = index[begin + static_cast<std::size_t>(k)];
+    minibatch_.obs.col(k) = buffer_.obs().col(j);
+    minibatch_.actions.col(k) = buffer_.actions().col(j);
+    minibatch_.old_log_prob(k) = buffer_.log_prob()(j);
+    minibatch_.advantages(k) = advantages(j);
+    minibatch_.returns(k) = returns(j);
+    minibatch_.old_values(k) = values(j);
+  }
+  if (config_.norm_adv && b > 1) normalize_advantages(minibatch_.advantages);
+}
+
+UpdateStats PpoAgent::update() {
+  if (buffer_.size() == 0) throw std::logic_error("PpoAgent::update: the rollout is empty");
+  if (pending_) throw std::logic_error("PpoAgent::update: actions await observe()");
+  const std::size_t samples = static_cast<std::size_t>(buffer_.num_samples());
+  UpdateStats stats;
+  stats.update_index = updates_ + 1;
+  stats.samples = static_cast<long>(samples);
+  stats.learning_rate = learning_rate_;
+
+  Vector values, advantages, returns;
+  compute_advantages(values, advantages, returns);
+  {
+    const double var_returns = (returns.array() - returns.mean()).square().mean();
+    const Vector residual = returns - values;
+    const double var_residual = (residual.array() - residual.mean()).square().mean();
+    stats.explained_variance = var_returns > 0.0 ? 1.0 - var_residual / var_returns : 0.0;
+  }
+
+  std::vector<Eigen::Index> index(samples);
+  const std::size_t batch = static_cast<std::size_t>(config_.minibatch_size);
+  std::vector<Vector*> params{&policy_.mean_net().params(), &policy_.log_std(), &critic_.params()};
+  std::vector<Vector*> grads{&grads_.actor, &grads_.log_std, &grads_.critic};
+  std::vector<const Vector*> const_grads(grads.begin(), grads.end());
+
+  for (int pass = 0; pass < config_.repeat; ++pass) {
+    if (pass > 0 && config_.recompute_adv) compute_advantages(values, advantages, returns);
+    std::iota(index.begin(), index.end(), Eigen::Index{0});
+    for (std::size_t k = samples; k > 1; --k) {  // Fisher-Yates
+      std::swap(index[k - 1], index[rng_.uniform_index(k)]);
+    }
+    for (std::size_t begin = 0; begin < samples; begin += batch) {
+      const std::size_t end = std::min(samples, begin + batch);
+      gather(index, begin, end, advantages, returns, values);
+      const LossTerms terms =
+          ppo_loss(policy_, critic_, loss_settings_, minibatch_, &grads_, workspace_);
+      stats.grad_norm += clip_grad_norm(grads, config_.max_grad_norm);
+      adam_.step(params, const_grads, learning_rate_);
+      stats.policy_loss += terms.policy_loss;
+      stats.value_loss += terms.value_loss;
+      stats.approx_kl += terms.approx_kl;
+      stats.clip_fraction += terms.clip_fraction;
+      stats.max_ratio_deviation = std::max(stats.max_ratio_deviation, terms.max_ratio_deviation);
+      ++stats.minibatches;
+    }
+  }
+  const double m = stats.minibatches;
+  stats.policy_loss /= m;
+  stats.value_loss /= m;
+  stats.approx_kl /= m;
+  stats.clip_fraction /= m;
+  stats.grad_norm /= m;
+  stats.entropy = policy_.entropy();
+
+  buffer_.clear();
+  ++updates_;
+  stats.env_steps = env_steps_;
+  if (config_.lr_decay) {
+    learning_rate_ = linear_decay(config_.learning_rate, updates_, config_.total_updates());
+  }
+  return stats;
+}
+
+void PpoAgent::deterministic_action(const Matrix& raw_obs, Matrix& env_actions) const {
+  if (raw_obs.rows() != obs_dim_) {
+    throw std::invalid_argument("PpoAgent: observation has " + std::to_string(raw_obs.rows()) +
+                                " values, expected " + std::to_string(obs_dim_));
+  }
+  require_finite("observation", raw_obs);
+  Matrix obs, mean;
+  MlpCache cache;
+  obs_norm_.normalize(raw_obs, obs);
+  policy_.mean(obs, mean, cache);
+  to_env_actions(mean, env_actions);
+}
+
+// Serialised layout (all little-endian; see BinaryWriter):
+//   str config text | i64 obs_dim | i64 act_dim | vec action_low | vec action_high |
+//   vec actor params | vec log_std | vec critic params |
+//   f64 obs count | vec obs mean | vec obs var |
+//   f64 return count | vec return mean | vec return var | vec discounted returns [num_envs] |
+//   i64 adam t | 3 x (vec m, vec v) | i64 env_steps | i64 updates | f64 learning rate |
+//   4 x u64 rng words | u8 has spare normal | f64 spare normal
+void PpoAgent::serialize(BinaryWriter& out) const {
+  out.str(config_.to_text());
+  out.i64(obs_dim_);
+  out.i64(act_dim_);
+  out.vec(action_low_);
+  out.vec(action_high_);
+  out.vec(policy_.mean_net().params());
+  out.vec(policy_.log_std());
+  out.vec(critic_.params());
+  out.f64(obs_norm_.stats().count());
+  out.vec(obs_norm_.stats().mean());
+  out.vec(obs_norm_.stats().var());
+  out.f64(reward_scaler_.stats().count());
+  out.vec(reward_scaler_.stats().mean());
+  out.vec(reward_scaler_.stats().var());
+  out.vec(reward_scaler_.discounted_returns());
+  out.i64(adam_.step_count());
+  for (std::size_t k = 0; k < adam_.first_moments().size(); ++k) {
+    out.vec(adam_.first_moments()[k]);
+    out.vec(adam_.second_moments()[k]);
+  }
+  out.i64(env_steps_);
+  out.i64(updates_);
+  out.f64(learning_rate_);
+  for (std::uint64_t word : rng_.state().s) out.u64(word);
+  out.u8(rng_.state().has_spare_normal ? 1 : 0);
+  out.f64(rng_.state().spare_normal);
+}
+
+PpoAgent PpoAgent::deserialize(BinaryReader& in) {
+  const auto fail = [&](const std::string& what) {
+    return std::runtime_error(in.source() + ": " + what);
+  };
+  PpoConfig config;
+  try {
+    config = PpoConfig::from_text(in.str());
+  } catch (const std::invalid_argument& e) {
+    throw fail(std::string("bad configuration: ") + e.what());
+  }
+  const std::int64_t obs_dim = in.i64();
+  const std::int64_t act_dim = in.i64();
+  if (obs_dim <= 0 || obs_dim > 1000000 || act_dim <= 0 || act_dim > 1000000) {
+    throw fail("implausible dimensions obs_dim=" + std::to_string(obs_dim) +
+               " act_dim=" + std::to_string(act_dim));
+  }
+  const Vector low = in.vec(act_dim, "action_low");
+  const Vector high = in.vec(act_dim, "action_high");
+  PpoAgent agent = [&] {
+    try {
+      return PpoAgent(config, static_cast<int>(obs_dim), static_cast<int>(act_dim), low, high);
+    } catch (const std::invalid_argument& e) {
+      throw fail(e.what());
+    }
+  }();
+  agent.policy_.mean_net().params() = in.vec(agent.policy_.mean_net().num_params(), "actor parameters");
+  agent.policy_.log_std() = in.vec(act_dim, "log_std");
+  agent.critic_.params() = in.vec(agent.critic_.num_params(), "critic parameters");
+  if (!agent.policy_.mean_net().params().allFinite() || !agent.policy_.log_std().allFinite() ||
+      !agent.critic_.params().allFinite()) {
+    throw fail("network parameters are not finite");
+  }
+  try {
+    const double obs_count = in.f64();
+    const Vector obs_mean = in.vec(obs_dim, "observation mean");
+    const Vector obs_var = in.vec(obs_dim, "observation variance");
+    agent.obs_norm_.stats().set(obs_count, obs_mean, obs_var);
+    const double ret_count = in.f64();
+    const Vector ret_mean = in.vec(1, "return mean");
+    const Vector ret_var = in.vec(1, "return variance");
+    agent.reward_scaler_.stats().set(ret_count, ret_mean, ret_var);
+  } catch (const std::invalid_argument& e) {
+    throw fail(e.what());
+  }
+  agent.reward_scaler_.discounted_returns() = in.vec(config.num_envs, "discounted returns");
+  const std::int64_t t = in.i64();
+  std::vector<Vector> m, v;
+  const std::vector<Eigen::Index> sizes{agent.policy_.mean_net().num_params(), act_dim,
+                                         agent.critic_.num_params()};
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    m.push_back(in.vec(sizes[k], "Adam first moment " + std::to_string(k)));
+    v.push_back(in.vec(sizes[k], "Adam second moment " + std::to_string(k)));
+  }
+  if (t < 0) throw fail("negative Adam step count");
+  agent.adam_.set_state(static_cast<long>(t), std::move(m), std::move(v));
+  agent.env_steps_ = static_cast<long>(in.i64());
+  agent.updates_ = static_cast<long>(in.i64());
+  agent.learning_rate_ = in.f64();
+  if (agent.env_steps_ < 0 || agent.updates_ < 0 || !(agent.learning_rate_ >= 0.0)) {
+    throw fail("negative counters or learning rate");
+  }
+  Rng::State state;
+  for (auto& word : state.s) word = in.u64();
+  state.has_spare_normal = in.u8() != 0;
+  state.spare_normal = in.f64();
+  agent.rng_.set_state(state);
+  return agent;
+}
+
+}  // namespace ppos::core
