@@ -1,0 +1,17 @@
+# What every environment of one simulator node saw after one step (or after a reset).
+# Arrays are row-major: environment i's observation is observations[i*obs_dim : (i+1)*obs_dim].
+
+Header header                # stamp: simulation time of the step (the first env's data.time)
+uint64 session               # random id of the simulator process; a new value means it restarted
+uint64 step                  # step index within the session; the EnvAction answering it repeats it
+bool is_reset                # first observation of a session (or after the reset service): no rewards
+string task                  # e.g. "HalfCheetah"
+uint32 num_envs
+uint32 obs_dim
+float64[] observations       # [num_envs x obs_dim], after automatic resets of finished episodes
+float64[] rewards            # [num_envs], reward of the step that led here
+string[] reward_term_names   # e.g. [forward, ctrl_cost]; the terms sum to the reward
+float64[] reward_terms       # [num_envs x num_terms]
+uint8[] terminated           # [num_envs], 1 where the episode ended in a terminal state
+uint8[] truncated            # [num_envs], 1 where the episode hit the time limit
+float64[] final_observations # [num_envs x obs_dim], last observation where terminated or truncated (zeros elsewhere)

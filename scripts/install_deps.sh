@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that ppos needs to build, run and test (ROS 1, MuJoCo 2.2.2,
+# Eigen, GoogleTest, Google Benchmark, plotting). Safe to run again: it installs only what is
+# missing. Needs root (or sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  # ROS 1 as packaged by Debian
+  catkin ros-core-dev ros-message-generation libroscpp-dev librosbag-dev libtf2-ros-dev
+  librostest-dev libnodeletlib-dev libstd-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev
+  python3-rostest python3-rosbag python3-roslaunch python3-rosservice python3-rosnode
+  python3-rostopic ros-std-msgs
+  # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)
+  libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
+  # Maths, tests, benchmarks, figures
+  libeigen3-dev libgtest-dev libbenchmark-dev gnuplot-nox
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install_deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install_deps: done"

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds, runs every test (gtest and rostest) and prints
+# `N passed, N failed` from the JUnit results (catkin_make run_tests exits 0 even when tests
+# fail, so the results files are the judge). Exits non-zero when a test fails or none ran.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${PPOS_BUILD_DIR:-$root/build}"
+
+bash "$root/scripts/install_deps.sh"
+bash "$root/scripts/build.sh"
+
+# roscpp resolves the host name; pin it so that nothing depends on DNS.
+export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}"
+rm -rf "$build/test_results"
+cmake --build "$build" --target tests -j"${PPOS_JOBS:-2}"
+# Run the tests one at a time: the machine has two cores and rostests start nodes.
+cmake --build "$build" --target run_tests -j1 || true
+
+summary="$(catkin_test_results "$build/test_results" --all 2>&1 || true)"
+echo "$summary" | grep -v '^Skipping' | tail -n 40
+line="$(echo "$summary" | grep -E '^Summary: ' | tail -n 1)"
+total=$(echo "$line" | sed -E 's/.* ([0-9]+) tests.*/\1/')
+errors=$(echo "$line" | sed -E 's/.* ([0-9]+) errors.*/\1/')
+failures=$(echo "$line" | sed -E 's/.* ([0-9]+) failures.*/\1/')
+skipped=$(echo "$line" | sed -E 's/.* ([0-9]+) skipped.*/\1/')
+if ! [[ "$total" =~ ^[0-9]+$ ]]; then
+  echo "run_tests: no test results found in $build/test_results"
+  echo "0 passed, 1 failed"
+  exit 1
+fi
+failed=$((errors + failures))
+passed=$((total - failed - skipped))
+echo "$passed passed, $failed failed, $skipped skipped"
+[ "$failed" -eq 0 ] && [ "$passed" -gt 0 ]
