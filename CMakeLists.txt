@@ -30,15 +30,23 @@ endfunction()
 # ---------------------------------------------------------------------------------------------------
 # Dependencies
 # ---------------------------------------------------------------------------------------------------
-find_package(catkin REQUIRED COMPONENTS roscpp)
+set(PPOS_CATKIN_COMPONENTS
+  roscpp std_msgs geometry_msgs rosgraph_msgs tf2_ros nodelet pluginlib rosbag)
+find_package(catkin REQUIRED COMPONENTS ${PPOS_CATKIN_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(benchmark QUIET)
+
+add_message_files(FILES
+  EnvObservation.msg EnvAction.msg Episode.msg UpdateStats.msg Evaluation.msg RunInfo.msg)
+add_service_files(FILES GetAction.srv EnvInfo.srv Reset.srv SaveCheckpoint.srv)
+generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ppos_core ppos_envs
-  CATKIN_DEPENDS roscpp
+  LIBRARIES ppos_core ppos_envs ppos_nodes
+  CATKIN_DEPENDS ${PPOS_CATKIN_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
 
@@ -64,6 +72,7 @@ add_library(ppos_core
   src/core/ppo_agent.cpp
   src/core/checkpoint.cpp
   src/core/deterministic_policy.cpp
+  src/core/online_trainer.cpp
   src/core/binary_io.cpp
   src/core/linear_quadratic_regulator.cpp
 )
@@ -76,7 +85,6 @@ ppos_strict_warnings(ppos_core)
 # ---------------------------------------------------------------------------------------------------
 # ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only)
 # ---------------------------------------------------------------------------------------------------
-# BEGIN envs (owned by the task-suite work; keep edits inside this block)
 add_library(ppos_envs
   src/envs/mujoco_task.cpp
   src/envs/task_registry.cpp
@@ -96,36 +104,34 @@ target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads)
 target_compile_definitions(ppos_envs PRIVATE PPOS_SOURCE_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}"
   PPOS_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
 ppos_strict_warnings(ppos_envs)
-install(TARGETS ppos_envs
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-
-if(CATKIN_ENABLE_TESTING)
-  # catkin_add_gtest links GTest::gtest only; test_envs_main.cpp provides main().
-  catkin_add_gtest(test_envs
-    test/envs/test_envs_main.cpp
-    test/envs/test_tasks.cpp
-    test/envs/test_env_pool.cpp
-  )
-  if(TARGET test_envs)
-    target_link_libraries(test_envs ppos_envs)
-    ppos_strict_warnings(test_envs)
-  endif()
-endif()
-
-# Env throughput against raw mj_step (a binary that prints a table; never run as a test).
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_executable(ppos_bench_envs benchmark/bench_envs.cpp)
-  target_link_libraries(ppos_bench_envs ppos_envs)
-  ppos_strict_warnings(ppos_bench_envs)
-endif()
-# END envs
 
 # ---------------------------------------------------------------------------------------------------
-# Executables
+# ppos_nodes: the ROS wrappers (one class per node), their executables and nodelets
 # ---------------------------------------------------------------------------------------------------
+add_library(ppos_nodes
+  src/ros/parameters.cpp
+  src/ros/sim_node.cpp
+  src/ros/trainer_node.cpp
+  src/ros/policy_node.cpp
+)
+target_include_directories(ppos_nodes PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# catkin's include directories are system ones: their headers are not ours to warn about.
+target_include_directories(ppos_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ${catkin_LIBRARIES})
+add_dependencies(ppos_nodes ${PROJECT_NAME}_generate_messages_cpp)
+ppos_strict_warnings(ppos_nodes)
+
+foreach(node sim trainer policy)
+  add_executable(ppos_${node} src/ros/${node}_main.cpp)
+  target_link_libraries(ppos_${node} ppos_nodes)
+  ppos_strict_warnings(ppos_${node})
+endforeach()
+
+add_library(ppos_nodelets src/ros/nodelets.cpp)
+target_link_libraries(ppos_nodelets ppos_nodes)
+ppos_strict_warnings(ppos_nodelets)
+
 # Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
 add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
 target_link_libraries(ppos_train_lqr ppos_core)
@@ -134,17 +140,20 @@ ppos_strict_warnings(ppos_train_lqr)
 # ---------------------------------------------------------------------------------------------------
 # Benchmarks (binaries that print figures; never run as tests)
 # ---------------------------------------------------------------------------------------------------
-find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(ppos_bench_core benchmark/bench_core.cpp)
   target_link_libraries(ppos_bench_core ppos_core benchmark::benchmark)
   ppos_strict_warnings(ppos_bench_core)
+  add_executable(ppos_bench_envs benchmark/bench_envs.cpp)
+  target_link_libraries(ppos_bench_envs ppos_envs)
+  ppos_strict_warnings(ppos_bench_envs)
 endif()
 
 # ---------------------------------------------------------------------------------------------------
-# Tests (gtest; no roscore)
+# Tests: gtest without a roscore (core, envs), rostest through the real nodes (ros)
 # ---------------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
+  # catkin_add_gtest links gtest without gtest_main; each suite has its own main().
   catkin_add_gtest(test_core
     test/core/test_main.cpp
     test/core/test_clip.cpp
@@ -160,15 +169,25 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_core ppos_core)
   ppos_strict_warnings(test_core)
+
+  catkin_add_gtest(test_envs
+    test/envs/test_envs_main.cpp
+    test/envs/test_tasks.cpp
+    test/envs/test_env_pool.cpp
+  )
+  target_link_libraries(test_envs ppos_envs)
+  ppos_strict_warnings(test_envs)
 endif()
 
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core
+install(TARGETS ppos_core ppos_envs ppos_nodes ppos_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS ppos_train_lqr RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train_lqr
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY models config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -11,14 +11,25 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
 
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
-  <depend>message_runtime</depend>
-  <build_depend>message_generation</build_depend>
-
+  <depend>geometry_msgs</depend>
+  <depend>rosgraph_msgs</depend>
+  <depend>tf2_ros</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
+  <depend>rosbag</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
+  <exec_depend>message_runtime</exec_depend>
+  <build_export_depend>message_runtime</build_export_depend>
 
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -14,5 +14,5 @@ float64 max_ratio_deviation  # largest |r - 1|
 float64 learning_rate
 float64 grad_norm            # mean global gradient norm before clipping
 float64 explained_variance
-float64 steps_per_second     # environment steps per wall-clock second since the previous update
+float64 steps_per_second     # collection rate: environment steps per second between the previous update and this one
 float64 update_seconds       # wall-clock time of the update itself

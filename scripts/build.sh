@@ -6,10 +6,11 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PPOS_BUILD_DIR:-$root/build}"
 
+mkdir -p "$build"
 # A pyenv python3 ahead of /usr/bin/python3 on PATH breaks catkin's Python steps: pin Debian's.
 cmake -S "$root" -B "$build" \
   -DCMAKE_BUILD_TYPE="${PPOS_BUILD_TYPE:-Release}" \
   -DCATKIN_ENABLE_TESTING=ON \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
-  "$@" >"$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
+  "$@" >"$build/configure.log" 2>&1 || { cat "$build/configure.log"; exit 1; }
 cmake --build "$build" -j"${PPOS_JOBS:-2}"

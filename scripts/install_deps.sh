@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config
   # ROS 1 as packaged by Debian
   catkin ros-core-dev ros-message-generation libroscpp-dev librosbag-dev libtf2-ros-dev
-  librostest-dev libnodeletlib-dev libstd-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev
+  librostest-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev libros-rosgraph-msgs-dev libstd-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev
   python3-rostest python3-rosbag python3-roslaunch python3-rosservice python3-rosnode
   python3-rostopic ros-std-msgs
   # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)

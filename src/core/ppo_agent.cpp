@@ -261,6 +261,13 @@ UpdateStats PpoAgent::update() {
   return stats;
 }
 
+void PpoAgent::set_total_steps(long total_steps) {
+  PpoConfig changed = config_;
+  changed.total_steps = total_steps;
+  changed.validate();
+  config_ = changed;
+}
+
 void PpoAgent::deterministic_action(const Matrix& raw_obs, Matrix& env_actions) const {
   if (raw_obs.rows() != obs_dim_) {
     throw std::invalid_argument("PpoAgent: observation has " + std::to_string(raw_obs.rows()) +

@@ -36,14 +36,24 @@ EnvPool::EnvPool(const std::string& task, int num_envs, int num_threads, std::ui
   num_slices_ = std::min(num_threads, num_envs);
   failures_.resize(static_cast<std::size_t>(num_slices_));
   workers_.reserve(static_cast<std::size_t>(num_slices_ - 1));
-  for (int s = 1; s < num_slices_; ++s) workers_.emplace_back(&EnvPool::worker_loop, this, s);
+  try {
+    for (int s = 1; s < num_slices_; ++s) workers_.emplace_back(&EnvPool::worker_loop, this, s);
+  } catch (...) {
+    stop_workers();  // the destructor will not run: join the threads already started
+    throw;
+  }
 }
 
 EnvPool::~EnvPool() {
+  stop_workers();
+}
+
+void EnvPool::stop_workers() {
   stopping_.store(true);
   { std::lock_guard<std::mutex> lock(mutex_); }
   start_cv_.notify_all();
   for (std::thread& t : workers_) t.join();
+  workers_.clear();
 }
 
 namespace {

@@ -90,6 +90,10 @@ class PpoAgent {
   /// Maps policy outputs [act_dim x B] to environment actions (clip, then scale).
   void to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const;
 
+  /// Changes the step budget (a resumed run may be given a longer one); the learning-rate
+  /// schedule follows the new budget from the next update on.
+  void set_total_steps(long total_steps);
+
   long env_steps() const { return env_steps_; }
   long updates() const { return updates_; }
   double learning_rate() const { return learning_rate_; }

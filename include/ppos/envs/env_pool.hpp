@@ -80,6 +80,7 @@ class EnvPool {
   void run_slice(int slice);  // the envs of one slice; records the first failure
   void step_env(int i);
   void worker_loop(int slice);
+  void stop_workers();
 
   std::vector<std::unique_ptr<Task>> tasks_;
   std::uint64_t seed_;

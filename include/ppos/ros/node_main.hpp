@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// The `main()` shared by the node executables: init, construct the node class, spin, and
+/// turn a construction failure into a logged error and a non-zero exit.
+
+#include <ros/ros.h>
+
+#include <exception>
+
+namespace ppos::nodes {
+
+template <typename Node>
+int run_node(int argc, char** argv, const char* name) {
+  ros::init(argc, argv, name);
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  try {
+    Node node(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: %s", name, e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace ppos::nodes

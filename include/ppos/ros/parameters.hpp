@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// Reading the learner's configuration from ROS parameters.
+
+#include <ros/node_handle.h>
+
+#include <set>
+#include <string>
+
+#include "ppos/core/ppo_config.hpp"
+
+namespace ppos::nodes {
+
+/// Text form of a parameter value as PpoConfig::set() takes it: numbers and booleans as
+/// written, lists as comma-separated items ([128, 64] -> "128,64").
+std::string param_to_text(const XmlRpc::XmlRpcValue& value);
+
+/// Overrides the fields of `base` with every PpoConfig key found in `nh` (e.g. the trainer's
+/// private namespace, loaded from config/<task>.yaml and the launch arguments). Throws
+/// std::invalid_argument naming the parameter at fault. Keys in `skip` are left alone.
+core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
+                                const std::set<std::string>& skip = {});
+
+}  // namespace ppos::nodes

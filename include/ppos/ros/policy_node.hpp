@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// `ppos_policy`: serves a saved policy, and optionally evaluates it on a simulator node.
+
+#include <ros/ros.h>
+
+#include <string>
+#include <vector>
+
+#include "ppos/EnvInfo.h"
+#include "ppos/EnvObservation.h"
+#include "ppos/GetAction.h"
+#include "ppos/core/deterministic_policy.hpp"
+
+namespace ppos::nodes {
+
+/// The policy node. Parameters (private namespace):
+///
+/// | name       | default  | meaning                                                          |
+/// |------------|----------|------------------------------------------------------------------|
+/// | checkpoint | (needed) | checkpoint file written by ppos_trainer                          |
+/// | evaluate   | false    | drive the simulator with the deterministic policy                |
+/// | episodes   | 10       | evaluate: episodes to average over                               |
+/// | sim        | ppos_sim | evaluate: namespace of the simulator's services                  |
+/// | shutdown_when_done | true | evaluate: stop the node after the episodes                   |
+///
+/// Services: `~get_action` (ppos/GetAction), `~env_info`. With evaluate: subscribes
+/// `observations`, publishes `actions` and `~evaluation` (ppos/Evaluation, latched).
+class PolicyNode {
+ public:
+  /// Loads the checkpoint (throws std::runtime_error naming the file when it cannot).
+  PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  bool on_get_action(GetAction::Request& req, GetAction::Response& res);
+  bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
+  void on_observation(const EnvObservation::ConstPtr& msg);
+
+  ros::NodeHandle nh_, pnh_;
+  core::DeterministicPolicy policy_;
+  EnvInfo::Response info_;
+  std::string checkpoint_;
+  ros::ServiceServer get_action_srv_, info_srv_;
+
+  // Evaluation.
+  ros::Subscriber obs_sub_;
+  ros::Publisher action_pub_, evaluation_pub_;
+  int episodes_wanted_ = 10;
+  bool shutdown_when_done_ = true;
+  std::uint64_t session_ = 0;
+  std::uint64_t last_step_ = 0;
+  std::vector<double> running_return_;
+  std::vector<std::uint32_t> running_length_;
+  std::vector<double> returns_;
+  std::vector<double> lengths_;
+  bool done_ = false;
+};
+
+}  // namespace ppos::nodes

@@ -1,0 +1,98 @@
+#pragma once
+/// @file
+/// `ppos_sim`: hosts N MuJoCo environments of one task and exchanges batched observations and
+/// actions over ROS topics.
+
+#include <ros/ros.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ppos/EnvAction.h"
+#include "ppos/EnvInfo.h"
+#include "ppos/EnvObservation.h"
+#include "ppos/Reset.h"
+#include "ppos/envs/env_pool.hpp"
+
+namespace ppos::nodes {
+
+/// The simulator node. Parameters (private namespace):
+///
+/// | name          | default      | meaning                                                       |
+/// |---------------|--------------|---------------------------------------------------------------|
+/// | task          | HalfCheetah  | task name (HalfCheetah, Ant, Humanoid, Swimmer, Reacher, ...)   |
+/// | num_envs      | 8            | environments stepped together                                 |
+/// | num_threads   | 2            | threads stepping them                                         |
+/// | seed          | 0            | seed of the environments' random streams                       |
+/// | mode          | lockstep     | `lockstep`: each step waits for the action that answers it;    |
+/// |               |              | `realtime`: steps at the model's rate holding the last action |
+/// | realtime_factor | 1.0        | realtime mode: simulated seconds per wall-clock second         |
+/// | tf_rate       | 20.0         | body poses broadcast per simulated second (0: none)           |
+/// | tf_envs       | 1            | environments whose bodies are broadcast (frames `envI/<body>`) |
+/// | world_frame   | world        | parent frame of the body frames                               |
+/// | republish_period | 1.0       | lockstep: seconds after which an unanswered observation is     |
+/// |               |              | published again (a late subscriber still gets it)             |
+/// | zero_contact_forces | false  | Ant/Humanoid: contact forces read as zeros (mujoco-py parity)  |
+/// | model_dir     | (package)    | directory of the MJCF files                                   |
+///
+/// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
+/// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true, and tf.
+/// Services: `~env_info`, `~reset`.
+class SimNode {
+ public:
+  /// Builds the pool and starts. Throws std::exception (bad parameters, model errors).
+  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+  /// Counters of refused actions.
+  std::uint64_t refused_stale() const { return refused_stale_; }
+  std::uint64_t refused_invalid() const { return refused_invalid_; }
+
+ private:
+  void on_action(const EnvAction::ConstPtr& msg);
+  bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
+  bool on_reset(Reset::Request& req, Reset::Response& res);
+  void on_realtime_tick(const ros::SteadyTimerEvent& event);
+  void on_republish(const ros::SteadyTimerEvent& event);
+
+  /// Starts a new session: resets every env and publishes the reset observation.
+  void start_session();
+  /// Steps the pool with `actions` [N x act_dim] and publishes the outcome.
+  void step_and_publish(const double* actions);
+  void publish_observation(bool is_reset);
+  void publish_clock_and_tf();
+
+  ros::NodeHandle nh_, pnh_;
+  std::string task_name_;
+  std::unique_ptr<envs::EnvPool> pool_;
+  std::uint64_t seed_ = 0;
+  bool lockstep_ = true;
+  bool use_sim_time_ = false;
+
+  ros::Publisher obs_pub_, clock_pub_;
+  ros::Subscriber action_sub_;
+  ros::ServiceServer info_srv_, reset_srv_;
+  ros::SteadyTimer realtime_timer_, republish_timer_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+
+  std::uint64_t session_ = 0;
+  std::uint64_t step_ = 0;        ///< index of the last published observation
+  double sim_time_ = 0.0;         ///< seconds simulated in this node's lifetime
+  envs::StepBatch batch_;
+  std::vector<double> last_actions_;  ///< realtime mode: held between action messages
+  bool last_was_reset_ = true;
+  ros::SteadyTime last_publish_;
+  double republish_period_ = 1.0;
+
+  int tf_every_ = 0;              ///< steps between tf broadcasts (0: off)
+  int tf_envs_ = 1;
+  std::string world_frame_;
+  std::vector<std::string> body_frames_;  ///< [tf_envs x nbody], "" for the world body
+
+  std::uint64_t refused_stale_ = 0;
+  std::uint64_t refused_invalid_ = 0;
+};
+
+}  // namespace ppos::nodes

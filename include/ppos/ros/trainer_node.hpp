@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// `ppos_trainer`: learns online from a simulator node with PPO, PPORB or PPOS and serves its
+/// deterministic policy while it trains.
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "ppos/EnvAction.h"
+#include "ppos/EnvInfo.h"
+#include "ppos/EnvObservation.h"
+#include "ppos/GetAction.h"
+#include "ppos/SaveCheckpoint.h"
+#include "ppos/core/online_trainer.hpp"
+
+namespace ppos::nodes {
+
+/// The trainer node. Parameters (private namespace): every field of core::PpoConfig (see
+/// config/<task>.yaml; `method`, `alpha`, `eps`, `seed`, `total_steps`, ...), and
+///
+/// | name             | default                     | meaning                                      |
+/// |------------------|-----------------------------|----------------------------------------------|
+/// | sim              | ppos_sim                    | namespace of the simulator's services         |
+/// | alpha            | default                     | `default` (alpha_ppos / alpha_pporb of the   |
+/// |                  |                             | task config), `auto` (alpha(|O|)) or a number |
+/// | checkpoint       | ~/.ros/ppos_<task>_<method>_<seed>.ckpt | checkpoint file                 |
+/// | checkpoint_every | 10                          | updates between periodic checkpoints (0: off)|
+/// | resume           | false                       | continue from `checkpoint`, steps and all    |
+/// | shutdown_when_done | true                      | stop the node after total_steps              |
+/// | stall_warning    | 5.0                         | seconds without observations before a warning |
+///
+/// Topics: subscribes `observations`, publishes `actions`, `~episodes` (ppos/Episode),
+/// `~updates` (ppos/UpdateStats), `~run_info` (ppos/RunInfo, latched).
+/// Services: `~get_action` (ppos/GetAction), `~save_checkpoint`, `~env_info`.
+class TrainerNode {
+ public:
+  /// Waits for the simulator's env_info, builds (or resumes) the learner and starts.
+  TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~TrainerNode();
+
+  /// True once the step budget has been spent.
+  bool finished() const { return trainer_ && trainer_->finished(); }
+
+ private:
+  void on_observation(const EnvObservation::ConstPtr& msg);
+  bool on_get_action(GetAction::Request& req, GetAction::Response& res);
+  bool on_save_checkpoint(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res);
+  bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
+  void on_watchdog(const ros::SteadyTimerEvent& event);
+
+  core::PpoConfig load_config(const EnvInfo::Response& info);
+  /// Writes the checkpoint; returns false (and logs) on failure.
+  bool save(const std::string& path, std::string* message);
+  void publish_run_info();
+  void finish();
+
+  ros::NodeHandle nh_, pnh_;
+  ros::NodeHandle service_nh_;            ///< on its own queue and thread: answers during updates
+  ros::CallbackQueue service_queue_;
+  std::unique_ptr<ros::AsyncSpinner> service_spinner_;
+
+  EnvInfo::Response env_;                 ///< what the simulator runs
+  std::unique_ptr<core::OnlineTrainer> trainer_;
+  std::mutex agent_mutex_;                ///< held while the learner steps or is saved
+  std::string checkpoint_path_;
+  int checkpoint_every_ = 10;
+  bool shutdown_when_done_ = true;
+  std::string alpha_setting_;
+
+  ros::Subscriber obs_sub_;
+  ros::Publisher action_pub_, episode_pub_, update_pub_, run_info_pub_;
+  ros::ServiceServer get_action_srv_, save_srv_, info_srv_;
+  ros::SteadyTimer watchdog_;
+
+  std::uint64_t session_ = 0;             ///< simulator session being answered
+  bool in_session_ = false;
+  std::uint64_t last_step_ = 0;
+  ros::SteadyTime last_obs_time_;
+  double stall_warning_ = 5.0;
+  bool stalled_ = false;
+  ros::SteadyTime start_time_;
+  long start_steps_ = 0;
+  std::deque<double> recent_returns_;     ///< last episodes, for the progress log
+
+  // get_action answers from its own copy of the latest snapshot (service thread only).
+  std::shared_ptr<const core::DeterministicPolicy> served_source_;
+  core::DeterministicPolicy served_;
+};
+
+}  // namespace ppos::nodes

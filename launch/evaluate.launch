@@ -1,0 +1,25 @@
+<!-- Evaluates a saved policy in closed loop: the mean return over `episodes` deterministic
+     episodes, published on /ppos_policy/evaluation and logged.
+       roslaunch ppos evaluate.launch checkpoint:=PATH task:=HalfCheetah episodes:=10
+     With realtime:=true the simulator runs at the model's rate (for watching in RViz). -->
+<launch>
+  <arg name="checkpoint"/>
+  <arg name="task" default="HalfCheetah"/>
+  <arg name="episodes" default="10"/>
+  <arg name="num_envs" default="1"/>
+  <arg name="seed" default="1000"/>
+  <arg name="realtime" default="false"/>
+  <arg name="output" default="screen"/>
+  <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
+  <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">
+    <param name="task" value="$(arg task)"/>
+    <param name="num_envs" value="$(arg num_envs)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="mode" value="$(eval 'realtime' if realtime else 'lockstep')"/>
+  </node>
+  <node pkg="ppos" type="ppos_policy" name="ppos_policy" output="$(arg output)" required="true">
+    <param name="checkpoint" value="$(arg checkpoint)"/>
+    <param name="evaluate" value="true"/>
+    <param name="episodes" value="$(arg episodes)"/>
+  </node>
+</launch>

@@ -1,0 +1,71 @@
+<!-- Online training: the simulator and the trainer, optionally in one nodelet manager, and a
+     bag of the run. Ends when the trainer has spent its step budget.
+       roslaunch ppos train.launch task:=HalfCheetah method:=ppos seed:=0 total_steps:=250000 alpha:=auto bag:=/tmp/run.bag -->
+<launch>
+  <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
+  <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
+  <arg name="seed" default="0"/>
+  <arg name="total_steps" default="250000" doc="environment-step budget"/>
+  <arg name="alpha" default="default" doc="default (config/TASK.yaml), auto (alpha(|O|) rule) or a number"/>
+  <arg name="num_envs" default="8"/>
+  <arg name="num_threads" default="2" doc="threads stepping the environments"/>
+  <arg name="config" default="$(find ppos)/config/$(arg task).yaml" doc="trainer hyperparameters"/>
+  <arg name="checkpoint" default="$(env HOME)/.ros/ppos_$(arg task)_$(arg method)_$(arg seed).ckpt"/>
+  <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>
+  <arg name="resume" default="false" doc="continue from the checkpoint"/>
+  <arg name="bag" default="" doc="record the run to this bag file (empty: no bag)"/>
+  <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager"/>
+  <arg name="tf_rate" default="20.0"/>
+  <arg name="output" default="screen"/>
+
+  <!-- roscpp resolves the host name; loopback keeps the default independent of DNS. -->
+  <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
+
+  <group unless="$(arg nodelet)">
+    <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">
+      <param name="task" value="$(arg task)"/>
+      <param name="num_envs" value="$(arg num_envs)"/>
+      <param name="num_threads" value="$(arg num_threads)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="mode" value="lockstep"/>
+      <param name="tf_rate" value="$(arg tf_rate)"/>
+    </node>
+    <node pkg="ppos" type="ppos_trainer" name="ppos_trainer" output="$(arg output)" required="true">
+      <rosparam command="load" file="$(arg config)"/>
+      <param name="method" value="$(arg method)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="total_steps" value="$(arg total_steps)"/>
+      <param name="alpha" type="str" value="$(arg alpha)"/>
+      <param name="checkpoint" value="$(arg checkpoint)"/>
+      <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
+      <param name="resume" value="$(arg resume)"/>
+    </node>
+  </group>
+
+  <group if="$(arg nodelet)">
+    <node pkg="nodelet" type="nodelet" name="ppos_manager" args="manager" output="$(arg output)" required="true">
+      <param name="num_worker_threads" value="4"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)">
+      <param name="task" value="$(arg task)"/>
+      <param name="num_envs" value="$(arg num_envs)"/>
+      <param name="num_threads" value="$(arg num_threads)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="mode" value="lockstep"/>
+      <param name="tf_rate" value="$(arg tf_rate)"/>
+    </node>
+    <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)">
+      <rosparam command="load" file="$(arg config)"/>
+      <param name="method" value="$(arg method)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="total_steps" value="$(arg total_steps)"/>
+      <param name="alpha" type="str" value="$(arg alpha)"/>
+      <param name="checkpoint" value="$(arg checkpoint)"/>
+      <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
+      <param name="resume" value="$(arg resume)"/>
+    </node>
+  </group>
+
+  <node if="$(eval bag != '')" pkg="rosbag" type="record" name="ppos_record" output="log"
+        args="--lz4 -O $(arg bag) /ppos_trainer/run_info /ppos_trainer/episodes /ppos_trainer/updates /ppos_trainer/evaluations /ppos_trainer/eval_observations /ppos_trainer/eval_tf"/>
+</launch>

@@ -1,0 +1,114 @@
+#include "ppos/core/online_trainer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ppos::core {
+
+OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms)
+    : agent_(std::move(agent)), num_terms_(num_reward_terms) {
+  if (num_reward_terms < 0) throw std::invalid_argument("OnlineTrainer: negative number of reward terms");
+  const int n = agent_.num_envs();
+  ep_return_ = Vector::Zero(n);
+  ep_entropy_ = Vector::Zero(n);
+  ep_length_.assign(static_cast<std::size_t>(n), 0);
+  ep_terms_ = Matrix::Zero(num_terms_, n);
+  obs_.resize(agent_.obs_dim(), n);
+  final_obs_.resize(agent_.obs_dim(), n);
+  rewards_.resize(n);
+  terminated_.resize(n);
+  truncated_.resize(n);
+  last_update_time_ = std::chrono::steady_clock::now();
+  last_update_steps_ = agent_.env_steps();
+  finished_ = agent_.env_steps() >= agent_.config().total_steps;
+  refresh_snapshot();
+}
+
+std::shared_ptr<const DeterministicPolicy> OnlineTrainer::policy_snapshot() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return snapshot_;
+}
+
+void OnlineTrainer::refresh_snapshot() {
+  auto fresh = std::make_shared<const DeterministicPolicy>(agent_);
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  snapshot_ = std::move(fresh);
+}
+
+const Matrix* OnlineTrainer::step(const EnvStepView& view) {
+  if (finished_) return nullptr;
+  const int n = agent_.num_envs();
+  const int d = agent_.obs_dim();
+  if (view.observations == nullptr) throw std::invalid_argument("OnlineTrainer: no observations");
+  obs_ = ConstMatrixMap(view.observations, d, n);
+  if (view.is_reset) {
+    agent_.reset(obs_);  // also marks the stored steps as the end of their episodes
+    ep_return_.setZero();
+    ep_entropy_.setZero();
+    ep_terms_.setZero();
+    std::fill(ep_length_.begin(), ep_length_.end(), 0);
+    last_update_time_ = std::chrono::steady_clock::now();
+    last_update_steps_ = agent_.env_steps();
+    return &agent_.act();
+  }
+  if (view.rewards == nullptr || view.terminated == nullptr || view.truncated == nullptr ||
+      view.final_observations == nullptr) {
+    throw std::invalid_argument("OnlineTrainer: a step needs rewards, flags and final observations");
+  }
+  rewards_ = ConstVectorMap(view.rewards, n);
+  for (int i = 0; i < n; ++i) {
+    terminated_(i) = view.terminated[i] ? 1.0 : 0.0;
+    truncated_(i) = view.truncated[i] ? 1.0 : 0.0;
+  }
+  final_obs_ = ConstMatrixMap(view.final_observations, d, n);
+  const double entropy = agent_.policy().entropy();  // of the policy that chose these actions
+  agent_.observe(rewards_, terminated_, truncated_, obs_, final_obs_);  // validates
+
+  for (int i = 0; i < n; ++i) {
+    ep_return_(i) += rewards_(i);
+    ep_entropy_(i) += entropy;
+    ++ep_length_[static_cast<std::size_t>(i)];
+    if (view.reward_terms != nullptr && num_terms_ > 0) {
+      ep_terms_.col(i) += ConstVectorMap(view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_, num_terms_);
+    }
+    if (terminated_(i) > 0.5 || truncated_(i) > 0.5) {
+      EpisodeSummary e;
+      e.env = i;
+      e.episode_return = ep_return_(i);
+      e.length = ep_length_[static_cast<std::size_t>(i)];
+      e.terminated = terminated_(i) > 0.5;
+      e.env_steps = agent_.env_steps();
+      e.reward_terms.assign(ep_terms_.col(i).data(), ep_terms_.col(i).data() + num_terms_);
+      e.mean_entropy = ep_entropy_(i) / static_cast<double>(e.length);
+      ++episodes_;
+      if (on_episode_) on_episode_(e);
+      ep_return_(i) = 0.0;
+      ep_entropy_(i) = 0.0;
+      ep_length_[static_cast<std::size_t>(i)] = 0;
+      ep_terms_.col(i).setZero();
+    }
+  }
+
+  const bool budget_spent = agent_.env_steps() >= agent_.config().total_steps;
+  if (agent_.ready_to_update() || (budget_spent && agent_.rollout_size() > 0)) {
+    const auto start = std::chrono::steady_clock::now();
+    const double collect_seconds = std::chrono::duration<double>(start - last_update_time_).count();
+    const long collected = agent_.env_steps() - last_update_steps_;
+    const UpdateStats stats = agent_.update();
+    const auto end = std::chrono::steady_clock::now();
+    const double update_seconds = std::chrono::duration<double>(end - start).count();
+    refresh_snapshot();
+    if (on_update_) {
+      on_update_(stats, collect_seconds > 0.0 ? collected / collect_seconds : 0.0, update_seconds);
+    }
+    last_update_time_ = end;
+    last_update_steps_ = agent_.env_steps();
+  }
+  if (budget_spent) {
+    finished_ = true;
+    return nullptr;
+  }
+  return &agent_.act();
+}
+
+}  // namespace ppos::core

@@ -1,0 +1,49 @@
+// The node classes as nodelets: the same classes as the executables, so that one manager can
+// host the simulator and the trainer and pass messages as shared pointers.
+
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+
+#include <memory>
+#include <thread>
+
+#include "ppos/ros/policy_node.hpp"
+#include "ppos/ros/sim_node.hpp"
+#include "ppos/ros/trainer_node.hpp"
+
+namespace ppos::nodes {
+
+template <typename Node>
+class NodeletOf : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    // The trainer waits for the simulator in its constructor: construct off the manager's
+    // loading thread so that nodelets loaded into the same manager do not wait for each other.
+    init_thread_ = std::thread([this] {
+      try {
+        node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle());
+      } catch (const std::exception& e) {
+        NODELET_FATAL("%s", e.what());
+      }
+    });
+  }
+
+ public:
+  ~NodeletOf() override {
+    if (init_thread_.joinable()) init_thread_.join();
+  }
+
+ private:
+  std::thread init_thread_;
+  std::unique_ptr<Node> node_;
+};
+
+class SimNodelet : public NodeletOf<SimNode> {};
+class TrainerNodelet : public NodeletOf<TrainerNode> {};
+class PolicyNodelet : public NodeletOf<PolicyNode> {};
+
+}  // namespace ppos::nodes
+
+PLUGINLIB_EXPORT_CLASS(ppos::nodes::SimNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(ppos::nodes::TrainerNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(ppos::nodes::PolicyNodelet, nodelet::Nodelet)

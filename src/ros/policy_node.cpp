@@ -1,0 +1,141 @@
+#include "ppos/ros/policy_node.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "ppos/EnvAction.h"
+#include "ppos/Evaluation.h"
+#include "ppos/core/checkpoint.hpp"
+
+namespace ppos::nodes {
+
+PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  if (!pnh_.getParam("checkpoint", checkpoint_)) {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("checkpoint") + "' is required");
+  }
+  core::LoadedCheckpoint loaded = core::load_checkpoint(checkpoint_);
+  policy_ = core::DeterministicPolicy(loaded.agent);
+  info_.task = loaded.metadata.count("task") ? loaded.metadata["task"] : "";
+  info_.obs_dim = static_cast<std::uint32_t>(loaded.agent.obs_dim());
+  info_.act_dim = static_cast<std::uint32_t>(loaded.agent.act_dim());
+  info_.action_low.assign(loaded.agent.action_low().data(),
+                          loaded.agent.action_low().data() + loaded.agent.act_dim());
+  info_.action_high.assign(loaded.agent.action_high().data(),
+                           loaded.agent.action_high().data() + loaded.agent.act_dim());
+  info_.num_envs = static_cast<std::uint32_t>(loaded.agent.num_envs());
+  std::stringstream names(loaded.metadata.count("reward_term_names") ? loaded.metadata["reward_term_names"] : "");
+  for (std::string item; std::getline(names, item, ',');) info_.reward_term_names.push_back(item);
+  info_.mode = "policy";
+  info_.success = true;
+  ROS_INFO("ppos_policy: serving '%s' (%s, %s, %ld steps of training, obs %u, act %u)",
+           checkpoint_.c_str(), info_.task.c_str(), core::to_string(loaded.agent.config().method).c_str(),
+           loaded.agent.env_steps(), info_.obs_dim, info_.act_dim);
+
+  get_action_srv_ = pnh_.advertiseService("get_action", &PolicyNode::on_get_action, this);
+  info_srv_ = pnh_.advertiseService("env_info", &PolicyNode::on_env_info, this);
+
+  if (pnh_.param("evaluate", false)) {
+    episodes_wanted_ = std::max(1, pnh_.param("episodes", 10));
+    shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
+    const std::string sim_info = nh_.resolveName(pnh_.param<std::string>("sim", "ppos_sim") + "/env_info");
+    EnvInfo sim;
+    while (ros::ok() && !(ros::service::waitForService(sim_info, ros::Duration(5.0)) &&
+                          ros::service::call(sim_info, sim))) {
+      ROS_WARN("ppos_policy: waiting for %s", sim_info.c_str());
+    }
+    if (sim.response.task != info_.task || sim.response.obs_dim != info_.obs_dim ||
+        sim.response.act_dim != info_.act_dim) {
+      throw std::runtime_error("checkpoint '" + checkpoint_ + "' is for " + info_.task +
+                               ", the simulator runs " + sim.response.task);
+    }
+    running_return_.assign(sim.response.num_envs, 0.0);
+    running_length_.assign(sim.response.num_envs, 0);
+    action_pub_ = nh_.advertise<EnvAction>("actions", 4);
+    evaluation_pub_ = pnh_.advertise<Evaluation>("evaluation", 1, /*latch=*/true);
+    obs_sub_ = nh_.subscribe("observations", 4, &PolicyNode::on_observation, this,
+                             ros::TransportHints().tcpNoDelay());
+    ROS_INFO("ppos_policy: evaluating over %d deterministic episodes", episodes_wanted_);
+  }
+}
+
+bool PolicyNode::on_get_action(GetAction::Request& req, GetAction::Response& res) {
+  try {
+    res.action = policy_.act(req.observation);
+    res.success = true;
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    ROS_ERROR_THROTTLE(1.0, "ppos_policy: get_action: %s", e.what());
+  }
+  return true;
+}
+
+bool PolicyNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
+  res = info_;
+  return true;
+}
+
+void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
+  if (done_) return;
+  const std::size_t n = running_return_.size(), d = info_.obs_dim, a = info_.act_dim;
+  if (msg->observations.size() != n * d) {
+    ROS_ERROR_THROTTLE(5.0, "ppos_policy: observation message of the wrong size");
+    return;
+  }
+  if (msg->session == session_ && !msg->is_reset && msg->step <= last_step_) return;  // republished
+  if (msg->session != session_ || msg->is_reset) {
+    // A new stream: episodes in progress do not count.
+    session_ = msg->session;
+    std::fill(running_return_.begin(), running_return_.end(), 0.0);
+    std::fill(running_length_.begin(), running_length_.end(), 0u);
+  } else if (msg->rewards.size() == n && msg->terminated.size() == n && msg->truncated.size() == n) {
+    for (std::size_t i = 0; i < n && !done_; ++i) {
+      running_return_[i] += msg->rewards[i];
+      ++running_length_[i];
+      if (msg->terminated[i] || msg->truncated[i]) {
+        returns_.push_back(running_return_[i]);
+        lengths_.push_back(running_length_[i]);
+        running_return_[i] = 0.0;
+        running_length_[i] = 0;
+        done_ = static_cast<int>(returns_.size()) >= episodes_wanted_;
+      }
+    }
+  }
+  last_step_ = msg->step;
+  if (done_) {
+    Evaluation ev;
+    ev.header.stamp = ros::Time::now();
+    ev.episodes = static_cast<std::uint32_t>(returns_.size());
+    const double mean = std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
+    double var = 0.0;
+    for (double r : returns_) var += (r - mean) * (r - mean);
+    ev.mean_return = mean;
+    ev.std_return = std::sqrt(var / returns_.size());
+    ev.mean_length = std::accumulate(lengths_.begin(), lengths_.end(), 0.0) / lengths_.size();
+    ev.returns = returns_;
+    evaluation_pub_.publish(ev);
+    ROS_INFO("ppos_policy: %s: mean return %.3f +- %.3f over %zu deterministic episodes (mean length %.1f)",
+             info_.task.c_str(), ev.mean_return, ev.std_return, returns_.size(), ev.mean_length);
+    if (shutdown_when_done_) ros::requestShutdown();
+    return;
+  }
+  EnvAction::Ptr out(new EnvAction);
+  out->header.stamp = msg->header.stamp;
+  out->session = msg->session;
+  out->step = msg->step;
+  out->num_envs = static_cast<std::uint32_t>(n);
+  out->act_dim = static_cast<std::uint32_t>(a);
+  out->actions.resize(n * a);
+  try {
+    for (std::size_t i = 0; i < n; ++i) {
+      policy_.act(msg->observations.data() + i * d, static_cast<int>(d), out->actions.data() + i * a);
+    }
+  } catch (const std::exception& e) {
+    ROS_ERROR("ppos_policy: step %llu: %s", static_cast<unsigned long long>(msg->step), e.what());
+    return;
+  }
+  action_pub_.publish(EnvAction::ConstPtr(out));
+}
+
+}  // namespace ppos::nodes

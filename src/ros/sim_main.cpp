@@ -1,0 +1,6 @@
+#include "ppos/ros/node_main.hpp"
+#include "ppos/ros/sim_node.hpp"
+
+int main(int argc, char** argv) {
+  return ppos::nodes::run_node<ppos::nodes::SimNode>(argc, argv, "ppos_sim");
+}

@@ -1,0 +1,242 @@
+#include "ppos/ros/sim_node.hpp"
+
+#include <geometry_msgs/TransformStamped.h>
+#include <mujoco/mujoco.h>
+#include <rosgraph_msgs/Clock.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace ppos::nodes {
+
+namespace {
+std::uint64_t new_session_id() {
+  // Distinct per process start, so that a restarted simulator is recognised.
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
+         static_cast<std::uint64_t>(ros::WallTime::now().toNSec());
+}
+}  // namespace
+
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  task_name_ = pnh_.param<std::string>("task", "HalfCheetah");
+  const int num_envs = pnh_.param("num_envs", 8);
+  const int num_threads = pnh_.param("num_threads", 2);
+  seed_ = static_cast<std::uint64_t>(pnh_.param("seed", 0));
+  const std::string mode = pnh_.param<std::string>("mode", "lockstep");
+  if (mode != "lockstep" && mode != "realtime") {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("mode") + "' must be lockstep or realtime, got '" + mode + "'");
+  }
+  lockstep_ = mode == "lockstep";
+  envs::TaskOptions options;
+  options.zero_contact_forces = pnh_.param("zero_contact_forces", false);
+  pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_,
+                                          pnh_.param<std::string>("model_dir", ""), options);
+  use_sim_time_ = ros::param::param("/use_sim_time", false);
+  republish_period_ = pnh_.param("republish_period", 1.0);
+
+  const double dt = pool_->task(0).dt();
+  const double tf_rate = pnh_.param("tf_rate", 20.0);
+  tf_every_ = tf_rate > 0.0 ? std::max(1, static_cast<int>(std::lround(1.0 / (tf_rate * dt)))) : 0;
+  tf_envs_ = std::clamp(pnh_.param("tf_envs", 1), 0, num_envs);
+  world_frame_ = pnh_.param<std::string>("world_frame", "world");
+  const mjModel* m = pool_->task(0).model();
+  for (int e = 0; e < tf_envs_; ++e) {
+    for (int b = 0; b < m->nbody; ++b) {
+      const char* name = mj_id2name(m, mjOBJ_BODY, b);
+      body_frames_.push_back(b == 0 ? "" : "env" + std::to_string(e) + "/" + (name && *name ? name : "body" + std::to_string(b)));
+    }
+  }
+  if (tf_every_ > 0 && tf_envs_ > 0) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+
+  obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
+  if (use_sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
+  action_sub_ = nh_.subscribe("actions", 4, &SimNode::on_action, this,
+                              ros::TransportHints().tcpNoDelay());
+  info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
+  reset_srv_ = pnh_.advertiseService("reset", &SimNode::on_reset, this);
+
+  last_actions_.assign(static_cast<std::size_t>(num_envs * pool_->act_dim()), 0.0);
+  start_session();
+  if (lockstep_) {
+    if (republish_period_ > 0.0) {
+      republish_timer_ = nh_.createSteadyTimer(ros::WallDuration(republish_period_ / 2.0),
+                                               &SimNode::on_republish, this);
+    }
+  } else {
+    const double factor = std::max(1e-3, pnh_.param("realtime_factor", 1.0));
+    realtime_timer_ = nh_.createSteadyTimer(ros::WallDuration(dt / factor),
+                                            &SimNode::on_realtime_tick, this);
+  }
+  ROS_INFO("ppos_sim: %s x %d (%s, %d threads, seed %llu), obs %d, act %d, dt %.4f s",
+           task_name_.c_str(), num_envs, mode.c_str(), pool_->num_threads(),
+           static_cast<unsigned long long>(seed_), pool_->obs_dim(), pool_->act_dim(), dt);
+}
+
+void SimNode::start_session() {
+  session_ = new_session_id();
+  step_ = 0;
+  const std::size_t n = static_cast<std::size_t>(pool_->num_envs());
+  const std::size_t d = static_cast<std::size_t>(pool_->obs_dim());
+  batch_.obs.resize(n * d);
+  batch_.final_obs.assign(n * d, 0.0);
+  batch_.reward.assign(n, 0.0);
+  batch_.terminated.assign(n, 0);
+  batch_.truncated.assign(n, 0);
+  batch_.reward_terms.assign(n * static_cast<std::size_t>(pool_->num_reward_terms()), 0.0);
+  pool_->reset(batch_.obs.data());
+  std::fill(last_actions_.begin(), last_actions_.end(), 0.0);
+  publish_observation(true);
+  publish_clock_and_tf();
+}
+
+void SimNode::publish_observation(bool is_reset) {
+  EnvObservation::Ptr msg(new EnvObservation);
+  msg->header.stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
+  msg->header.frame_id = world_frame_;
+  msg->session = session_;
+  msg->step = step_;
+  msg->is_reset = is_reset;
+  msg->task = task_name_;
+  msg->num_envs = static_cast<std::uint32_t>(pool_->num_envs());
+  msg->obs_dim = static_cast<std::uint32_t>(pool_->obs_dim());
+  msg->observations = batch_.obs;
+  msg->rewards = batch_.reward;
+  msg->reward_term_names = pool_->task(0).reward_term_names();
+  msg->reward_terms = batch_.reward_terms;
+  msg->terminated = batch_.terminated;
+  msg->truncated = batch_.truncated;
+  msg->final_observations = batch_.final_obs;
+  // Shared pointer: within a nodelet manager subscribers get it without serialisation.
+  obs_pub_.publish(EnvObservation::ConstPtr(msg));
+  last_was_reset_ = is_reset;
+  last_publish_ = ros::SteadyTime::now();
+}
+
+void SimNode::publish_clock_and_tf() {
+  if (use_sim_time_) {
+    rosgraph_msgs::Clock clock;
+    clock.clock = ros::Time(sim_time_);
+    clock_pub_.publish(clock);
+  }
+  if (!tf_ || step_ % static_cast<std::uint64_t>(tf_every_) != 0) return;
+  const ros::Time stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  const int nbody = pool_->task(0).model()->nbody;
+  for (int e = 0; e < tf_envs_; ++e) {
+    const mjData* d = pool_->task(e).data();
+    for (int b = 1; b < nbody; ++b) {
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = stamp;
+      t.header.frame_id = world_frame_;
+      t.child_frame_id = body_frames_[static_cast<std::size_t>(e * nbody + b)];
+      t.transform.translation.x = d->xpos[3 * b];
+      t.transform.translation.y = d->xpos[3 * b + 1];
+      t.transform.translation.z = d->xpos[3 * b + 2];
+      t.transform.rotation.w = d->xquat[4 * b];
+      t.transform.rotation.x = d->xquat[4 * b + 1];
+      t.transform.rotation.y = d->xquat[4 * b + 2];
+      t.transform.rotation.z = d->xquat[4 * b + 3];
+      transforms.push_back(t);
+    }
+  }
+  tf_->sendTransform(transforms);
+}
+
+void SimNode::step_and_publish(const double* actions) {
+  pool_->step(actions, batch_);  // validates every action first; throws without stepping
+  ++step_;
+  sim_time_ += pool_->task(0).dt();
+  publish_observation(false);
+  publish_clock_and_tf();
+}
+
+void SimNode::on_action(const EnvAction::ConstPtr& msg) {
+  const std::size_t expected = last_actions_.size();
+  if (lockstep_ && (msg->session != session_ || msg->step != step_)) {
+    ++refused_stale_;
+    ROS_WARN_THROTTLE(5.0, "ppos_sim: refused an action for session %llx step %llu (now %llx step %llu); %llu refused so far",
+                      static_cast<unsigned long long>(msg->session), static_cast<unsigned long long>(msg->step),
+                      static_cast<unsigned long long>(session_), static_cast<unsigned long long>(step_),
+                      static_cast<unsigned long long>(refused_stale_));
+    return;
+  }
+  if (msg->actions.size() != expected) {
+    ++refused_invalid_;
+    ROS_ERROR_THROTTLE(5.0, "ppos_sim: refused an action message with %zu values, expected %zu (%d envs x %d); %llu refused so far",
+                       msg->actions.size(), expected, pool_->num_envs(), pool_->act_dim(),
+                       static_cast<unsigned long long>(refused_invalid_));
+    return;
+  }
+  try {
+    if (lockstep_) {
+      step_and_publish(msg->actions.data());
+    } else {
+      // Realtime: validate now, apply from the timer until the next message.
+      const int act_dim = pool_->act_dim();
+      for (int i = 0; i < pool_->num_envs(); ++i) {
+        pool_->task(i).validate_action(msg->actions.data() + static_cast<std::ptrdiff_t>(i) * act_dim, act_dim);
+      }
+      last_actions_ = msg->actions;
+    }
+  } catch (const std::invalid_argument& e) {
+    ++refused_invalid_;
+    ROS_ERROR_THROTTLE(5.0, "ppos_sim: refused an action message: %s; %llu refused so far", e.what(),
+                       static_cast<unsigned long long>(refused_invalid_));
+  }
+}
+
+void SimNode::on_realtime_tick(const ros::SteadyTimerEvent&) {
+  step_and_publish(last_actions_.data());
+}
+
+void SimNode::on_republish(const ros::SteadyTimerEvent&) {
+  // A lockstep simulator whose observation went unanswered sends it again, so that a trainer
+  // that subscribed late (or restarted) still gets the step it must answer.
+  if ((ros::SteadyTime::now() - last_publish_).toSec() >= republish_period_) {
+    publish_observation(last_was_reset_);
+  }
+}
+
+bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
+  const envs::Task& t = pool_->task(0);
+  res.task = task_name_;
+  res.obs_dim = static_cast<std::uint32_t>(pool_->obs_dim());
+  res.act_dim = static_cast<std::uint32_t>(pool_->act_dim());
+  res.action_low = t.action_low();
+  res.action_high = t.action_high();
+  res.dt = t.dt();
+  res.num_envs = static_cast<std::uint32_t>(pool_->num_envs());
+  res.reward_term_names = t.reward_term_names();
+  res.mode = lockstep_ ? "lockstep" : "realtime";
+  res.session = session_;
+  res.step = step_;
+  res.refused_stale = refused_stale_;
+  res.refused_invalid = refused_invalid_;
+  res.success = true;
+  return true;
+}
+
+bool SimNode::on_reset(Reset::Request& req, Reset::Response& res) {
+  if (req.seed >= 0) {
+    seed_ = static_cast<std::uint64_t>(req.seed);
+    try {
+      envs::TaskOptions options = pool_->task(0).options();
+      pool_ = std::make_unique<envs::EnvPool>(task_name_, pool_->num_envs(), pool_->num_threads(),
+                                              seed_, pnh_.param<std::string>("model_dir", ""), options);
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+      ROS_ERROR("ppos_sim: reset failed: %s", e.what());
+      return true;
+    }
+  }
+  start_session();
+  res.success = true;
+  res.message = "reset " + std::to_string(pool_->num_envs()) + " environments, session " + std::to_string(session_);
+  return true;
+}
+
+}  // namespace ppos::nodes

@@ -1,0 +1,368 @@
+#include "ppos/ros/trainer_node.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <numeric>
+#include <stdexcept>
+
+#include "ppos/Episode.h"
+#include "ppos/Reset.h"
+#include "ppos/RunInfo.h"
+#include "ppos/UpdateStats.h"
+#include "ppos/core/checkpoint.hpp"
+#include "ppos/ros/parameters.hpp"
+
+namespace ppos::nodes {
+
+namespace {
+
+std::string default_checkpoint_path(const std::string& task, const std::string& method,
+                                    std::uint64_t seed) {
+  const char* ros_home = std::getenv("ROS_HOME");
+  const char* home = std::getenv("HOME");
+  const std::string dir = ros_home ? ros_home : std::string(home ? home : ".") + "/.ros";
+  return dir + "/ppos_" + task + "_" + method + "_" + std::to_string(seed) + ".ckpt";
+}
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  char out[32];
+  if (s >= 3600) {
+    std::snprintf(out, sizeof(out), "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  } else if (s >= 60) {
+    std::snprintf(out, sizeof(out), "%ldm%02lds", s / 60, s % 60);
+  } else {
+    std::snprintf(out, sizeof(out), "%lds", s);
+  }
+  return out;
+}
+
+}  // namespace
+
+TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+  // Services get their own queue and thread so that get_action answers during updates.
+  service_nh_ = pnh_;
+  service_nh_.setCallbackQueue(&service_queue_);
+
+  const std::string sim = pnh_.param<std::string>("sim", "ppos_sim");
+  const std::string info_name = nh_.resolveName(sim + "/env_info");
+  ROS_INFO("ppos_trainer: waiting for the simulator (%s)", info_name.c_str());
+  EnvInfo info;
+  while (ros::ok()) {
+    if (ros::service::waitForService(info_name, ros::Duration(5.0)) &&
+        ros::service::call(info_name, info) && info.response.success) {
+      break;
+    }
+    ROS_WARN("ppos_trainer: still waiting for %s", info_name.c_str());
+  }
+  if (!ros::ok()) throw std::runtime_error("shut down while waiting for " + info_name);
+  env_ = info.response;
+
+  const core::PpoConfig config = load_config(env_);
+  checkpoint_path_ = pnh_.param<std::string>(
+      "checkpoint", default_checkpoint_path(env_.task, core::to_string(config.method), config.seed));
+  checkpoint_every_ = pnh_.param("checkpoint_every", 10);
+  shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
+  stall_warning_ = pnh_.param("stall_warning", 5.0);
+  const Eigen::Map<const core::Vector> low(env_.action_low.data(), env_.act_dim);
+  const Eigen::Map<const core::Vector> high(env_.action_high.data(), env_.act_dim);
+
+  if (pnh_.param("resume", false)) {
+    core::LoadedCheckpoint loaded = core::load_checkpoint(checkpoint_path_);  // throws, naming it
+    const auto task = loaded.metadata.find("task");
+    if (task == loaded.metadata.end() || task->second != env_.task) {
+      throw std::runtime_error("checkpoint '" + checkpoint_path_ + "' is for task '" +
+                               (task == loaded.metadata.end() ? "?" : task->second) +
+                               "', the simulator runs '" + env_.task + "'");
+    }
+    if (loaded.agent.obs_dim() != static_cast<int>(env_.obs_dim) ||
+        loaded.agent.act_dim() != static_cast<int>(env_.act_dim) ||
+        loaded.agent.num_envs() != static_cast<int>(env_.num_envs)) {
+      throw std::runtime_error("checkpoint '" + checkpoint_path_ +
+                               "' was trained with other dimensions or number of environments");
+    }
+    if (pnh_.hasParam("total_steps")) loaded.agent.set_total_steps(config.total_steps);
+    alpha_setting_ = loaded.metadata.count("alpha_setting") ? loaded.metadata["alpha_setting"]
+                                                            : loaded.agent.config().alpha;
+    ROS_INFO("ppos_trainer: resuming '%s' at %ld steps, %ld updates", checkpoint_path_.c_str(),
+             loaded.agent.env_steps(), loaded.agent.updates());
+    trainer_ = std::make_unique<core::OnlineTrainer>(std::move(loaded.agent),
+                                                     static_cast<int>(env_.reward_term_names.size()));
+  } else {
+    trainer_ = std::make_unique<core::OnlineTrainer>(
+        core::PpoAgent(config, static_cast<int>(env_.obs_dim), static_cast<int>(env_.act_dim), low, high),
+        static_cast<int>(env_.reward_term_names.size()));
+  }
+
+  action_pub_ = nh_.advertise<EnvAction>("actions", 4);
+  episode_pub_ = pnh_.advertise<Episode>("episodes", 100);
+  update_pub_ = pnh_.advertise<UpdateStats>("updates", 100);
+  run_info_pub_ = pnh_.advertise<RunInfo>("run_info", 1, /*latch=*/true);
+  publish_run_info();
+
+  trainer_->on_episode([this](const core::EpisodeSummary& e) {
+    Episode msg;
+    msg.header.stamp = ros::Time::now();
+    msg.env = static_cast<std::uint32_t>(e.env);
+    msg.episode_return = e.episode_return;
+    msg.length = static_cast<std::uint32_t>(e.length);
+    msg.terminated = e.terminated;
+    msg.env_steps = static_cast<std::uint64_t>(e.env_steps);
+    msg.reward_term_names = env_.reward_term_names;
+    msg.reward_terms = e.reward_terms;
+    msg.mean_entropy = e.mean_entropy;
+    episode_pub_.publish(msg);
+    recent_returns_.push_back(e.episode_return);
+    if (recent_returns_.size() > 20) recent_returns_.pop_front();
+  });
+  trainer_->on_update([this](const core::UpdateStats& s, double steps_per_second, double update_seconds) {
+    UpdateStats msg;
+    msg.header.stamp = ros::Time::now();
+    msg.update = static_cast<std::uint64_t>(s.update_index);
+    msg.env_steps = static_cast<std::uint64_t>(s.env_steps);
+    msg.samples = static_cast<std::uint32_t>(s.samples);
+    msg.minibatches = static_cast<std::uint32_t>(s.minibatches);
+    msg.policy_loss = s.policy_loss;
+    msg.value_loss = s.value_loss;
+    msg.entropy = s.entropy;
+    msg.approx_kl = s.approx_kl;
+    msg.clip_fraction = s.clip_fraction;
+    msg.max_ratio_deviation = s.max_ratio_deviation;
+    msg.learning_rate = s.learning_rate;
+    msg.grad_norm = s.grad_norm;
+    msg.explained_variance = s.explained_variance;
+    msg.steps_per_second = steps_per_second;
+    msg.update_seconds = update_seconds;
+    update_pub_.publish(msg);
+
+    const long total = trainer_->agent().config().total_steps;
+    const double elapsed = (ros::SteadyTime::now() - start_time_).toSec();
+    const double rate = elapsed > 0 ? (s.env_steps - start_steps_) / elapsed : 0.0;
+    const double mean_return = recent_returns_.empty()
+        ? std::nan("")
+        : std::accumulate(recent_returns_.begin(), recent_returns_.end(), 0.0) / recent_returns_.size();
+    ROS_INFO("ppos_trainer: %ld/%ld steps (%.1f%%) | %.0f steps/s | %s left | return %.2f (last %zu) | "
+             "entropy %.3f | clip %.3f | max|r-1| %.3f",
+             s.env_steps, total, 100.0 * s.env_steps / total, rate,
+             format_duration(rate > 0 ? (total - s.env_steps) / rate : NAN).c_str(), mean_return,
+             recent_returns_.size(), s.entropy, s.clip_fraction, s.max_ratio_deviation);
+    if (checkpoint_every_ > 0 && s.update_index % checkpoint_every_ == 0) save(checkpoint_path_, nullptr);
+  });
+
+  get_action_srv_ = service_nh_.advertiseService("get_action", &TrainerNode::on_get_action, this);
+  save_srv_ = service_nh_.advertiseService("save_checkpoint", &TrainerNode::on_save_checkpoint, this);
+  info_srv_ = service_nh_.advertiseService("env_info", &TrainerNode::on_env_info, this);
+  service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
+  service_spinner_->start();
+
+  start_time_ = ros::SteadyTime::now();
+  start_steps_ = trainer_->agent().env_steps();
+  last_obs_time_ = start_time_;
+  obs_sub_ = nh_.subscribe("observations", 4, &TrainerNode::on_observation, this,
+                           ros::TransportHints().tcpNoDelay());
+  watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
+  const core::PpoAgent& agent = trainer_->agent();
+  ROS_INFO("ppos_trainer: %s on %s (obs %u, act %u, %u envs), alpha %.4f (%s), eps %.2f, seed %llu, "
+           "budget %ld steps; checkpoint %s",
+           core::to_string(agent.config().method).c_str(), env_.task.c_str(), env_.obs_dim,
+           env_.act_dim, env_.num_envs, agent.alpha(), alpha_setting_.c_str(), agent.config().eps,
+           static_cast<unsigned long long>(agent.config().seed), agent.config().total_steps,
+           checkpoint_path_.c_str());
+  if (trainer_->finished()) finish();
+}
+
+TrainerNode::~TrainerNode() {
+  if (service_spinner_) service_spinner_->stop();
+  // Shutdown checkpoint (a finished run has written its final one already).
+  if (trainer_ && !trainer_->finished() && !checkpoint_path_.empty()) save(checkpoint_path_, nullptr);
+}
+
+core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
+  core::PpoConfig config = read_ppo_config(pnh_, core::PpoConfig{}, {"alpha"});
+  // "default": the task's Table 2 value for PPOS, the PPORB authors' 0.3 for PPORB.
+  alpha_setting_ = pnh_.param<std::string>("alpha", "default");
+  XmlRpc::XmlRpcValue alpha_value;
+  if (pnh_.getParam("alpha", alpha_value) && alpha_value.getType() != XmlRpc::XmlRpcValue::TypeString) {
+    alpha_setting_ = param_to_text(alpha_value);
+  }
+  std::string alpha = alpha_setting_;
+  if (alpha == "default") {
+    const std::string key = config.method == core::ClipMethod::kPporb ? "alpha_pporb" : "alpha_ppos";
+    XmlRpc::XmlRpcValue v;
+    alpha = pnh_.getParam(key, v) ? param_to_text(v) : (config.method == core::ClipMethod::kPporb ? "0.3" : "auto");
+  }
+  config.set("alpha", alpha);
+  config.num_envs = static_cast<int>(info.num_envs);
+  config.validate();
+  return config;
+}
+
+void TrainerNode::publish_run_info() {
+  const core::PpoAgent& agent = trainer_->agent();
+  RunInfo msg;
+  msg.header.stamp = ros::Time::now();
+  msg.task = env_.task;
+  msg.method = core::to_string(agent.config().method);
+  msg.alpha = agent.alpha();
+  msg.alpha_setting = alpha_setting_;
+  msg.eps = agent.config().eps;
+  msg.seed = agent.config().seed;
+  msg.total_steps = static_cast<std::uint64_t>(agent.config().total_steps);
+  msg.obs_dim = env_.obs_dim;
+  msg.act_dim = env_.act_dim;
+  msg.num_envs = env_.num_envs;
+  msg.ppos_version = PPOS_VERSION;
+  msg.config = agent.config().to_text();
+  run_info_pub_.publish(msg);
+}
+
+void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
+  last_obs_time_ = ros::SteadyTime::now();
+  if (stalled_) {
+    ROS_INFO("ppos_trainer: the simulator answers again");
+    stalled_ = false;
+  }
+  if (trainer_->finished()) return;
+  const std::size_t n = env_.num_envs, d = env_.obs_dim;
+  if (msg->task != env_.task || msg->num_envs != env_.num_envs || msg->obs_dim != env_.obs_dim ||
+      msg->observations.size() != n * d) {
+    ROS_ERROR_THROTTLE(5.0, "ppos_trainer: ignoring an observation of %s x %u (obs %u, %zu values); training %s x %zu (obs %zu)",
+                       msg->task.c_str(), msg->num_envs, msg->obs_dim, msg->observations.size(),
+                       env_.task.c_str(), n, d);
+    return;
+  }
+  core::EnvStepView view;
+  view.observations = msg->observations.data();
+  const bool new_session = !in_session_ || msg->session != session_;
+  if (!new_session && msg->step <= last_step_) return;  // a republished step already answered
+  if (new_session || msg->is_reset || msg->step != last_step_ + 1) {
+    if (in_session_ && msg->session != session_) {
+      ROS_WARN("ppos_trainer: the simulator restarted (session %llx); episodes in progress are cut",
+               static_cast<unsigned long long>(msg->session));
+    }
+    view.is_reset = true;
+  } else {
+    const std::size_t terms = env_.reward_term_names.size();
+    if (msg->rewards.size() != n || msg->terminated.size() != n || msg->truncated.size() != n ||
+        msg->final_observations.size() != n * d || msg->reward_terms.size() != n * terms) {
+      ROS_ERROR("ppos_trainer: malformed observation message at step %llu; restarting the stream",
+                static_cast<unsigned long long>(msg->step));
+      view.is_reset = true;
+    } else {
+      view.rewards = msg->rewards.data();
+      view.terminated = msg->terminated.data();
+      view.truncated = msg->truncated.data();
+      view.final_observations = msg->final_observations.data();
+      view.reward_terms = terms ? msg->reward_terms.data() : nullptr;
+    }
+  }
+  const core::Matrix* actions = nullptr;
+  std::unique_lock<std::mutex> lock(agent_mutex_);
+  try {
+    actions = trainer_->step(view);
+  } catch (const std::exception& e) {
+    // Nothing was stored. The stream cannot go on from a bad state: ask for fresh episodes.
+    ROS_ERROR("ppos_trainer: step %llu refused: %s; resetting the simulator",
+              static_cast<unsigned long long>(msg->step), e.what());
+    in_session_ = false;
+    lock.unlock();
+    Reset reset;
+    reset.request.seed = -1;
+    if (!ros::service::call(nh_.resolveName(pnh_.param<std::string>("sim", "ppos_sim") + "/reset"), reset)) {
+      ROS_ERROR("ppos_trainer: the simulator's reset service did not answer");
+    }
+    return;
+  }
+  lock.unlock();
+  session_ = msg->session;
+  last_step_ = msg->step;
+  in_session_ = true;
+  if (actions == nullptr) {
+    finish();
+    return;
+  }
+  EnvAction::Ptr out(new EnvAction);
+  out->header.stamp = msg->header.stamp;
+  out->session = msg->session;
+  out->step = msg->step;
+  out->num_envs = env_.num_envs;
+  out->act_dim = env_.act_dim;
+  // [act_dim x N] column-major is the row-major [N x act_dim] the message carries.
+  out->actions.assign(actions->data(), actions->data() + actions->size());
+  action_pub_.publish(EnvAction::ConstPtr(out));
+}
+
+void TrainerNode::finish() {
+  const core::PpoAgent& agent = trainer_->agent();
+  const double elapsed = (ros::SteadyTime::now() - start_time_).toSec();
+  ROS_INFO("ppos_trainer: done: %ld steps, %ld updates, %ld episodes in %.1f s", agent.env_steps(),
+           agent.updates(), trainer_->episodes(), elapsed);
+  std::string message;
+  if (save(checkpoint_path_, &message)) ROS_INFO("ppos_trainer: %s", message.c_str());
+  if (shutdown_when_done_) ros::requestShutdown();
+}
+
+bool TrainerNode::save(const std::string& path, std::string* message) {
+  const core::PpoAgent& agent = trainer_->agent();
+  try {
+    core::save_checkpoint(path, agent,
+                          {{"task", env_.task},
+                           {"method", core::to_string(agent.config().method)},
+                           {"alpha_setting", alpha_setting_},
+                           {"reward_term_names", [&] {
+                              std::string s;
+                              for (const auto& t : env_.reward_term_names) s += (s.empty() ? "" : ",") + t;
+                              return s;
+                            }()}});
+    if (message) *message = "checkpoint written to " + path + " at " + std::to_string(agent.env_steps()) + " steps";
+    return true;
+  } catch (const std::exception& e) {
+    ROS_ERROR("ppos_trainer: %s", e.what());
+    if (message) *message = e.what();
+    return false;
+  }
+}
+
+bool TrainerNode::on_save_checkpoint(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res) {
+  // This runs on the service thread: wait until the learner is between steps.
+  std::lock_guard<std::mutex> lock(agent_mutex_);
+  res.path = req.path.empty() ? checkpoint_path_ : req.path;
+  res.success = save(res.path, &res.message);
+  return true;
+}
+
+bool TrainerNode::on_get_action(GetAction::Request& req, GetAction::Response& res) {
+  const auto snapshot = trainer_->policy_snapshot();
+  if (snapshot != served_source_) {
+    served_ = *snapshot;
+    served_source_ = snapshot;
+  }
+  try {
+    res.action = served_.act(req.observation);
+    res.success = true;
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = e.what();
+    ROS_ERROR_THROTTLE(1.0, "ppos_trainer: get_action: %s", e.what());
+  }
+  return true;
+}
+
+bool TrainerNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
+  res = env_;
+  res.mode = "trainer";
+  res.success = true;
+  return true;
+}
+
+void TrainerNode::on_watchdog(const ros::SteadyTimerEvent&) {
+  if (trainer_->finished() || stalled_) return;
+  if ((ros::SteadyTime::now() - last_obs_time_).toSec() > stall_warning_) {
+    stalled_ = true;
+    ROS_WARN("ppos_trainer: no observation for %.0f s; waiting for the simulator (collected data are kept)",
+             stall_warning_);
+  }
+}
+
+}  // namespace ppos::nodes
