@@ -177,6 +177,14 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_envs ppos_envs)
   ppos_strict_warnings(test_envs)
+
+  # Through the real nodes: each .test launch file starts its nodes and a gtest node.
+  find_package(rostest REQUIRED)
+  foreach(suite sim_node trainer resume_restart)
+    add_rostest_gtest(test_${suite} test/ros/${suite}.test test/ros/test_${suite}.cpp)
+    target_link_libraries(test_${suite} ppos_nodes)
+    ppos_strict_warnings(test_${suite})
+  endforeach()
 endif()
 
 # ---------------------------------------------------------------------------------------------------

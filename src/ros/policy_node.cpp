@@ -1,6 +1,7 @@
 #include "ppos/ros/policy_node.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <numeric>
 #include <sstream>
 
@@ -13,6 +14,12 @@ namespace ppos::nodes {
 PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   if (!pnh_.getParam("checkpoint", checkpoint_)) {
     throw std::invalid_argument("parameter '" + pnh_.resolveName("checkpoint") + "' is required");
+  }
+  // Optionally wait for the file: a policy node may be started before its trainer has written it.
+  const double wait = pnh_.param("wait_for_checkpoint", 0.0);
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(std::max(0.0, wait));
+  while (wait > 0.0 && ros::ok() && !std::ifstream(checkpoint_).good() && ros::WallTime::now() < give_up) {
+    ros::WallDuration(0.1).sleep();
   }
   core::LoadedCheckpoint loaded = core::load_checkpoint(checkpoint_);
   policy_ = core::DeterministicPolicy(loaded.agent);

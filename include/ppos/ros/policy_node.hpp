@@ -19,6 +19,7 @@ namespace ppos::nodes {
 /// | name       | default  | meaning                                                          |
 /// |------------|----------|------------------------------------------------------------------|
 /// | checkpoint | (needed) | checkpoint file written by ppos_trainer                          |
+/// | wait_for_checkpoint | 0 | seconds to wait for the file to appear                      |
 /// | evaluate   | false    | drive the simulator with the deterministic policy                |
 /// | episodes   | 10       | evaluate: episodes to average over                               |
 /// | sim        | ppos_sim | evaluate: namespace of the simulator's services                  |

@@ -1,0 +1,164 @@
+// ppos_sim through ROS: dimensions, lockstep stepping, refusal of bad and stale actions, and
+// reproducible trajectories.
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <cmath>
+#include <vector>
+
+#include "ppos/EnvAction.h"
+#include "ppos/EnvInfo.h"
+#include "ppos/EnvObservation.h"
+#include "ppos/Reset.h"
+#include "ros_test_support.hpp"
+
+using ppos::test::spin_until;
+
+namespace {
+
+class SimNodeTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(ros::service::waitForService("/ppos_sim/env_info", ros::Duration(30.0)));
+    sub_ = nh_.subscribe("observations", 10, &SimNodeTest::on_obs, this);
+    pub_ = nh_.advertise<ppos::EnvAction>("actions", 10);
+    ASSERT_TRUE(ppos::test::wait_for_subscriber(pub_, 10.0));
+    ASSERT_TRUE(spin_until([&] { return sub_.getNumPublishers() > 0; }, 10.0));
+  }
+
+  void on_obs(const ppos::EnvObservation::ConstPtr& msg) { received_.push_back(*msg); }
+
+  ppos::EnvInfo::Response info() {
+    ppos::EnvInfo srv;
+    EXPECT_TRUE(ros::service::call("/ppos_sim/env_info", srv));
+    return srv.response;
+  }
+
+  /// Resets the simulator (optionally with a seed) and returns its reset observation.
+  ppos::EnvObservation reset(long seed) {
+    received_.clear();
+    ppos::Reset srv;
+    srv.request.seed = seed;
+    EXPECT_TRUE(ros::service::call("/ppos_sim/reset", srv));
+    EXPECT_TRUE(srv.response.success) << srv.response.message;
+    EXPECT_TRUE(spin_until([&] { return !received_.empty(); }, 10.0));
+    return received_.back();
+  }
+
+  ppos::EnvAction action_for(const ppos::EnvObservation& obs, const std::vector<double>& values) {
+    ppos::EnvAction a;
+    a.session = obs.session;
+    a.step = obs.step;
+    a.num_envs = obs.num_envs;
+    a.act_dim = 6;
+    a.actions = values;
+    return a;
+  }
+
+  /// Sends `action` and waits for the observation it produces.
+  ppos::EnvObservation step(const ppos::EnvAction& action) {
+    const std::size_t before = received_.size();
+    pub_.publish(action);
+    EXPECT_TRUE(spin_until([&] { return received_.size() > before; }, 10.0));
+    return received_.back();
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber sub_;
+  ros::Publisher pub_;
+  std::vector<ppos::EnvObservation> received_;
+};
+
+std::vector<double> pattern(int t) {
+  std::vector<double> a(12);
+  for (int k = 0; k < 12; ++k) a[k] = std::sin(0.3 * t + k);
+  return a;
+}
+
+}  // namespace
+
+TEST_F(SimNodeTest, ReportsTheTaskDimensions) {
+  const ppos::EnvInfo::Response r = info();
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(r.task, "HalfCheetah");
+  EXPECT_EQ(r.obs_dim, 17u);
+  EXPECT_EQ(r.act_dim, 6u);
+  EXPECT_EQ(r.num_envs, 2u);
+  EXPECT_EQ(r.mode, "lockstep");
+  EXPECT_NEAR(r.dt, 0.05, 1e-12);
+  ASSERT_EQ(r.action_low.size(), 6u);
+  EXPECT_EQ(r.action_low[0], -1.0);
+}
+
+TEST_F(SimNodeTest, PublishesObservationsOfTheTaskDimensionStepByStep) {
+  const ppos::EnvObservation first = reset(-1);
+  EXPECT_TRUE(first.is_reset);
+  EXPECT_EQ(first.step, 0u);
+  EXPECT_EQ(first.observations.size(), 2u * 17u);
+  const ppos::EnvObservation next = step(action_for(first, pattern(0)));
+  EXPECT_FALSE(next.is_reset);
+  EXPECT_EQ(next.step, 1u);
+  EXPECT_EQ(next.session, first.session);
+  EXPECT_EQ(next.observations.size(), 34u);
+  EXPECT_EQ(next.rewards.size(), 2u);
+  EXPECT_EQ(next.reward_term_names, (std::vector<std::string>{"forward", "ctrl_cost"}));
+  EXPECT_EQ(next.reward_terms.size(), 4u);
+  EXPECT_NEAR(next.rewards[0], next.reward_terms[0] + next.reward_terms[1], 1e-12);
+  EXPECT_NE(next.observations, first.observations);
+}
+
+TEST_F(SimNodeTest, BadAndStaleActionsAreRefusedAndStepNothing) {
+  const ppos::EnvObservation first = reset(-1);
+  const ppos::EnvInfo::Response before = info();
+  std::vector<ppos::EnvAction> bad;
+  bad.push_back(action_for(first, std::vector<double>(11, 0.0)));  // wrong size
+  std::vector<double> nan = pattern(1);
+  nan[3] = std::nan("");
+  bad.push_back(action_for(first, nan));
+  std::vector<double> inf = pattern(1);
+  inf[7] = INFINITY;
+  bad.push_back(action_for(first, inf));
+  for (const auto& a : bad) pub_.publish(a);
+  ppos::EnvAction stale = action_for(first, pattern(1));
+  stale.step = first.step + 5;  // not the step being waited for
+  pub_.publish(stale);
+  ppos::EnvAction other_session = action_for(first, pattern(1));
+  other_session.session ^= 1;
+  pub_.publish(other_session);
+  ASSERT_TRUE(spin_until([&] { return info().refused_invalid >= before.refused_invalid + 3 &&
+                                      info().refused_stale >= before.refused_stale + 2; }, 10.0));
+  const ppos::EnvInfo::Response after = info();
+  EXPECT_EQ(after.step, before.step) << "a refused action stepped the simulation";
+  EXPECT_EQ(received_.size(), 1u) << "a refused action produced an observation";
+  // The node is still alive and steps with a good action.
+  const ppos::EnvObservation next = step(action_for(first, pattern(1)));
+  EXPECT_EQ(next.step, first.step + 1);
+  // A duplicate of the action just applied is now stale.
+  pub_.publish(action_for(first, pattern(1)));
+  ASSERT_TRUE(spin_until([&] { return info().refused_stale >= after.refused_stale + 1; }, 10.0));
+  EXPECT_EQ(info().step, next.step);
+}
+
+TEST_F(SimNodeTest, LockstepGivesTheSameTrajectoryForTheSameSeed) {
+  std::vector<std::vector<double>> runs[3];
+  const long seeds[3] = {11, 11, 12};
+  for (int run = 0; run < 3; ++run) {
+    ppos::EnvObservation obs = reset(seeds[run]);
+    runs[run].push_back(obs.observations);
+    for (int t = 0; t < 30; ++t) {
+      obs = step(action_for(obs, pattern(t)));
+      runs[run].push_back(obs.observations);
+      runs[run].push_back(obs.rewards);
+    }
+  }
+  EXPECT_EQ(runs[0], runs[1]);
+  EXPECT_NE(runs[0], runs[2]);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_sim_node");
+  ros::NodeHandle keep_alive;
+  return RUN_ALL_TESTS();
+}
