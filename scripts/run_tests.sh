@@ -16,19 +16,6 @@ cmake --build "$build" --target tests -j"${PPOS_JOBS:-2}"
 # Run the tests one at a time: the machine has two cores and rostests start nodes.
 cmake --build "$build" --target run_tests -j1 || true
 
-summary="$(catkin_test_results "$build/test_results" --all 2>&1 || true)"
-echo "$summary" | grep -v '^Skipping' | tail -n 40
-line="$(echo "$summary" | grep -E '^Summary: ' | tail -n 1)"
-total=$(echo "$line" | sed -E 's/.* ([0-9]+) tests.*/\1/')
-errors=$(echo "$line" | sed -E 's/.* ([0-9]+) errors.*/\1/')
-failures=$(echo "$line" | sed -E 's/.* ([0-9]+) failures.*/\1/')
-skipped=$(echo "$line" | sed -E 's/.* ([0-9]+) skipped.*/\1/')
-if ! [[ "$total" =~ ^[0-9]+$ ]]; then
-  echo "run_tests: no test results found in $build/test_results"
-  echo "0 passed, 1 failed"
-  exit 1
-fi
-failed=$((errors + failures))
-passed=$((total - failed - skipped))
-echo "$passed passed, $failed failed, $skipped skipped"
-[ "$failed" -eq 0 ] && [ "$passed" -gt 0 ]
+# catkin_test_results for the familiar per-file view; the count comes from the XML itself.
+catkin_test_results "$build/test_results" --all 2>&1 | grep -v -e '^Skipping' -e '^Summary' || true
+/usr/bin/python3 "$root/scripts/count_test_results.py" "$build/test_results"

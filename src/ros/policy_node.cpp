@@ -60,7 +60,7 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
     running_length_.assign(sim.response.num_envs, 0);
     action_pub_ = nh_.advertise<EnvAction>("actions", 4);
     evaluation_pub_ = pnh_.advertise<Evaluation>("evaluation", 1, /*latch=*/true);
-    obs_sub_ = nh_.subscribe("observations", 4, &PolicyNode::on_observation, this,
+    obs_sub_ = nh_.subscribe("observations", 16, &PolicyNode::on_observation, this,
                              ros::TransportHints().tcpNoDelay());
     ROS_INFO("ppos_policy: evaluating over %d deterministic episodes", episodes_wanted_);
   }

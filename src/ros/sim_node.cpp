@@ -53,7 +53,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
 
   obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
   if (use_sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
-  action_sub_ = nh_.subscribe("actions", 4, &SimNode::on_action, this,
+  action_sub_ = nh_.subscribe("actions", 32, &SimNode::on_action, this,
                               ros::TransportHints().tcpNoDelay());
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::on_reset, this);

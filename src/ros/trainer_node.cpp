@@ -159,7 +159,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   start_time_ = ros::SteadyTime::now();
   start_steps_ = trainer_->agent().env_steps();
   last_obs_time_ = start_time_;
-  obs_sub_ = nh_.subscribe("observations", 4, &TrainerNode::on_observation, this,
+  obs_sub_ = nh_.subscribe("observations", 16, &TrainerNode::on_observation, this,
                            ros::TransportHints().tcpNoDelay());
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
   const core::PpoAgent& agent = trainer_->agent();

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// The paper's figures drawn by gnuplot from the aggregated CSV files: for each task the
+/// evaluation return (Fig. 3), training episode return, policy entropy (Fig. 4), clip fraction
+/// and max |r - 1| over environment steps, one line per method with its shaded 60% band; for
+/// a method run with several alpha values the reward curves per alpha (Fig. 5); and the best
+/// alpha against the observation dimension with the paper's regression (Fig. 6).
+///
+/// gnuplot runs as a subprocess on a generated script; the scripts are kept next to the PNGs
+/// (`figures/<name>.gp`) so that a figure can be restyled and redrawn by hand.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ppos/analysis/run_grouping.hpp"
+#include "ppos/analysis/table1.hpp"
+
+namespace ppos::analysis {
+
+/// How to run gnuplot.
+struct GnuplotOptions {
+  std::string executable = "gnuplot";  ///< name looked up in PATH, or a path
+  int width = 900;                     ///< pixels
+  int height = 600;                    ///< pixels
+};
+
+/// The PNG terminal this gnuplot supports: "pngcairo" (antialiased) if it has it, else "png";
+/// empty when gnuplot cannot be run or has neither.
+std::optional<std::string> detect_png_terminal(const std::string& executable);
+
+/// Runs `executable` on `script_path`, without a shell. Throws std::runtime_error naming the
+/// script, with gnuplot's error output, when it cannot be started or fails.
+void run_gnuplot(const std::string& executable, const std::string& script_path);
+
+/// The paper's alpha regression, alpha(|O|) = 0.3333 exp(-0.0048 |O|) (spec, misprint 2).
+double paper_alpha_regression(double obs_dim);
+
+/// One figure: its script and the PNG it draws, relative to the output directory.
+struct Figure {
+  std::string name;    ///< e.g. "HalfCheetah_evaluation_return"
+  std::string script;  ///< gnuplot script text
+};
+
+/// The scripts of every figure for `groups`, reading the CSV files write_curves() wrote below
+/// `out_dir` (write_curves() must have run with the same groups). `table` chooses the alpha
+/// shown per method when several were run and gives the best alpha per task for Fig. 6.
+std::vector<Figure> figure_scripts(const std::vector<RunGroup>& groups, const Table1& table,
+                                   const std::string& out_dir, const std::string& terminal,
+                                   const GnuplotOptions& options);
+
+/// Writes each figure's script below
+/// `out_dir/figures` and runs gnuplot on it. Returns the PNG paths written. Throws
+/// std::runtime_error naming the script when gnuplot fails.
+std::vector<std::string> draw_figures(const std::vector<RunGroup>& groups, const Table1& table,
+                                      const std::string& out_dir, const std::string& terminal,
+                                      const GnuplotOptions& options);
+
+}  // namespace ppos::analysis

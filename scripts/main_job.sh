@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The main job: installs the dependencies, builds, then runs a short real training of the
+# default task through the ROS nodes (PPOS on HalfCheetah, the paper's 250,000-step budget)
+# while recording a bag, analyses the bag into the paper's table and figures, and queries the
+# trained policy through the get_action service.
+#
+#   bash scripts/main_job.sh [task] [method] [total_steps]
+# Results go to runs/main_job/ (override with PPOS_RUN_DIR).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${PPOS_BUILD_DIR:-$root/build}"
+task="${1:-HalfCheetah}"
+method="${2:-ppos}"
+steps="${3:-250000}"
+seed=0
+out="${PPOS_RUN_DIR:-$root/runs/main_job}"
+
+bash "$root/scripts/install_deps.sh"
+bash "$root/scripts/build.sh"
+# setup.bash reads unset variables; relax -u while sourcing it.
+set +u
+# shellcheck disable=SC1091
+source "$build/devel/setup.bash"
+set -u
+export ROS_HOSTNAME=localhost ROS_MASTER_URI=http://localhost:11311 ROS_HOME="${ROS_HOME:-$out/ros_home}"
+mkdir -p "$out" "$ROS_HOME"
+bag="$out/${task}_${method}_${seed}.bag"
+checkpoint="$out/${task}_${method}_${seed}.ckpt"
+rm -f "$bag" "$checkpoint"
+
+echo "== 1/3 training: $method on $task, seed $seed, $steps steps (roslaunch ppos train.launch)"
+start=$(date +%s)
+roslaunch ppos train.launch task:="$task" method:="$method" seed:=$seed total_steps:="$steps" \
+  bag:="$bag" checkpoint:="$checkpoint" 2>&1 | grep --line-buffered -E 'ppos_(trainer|sim)|ERROR|FATAL' \
+  | sed -u -e 's/\x1b\[[0-9;]*m//g' -e 's/^\[ *\([A-Z]*\)\] \[[0-9.]*\]: /[\1] /'
+echo "training took $(( $(date +%s) - start )) s; bag: $bag"
+[ -s "$bag" ] || { echo "main_job: no bag was written" >&2; exit 1; }
+[ -s "$checkpoint" ] || { echo "main_job: no checkpoint was written" >&2; exit 1; }
+
+echo "== 2/3 analysis: table and figures from the bag (ppos_analyze)"
+if [ -x "$build/devel/lib/ppos/ppos_analyze" ]; then
+  "$build/devel/lib/ppos/ppos_analyze" --out "$out/analysis" "$bag"
+  ls "$out/analysis"
+else
+  echo "ppos_analyze is not built yet; bag contents:"
+  rosbag info "$bag"
+fi
+
+echo "== 3/3 policy query: serve the checkpoint and call get_action (rosservice)"
+roslaunch ppos serve.launch checkpoint:="$checkpoint" >"$out/serve.log" 2>&1 &
+serve=$!
+trap 'kill -INT $serve 2>/dev/null || true; wait $serve 2>/dev/null || true' EXIT
+for _ in $(seq 1 100); do rosservice list 2>/dev/null | grep -q /ppos_policy/get_action && break; sleep 0.2; done
+dim=$(rosservice call /ppos_policy/env_info | sed -n 's/^obs_dim: //p')
+obs="[$(python3 -c "print(', '.join(['0.0'] * int('$dim')))")]"
+echo "rosservice call /ppos_policy/get_action \"observation: $obs\""
+rosservice call /ppos_policy/get_action "observation: $obs"
