@@ -31,7 +31,7 @@ endfunction()
 # Dependencies
 # ---------------------------------------------------------------------------------------------------
 set(PPOS_CATKIN_COMPONENTS
-  roscpp std_msgs geometry_msgs rosgraph_msgs tf2_ros nodelet pluginlib rosbag)
+  roscpp std_msgs geometry_msgs rosgraph_msgs tf2_msgs tf2_ros nodelet pluginlib rosbag)
 find_package(catkin REQUIRED COMPONENTS ${PPOS_CATKIN_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
@@ -45,7 +45,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ppos_core ppos_envs ppos_nodes
+  LIBRARIES ppos_core ppos_envs ppos_evaluation ppos_nodes
   CATKIN_DEPENDS ${PPOS_CATKIN_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -106,6 +106,13 @@ target_compile_definitions(ppos_envs PRIVATE PPOS_SOURCE_MODEL_DIR="${PPOS_SOURC
 ppos_strict_warnings(ppos_envs)
 
 # ---------------------------------------------------------------------------------------------------
+# ppos_evaluation: deterministic test episodes of a policy (core + envs; ROS-free)
+# ---------------------------------------------------------------------------------------------------
+add_library(ppos_evaluation src/evaluation/policy_evaluator.cpp)
+target_link_libraries(ppos_evaluation PUBLIC ppos_core ppos_envs)
+ppos_strict_warnings(ppos_evaluation)
+
+# ---------------------------------------------------------------------------------------------------
 # ppos_nodes: the ROS wrappers (one class per node), their executables and nodelets
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_nodes
@@ -118,7 +125,7 @@ target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # catkin's include directories are system ones: their headers are not ours to warn about.
 target_include_directories(ppos_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ${catkin_LIBRARIES})
+target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_evaluation ${catkin_LIBRARIES})
 add_dependencies(ppos_nodes ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_nodes)
 
@@ -131,6 +138,51 @@ endforeach()
 add_library(ppos_nodelets src/ros/nodelets.cpp)
 target_link_libraries(ppos_nodelets ppos_nodes)
 ppos_strict_warnings(ppos_nodelets)
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_analysis and ppos_analyze: Table 1, curves and figures from training bags
+# ppos_analysis: Table 1, curves and figures from training bags. Only bag_reader knows rosbag;
+# the statistics and aggregation are plain C++ (unit-tested on plain data).
+find_package(BZip2 REQUIRED)  # whole bz2 chunks when recovering a truncated bag
+add_library(ppos_analysis
+  src/analysis/run_record.cpp
+  src/analysis/run_grouping.cpp
+  src/analysis/seed_statistics.cpp
+  src/analysis/output_files.cpp
+  src/analysis/table1.cpp
+  src/analysis/curves.cpp
+  src/analysis/bag_recovery.cpp
+  src/analysis/bag_reader.cpp
+  src/analysis/gnuplot_figures.cpp
+  src/analysis/analysis_options.cpp
+  src/analysis/analysis_pipeline.cpp
+)
+target_include_directories(ppos_analysis PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(ppos_analysis SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} BZip2::BZip2)
+add_dependencies(ppos_analysis ${PROJECT_NAME}_generate_messages_cpp)
+ppos_strict_warnings(ppos_analysis)
+
+add_executable(ppos_analyze src/analysis/analyze_main.cpp)
+target_link_libraries(ppos_analyze ppos_analysis)
+ppos_strict_warnings(ppos_analyze)
+install(TARGETS ppos_analyze RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # No roscore: the tests write their bags with the rosbag C++ API.
+  catkin_add_gtest(test_analysis
+    test/analysis/test_main.cpp
+    test/analysis/test_seed_statistics.cpp
+    test/analysis/test_table1.cpp
+    test/analysis/test_curves.cpp
+    test/analysis/test_bag_reader.cpp
+    test/analysis/test_pipeline.cpp
+    test/analysis/test_gnuplot_figures.cpp
+  )
+  target_link_libraries(test_analysis ppos_analysis)
+  ppos_strict_warnings(test_analysis)
+endif()
 
 # Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
 add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
@@ -148,6 +200,9 @@ if(benchmark_FOUND)
   target_link_libraries(ppos_bench_envs ppos_envs)
   ppos_strict_warnings(ppos_bench_envs)
 endif()
+add_executable(ppos_bench_nodes benchmark/bench_nodes.cpp)
+target_link_libraries(ppos_bench_nodes ppos_nodes)
+ppos_strict_warnings(ppos_bench_nodes)
 
 # ---------------------------------------------------------------------------------------------------
 # Tests: gtest without a roscore (core, envs), rostest through the real nodes (ros)
@@ -180,7 +235,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)
-  foreach(suite sim_node trainer resume_restart)
+  foreach(suite sim_node trainer resume_restart bag_record)
     add_rostest_gtest(test_${suite} test/ros/${suite}.test test/ros/test_${suite}.cpp)
     target_link_libraries(test_${suite} ppos_nodes)
     ppos_strict_warnings(test_${suite})
@@ -190,7 +245,7 @@ endif()
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core ppos_envs ppos_nodes ppos_nodelets
+install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_nodes ppos_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

@@ -14,8 +14,14 @@
   <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>
   <arg name="resume" default="false" doc="continue from the checkpoint"/>
   <arg name="bag" default="" doc="record the run to this bag file (empty: no bag)"/>
+  <arg name="epochs" default="100" doc="evaluations over the budget (the paper: 100 epochs)"/>
+  <arg name="test_episodes" default="10" doc="deterministic test episodes per evaluation (the paper: 100)"/>
+  <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
+  <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
+  <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager"/>
   <arg name="tf_rate" default="20.0"/>
+  <arg name="shutdown_when_done" default="true" doc="stop the trainer (and the launch) at the end of the budget"/>
   <arg name="output" default="screen"/>
 
   <!-- roscpp resolves the host name; loopback keeps the default independent of DNS. -->
@@ -39,6 +45,11 @@
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
       <param name="resume" value="$(arg resume)"/>
+      <param name="epochs" value="$(arg epochs)"/>
+      <param name="test_episodes" value="$(arg test_episodes)"/>
+      <param name="episode_bag" value="$(arg episode_bag)"/>
+      <param name="record_every" value="$(arg record_every)"/>
+      <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
     </node>
   </group>
 
@@ -63,9 +74,14 @@
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
       <param name="resume" value="$(arg resume)"/>
+      <param name="epochs" value="$(arg epochs)"/>
+      <param name="test_episodes" value="$(arg test_episodes)"/>
+      <param name="episode_bag" value="$(arg episode_bag)"/>
+      <param name="record_every" value="$(arg record_every)"/>
+      <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
     </node>
   </group>
 
   <node if="$(eval bag != '')" pkg="rosbag" type="record" name="ppos_record" output="log"
-        args="--lz4 -O $(arg bag) /ppos_trainer/run_info /ppos_trainer/episodes /ppos_trainer/updates /ppos_trainer/evaluations /ppos_trainer/eval_observations /ppos_trainer/eval_tf"/>
+        args="--lz4 -O $(arg bag) /ppos_trainer/run_info /ppos_trainer/episodes /ppos_trainer/updates /ppos_trainer/evaluations"/>
 </launch>

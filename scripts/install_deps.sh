@@ -14,7 +14,7 @@ packages=(
   # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
   # Maths, tests, benchmarks, figures
-  libeigen3-dev libgtest-dev libbenchmark-dev gnuplot-nox
+  libeigen3-dev libgtest-dev libbenchmark-dev gnuplot-nox libbz2-dev
 )
 
 missing=()

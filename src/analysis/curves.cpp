@@ -21,22 +21,32 @@ const std::vector<CurveMetric>& all_curve_metrics() {
 
 std::string metric_name(CurveMetric metric) {
   switch (metric) {
-    case CurveMetric::kEvaluationReturn: return "evaluation_return";
-    case CurveMetric::kTrainingReturn: return "training_return";
-    case CurveMetric::kEntropy: return "entropy";
-    case CurveMetric::kClipFraction: return "clip_fraction";
-    case CurveMetric::kMaxRatioDeviation: return "max_ratio_deviation";
+    case CurveMetric::kEvaluationReturn:
+      return "evaluation_return";
+    case CurveMetric::kTrainingReturn:
+      return "training_return";
+    case CurveMetric::kEntropy:
+      return "entropy";
+    case CurveMetric::kClipFraction:
+      return "clip_fraction";
+    case CurveMetric::kMaxRatioDeviation:
+      return "max_ratio_deviation";
   }
   throw std::logic_error("unknown curve metric");
 }
 
 std::string metric_label(CurveMetric metric) {
   switch (metric) {
-    case CurveMetric::kEvaluationReturn: return "evaluation return (deterministic test episodes)";
-    case CurveMetric::kTrainingReturn: return "training episode return";
-    case CurveMetric::kEntropy: return "policy entropy (nats)";
-    case CurveMetric::kClipFraction: return "fraction of samples with |r-1| > eps";
-    case CurveMetric::kMaxRatioDeviation: return "max |r-1|";
+    case CurveMetric::kEvaluationReturn:
+      return "evaluation return (deterministic test episodes)";
+    case CurveMetric::kTrainingReturn:
+      return "training episode return";
+    case CurveMetric::kEntropy:
+      return "policy entropy (nats)";
+    case CurveMetric::kClipFraction:
+      return "fraction of samples with |r-1| > eps";
+    case CurveMetric::kMaxRatioDeviation:
+      return "max |r-1|";
   }
   throw std::logic_error("unknown curve metric");
 }
@@ -115,9 +125,9 @@ std::vector<std::optional<double>> resample(const Series& series, const EnvStepG
     const double x = grid.centre(bin);
     if (x < first || x > last) continue;
     // The bin is empty, so samples lie strictly on both sides of its centre.
-    const auto right = std::upper_bound(
-        series.begin(), series.end(), x,
-        [](double value, const CurvePoint& p) { return value < p.env_steps; });
+    const auto right =
+        std::upper_bound(series.begin(), series.end(), x,
+                         [](double value, const CurvePoint& p) { return value < p.env_steps; });
     if (right == series.begin() || right == series.end()) continue;
     const CurvePoint& r = *right;
     const CurvePoint& l = *(right - 1);
@@ -174,8 +184,8 @@ RunCsv run_csv(const RunRecord& run) {
   evaluations << "epoch,env_steps,mean_return,std_return,mean_length,episodes\n";
   for (const EvaluationPoint& e : run.evaluations) {
     evaluations << e.epoch << "," << e.env_steps << "," << csv_number(e.mean_return) << ","
-                << csv_number(e.std_return) << "," << csv_number(e.mean_length) << ","
-                << e.episodes << "\n";
+                << csv_number(e.std_return) << "," << csv_number(e.mean_length) << "," << e.episodes
+                << "\n";
   }
   episodes << "env_steps,episode_return,length,terminated,mean_entropy\n";
   for (const EpisodePoint& e : run.episodes) {

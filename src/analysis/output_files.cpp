@@ -17,8 +17,8 @@ void write_text_file(const std::string& path, const std::string& text) {
     std::error_code ec;
     std::filesystem::create_directories(file.parent_path(), ec);
     if (ec) {
-      throw std::runtime_error(path + ": cannot create directory '" +
-                               file.parent_path().string() + "': " + ec.message());
+      throw std::runtime_error(path + ": cannot create directory '" + file.parent_path().string() +
+                               "': " + ec.message());
     }
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);

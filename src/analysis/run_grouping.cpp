@@ -10,13 +10,14 @@ namespace ppos::analysis {
 namespace {
 
 /// Alpha as grouped: rounded to what format_alpha() prints.
-double grouping_alpha(double alpha) { return std::strtod(format_alpha(alpha).c_str(), nullptr); }
+double grouping_alpha(double alpha) {
+  return std::strtod(format_alpha(alpha).c_str(), nullptr);
+}
 
 }  // namespace
 
 int paper_task_rank(const std::string& task) {
-  static const char* const kPaperTasks[] = {"Humanoid", "Ant", "HalfCheetah", "Swimmer",
-                                            "Reacher"};
+  static const char* const kPaperTasks[] = {"Humanoid", "Ant", "HalfCheetah", "Swimmer", "Reacher"};
   for (int i = 0; i < 5; ++i) {
     if (task == kPaperTasks[i]) return i;
   }
@@ -64,16 +65,27 @@ std::vector<RunGroup> group_runs(const std::vector<RunRecord>& runs) {
 
 std::vector<std::string> grouping_warnings(const std::vector<RunGroup>& groups) {
   std::vector<std::string> warnings;
+  // Table 1 shows one obs dim and act dim per task.
+  std::map<std::string, const RunRecord*> first_of_task;
+  for (const RunGroup& group : groups) {
+    for (const RunRecord* run : group.runs) {
+      const RunRecord* first = first_of_task.emplace(group.key.task, run).first->second;
+      if (run->identity.obs_dim != first->identity.obs_dim ||
+          run->identity.act_dim != first->identity.act_dim) {
+        warnings.push_back(group.key.task + ": " + run->source + " has other dimensions than " +
+                           first->source + "; Table 1 shows those of " + first->source);
+      }
+    }
+  }
   for (const RunGroup& group : groups) {
     const RunRecord& first = *group.runs.front();
     const std::string what = describe_group(group.key);
     for (const RunRecord* run : group.runs) {
       const RunIdentity& a = first.identity;
       const RunIdentity& b = run->identity;
-      if (a.eps != b.eps || a.total_steps != b.total_steps || a.obs_dim != b.obs_dim ||
-          a.act_dim != b.act_dim) {
+      if (a.eps != b.eps || a.total_steps != b.total_steps) {
         warnings.push_back(what + ": " + run->source + " differs from " + first.source +
-                           " in eps, total_steps or dimensions; the mean over seeds mixes them");
+                           " in eps or total_steps; the mean over seeds mixes them");
       }
     }
     std::map<std::uint64_t, const RunRecord*> by_seed;

@@ -4,7 +4,9 @@
 
 namespace ppos::analysis {
 
-bool method_uses_alpha(const std::string& method) { return method != "ppo"; }
+bool method_uses_alpha(const std::string& method) {
+  return method != "ppo";
+}
 
 std::vector<double> evaluation_returns(const RunRecord& run) {
   std::vector<double> returns;

@@ -47,8 +47,8 @@ double incomplete_beta_fraction(double a, double b, double x) {
 double regularized_incomplete_beta(double a, double b, double x) {
   if (x <= 0.0) return 0.0;
   if (x >= 1.0) return 1.0;
-  const double log_front = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                           a * std::log(x) + b * std::log1p(-x);
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
   // The fraction converges fast only below the mean of the distribution; use the symmetry
   // I_x(a, b) = 1 - I_{1-x}(b, a) above it.
   if (x < (a + 1.0) / (a + b + 2.0)) {

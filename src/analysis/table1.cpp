@@ -23,7 +23,9 @@ std::string cell_text(const Table1Cell& cell, bool with_alpha) {
   return text + ")";
 }
 
-std::string bold(const std::string& text) { return "**" + text + "**"; }
+std::string bold(const std::string& text) {
+  return "**" + text + "**";
+}
 
 }  // namespace
 
@@ -80,8 +82,7 @@ Table1 compute_table1(const std::vector<RunGroup>& groups, std::size_t window) {
   }
 
   // Columns: the paper's three methods always (so the layout is the paper's), then any other.
-  std::set<std::tuple<int, std::string>> methods = {
-      {0, "ppo"}, {1, "pporb"}, {2, "ppos"}};
+  std::set<std::tuple<int, std::string>> methods = {{0, "ppo"}, {1, "pporb"}, {2, "ppos"}};
   for (const Table1Cell& cell : table.cells) {
     methods.emplace(paper_method_rank(cell.key.method), cell.key.method);
   }
@@ -145,8 +146,7 @@ std::string table1_markdown(const Table1& table) {
       }
       const Table1Cell& cell = table.cells[shown->second];
       const std::string text = cell_text(cell, row.alpha_count.at(method) > 1);
-      md << " " << (row.shown.size() > 1 && cell.summary.mean == best ? bold(text) : text)
-         << " |";
+      md << " " << (row.shown.size() > 1 && cell.summary.mean == best ? bold(text) : text) << " |";
     }
     md << "\n";
   }
@@ -168,8 +168,8 @@ std::string alpha_sweep_markdown(const Table1& table) {
         const Table1Cell& cell = table.cells[i];
         if (cell.key.task != row.task || cell.key.method != method) continue;
         const std::string text = cell_text(cell, false);
-        md << "| " << row.task << " | " << row.obs_dim << " | " << display_method(method)
-           << " | " << format_alpha(cell.key.alpha.value_or(0.0)) << " | "
+        md << "| " << row.task << " | " << row.obs_dim << " | " << display_method(method) << " | "
+           << format_alpha(cell.key.alpha.value_or(0.0)) << " | "
            << (row.shown.at(method) == i ? bold(text) : text) << " |\n";
       }
     }
@@ -185,9 +185,9 @@ std::string table1_csv(const Table1& table) {
       const Table1Cell& cell = table.cells[i];
       if (cell.key.task != row.task) continue;
       csv << csv_field(row.task) << "," << csv_field(cell.key.method) << ","
-          << (cell.key.alpha ? format_alpha(*cell.key.alpha) : std::string()) << ","
-          << row.obs_dim << "," << row.act_dim << "," << cell.summary.n << ","
-          << csv_number(cell.summary.mean) << "," << csv_number(cell.summary.std) << ","
+          << (cell.key.alpha ? format_alpha(*cell.key.alpha) : std::string()) << "," << row.obs_dim
+          << "," << row.act_dim << "," << cell.summary.n << "," << csv_number(cell.summary.mean)
+          << "," << csv_number(cell.summary.std) << ","
           << (row.shown.at(cell.key.method) == i ? 1 : 0) << "\n";
     }
   }
@@ -207,8 +207,7 @@ std::string run_scores_csv(const Table1& table) {
           << run.evaluations[score.window.best].epoch << ","
           << csv_number(run.evaluations[score.window.best].mean_return) << ","
           << run.evaluations[score.window.begin].epoch << ","
-          << run.evaluations[score.window.end - 1].epoch << "," << csv_number(score.score)
-          << "\n";
+          << run.evaluations[score.window.end - 1].epoch << "," << csv_number(score.score) << "\n";
     }
   }
   return csv.str();

@@ -2,10 +2,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <numeric>
 #include <stdexcept>
 
+#include <tf2_msgs/TFMessage.h>
+
 #include "ppos/Episode.h"
+#include "ppos/Evaluation.h"
 #include "ppos/Reset.h"
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
@@ -62,6 +66,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   const core::PpoConfig config = load_config(env_);
   checkpoint_path_ = pnh_.param<std::string>(
       "checkpoint", default_checkpoint_path(env_.task, core::to_string(config.method), config.seed));
+  // Create the checkpoint's directory (by default ~/.ros, which may not exist yet).
+  const std::filesystem::path checkpoint_dir = std::filesystem::path(checkpoint_path_).parent_path();
+  if (!checkpoint_dir.empty()) std::filesystem::create_directories(checkpoint_dir);
   checkpoint_every_ = pnh_.param("checkpoint_every", 10);
   shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
   stall_warning_ = pnh_.param("stall_warning", 5.0);
@@ -99,7 +106,30 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   episode_pub_ = pnh_.advertise<Episode>("episodes", 100);
   update_pub_ = pnh_.advertise<UpdateStats>("updates", 100);
   run_info_pub_ = pnh_.advertise<RunInfo>("run_info", 1, /*latch=*/true);
+  evaluation_pub_ = pnh_.advertise<Evaluation>("evaluations", 100);
   publish_run_info();
+
+  epochs_ = std::max(0, pnh_.param("epochs", 100));
+  if (epochs_ > 0) {
+    const int episodes = std::max(1, pnh_.param("test_episodes", 10));
+    evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
+        env_.task, episodes, std::max(1, pnh_.param("test_threads", 2)),
+        trainer_->agent().config().seed + 1000003ULL, pnh_.param<std::string>("model_dir", ""));
+    const long total = trainer_->agent().config().total_steps;
+    last_epoch_ = trainer_->agent().env_steps() * epochs_ / total;
+  }
+  const std::string episode_bag = pnh_.param<std::string>("episode_bag", "");
+  if (!episode_bag.empty() && evaluator_) {
+    record_every_ = std::max(1, pnh_.param("record_every", 10));
+    episode_bag_ = std::make_unique<rosbag::Bag>(episode_bag, rosbag::bagmode::Write);  // throws naming it
+    bag_time_ = ros::Time(1.0);
+    const mjModel* m = evaluator_->pool().task(0).model();
+    for (int b = 0; b < m->nbody; ++b) {
+      const char* name = mj_id2name(m, mjOBJ_BODY, b);
+      eval_frames_.push_back(std::string("eval/") + (name && *name ? name : "body" + std::to_string(b)));
+    }
+    ROS_INFO("ppos_trainer: recording test episodes to %s", episode_bag.c_str());
+  }
 
   trainer_->on_episode([this](const core::EpisodeSummary& e) {
     Episode msg;
@@ -274,6 +304,7 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
     }
     return;
   }
+  maybe_evaluate();
   lock.unlock();
   session_ = msg->session;
   last_step_ = msg->step;
@@ -293,6 +324,91 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
   action_pub_.publish(EnvAction::ConstPtr(out));
 }
 
+void TrainerNode::maybe_evaluate() {
+  if (!evaluator_) return;
+  const core::PpoAgent& agent = trainer_->agent();
+  const long epoch = agent.env_steps() * epochs_ / agent.config().total_steps;
+  if (epoch <= last_epoch_) return;
+  last_epoch_ = epoch;
+  core::DeterministicPolicy policy(agent);  // normaliser statistics frozen as they are now
+  const bool record = episode_bag_ && epoch % record_every_ == 0;
+  const auto start = ros::SteadyTime::now();
+  evaluation::EvaluationResult r;
+  try {
+    r = evaluator_->evaluate(policy, record ? evaluation::StepObserver(
+        [this](int t, const envs::Task& task, const double* obs, const double* action, double reward,
+               bool terminated, bool truncated) {
+          record_step(t, task, obs, action, reward, terminated, truncated);
+        }) : evaluation::StepObserver());
+  } catch (const std::exception& e) {
+    ROS_ERROR("ppos_trainer: evaluation of epoch %ld failed: %s", epoch, e.what());
+    return;
+  }
+  Evaluation msg;
+  msg.header.stamp = ros::Time::now();
+  msg.epoch = static_cast<std::uint32_t>(epoch);
+  msg.env_steps = static_cast<std::uint64_t>(agent.env_steps());
+  msg.episodes = static_cast<std::uint32_t>(r.returns.size());
+  msg.mean_return = r.mean_return;
+  msg.std_return = r.std_return;
+  msg.mean_length = r.mean_length;
+  msg.returns = r.returns;
+  evaluation_pub_.publish(msg);
+  ROS_INFO("ppos_trainer: epoch %ld/%d at %ld steps: test return %.2f +- %.2f over %zu episodes (%.2f s)",
+           epoch, epochs_, agent.env_steps(), r.mean_return, r.std_return, r.returns.size(),
+           (ros::SteadyTime::now() - start).toSec());
+}
+
+void TrainerNode::record_step(int t, const envs::Task& task, const double* obs, const double* action,
+                              double reward, bool terminated, bool truncated) {
+  const bool done = terminated || truncated;
+  const ros::Time stamp = bag_time_ + ros::Duration(t * task.dt());
+  EnvObservation o;
+  o.header.stamp = stamp;
+  o.header.frame_id = "world";
+  o.step = static_cast<std::uint64_t>(t);
+  o.is_reset = t == 0;
+  o.task = task.name();
+  o.num_envs = 1;
+  o.obs_dim = static_cast<std::uint32_t>(task.obs_dim());
+  o.observations.assign(obs, obs + task.obs_dim());
+  o.rewards = {reward};
+  o.terminated = {static_cast<std::uint8_t>(terminated)};
+  o.truncated = {static_cast<std::uint8_t>(truncated)};
+  episode_bag_->write("/ppos_eval/observations", stamp, o);
+  if (action != nullptr) {
+    EnvAction a;
+    a.header.stamp = stamp;
+    a.step = static_cast<std::uint64_t>(t - 1);
+    a.num_envs = 1;
+    a.act_dim = static_cast<std::uint32_t>(task.act_dim());
+    a.actions.assign(action, action + task.act_dim());
+    episode_bag_->write("/ppos_eval/actions", stamp, a);
+  }
+  if (!done) {
+    // Body poses of the state reached (on the last step the pool has reset the env already).
+    tf2_msgs::TFMessage tf;
+    const mjData* d = task.data();
+    for (int b = 1; b < task.model()->nbody; ++b) {
+      geometry_msgs::TransformStamped x;
+      x.header.stamp = stamp;
+      x.header.frame_id = "world";
+      x.child_frame_id = eval_frames_[static_cast<std::size_t>(b)];
+      x.transform.translation.x = d->xpos[3 * b];
+      x.transform.translation.y = d->xpos[3 * b + 1];
+      x.transform.translation.z = d->xpos[3 * b + 2];
+      x.transform.rotation.w = d->xquat[4 * b];
+      x.transform.rotation.x = d->xquat[4 * b + 1];
+      x.transform.rotation.y = d->xquat[4 * b + 2];
+      x.transform.rotation.z = d->xquat[4 * b + 3];
+      tf.transforms.push_back(x);
+    }
+    episode_bag_->write("/tf", stamp, tf);
+  } else {
+    bag_time_ = stamp + ros::Duration(1.0);  // a pause between recorded episodes
+  }
+}
+
 void TrainerNode::finish() {
   const core::PpoAgent& agent = trainer_->agent();
   const double elapsed = (ros::SteadyTime::now() - start_time_).toSec();
@@ -300,6 +416,11 @@ void TrainerNode::finish() {
            agent.updates(), trainer_->episodes(), elapsed);
   std::string message;
   if (save(checkpoint_path_, &message)) ROS_INFO("ppos_trainer: %s", message.c_str());
+  if (episode_bag_) {
+    ROS_INFO("ppos_trainer: test episodes recorded in %s", episode_bag_->getFileName().c_str());
+    episode_bag_->close();  // complete and indexed: rosbag play can read it now
+    episode_bag_.reset();
+  }
   if (shutdown_when_done_) ros::requestShutdown();
 }
 

@@ -5,10 +5,7 @@
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
-#include <ros/master.h>
-#include <ros/network.h>
 #include <signal.h>
-#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -42,22 +39,6 @@ struct Recorder {
     return sum / static_cast<double>(end - begin);
   }
 };
-
-/// The process id of a node, asked through its XML-RPC API (getPid), as rosnode does.
-int node_pid(const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, true)) return -1;
-  std::string host;
-  std::uint32_t port = 0;
-  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return -1;
-  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-  XmlRpc::XmlRpcValue call_args, reply;
-  call_args[0] = ros::this_node::getName();
-  if (!client.execute("getPid", call_args, reply) || reply.getType() != XmlRpc::XmlRpcValue::TypeArray) return -1;
-  return static_cast<int>(reply[2]);
-}
 
 void set_trainer_params(const std::string& ns, const std::string& checkpoint, int total_steps, bool resume) {
   ros::NodeHandle p(ns);
@@ -94,7 +75,7 @@ TEST(ResumeRestart, SurvivesASimulatorKillAndResumesFromTheCheckpoint) {
     set_trainer_params("/trainer_a", checkpoint, 20 * kPerUpdate, false);
     ppos::nodes::TrainerNode trainer(ros::NodeHandle(), ros::NodeHandle("/trainer_a"));
     ASSERT_TRUE(spin_until([&] { return a.steps() >= 4 * kPerUpdate; }, 120.0));
-    const int pid = node_pid("/ppos_sim");
+    const int pid = ppos::test::node_pid("/ppos_sim");
     ASSERT_GT(pid, 0) << "no pid for /ppos_sim";
     ASSERT_EQ(::kill(pid, SIGKILL), 0) << "could not kill the simulator (pid " << pid << ")";
     ASSERT_TRUE(spin_until([&] { return trainer.finished(); }, 200.0)) << "stopped at " << a.steps();

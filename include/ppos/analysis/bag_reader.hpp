@@ -25,7 +25,8 @@ class BagReadError : public std::runtime_error {
 /// An intact bag is read with rosbag::Bag and rosbag::View. When rosbag cannot open or read it
 /// (unindexed `.bag.active` left by a killed recorder, file cut short), the bag is recovered
 /// with recover_bag_messages() up to its last whole message, and a warning in
-/// RunRecord::warnings says so and how much was lost.
+/// RunRecord::warnings says so and how much was lost. When `path` does not exist but
+/// `path.active` does (what `rosbag record -O path` leaves when killed), that file is read.
 ///
 /// Throws BagReadError when the file cannot be read or is not a bag, when a topic holds a
 /// message type other than the ppos one (or a ppos type of another definition), or when the

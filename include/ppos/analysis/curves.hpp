@@ -93,8 +93,7 @@ std::string aggregate_csv(const std::vector<AggregatePoint>& points);
 
 /// Where the aggregated curve of `metric` for `key` is written, below the output directory:
 /// `aggregate/<group stem>_<metric>.csv`.
-std::string aggregate_csv_path(const std::string& out_dir, const GroupKey& key,
-                               CurveMetric metric);
+std::string aggregate_csv_path(const std::string& out_dir, const GroupKey& key, CurveMetric metric);
 
 /// The raw series of one run as three CSV texts.
 struct RunCsv {

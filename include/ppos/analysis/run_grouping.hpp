@@ -44,8 +44,8 @@ struct RunGroup {
 std::vector<RunGroup> group_runs(const std::vector<RunRecord>& runs);
 
 /// Warnings about a grouping that would make a mean over seeds misleading: runs of one group
-/// that differ in eps, environment-step budget or dimensions, and two bags with the same
-/// identity (the same seed counted twice). Each names the bags concerned.
+/// that differ in eps or environment-step budget, runs of one task with other dimensions, and
+/// two bags with the same identity (the same seed counted twice). Each names the bags.
 std::vector<std::string> grouping_warnings(const std::vector<RunGroup>& groups);
 
 /// "HalfCheetah PPOS" or, when alpha matters, "HalfCheetah PPOS alpha=0.3".

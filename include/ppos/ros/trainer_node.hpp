@@ -5,6 +5,7 @@
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
 
 #include <deque>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "ppos/GetAction.h"
 #include "ppos/SaveCheckpoint.h"
 #include "ppos/core/online_trainer.hpp"
+#include "ppos/evaluation/policy_evaluator.hpp"
 
 namespace ppos::nodes {
 
@@ -33,9 +35,18 @@ namespace ppos::nodes {
 /// | resume           | false                       | continue from `checkpoint`, steps and all    |
 /// | shutdown_when_done | true                      | stop the node after total_steps              |
 /// | stall_warning    | 5.0                         | seconds without observations before a warning |
+/// | epochs           | 100                         | evaluations over the budget (0: none)        |
+/// | test_episodes    | 10                          | deterministic test episodes per evaluation   |
+/// | episode_bag      | (empty)                     | bag receiving test episode 0 of every        |
+/// |                  |                             | `record_every`-th evaluation, step by step, |
+/// |                  |                             | on the simulated timeline (for rosbag play) |
+/// | record_every     | 10                          | evaluations between recorded episodes        |
 ///
-/// Topics: subscribes `observations`, publishes `actions`, `~episodes` (ppos/Episode),
-/// `~updates` (ppos/UpdateStats), `~run_info` (ppos/RunInfo, latched).
+/// Evaluations run on test environments of the trainer's own (seeded apart from the
+/// simulator's), with the training normaliser statistics frozen, after every
+/// total_steps / epochs steps. Topics: subscribes `observations`, publishes `actions`,
+/// `~episodes` (ppos/Episode), `~updates` (ppos/UpdateStats), `~evaluations`
+/// (ppos/Evaluation), `~run_info` (ppos/RunInfo, latched).
 /// Services: `~get_action` (ppos/GetAction), `~save_checkpoint`, `~env_info`.
 class TrainerNode {
  public:
@@ -57,6 +68,10 @@ class TrainerNode {
   /// Writes the checkpoint; returns false (and logs) on failure.
   bool save(const std::string& path, std::string* message);
   void publish_run_info();
+  /// Evaluates when the step count has passed the end of an epoch.
+  void maybe_evaluate();
+  void record_step(int t, const envs::Task& task, const double* obs, const double* action,
+                   double reward, bool terminated, bool truncated);
   void finish();
 
   ros::NodeHandle nh_, pnh_;
@@ -73,7 +88,16 @@ class TrainerNode {
   std::string alpha_setting_;
 
   ros::Subscriber obs_sub_;
-  ros::Publisher action_pub_, episode_pub_, update_pub_, run_info_pub_;
+  ros::Publisher action_pub_, episode_pub_, update_pub_, run_info_pub_, evaluation_pub_;
+
+  // Evaluation.
+  std::unique_ptr<evaluation::PolicyEvaluator> evaluator_;
+  int epochs_ = 100;
+  long last_epoch_ = 0;
+  std::unique_ptr<rosbag::Bag> episode_bag_;
+  int record_every_ = 10;
+  ros::Time bag_time_;                     ///< simulated timeline of the episode bag
+  std::vector<std::string> eval_frames_;   ///< tf frame per body of the test environment
   ros::ServiceServer get_action_srv_, save_srv_, info_srv_;
   ros::SteadyTimer watchdog_;
 

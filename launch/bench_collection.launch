@@ -1,0 +1,22 @@
+<!-- Benchmark of collection through the nodes against one process, and of get_action:
+       roslaunch ppos bench_collection.launch nodelet:=false   (TCPROS)
+       roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager) -->
+<launch>
+  <arg name="nodelet" default="false"/>
+  <arg name="rollout_steps" default="4000" doc="32,000 env steps per rollout: no update during a measurement"/>
+  <include file="$(find ppos)/launch/train.launch">
+    <arg name="task" value="HalfCheetah"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="total_steps" value="1000000"/>
+    <arg name="epochs" value="0"/>
+    <arg name="tf_rate" value="0"/>
+    <arg name="checkpoint" value="/tmp/$(anon ppos_bench).ckpt"/>
+    <arg name="checkpoint_every" value="0"/>
+    <arg name="output" value="log"/>
+  </include>
+  <param name="ppos_trainer/rollout_steps" value="$(arg rollout_steps)"/>
+  <node pkg="ppos" type="ppos_bench_nodes" name="ppos_bench_nodes" output="screen" required="true">
+    <param name="transport" value="$(eval 'nodelet' if nodelet else 'tcpros')"/>
+    <param name="rollout_steps" value="$(arg rollout_steps)"/>
+  </node>
+</launch>

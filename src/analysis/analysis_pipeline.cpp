@@ -1,0 +1,82 @@
+#include "ppos/analysis/analysis_pipeline.hpp"
+
+#include <filesystem>
+#include <ostream>
+
+#include "ppos/analysis/bag_reader.hpp"
+#include "ppos/analysis/curves.hpp"
+#include "ppos/analysis/gnuplot_figures.hpp"
+#include "ppos/analysis/output_files.hpp"
+#include "ppos/analysis/run_grouping.hpp"
+#include "ppos/analysis/table1.hpp"
+
+namespace ppos::analysis {
+
+namespace {
+constexpr const char* kTool = "ppos_analyze";
+}  // namespace
+
+int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream& err) {
+  bool failed = false;
+  std::vector<RunRecord> runs;
+  for (const std::string& bag : options.bags) {
+    try {
+      runs.push_back(read_run_record(bag));
+      for (const std::string& warning : runs.back().warnings) {
+        err << kTool << ": warning: " << bag << ": " << warning << "\n";
+      }
+    } catch (const std::exception& e) {
+      // BagReadError names the bag already; anything else (bad_alloc, ...) gets it added.
+      const std::string what = e.what();
+      err << kTool << ": error: " << (what.rfind(bag, 0) == 0 ? what : bag + ": " + what) << "\n";
+      failed = true;
+    }
+  }
+  if (runs.empty()) {
+    err << kTool << ": error: no bag could be analysed\n";
+    return 1;
+  }
+
+  try {
+    const std::vector<RunGroup> groups = group_runs(runs);
+    for (const std::string& warning : grouping_warnings(groups)) {
+      err << kTool << ": warning: " << warning << "\n";
+    }
+    const Table1 table = compute_table1(groups, options.window);
+    const std::string sweep = alpha_sweep_markdown(table);
+    const std::string markdown = table1_markdown(table) + (sweep.empty() ? "" : "\n" + sweep);
+    out << markdown;
+
+    const std::filesystem::path root(options.out_dir);
+    write_text_file((root / "table1.md").string(), markdown);
+    write_text_file((root / "table1.csv").string(), table1_csv(table));
+    write_text_file((root / "run_scores.csv").string(), run_scores_csv(table));
+    const CurveFiles curves = write_curves(groups, options.out_dir, options.bins);
+    out << "\nWrote " << options.out_dir << "/: table1.md, table1.csv, run_scores.csv, "
+        << curves.run_files.size() << " per-run CSV files (runs/), "
+        << curves.aggregate_files.size() << " aggregated curves (aggregate/)";
+
+    if (options.figures) {
+      const std::optional<std::string> terminal = detect_png_terminal(options.gnuplot);
+      if (!terminal) {
+        out << "\n";
+        err << kTool << ": warning: " << options.gnuplot
+            << " cannot be run or has no png terminal: no figures drawn\n";
+        return failed ? 1 : 0;
+      }
+      GnuplotOptions gnuplot;
+      gnuplot.executable = options.gnuplot;
+      const std::vector<std::string> pngs =
+          draw_figures(groups, table, options.out_dir, *terminal, gnuplot);
+      out << ", " << pngs.size() << " figures (figures/, gnuplot " << *terminal << ")";
+    }
+    out << "\n";
+  } catch (const std::exception& e) {
+    out << "\n";
+    err << kTool << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace ppos::analysis

@@ -1,0 +1,74 @@
+#include "ppos/evaluation/policy_evaluator.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace ppos::evaluation {
+
+PolicyEvaluator::PolicyEvaluator(const std::string& task, int episodes, int num_threads,
+                                 std::uint64_t seed, const std::string& model_dir,
+                                 const envs::TaskOptions& options)
+    : pool_(std::make_unique<envs::EnvPool>(task, episodes, num_threads, seed, model_dir, options)) {}
+
+EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
+                                           const StepObserver& observer) {
+  const int n = pool_->num_envs();
+  const int d = pool_->obs_dim();
+  const int a = pool_->act_dim();
+  if (policy.obs_dim() != d || policy.act_dim() != a) {
+    throw std::invalid_argument("PolicyEvaluator: policy has obs " + std::to_string(policy.obs_dim()) +
+                                " / act " + std::to_string(policy.act_dim()) + ", task " +
+                                pool_->task(0).name() + " has " + std::to_string(d) + " / " +
+                                std::to_string(a));
+  }
+  obs_.resize(static_cast<std::size_t>(n * d));
+  actions_.assign(static_cast<std::size_t>(n * a), 0.0);
+  pool_->reset(obs_.data());
+  if (observer) observer(0, pool_->task(0), obs_.data(), nullptr, 0.0, false, false);
+
+  EvaluationResult result;
+  result.returns.assign(static_cast<std::size_t>(n), 0.0);
+  result.lengths.assign(static_cast<std::size_t>(n), 0);
+  std::vector<bool> finished(static_cast<std::size_t>(n), false);
+  int remaining = n;
+  while (remaining > 0) {
+    for (int i = 0; i < n; ++i) {
+      // Finished environments idle on zero actions; their new episodes are not counted.
+      if (!finished[static_cast<std::size_t>(i)]) {
+        policy.act(obs_.data() + static_cast<std::ptrdiff_t>(i) * d, d,
+                   actions_.data() + static_cast<std::ptrdiff_t>(i) * a);
+      }
+    }
+    pool_->step(actions_.data(), batch_);
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      if (finished[k]) continue;
+      result.returns[k] += batch_.reward[k];
+      ++result.lengths[k];
+      if (i == 0 && observer) {
+        // The state just reached: the final observation if the episode ended.
+        const bool done = batch_.terminated[k] || batch_.truncated[k];
+        observer(result.lengths[k], pool_->task(0),
+                 (done ? batch_.final_obs : batch_.obs).data(), actions_.data(), batch_.reward[k],
+                 batch_.terminated[k] != 0, batch_.truncated[k] != 0);
+      }
+      if (batch_.terminated[k] || batch_.truncated[k]) {
+        finished[k] = true;
+        --remaining;
+        std::fill(actions_.begin() + static_cast<std::ptrdiff_t>(i) * a,
+                  actions_.begin() + static_cast<std::ptrdiff_t>(i + 1) * a, 0.0);
+      }
+    }
+    obs_ = batch_.obs;
+  }
+  const double count = static_cast<double>(n);
+  result.mean_return = std::accumulate(result.returns.begin(), result.returns.end(), 0.0) / count;
+  double var = 0.0;
+  for (double r : result.returns) var += (r - result.mean_return) * (r - result.mean_return);
+  result.std_return = std::sqrt(var / count);
+  result.mean_length = std::accumulate(result.lengths.begin(), result.lengths.end(), 0.0) / count;
+  return result;
+}
+
+}  // namespace ppos::evaluation
