@@ -140,9 +140,9 @@ target_link_libraries(ppos_nodelets ppos_nodes)
 ppos_strict_warnings(ppos_nodelets)
 
 # ---------------------------------------------------------------------------------------------------
-# ppos_analysis and ppos_analyze: Table 1, curves and figures from training bags
-# ppos_analysis: Table 1, curves and figures from training bags. Only bag_reader knows rosbag;
-# the statistics and aggregation are plain C++ (unit-tested on plain data).
+# ppos_analysis and ppos_analyze: Table 1, curves and figures from training bags. Only
+# bag_reader knows rosbag; the statistics and aggregation are plain C++ (tested on plain data).
+# ---------------------------------------------------------------------------------------------------
 find_package(BZip2 REQUIRED)  # whole bz2 chunks when recovering a truncated bag
 add_library(ppos_analysis
   src/analysis/run_record.cpp

@@ -101,8 +101,9 @@ int main(int argc, char** argv) {
   const std::vector<double> fresh = time_calls(false, 500);
   const std::vector<double> persistent = time_calls(true, 5000);
 
-  // 3. The same collection in one process.
-  const double local_rate = in_process_rate(rollout_steps, 4000);
+  // 3. The same collection in one process; best of three, since the machine is shared.
+  double local_rate = 0.0;
+  for (int k = 0; k < 3; ++k) local_rate = std::max(local_rate, in_process_rate(rollout_steps, 4000));
 
   std::printf("\nppos_bench_nodes (%s): HalfCheetah, 8 envs, lockstep, sampling included\n", transport.c_str());
   std::printf("  through the nodes   %10.0f env steps/s\n", ros_rate);

@@ -1,13 +1,18 @@
-<!-- Benchmark of collection through the nodes against one process, and of get_action:
+<!-- Benchmark of collection through the nodes against one process, and of get_action. The
+     trainer collects two rollouts and then idles, so that the in-process measurement that
+     follows has the machine to itself:
        roslaunch ppos bench_collection.launch nodelet:=false   (TCPROS)
        roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager) -->
 <launch>
   <arg name="nodelet" default="false"/>
+  <arg name="num_threads" default="2" doc="simulator threads"/>
   <arg name="rollout_steps" default="4000" doc="32,000 env steps per rollout: no update during a measurement"/>
   <include file="$(find ppos)/launch/train.launch">
     <arg name="task" value="HalfCheetah"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
-    <arg name="total_steps" value="1000000"/>
+    <arg name="num_threads" value="$(arg num_threads)"/>
+    <arg name="total_steps" value="$(eval 2 * 8 * rollout_steps)"/>
+    <arg name="shutdown_when_done" value="false"/>
     <arg name="epochs" value="0"/>
     <arg name="tf_rate" value="0"/>
     <arg name="checkpoint" value="/tmp/$(anon ppos_bench).ckpt"/>
