@@ -117,6 +117,7 @@ ppos_strict_warnings(ppos_evaluation)
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_nodes
   src/ros/parameters.cpp
+  src/ros/body_transforms.cpp
   src/ros/sim_node.cpp
   src/ros/trainer_node.cpp
   src/ros/policy_node.cpp

@@ -89,8 +89,8 @@ void BM_W_act_DeterministicAction(benchmark::State& state) {
     benchmark::DoNotOptimize(action.data());
     benchmark::ClobberMemory();
   }
-  state.counters["actions_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["actions_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["vs_pytorch_95k"] = benchmark::Counter(
       static_cast<double>(state.iterations()) / 95000.0, benchmark::Counter::kIsRate);
 }

@@ -31,9 +31,10 @@ double in_process_rate(int rollout_steps, int batches) {
   config.total_steps = 100000000;
   const auto& t = pool.task(0);
   ppos::core::OnlineTrainer trainer(
-      ppos::core::PpoAgent(config, pool.obs_dim(), pool.act_dim(),
-                           Eigen::Map<const ppos::core::Vector>(t.action_low().data(), pool.act_dim()),
-                           Eigen::Map<const ppos::core::Vector>(t.action_high().data(), pool.act_dim())),
+      ppos::core::PpoAgent(
+          config, pool.obs_dim(), pool.act_dim(),
+          Eigen::Map<const ppos::core::Vector>(t.action_low().data(), pool.act_dim()),
+          Eigen::Map<const ppos::core::Vector>(t.action_high().data(), pool.act_dim())),
       pool.num_reward_terms());
   std::vector<double> obs(static_cast<std::size_t>(8 * pool.obs_dim()));
   ppos::envs::StepBatch batch;
@@ -54,7 +55,8 @@ double in_process_rate(int rollout_steps, int batches) {
     view.reward_terms = batch.reward_terms.data();
     actions = trainer.step(view);
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return 8.0 * batches / seconds;
 }
 
@@ -91,8 +93,11 @@ int main(int argc, char** argv) {
       obs[0] = 0.001 * k;
       srv.request.observation = obs;
       const auto start = std::chrono::steady_clock::now();
-      const bool ok = persistent ? client.call(srv) : ros::service::call("/ppos_trainer/get_action", srv);
-      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+      const bool ok =
+          persistent ? client.call(srv) : ros::service::call("/ppos_trainer/get_action", srv);
+      const double us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+              .count();
       if (ok && srv.response.success) micros.push_back(us);
     }
     return micros;
@@ -103,18 +108,24 @@ int main(int argc, char** argv) {
 
   // 3. The same collection in one process; best of three, since the machine is shared.
   double local_rate = 0.0;
-  for (int k = 0; k < 3; ++k) local_rate = std::max(local_rate, in_process_rate(rollout_steps, 4000));
+  for (int k = 0; k < 3; ++k)
+    local_rate = std::max(local_rate, in_process_rate(rollout_steps, 4000));
 
-  std::printf("\nppos_bench_nodes (%s): HalfCheetah, 8 envs, lockstep, sampling included\n", transport.c_str());
+  std::printf("\nppos_bench_nodes (%s): HalfCheetah, 8 envs, lockstep, sampling included\n",
+              transport.c_str());
   std::printf("  through the nodes   %10.0f env steps/s\n", ros_rate);
   std::printf("  in one process      %10.0f env steps/s\n", local_rate);
   std::printf("  ratio               %10.1f %%  (targets: 70%% over TCPROS, 90%% with nodelets)\n",
               100.0 * ros_rate / local_rate);
   if (!fresh.empty() && !persistent.empty()) {
-    std::printf("  get_action, new connection per call (rosservice-style): median %.0f us, p99 %.0f us (%zu calls)\n",
-                percentile(fresh, 0.5), percentile(fresh, 0.99), fresh.size());
-    std::printf("  get_action, persistent client:                         median %.0f us, p99 %.0f us (%zu calls)\n",
-                percentile(persistent, 0.5), percentile(persistent, 0.99), persistent.size());
+    std::printf(
+        "  get_action, new connection per call (rosservice-style): median %.0f us, p99 %.0f us "
+        "(%zu calls)\n",
+        percentile(fresh, 0.5), percentile(fresh, 0.99), fresh.size());
+    std::printf(
+        "  get_action, persistent client:                         median %.0f us, p99 %.0f us (%zu "
+        "calls)\n",
+        percentile(persistent, 0.5), percentile(persistent, 0.99), persistent.size());
   }
   std::fflush(stdout);
   return 0;

@@ -1,8 +1,9 @@
 <!--
   Ant: quadruped with a spherical torso on a free joint and four 2-hinge legs
   (nq 15, nv 14, nu 8).
-  Reproduces the Gym v2/v3 task "Ant" (ant.xml) as described in the project's spec
-  (shared/spec/tasks.md, section 2); written from that spec's facts.
+  Reproduces the Gym v2/v3 task "Ant" (ant.xml),
+  written from the facts of gym 0.26.2's MJCF and task code (compiled with MuJoCo 2.2.2), not
+  copied.
   Notable quirks:
     * qpos0 has every hinge at 0, which lies OUTSIDE the ankle ranges (|ankle| must be
       30..70 deg), so joint-limit constraints are active from the first step.

@@ -1,7 +1,8 @@
 <!--
   HalfCheetah: planar 2-D cheetah (torso + two 3-link legs), 9 DoF, 6 motors.
-  Reproduces the Gym v2/v3 task "HalfCheetah" (half_cheetah.xml) as described in the
-  project's spec (shared/spec/tasks.md, section 1); written from that spec's facts.
+  Reproduces the Gym v2/v3 task "HalfCheetah" (half_cheetah.xml),
+  written from the facts of gym 0.26.2's MJCF and task code (compiled with MuJoCo 2.2.2), not
+  copied.
   Notable quirks:
     * No integrator is set, so MuJoCo's default Euler integrator is used (the only task
       here that is not RK4); timestep 0.01, frame_skip 5 in the task code.

@@ -1,7 +1,8 @@
 <!--
   Humanoid: 3-D bipedal humanoid, torso on a free joint, 17 hinges (nq 24, nv 23, nu 17).
-  Reproduces the Gym v2/v3 task "Humanoid" (humanoid.xml) as described in the project's
-  spec (shared/spec/tasks.md, section 3); written from that spec's facts.
+  Reproduces the Gym v2/v3 task "Humanoid" (humanoid.xml),
+  written from the facts of gym 0.26.2's MJCF and task code (compiled with MuJoCo 2.2.2), not
+  copied.
   Notable quirks:
     * The only model here using the PGS solver (50 iterations); RK4, timestep 0.003.
     * Geoms collide with each other (non-adjacent bodies) as well as with the floor:

@@ -1,7 +1,8 @@
 <!--
   InvertedPendulum: a cart on a rail (slider) carrying a hinged pole that must be kept upright.
-  Reproduces the Gym InvertedPendulum-v2 task (there is no v3; v4 uses the same model) as described in
-  the project's spec (/work/shared/spec/tasks.md, section 8), written from the spec's facts.
+  Reproduces the Gym InvertedPendulum-v2 task (there is no v3; v4 uses the same model),
+  written from the facts of gym 0.26.2's MJCF and task code (compiled with MuJoCo 2.2.2), not
+  copied.
   Quirks:
   * No compiler angle attribute, so angles are in degrees (hinge range [-90, 90] deg).
   * Every geom has contype 0, so there are no contacts.

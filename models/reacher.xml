@@ -1,7 +1,8 @@
 <!--
   Reacher: 2-link planar arm whose fingertip must reach a randomly placed target.
-  Reproduces the Gym Reacher-v2 task (there is no v3; v4 uses the same model) as described in the
-  project's spec (/work/shared/spec/tasks.md, section 5), written from the spec's facts.
+  Reproduces the Gym Reacher-v2 task (there is no v3; v4 uses the same model),
+  written from the facts of gym 0.26.2's MJCF and task code (compiled with MuJoCo 2.2.2), not
+  copied.
   Quirks:
   * Every geom has contype 0, so there are no contacts at all (the arena border is visual only).
   * The target is a body with two slide joints (target_x, target_y) whose ref values equal the body

@@ -1,7 +1,8 @@
 <!--
   Swimmer: planar 3-segment swimmer in a viscous medium (nq 5, nv 5, nu 2).
-  Reproduces the Gym v2/v3 task "Swimmer" (swimmer.xml) as described in the project's
-  spec (shared/spec/tasks.md, section 4); written from that spec's facts.
+  Reproduces the Gym v2/v3 task "Swimmer" (swimmer.xml),
+  written from the facts of gym 0.26.2's MJCF and task code (compiled with MuJoCo 2.2.2), not
+  copied.
   Notable quirks:
     * Propulsion comes from MuJoCo's built-in inertia-box fluid model, enabled by the
       medium option density=4000, viscosity=0.1 (the only model here with a fluid).

@@ -1,7 +1,8 @@
 <!--
   Walker2d: planar biped (torso plus right and left thigh/leg/foot) that must walk forward along +x.
-  Reproduces the Gym Walker2d-v2/v3 task (v4 uses the same model) as described in the project's spec
-  (/work/shared/spec/tasks.md, section 7), written from the spec's facts.
+  Reproduces the Gym Walker2d-v2/v3 task (v4 uses the same model),
+  written from the facts of gym 0.26.2's MJCF and task code (compiled with MuJoCo 2.2.2), not
+  copied.
   Quirks:
   * The gym file used coordinate="global"; this file is the equivalent local-coordinate form,
     which compiles to the same model.

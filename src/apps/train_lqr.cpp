@@ -38,12 +38,18 @@ int main(int argc, char** argv) {
       const std::string arg = argv[i];
       if (i + 1 >= argc) return usage();
       const std::string value = argv[++i];
-      if (arg == "--method") config.set("method", value);
-      else if (arg == "--steps") config.set("total_steps", value);
-      else if (arg == "--seed") config.set("seed", value);
-      else if (arg == "--alpha") config.set("alpha", value);
-      else if (arg == "--checkpoint") checkpoint = value;
-      else return usage();
+      if (arg == "--method")
+        config.set("method", value);
+      else if (arg == "--steps")
+        config.set("total_steps", value);
+      else if (arg == "--seed")
+        config.set("seed", value);
+      else if (arg == "--alpha")
+        config.set("alpha", value);
+      else if (arg == "--checkpoint")
+        checkpoint = value;
+      else
+        return usage();
     }
     PpoAgent agent(config, LinearQuadraticRegulator::kObsDim, LinearQuadraticRegulator::kActDim,
                    Vector::Constant(1, -5.0), Vector::Constant(1, 5.0));
@@ -65,8 +71,10 @@ int main(int argc, char** argv) {
       }
     });
     const double learned = evaluate_on_lqr(agent, 200, 12345);
-    std::printf("deterministic policy: mean return %.3f over 200 episodes (optimum %.3f, %.1f%% of the optimal cost)\n",
-                learned, optimum, 100.0 * learned / optimum);
+    std::printf(
+        "deterministic policy: mean return %.3f over 200 episodes (optimum %.3f, %.1f%% of the "
+        "optimal cost)\n",
+        learned, optimum, 100.0 * learned / optimum);
     if (!checkpoint.empty()) {
       save_checkpoint(checkpoint, agent, {{"task", "LinearQuadraticRegulator"}});
       std::printf("checkpoint written to %s\n", checkpoint.c_str());

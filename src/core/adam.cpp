@@ -40,8 +40,8 @@ void Adam::step(const std::vector<Vector*>& params, const std::vector<const Vect
     m_[k] = b1 * m_[k] + (1.0 - b1) * g;
     v_[k] = b2 * v_[k] + (1.0 - b2) * g.cwiseProduct(g);
     // Same arithmetic as PyTorch: denom = sqrt(v) / sqrt(1 - b2^t) + eps.
-    p.array() -= step_size * m_[k].array() /
-                 (v_[k].array().sqrt() / sqrt_correction2 + options_.epsilon);
+    p.array() -=
+        step_size * m_[k].array() / (v_[k].array().sqrt() / sqrt_correction2 + options_.epsilon);
   }
 }
 
@@ -81,7 +81,8 @@ double clip_grad_norm(const std::vector<Vector*>& grads, double max_norm) {
 
 double linear_decay(double initial, long done_updates, long total_updates) {
   if (total_updates <= 0) return initial;
-  const double fraction = 1.0 - static_cast<double>(done_updates) / static_cast<double>(total_updates);
+  const double fraction =
+      1.0 - static_cast<double>(done_updates) / static_cast<double>(total_updates);
   return initial * std::max(0.0, fraction);
 }
 

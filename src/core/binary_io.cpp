@@ -13,15 +13,26 @@ void put(std::string& out, T x) {
   // Little-endian, byte by byte, whatever the host order.
   std::uint64_t bits = 0;
   std::memcpy(&bits, &x, sizeof(T));
-  for (std::size_t i = 0; i < sizeof(T); ++i) out.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    out.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
 }
 }  // namespace
 
-void BinaryWriter::u8(std::uint8_t x) { put(bytes_, x); }
-void BinaryWriter::u32(std::uint32_t x) { put(bytes_, x); }
-void BinaryWriter::u64(std::uint64_t x) { put(bytes_, x); }
-void BinaryWriter::i64(std::int64_t x) { put(bytes_, x); }
-void BinaryWriter::f64(double x) { put(bytes_, x); }
+void BinaryWriter::u8(std::uint8_t x) {
+  put(bytes_, x);
+}
+void BinaryWriter::u32(std::uint32_t x) {
+  put(bytes_, x);
+}
+void BinaryWriter::u64(std::uint64_t x) {
+  put(bytes_, x);
+}
+void BinaryWriter::i64(std::int64_t x) {
+  put(bytes_, x);
+}
+void BinaryWriter::f64(double x) {
+  put(bytes_, x);
+}
 void BinaryWriter::str(const std::string& s) {
   u64(s.size());
   bytes_ += s;
@@ -37,8 +48,8 @@ BinaryReader::BinaryReader(const std::string& bytes, std::string source)
 void BinaryReader::need(std::size_t n, const char* what) {
   if (n > bytes_.size() - offset_) {
     throw std::runtime_error(source_ + ": truncated: " + what + " at byte " +
-                             std::to_string(offset_) + " needs " + std::to_string(n) +
-                             " bytes, " + std::to_string(bytes_.size() - offset_) + " left");
+                             std::to_string(offset_) + " needs " + std::to_string(n) + " bytes, " +
+                             std::to_string(bytes_.size() - offset_) + " left");
   }
 }
 
@@ -94,7 +105,8 @@ Vector BinaryReader::vec() {
   // Compare counts, not byte sizes, so that a corrupt length cannot overflow n * 8.
   if (n > (bytes_.size() - offset_) / 8) {
     throw std::runtime_error(source_ + ": truncated: vector of " + std::to_string(n) +
-                             " values at byte " + std::to_string(offset_ - 8) + " runs past the end");
+                             " values at byte " + std::to_string(offset_ - 8) +
+                             " runs past the end");
   }
   Vector v(static_cast<Eigen::Index>(n));
   for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = f64();

@@ -33,7 +33,8 @@ void save_checkpoint(const std::string& path, const PpoAgent& agent,
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("checkpoint '" + path + "': cannot open '" + tmp + "' for writing");
+    if (!out)
+      throw std::runtime_error("checkpoint '" + path + "': cannot open '" + tmp + "' for writing");
     out.write(kMagic, sizeof(kMagic));
     out.write(header.bytes().data(), static_cast<std::streamsize>(header.bytes().size()));
     out.write(payload.bytes().data(), static_cast<std::streamsize>(payload.bytes().size()));
@@ -93,7 +94,8 @@ LoadedCheckpoint load_checkpoint(const std::string& path) {
   }
   PpoAgent agent = PpoAgent::deserialize(payload);
   if (!payload.at_end()) {
-    throw std::runtime_error(source + ": " + std::to_string(payload_bytes.size() - payload.offset()) +
+    throw std::runtime_error(source + ": " +
+                             std::to_string(payload_bytes.size() - payload.offset()) +
                              " unexpected bytes after the learner state");
   }
   return LoadedCheckpoint{std::move(agent), std::move(metadata), std::move(ppos_version)};
@@ -102,12 +104,11 @@ LoadedCheckpoint load_checkpoint(const std::string& path) {
 CheckpointMetadata restore_checkpoint(const std::string& path, PpoAgent& agent) {
   LoadedCheckpoint loaded = load_checkpoint(path);
   if (loaded.agent.obs_dim() != agent.obs_dim() || loaded.agent.act_dim() != agent.act_dim()) {
-    throw std::runtime_error("checkpoint '" + path + "': dimensions obs " +
-                             std::to_string(loaded.agent.obs_dim()) + " / act " +
-                             std::to_string(loaded.agent.act_dim()) +
-                             " do not match the running learner's obs " +
-                             std::to_string(agent.obs_dim()) + " / act " +
-                             std::to_string(agent.act_dim()));
+    throw std::runtime_error(
+        "checkpoint '" + path + "': dimensions obs " + std::to_string(loaded.agent.obs_dim()) +
+        " / act " + std::to_string(loaded.agent.act_dim()) +
+        " do not match the running learner's obs " + std::to_string(agent.obs_dim()) + " / act " +
+        std::to_string(agent.act_dim()));
   }
   agent = std::move(loaded.agent);
   return std::move(loaded.metadata);

@@ -29,7 +29,9 @@ std::string to_string(ClipMethod method) {
   return "unknown";
 }
 
-double clip_ppo(double r, double eps) { return std::clamp(r, 1.0 - eps, 1.0 + eps); }
+double clip_ppo(double r, double eps) {
+  return std::clamp(r, 1.0 - eps, 1.0 + eps);
+}
 
 double clip_pporb(double r, double eps, double alpha) {
   if (r <= 1.0 - eps) return -alpha * r + (1.0 + alpha) * (1.0 - eps);
@@ -81,7 +83,9 @@ double surrogate_slope(const ClipParams& p, double r, double advantage) {
   return clip_ratio_slope(p, r) * advantage;
 }
 
-double alpha_auto(int obs_dim) { return 0.3333 * std::exp(-0.0048 * static_cast<double>(obs_dim)); }
+double alpha_auto(int obs_dim) {
+  return 0.3333 * std::exp(-0.0048 * static_cast<double>(obs_dim));
+}
 
 double parse_alpha(const std::string& text, int obs_dim) {
   if (text == "auto") return alpha_auto(obs_dim);

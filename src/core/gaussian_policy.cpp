@@ -11,11 +11,10 @@ constexpr double kLogTwoPi = 1.8378770664093454835606594728112;
 
 void check_shapes(const char* where, const Matrix& mean, const Matrix& actions, int act_dim) {
   if (mean.rows() != act_dim || actions.rows() != act_dim || mean.cols() != actions.cols()) {
-    throw std::invalid_argument(std::string("GaussianPolicy::") + where + ": mean is " +
-                                std::to_string(mean.rows()) + "x" + std::to_string(mean.cols()) +
-                                ", actions " + std::to_string(actions.rows()) + "x" +
-                                std::to_string(actions.cols()) + ", act_dim " +
-                                std::to_string(act_dim));
+    throw std::invalid_argument(
+        std::string("GaussianPolicy::") + where + ": mean is " + std::to_string(mean.rows()) + "x" +
+        std::to_string(mean.cols()) + ", actions " + std::to_string(actions.rows()) + "x" +
+        std::to_string(actions.cols()) + ", act_dim " + std::to_string(act_dim));
   }
 }
 }  // namespace

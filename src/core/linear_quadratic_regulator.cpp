@@ -51,7 +51,8 @@ void LinearQuadraticRegulator::reset(double* obs) {
 LinearQuadraticRegulator::Step LinearQuadraticRegulator::step(const double* action, double* obs) {
   const double u = std::clamp(action[0], -options_.action_limit, options_.action_limit);
   Step out;
-  out.reward = -(options_.q_pos * x_(0) * x_(0) + options_.q_vel * x_(1) * x_(1) + options_.r * u * u);
+  out.reward =
+      -(options_.q_pos * x_(0) * x_(0) + options_.q_vel * x_(1) * x_(1) + options_.r * u * u);
   x_(0) += options_.dt * x_(1);
   x_(1) += options_.dt * u;
   ++t_;
@@ -76,7 +77,8 @@ void train_on_lqr(PpoAgent& agent, long env_steps, const LqrProgress& progress,
                   LinearQuadraticRegulator::Options options) {
   const int n = agent.num_envs();
   std::vector<LinearQuadraticRegulator> envs;
-  for (int i = 0; i < n; ++i) envs.emplace_back(splitmix64(agent.config().seed * 1000003ULL + i), options);
+  for (int i = 0; i < n; ++i)
+    envs.emplace_back(splitmix64(agent.config().seed * 1000003ULL + i), options);
   Matrix obs(2, n), next_obs(2, n), final_obs(2, n);
   for (int i = 0; i < n; ++i) envs[i].reset(obs.col(i).data());
   agent.reset(obs);
@@ -102,8 +104,8 @@ void train_on_lqr(PpoAgent& agent, long env_steps, const LqrProgress& progress,
     if (agent.ready_to_update()) {
       const UpdateStats stats = agent.update();
       if (progress) {
-        progress(stats, finished > 0 ? finished_sum / finished
-                                     : std::numeric_limits<double>::quiet_NaN());
+        progress(stats,
+                 finished > 0 ? finished_sum / finished : std::numeric_limits<double>::quiet_NaN());
       }
       finished_sum = 0.0;
       finished = 0;

@@ -19,14 +19,13 @@ Mlp::Mlp(int input_size, std::vector<int> hidden_sizes, int output_size, Activat
     : activation_(activation) {
   if (input_size <= 0 || output_size <= 0) {
     throw std::invalid_argument("Mlp: input and output sizes must be positive, got " +
-                                std::to_string(input_size) + " and " +
-                                std::to_string(output_size));
+                                std::to_string(input_size) + " and " + std::to_string(output_size));
   }
   sizes_.clear();
   sizes_.push_back(input_size);
   for (int h : hidden_sizes) {
-    if (h <= 0) throw std::invalid_argument("Mlp: hidden size must be positive, got " +
-                                            std::to_string(h));
+    if (h <= 0)
+      throw std::invalid_argument("Mlp: hidden size must be positive, got " + std::to_string(h));
     sizes_.push_back(h);
   }
   sizes_.push_back(output_size);

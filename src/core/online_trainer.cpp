@@ -7,7 +7,8 @@ namespace ppos::core {
 
 OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms)
     : agent_(std::move(agent)), num_terms_(num_reward_terms) {
-  if (num_reward_terms < 0) throw std::invalid_argument("OnlineTrainer: negative number of reward terms");
+  if (num_reward_terms < 0)
+    throw std::invalid_argument("OnlineTrainer: negative number of reward terms");
   const int n = agent_.num_envs();
   ep_return_ = Vector::Zero(n);
   ep_entropy_ = Vector::Zero(n);
@@ -53,7 +54,8 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
   }
   if (view.rewards == nullptr || view.terminated == nullptr || view.truncated == nullptr ||
       view.final_observations == nullptr) {
-    throw std::invalid_argument("OnlineTrainer: a step needs rewards, flags and final observations");
+    throw std::invalid_argument(
+        "OnlineTrainer: a step needs rewards, flags and final observations");
   }
   rewards_ = ConstVectorMap(view.rewards, n);
   for (int i = 0; i < n; ++i) {
@@ -69,7 +71,8 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
     ep_entropy_(i) += entropy;
     ++ep_length_[static_cast<std::size_t>(i)];
     if (view.reward_terms != nullptr && num_terms_ > 0) {
-      ep_terms_.col(i) += ConstVectorMap(view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_, num_terms_);
+      ep_terms_.col(i) += ConstVectorMap(
+          view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_, num_terms_);
     }
     if (terminated_(i) > 0.5 || truncated_(i) > 0.5) {
       EpisodeSummary e;

@@ -1,12 +1,12 @@
 #include "ppos/core/ppo_agent.hpp"
 
-#include "ppos/core/gae.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+
+#include "ppos/core/gae.hpp"
 
 namespace ppos::core {
 
@@ -18,8 +18,7 @@ void require_shape(const char* what, const Matrix& m, Eigen::Index rows, Eigen::
   if (m.rows() != rows || m.cols() != cols) {
     throw std::invalid_argument(std::string("PpoAgent: ") + what + " is " +
                                 std::to_string(m.rows()) + "x" + std::to_string(m.cols()) +
-                                ", expected " + std::to_string(rows) + "x" +
-                                std::to_string(cols));
+                                ", expected " + std::to_string(rows) + "x" + std::to_string(cols));
   }
 }
 
@@ -29,8 +28,9 @@ void require_finite(const char* what, const Matrix& m) {
     for (col = 0; col < m.cols(); ++col)
       for (row = 0; row < m.rows(); ++row)
         if (!std::isfinite(m(row, col))) {
-          throw std::invalid_argument(std::string("PpoAgent: ") + what + " has a non-finite value at [" +
-                                      std::to_string(row) + ", " + std::to_string(col) + "]");
+          throw std::invalid_argument(std::string("PpoAgent: ") + what +
+                                      " has a non-finite value at [" + std::to_string(row) + ", " +
+                                      std::to_string(col) + "]");
         }
   }
 }
@@ -58,9 +58,9 @@ PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vect
                                 std::to_string(obs_dim) + " and " + std::to_string(act_dim));
   }
   if (action_low.size() != act_dim || action_high.size() != act_dim) {
-    throw std::invalid_argument("PpoAgent: action bounds have " + std::to_string(action_low.size()) +
-                                "/" + std::to_string(action_high.size()) + " values, expected " +
-                                std::to_string(act_dim));
+    throw std::invalid_argument(
+        "PpoAgent: action bounds have " + std::to_string(action_low.size()) + "/" +
+        std::to_string(action_high.size()) + " values, expected " + std::to_string(act_dim));
   }
   if (!action_low.allFinite() || !action_high.allFinite() ||
       (action_high.array() <= action_low.array()).any()) {
@@ -86,12 +86,14 @@ void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions)
   if (config_.action_scaling) {
     // [-1, 1] -> [low, high], after clipping to [-1, 1].
     const Eigen::ArrayXd half_range = 0.5 * (action_high_ - action_low_).array();
-    env_actions = ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range)
-                      .colwise() + action_low_.array();
+    env_actions =
+        ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range)
+            .colwise() +
+        action_low_.array();
   } else {
     const Eigen::Index n = policy_actions.cols();
-    env_actions = policy_actions.cwiseMax(action_low_.replicate(1, n))
-                      .cwiseMin(action_high_.replicate(1, n));
+    env_actions =
+        policy_actions.cwiseMax(action_low_.replicate(1, n)).cwiseMin(action_high_.replicate(1, n));
   }
 }
 
@@ -342,7 +344,8 @@ PpoAgent PpoAgent::deserialize(BinaryReader& in) {
       throw fail(e.what());
     }
   }();
-  agent.policy_.mean_net().params() = in.vec(agent.policy_.mean_net().num_params(), "actor parameters");
+  agent.policy_.mean_net().params() =
+      in.vec(agent.policy_.mean_net().num_params(), "actor parameters");
   agent.policy_.log_std() = in.vec(act_dim, "log_std");
   agent.critic_.params() = in.vec(agent.critic_.num_params(), "critic parameters");
   if (!agent.policy_.mean_net().params().allFinite() || !agent.policy_.log_std().allFinite() ||
@@ -365,7 +368,7 @@ PpoAgent PpoAgent::deserialize(BinaryReader& in) {
   const std::int64_t t = in.i64();
   std::vector<Vector> m, v;
   const std::vector<Eigen::Index> sizes{agent.policy_.mean_net().num_params(), act_dim,
-                                         agent.critic_.num_params()};
+                                        agent.critic_.num_params()};
   for (std::size_t k = 0; k < sizes.size(); ++k) {
     m.push_back(in.vec(sizes[k], "Adam first moment " + std::to_string(k)));
     v.push_back(in.vec(sizes[k], "Adam second moment " + std::to_string(k)));

@@ -78,46 +78,72 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 std::vector<std::string> PpoConfig::keys() {
-  return {"method",         "eps",           "alpha",          "vf_coef",
-          "ent_coef",       "value_clip",    "actor_hidden",   "critic_hidden",
-          "activation",     "initial_log_std", "action_scaling", "learning_rate",
-          "lr_decay",       "max_grad_norm", "minibatch_size", "repeat",
-          "norm_adv",       "recompute_adv", "gamma",          "gae_lambda",
-          "num_envs",       "rollout_steps", "total_steps",    "obs_norm",
-          "obs_clip",       "reward_scale",  "seed"};
+  return {"method",         "eps",           "alpha",         "vf_coef",       "ent_coef",
+          "value_clip",     "actor_hidden",  "critic_hidden", "activation",    "initial_log_std",
+          "action_scaling", "learning_rate", "lr_decay",      "max_grad_norm", "minibatch_size",
+          "repeat",         "norm_adv",      "recompute_adv", "gamma",         "gae_lambda",
+          "num_envs",       "rollout_steps", "total_steps",   "obs_norm",      "obs_clip",
+          "reward_scale",   "seed"};
 }
 
 void PpoConfig::set(const std::string& key, const std::string& value) {
-  if (key == "method") method = parse_clip_method(value);
-  else if (key == "eps") eps = to_double(key, value);
+  if (key == "method")
+    method = parse_clip_method(value);
+  else if (key == "eps")
+    eps = to_double(key, value);
   else if (key == "alpha") {
     parse_alpha(value, 1);  // validates "auto" or a number
     alpha = value;
-  } else if (key == "vf_coef") vf_coef = to_double(key, value);
-  else if (key == "ent_coef") ent_coef = to_double(key, value);
-  else if (key == "value_clip") value_clip = to_bool(key, value);
-  else if (key == "actor_hidden") actor_hidden = to_sizes(key, value);
-  else if (key == "critic_hidden") critic_hidden = to_sizes(key, value);
-  else if (key == "activation") activation = parse_activation(value);
-  else if (key == "initial_log_std") initial_log_std = to_double(key, value);
-  else if (key == "action_scaling") action_scaling = to_bool(key, value);
-  else if (key == "learning_rate") learning_rate = to_double(key, value);
-  else if (key == "lr_decay") lr_decay = to_bool(key, value);
-  else if (key == "max_grad_norm") max_grad_norm = to_double(key, value);
-  else if (key == "minibatch_size") minibatch_size = static_cast<int>(to_long(key, value));
-  else if (key == "repeat") repeat = static_cast<int>(to_long(key, value));
-  else if (key == "norm_adv") norm_adv = to_bool(key, value);
-  else if (key == "recompute_adv") recompute_adv = to_bool(key, value);
-  else if (key == "gamma") gamma = to_double(key, value);
-  else if (key == "gae_lambda") gae_lambda = to_double(key, value);
-  else if (key == "num_envs") num_envs = static_cast<int>(to_long(key, value));
-  else if (key == "rollout_steps") rollout_steps = static_cast<int>(to_long(key, value));
-  else if (key == "total_steps") total_steps = to_long(key, value);
-  else if (key == "obs_norm") obs_norm = to_bool(key, value);
-  else if (key == "obs_clip") obs_clip = to_double(key, value);
-  else if (key == "reward_scale") reward_scale = to_bool(key, value);
-  else if (key == "seed") seed = static_cast<std::uint64_t>(to_long(key, value));
-  else throw std::invalid_argument("unknown config field '" + key + "'");
+  } else if (key == "vf_coef")
+    vf_coef = to_double(key, value);
+  else if (key == "ent_coef")
+    ent_coef = to_double(key, value);
+  else if (key == "value_clip")
+    value_clip = to_bool(key, value);
+  else if (key == "actor_hidden")
+    actor_hidden = to_sizes(key, value);
+  else if (key == "critic_hidden")
+    critic_hidden = to_sizes(key, value);
+  else if (key == "activation")
+    activation = parse_activation(value);
+  else if (key == "initial_log_std")
+    initial_log_std = to_double(key, value);
+  else if (key == "action_scaling")
+    action_scaling = to_bool(key, value);
+  else if (key == "learning_rate")
+    learning_rate = to_double(key, value);
+  else if (key == "lr_decay")
+    lr_decay = to_bool(key, value);
+  else if (key == "max_grad_norm")
+    max_grad_norm = to_double(key, value);
+  else if (key == "minibatch_size")
+    minibatch_size = static_cast<int>(to_long(key, value));
+  else if (key == "repeat")
+    repeat = static_cast<int>(to_long(key, value));
+  else if (key == "norm_adv")
+    norm_adv = to_bool(key, value);
+  else if (key == "recompute_adv")
+    recompute_adv = to_bool(key, value);
+  else if (key == "gamma")
+    gamma = to_double(key, value);
+  else if (key == "gae_lambda")
+    gae_lambda = to_double(key, value);
+  else if (key == "num_envs")
+    num_envs = static_cast<int>(to_long(key, value));
+  else if (key == "rollout_steps")
+    rollout_steps = static_cast<int>(to_long(key, value));
+  else if (key == "total_steps")
+    total_steps = to_long(key, value);
+  else if (key == "obs_norm")
+    obs_norm = to_bool(key, value);
+  else if (key == "obs_clip")
+    obs_clip = to_double(key, value);
+  else if (key == "reward_scale")
+    reward_scale = to_bool(key, value);
+  else if (key == "seed")
+    seed = static_cast<std::uint64_t>(to_long(key, value));
+  else
+    throw std::invalid_argument("unknown config field '" + key + "'");
 }
 
 std::string PpoConfig::to_text() const {
@@ -194,7 +220,9 @@ void PpoConfig::validate() const {
   require(obs_clip > 0.0, "obs_clip", "must be > 0");
 }
 
-double PpoConfig::resolved_alpha(int obs_dim) const { return parse_alpha(alpha, obs_dim); }
+double PpoConfig::resolved_alpha(int obs_dim) const {
+  return parse_alpha(alpha, obs_dim);
+}
 
 long PpoConfig::total_updates() const {
   const long per_update = static_cast<long>(num_envs) * rollout_steps;

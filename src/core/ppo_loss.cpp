@@ -11,9 +11,8 @@ LossTerms ppo_loss(const GaussianPolicy& policy, const Mlp& critic, const LossSe
                    const Minibatch& batch, LossGradients* grads, LossWorkspace& ws) {
   const Eigen::Index n = batch.obs.cols();
   if (n == 0) throw std::invalid_argument("ppo_loss: empty minibatch");
-  if (batch.actions.cols() != n || batch.old_log_prob.size() != n ||
-      batch.advantages.size() != n || batch.returns.size() != n ||
-      (settings.value_clip && batch.old_values.size() != n)) {
+  if (batch.actions.cols() != n || batch.old_log_prob.size() != n || batch.advantages.size() != n ||
+      batch.returns.size() != n || (settings.value_clip && batch.old_values.size() != n)) {
     throw std::invalid_argument("ppo_loss: minibatch fields disagree on the batch size " +
                                 std::to_string(n));
   }
@@ -66,8 +65,8 @@ LossTerms ppo_loss(const GaussianPolicy& policy, const Mlp& critic, const LossSe
     ws.d_values(0, k) = settings.vf_coef * d_v * inv_n;
   }
   terms.value_loss = value_sum * inv_n;
-  terms.total = terms.policy_loss + settings.vf_coef * terms.value_loss -
-                settings.ent_coef * terms.entropy;
+  terms.total =
+      terms.policy_loss + settings.vf_coef * terms.value_loss - settings.ent_coef * terms.entropy;
 
   if (grads != nullptr) {
     policy.log_prob_backward(ws.mean, batch.actions, ws.d_log_prob, ws.d_mean, grads->log_std);

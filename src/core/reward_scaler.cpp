@@ -12,8 +12,8 @@ RewardScaler::RewardScaler(int num_envs, double gamma, bool enabled, double epsi
 void RewardScaler::scale(Eigen::Ref<Vector> rewards, const Eigen::Ref<const Vector>& done) {
   if (rewards.size() != returns_.size() || done.size() != returns_.size()) {
     throw std::invalid_argument("RewardScaler::scale: got " + std::to_string(rewards.size()) +
-                                " rewards and " + std::to_string(done.size()) +
-                                " done flags for " + std::to_string(returns_.size()) + " envs");
+                                " rewards and " + std::to_string(done.size()) + " done flags for " +
+                                std::to_string(returns_.size()) + " envs");
   }
   if (!enabled_) return;
   returns_ = returns_ * gamma_ + rewards;

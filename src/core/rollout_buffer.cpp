@@ -17,10 +17,11 @@ RolloutBuffer::RolloutBuffer(int steps, int num_envs, int obs_dim, int act_dim)
       truncated_(log_prob_.size()) {}
 
 void RolloutBuffer::add(const Matrix& obs, const Matrix& actions, const Vector& log_prob,
-                        const Vector& rewards, const Vector& terminated,
-                        const Vector& truncated, const Matrix& next_obs) {
-  if (full()) throw std::logic_error("RolloutBuffer::add: buffer is full (" +
-                                     std::to_string(steps_) + " steps)");
+                        const Vector& rewards, const Vector& terminated, const Vector& truncated,
+                        const Matrix& next_obs) {
+  if (full())
+    throw std::logic_error("RolloutBuffer::add: buffer is full (" + std::to_string(steps_) +
+                           " steps)");
   const Eigen::Index n = num_envs_;
   if (obs.rows() != obs_.rows() || obs.cols() != n || next_obs.rows() != obs_.rows() ||
       next_obs.cols() != n || actions.rows() != actions_.rows() || actions.cols() != n ||

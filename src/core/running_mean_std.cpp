@@ -75,7 +75,10 @@ void ObservationNormalizer::normalize(const Matrix& raw, Matrix& out) const {
     return;
   }
   const Eigen::ArrayXd inv_std = (stats_.var().array() + epsilon_).rsqrt();
-  out = ((raw.colwise() - stats_.mean()).array().colwise() * inv_std).cwiseMax(-clip_).cwiseMin(clip_).matrix();
+  out = ((raw.colwise() - stats_.mean()).array().colwise() * inv_std)
+            .cwiseMax(-clip_)
+            .cwiseMin(clip_)
+            .matrix();
 }
 
 }  // namespace ppos::core

@@ -9,7 +9,8 @@ namespace ppos::evaluation {
 PolicyEvaluator::PolicyEvaluator(const std::string& task, int episodes, int num_threads,
                                  std::uint64_t seed, const std::string& model_dir,
                                  const envs::TaskOptions& options)
-    : pool_(std::make_unique<envs::EnvPool>(task, episodes, num_threads, seed, model_dir, options)) {}
+    : pool_(
+          std::make_unique<envs::EnvPool>(task, episodes, num_threads, seed, model_dir, options)) {}
 
 EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
                                            const StepObserver& observer) {
@@ -17,10 +18,10 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
   const int d = pool_->obs_dim();
   const int a = pool_->act_dim();
   if (policy.obs_dim() != d || policy.act_dim() != a) {
-    throw std::invalid_argument("PolicyEvaluator: policy has obs " + std::to_string(policy.obs_dim()) +
-                                " / act " + std::to_string(policy.act_dim()) + ", task " +
-                                pool_->task(0).name() + " has " + std::to_string(d) + " / " +
-                                std::to_string(a));
+    throw std::invalid_argument(
+        "PolicyEvaluator: policy has obs " + std::to_string(policy.obs_dim()) + " / act " +
+        std::to_string(policy.act_dim()) + ", task " + pool_->task(0).name() + " has " +
+        std::to_string(d) + " / " + std::to_string(a));
   }
   obs_.resize(static_cast<std::size_t>(n * d));
   actions_.assign(static_cast<std::size_t>(n * a), 0.0);
@@ -49,9 +50,9 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
       if (i == 0 && observer) {
         // The state just reached: the final observation if the episode ended.
         const bool done = batch_.terminated[k] || batch_.truncated[k];
-        observer(result.lengths[k], pool_->task(0),
-                 (done ? batch_.final_obs : batch_.obs).data(), actions_.data(), batch_.reward[k],
-                 batch_.terminated[k] != 0, batch_.truncated[k] != 0);
+        observer(result.lengths[k], pool_->task(0), (done ? batch_.final_obs : batch_.obs).data(),
+                 actions_.data(), batch_.reward[k], batch_.terminated[k] != 0,
+                 batch_.truncated[k] != 0);
       }
       if (batch_.terminated[k] || batch_.truncated[k]) {
         finished[k] = true;

@@ -2,9 +2,9 @@
 // host the simulator and the trainer and pass messages as shared pointers.
 
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
+#include <pluginlib/class_list_macros.hpp>
 #include <thread>
 
 #include "ppos/ros/policy_node.hpp"

@@ -8,6 +8,7 @@
 #include "ppos/EnvAction.h"
 #include "ppos/Evaluation.h"
 #include "ppos/core/checkpoint.hpp"
+#include "ppos/ros/get_action_service.hpp"
 
 namespace ppos::nodes {
 
@@ -18,7 +19,8 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   // Optionally wait for the file: a policy node may be started before its trainer has written it.
   const double wait = pnh_.param("wait_for_checkpoint", 0.0);
   const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(std::max(0.0, wait));
-  while (wait > 0.0 && ros::ok() && !std::ifstream(checkpoint_).good() && ros::WallTime::now() < give_up) {
+  while (wait > 0.0 && ros::ok() && !std::ifstream(checkpoint_).good() &&
+         ros::WallTime::now() < give_up) {
     ros::WallDuration(0.1).sleep();
   }
   core::LoadedCheckpoint loaded = core::load_checkpoint(checkpoint_);
@@ -31,13 +33,15 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   info_.action_high.assign(loaded.agent.action_high().data(),
                            loaded.agent.action_high().data() + loaded.agent.act_dim());
   info_.num_envs = static_cast<std::uint32_t>(loaded.agent.num_envs());
-  std::stringstream names(loaded.metadata.count("reward_term_names") ? loaded.metadata["reward_term_names"] : "");
+  std::stringstream names(
+      loaded.metadata.count("reward_term_names") ? loaded.metadata["reward_term_names"] : "");
   for (std::string item; std::getline(names, item, ',');) info_.reward_term_names.push_back(item);
   info_.mode = "policy";
   info_.success = true;
   ROS_INFO("ppos_policy: serving '%s' (%s, %s, %ld steps of training, obs %u, act %u)",
-           checkpoint_.c_str(), info_.task.c_str(), core::to_string(loaded.agent.config().method).c_str(),
-           loaded.agent.env_steps(), info_.obs_dim, info_.act_dim);
+           checkpoint_.c_str(), info_.task.c_str(),
+           core::to_string(loaded.agent.config().method).c_str(), loaded.agent.env_steps(),
+           info_.obs_dim, info_.act_dim);
 
   get_action_srv_ = pnh_.advertiseService("get_action", &PolicyNode::on_get_action, this);
   info_srv_ = pnh_.advertiseService("env_info", &PolicyNode::on_env_info, this);
@@ -45,7 +49,8 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   if (pnh_.param("evaluate", false)) {
     episodes_wanted_ = std::max(1, pnh_.param("episodes", 10));
     shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
-    const std::string sim_info = nh_.resolveName(pnh_.param<std::string>("sim", "ppos_sim") + "/env_info");
+    const std::string sim_info =
+        nh_.resolveName(pnh_.param<std::string>("sim", "ppos_sim") + "/env_info");
     EnvInfo sim;
     while (ros::ok() && !(ros::service::waitForService(sim_info, ros::Duration(5.0)) &&
                           ros::service::call(sim_info, sim))) {
@@ -67,15 +72,7 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
 }
 
 bool PolicyNode::on_get_action(GetAction::Request& req, GetAction::Response& res) {
-  try {
-    res.action = policy_.act(req.observation);
-    res.success = true;
-  } catch (const std::exception& e) {
-    res.success = false;
-    res.message = e.what();
-    ROS_ERROR_THROTTLE(1.0, "ppos_policy: get_action: %s", e.what());
-  }
-  return true;
+  return answer_get_action(policy_, req, res, "ppos_policy");
 }
 
 bool PolicyNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
@@ -96,7 +93,8 @@ void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
     session_ = msg->session;
     std::fill(running_return_.begin(), running_return_.end(), 0.0);
     std::fill(running_length_.begin(), running_length_.end(), 0u);
-  } else if (msg->rewards.size() == n && msg->terminated.size() == n && msg->truncated.size() == n) {
+  } else if (msg->rewards.size() == n && msg->terminated.size() == n &&
+             msg->truncated.size() == n) {
     for (std::size_t i = 0; i < n && !done_; ++i) {
       running_return_[i] += msg->rewards[i];
       ++running_length_[i];
@@ -122,8 +120,10 @@ void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
     ev.mean_length = std::accumulate(lengths_.begin(), lengths_.end(), 0.0) / lengths_.size();
     ev.returns = returns_;
     evaluation_pub_.publish(ev);
-    ROS_INFO("ppos_policy: %s: mean return %.3f +- %.3f over %zu deterministic episodes (mean length %.1f)",
-             info_.task.c_str(), ev.mean_return, ev.std_return, returns_.size(), ev.mean_length);
+    ROS_INFO(
+        "ppos_policy: %s: mean return %.3f +- %.3f over %zu deterministic episodes (mean length "
+        "%.1f)",
+        info_.task.c_str(), ev.mean_return, ev.std_return, returns_.size(), ev.mean_length);
     if (shutdown_when_done_) ros::requestShutdown();
     return;
   }
@@ -136,7 +136,8 @@ void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
   out->actions.resize(n * a);
   try {
     for (std::size_t i = 0; i < n; ++i) {
-      policy_.act(msg->observations.data() + i * d, static_cast<int>(d), out->actions.data() + i * a);
+      policy_.act(msg->observations.data() + i * d, static_cast<int>(d),
+                  out->actions.data() + i * a);
     }
   } catch (const std::exception& e) {
     ROS_ERROR("ppos_policy: step %llu: %s", static_cast<unsigned long long>(msg->step), e.what());

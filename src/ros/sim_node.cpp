@@ -1,13 +1,13 @@
 #include "ppos/ros/sim_node.hpp"
 
-#include <geometry_msgs/TransformStamped.h>
-#include <mujoco/mujoco.h>
 #include <rosgraph_msgs/Clock.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+
+#include "ppos/ros/body_transforms.hpp"
 
 namespace ppos::nodes {
 
@@ -27,7 +27,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   seed_ = static_cast<std::uint64_t>(pnh_.param("seed", 0));
   const std::string mode = pnh_.param<std::string>("mode", "lockstep");
   if (mode != "lockstep" && mode != "realtime") {
-    throw std::invalid_argument("parameter '" + pnh_.resolveName("mode") + "' must be lockstep or realtime, got '" + mode + "'");
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("mode") +
+                                "' must be lockstep or realtime, got '" + mode + "'");
   }
   lockstep_ = mode == "lockstep";
   envs::TaskOptions options;
@@ -42,19 +43,16 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   tf_every_ = tf_rate > 0.0 ? std::max(1, static_cast<int>(std::lround(1.0 / (tf_rate * dt)))) : 0;
   tf_envs_ = std::clamp(pnh_.param("tf_envs", 1), 0, num_envs);
   world_frame_ = pnh_.param<std::string>("world_frame", "world");
-  const mjModel* m = pool_->task(0).model();
   for (int e = 0; e < tf_envs_; ++e) {
-    for (int b = 0; b < m->nbody; ++b) {
-      const char* name = mj_id2name(m, mjOBJ_BODY, b);
-      body_frames_.push_back(b == 0 ? "" : "env" + std::to_string(e) + "/" + (name && *name ? name : "body" + std::to_string(b)));
-    }
+    body_frames_.push_back(
+        body_frame_names(pool_->task(0).model(), "env" + std::to_string(e) + "/"));
   }
   if (tf_every_ > 0 && tf_envs_ > 0) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
   obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
   if (use_sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
-  action_sub_ = nh_.subscribe("actions", 32, &SimNode::on_action, this,
-                              ros::TransportHints().tcpNoDelay());
+  action_sub_ =
+      nh_.subscribe("actions", 32, &SimNode::on_action, this, ros::TransportHints().tcpNoDelay());
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::on_reset, this);
 
@@ -67,8 +65,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
     }
   } else {
     const double factor = std::max(1e-3, pnh_.param("realtime_factor", 1.0));
-    realtime_timer_ = nh_.createSteadyTimer(ros::WallDuration(dt / factor),
-                                            &SimNode::on_realtime_tick, this);
+    realtime_timer_ =
+        nh_.createSteadyTimer(ros::WallDuration(dt / factor), &SimNode::on_realtime_tick, this);
   }
   ROS_INFO("ppos_sim: %s x %d (%s, %d threads, seed %llu), obs %d, act %d, dt %.4f s",
            task_name_.c_str(), num_envs, mode.c_str(), pool_->num_threads(),
@@ -124,23 +122,10 @@ void SimNode::publish_clock_and_tf() {
   if (!tf_ || step_ % static_cast<std::uint64_t>(tf_every_) != 0) return;
   const ros::Time stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
   std::vector<geometry_msgs::TransformStamped> transforms;
-  const int nbody = pool_->task(0).model()->nbody;
   for (int e = 0; e < tf_envs_; ++e) {
-    const mjData* d = pool_->task(e).data();
-    for (int b = 1; b < nbody; ++b) {
-      geometry_msgs::TransformStamped t;
-      t.header.stamp = stamp;
-      t.header.frame_id = world_frame_;
-      t.child_frame_id = body_frames_[static_cast<std::size_t>(e * nbody + b)];
-      t.transform.translation.x = d->xpos[3 * b];
-      t.transform.translation.y = d->xpos[3 * b + 1];
-      t.transform.translation.z = d->xpos[3 * b + 2];
-      t.transform.rotation.w = d->xquat[4 * b];
-      t.transform.rotation.x = d->xquat[4 * b + 1];
-      t.transform.rotation.y = d->xquat[4 * b + 2];
-      t.transform.rotation.z = d->xquat[4 * b + 3];
-      transforms.push_back(t);
-    }
+    append_body_transforms(pool_->task(e).model(), pool_->task(e).data(),
+                           body_frames_[static_cast<std::size_t>(e)], world_frame_, stamp,
+                           transforms);
   }
   tf_->sendTransform(transforms);
 }
@@ -157,15 +142,20 @@ void SimNode::on_action(const EnvAction::ConstPtr& msg) {
   const std::size_t expected = last_actions_.size();
   if (lockstep_ && (msg->session != session_ || msg->step != step_)) {
     ++refused_stale_;
-    ROS_WARN_THROTTLE(5.0, "ppos_sim: refused an action for session %llx step %llu (now %llx step %llu); %llu refused so far",
-                      static_cast<unsigned long long>(msg->session), static_cast<unsigned long long>(msg->step),
-                      static_cast<unsigned long long>(session_), static_cast<unsigned long long>(step_),
-                      static_cast<unsigned long long>(refused_stale_));
+    ROS_WARN_THROTTLE(
+        5.0,
+        "ppos_sim: refused an action for session %llx step %llu (now %llx step %llu); %llu refused "
+        "so far",
+        static_cast<unsigned long long>(msg->session), static_cast<unsigned long long>(msg->step),
+        static_cast<unsigned long long>(session_), static_cast<unsigned long long>(step_),
+        static_cast<unsigned long long>(refused_stale_));
     return;
   }
   if (msg->actions.size() != expected) {
     ++refused_invalid_;
-    ROS_ERROR_THROTTLE(5.0, "ppos_sim: refused an action message with %zu values, expected %zu (%d envs x %d); %llu refused so far",
+    ROS_ERROR_THROTTLE(5.0,
+                       "ppos_sim: refused an action message with %zu values, expected %zu (%d envs "
+                       "x %d); %llu refused so far",
                        msg->actions.size(), expected, pool_->num_envs(), pool_->act_dim(),
                        static_cast<unsigned long long>(refused_invalid_));
     return;
@@ -177,14 +167,15 @@ void SimNode::on_action(const EnvAction::ConstPtr& msg) {
       // Realtime: validate now, apply from the timer until the next message.
       const int act_dim = pool_->act_dim();
       for (int i = 0; i < pool_->num_envs(); ++i) {
-        pool_->task(i).validate_action(msg->actions.data() + static_cast<std::ptrdiff_t>(i) * act_dim, act_dim);
+        pool_->task(i).validate_action(
+            msg->actions.data() + static_cast<std::ptrdiff_t>(i) * act_dim, act_dim);
       }
       last_actions_ = msg->actions;
     }
   } catch (const std::invalid_argument& e) {
     ++refused_invalid_;
-    ROS_ERROR_THROTTLE(5.0, "ppos_sim: refused an action message: %s; %llu refused so far", e.what(),
-                       static_cast<unsigned long long>(refused_invalid_));
+    ROS_ERROR_THROTTLE(5.0, "ppos_sim: refused an action message: %s; %llu refused so far",
+                       e.what(), static_cast<unsigned long long>(refused_invalid_));
   }
 }
 
@@ -224,8 +215,9 @@ bool SimNode::on_reset(Reset::Request& req, Reset::Response& res) {
     seed_ = static_cast<std::uint64_t>(req.seed);
     try {
       envs::TaskOptions options = pool_->task(0).options();
-      pool_ = std::make_unique<envs::EnvPool>(task_name_, pool_->num_envs(), pool_->num_threads(),
-                                              seed_, pnh_.param<std::string>("model_dir", ""), options);
+      pool_ =
+          std::make_unique<envs::EnvPool>(task_name_, pool_->num_envs(), pool_->num_threads(),
+                                          seed_, pnh_.param<std::string>("model_dir", ""), options);
     } catch (const std::exception& e) {
       res.success = false;
       res.message = e.what();
@@ -235,7 +227,8 @@ bool SimNode::on_reset(Reset::Request& req, Reset::Response& res) {
   }
   start_session();
   res.success = true;
-  res.message = "reset " + std::to_string(pool_->num_envs()) + " environments, session " + std::to_string(session_);
+  res.message = "reset " + std::to_string(pool_->num_envs()) + " environments, session " +
+                std::to_string(session_);
   return true;
 }
 

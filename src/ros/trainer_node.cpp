@@ -1,12 +1,12 @@
 #include "ppos/ros/trainer_node.hpp"
 
+#include <tf2_msgs/TFMessage.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <numeric>
 #include <stdexcept>
-
-#include <tf2_msgs/TFMessage.h>
 
 #include "ppos/Episode.h"
 #include "ppos/Evaluation.h"
@@ -14,6 +14,8 @@
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
 #include "ppos/core/checkpoint.hpp"
+#include "ppos/ros/body_transforms.hpp"
+#include "ppos/ros/get_action_service.hpp"
 #include "ppos/ros/parameters.hpp"
 
 namespace ppos::nodes {
@@ -65,9 +67,11 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 
   const core::PpoConfig config = load_config(env_);
   checkpoint_path_ = pnh_.param<std::string>(
-      "checkpoint", default_checkpoint_path(env_.task, core::to_string(config.method), config.seed));
+      "checkpoint",
+      default_checkpoint_path(env_.task, core::to_string(config.method), config.seed));
   // Create the checkpoint's directory (by default ~/.ros, which may not exist yet).
-  const std::filesystem::path checkpoint_dir = std::filesystem::path(checkpoint_path_).parent_path();
+  const std::filesystem::path checkpoint_dir =
+      std::filesystem::path(checkpoint_path_).parent_path();
   if (!checkpoint_dir.empty()) std::filesystem::create_directories(checkpoint_dir);
   checkpoint_every_ = pnh_.param("checkpoint_every", 10);
   shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
@@ -94,11 +98,12 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
                                                             : loaded.agent.config().alpha;
     ROS_INFO("ppos_trainer: resuming '%s' at %ld steps, %ld updates", checkpoint_path_.c_str(),
              loaded.agent.env_steps(), loaded.agent.updates());
-    trainer_ = std::make_unique<core::OnlineTrainer>(std::move(loaded.agent),
-                                                     static_cast<int>(env_.reward_term_names.size()));
+    trainer_ = std::make_unique<core::OnlineTrainer>(
+        std::move(loaded.agent), static_cast<int>(env_.reward_term_names.size()));
   } else {
     trainer_ = std::make_unique<core::OnlineTrainer>(
-        core::PpoAgent(config, static_cast<int>(env_.obs_dim), static_cast<int>(env_.act_dim), low, high),
+        core::PpoAgent(config, static_cast<int>(env_.obs_dim), static_cast<int>(env_.act_dim), low,
+                       high),
         static_cast<int>(env_.reward_term_names.size()));
   }
 
@@ -121,13 +126,10 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   const std::string episode_bag = pnh_.param<std::string>("episode_bag", "");
   if (!episode_bag.empty() && evaluator_) {
     record_every_ = std::max(1, pnh_.param("record_every", 10));
-    episode_bag_ = std::make_unique<rosbag::Bag>(episode_bag, rosbag::bagmode::Write);  // throws naming it
+    episode_bag_ =
+        std::make_unique<rosbag::Bag>(episode_bag, rosbag::bagmode::Write);  // throws naming it
     bag_time_ = ros::Time(1.0);
-    const mjModel* m = evaluator_->pool().task(0).model();
-    for (int b = 0; b < m->nbody; ++b) {
-      const char* name = mj_id2name(m, mjOBJ_BODY, b);
-      eval_frames_.push_back(std::string("eval/") + (name && *name ? name : "body" + std::to_string(b)));
-    }
+    eval_frames_ = body_frame_names(evaluator_->pool().task(0).model(), "eval/");
     ROS_INFO("ppos_trainer: recording test episodes to %s", episode_bag.c_str());
   }
 
@@ -146,7 +148,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
     recent_returns_.push_back(e.episode_return);
     if (recent_returns_.size() > 20) recent_returns_.pop_front();
   });
-  trainer_->on_update([this](const core::UpdateStats& s, double steps_per_second, double update_seconds) {
+  trainer_->on_update([this](const core::UpdateStats& s, double steps_per_second,
+                             double update_seconds) {
     UpdateStats msg;
     msg.header.stamp = ros::Time::now();
     msg.update = static_cast<std::uint64_t>(s.update_index);
@@ -169,19 +172,24 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
     const long total = trainer_->agent().config().total_steps;
     const double elapsed = (ros::SteadyTime::now() - start_time_).toSec();
     const double rate = elapsed > 0 ? (s.env_steps - start_steps_) / elapsed : 0.0;
-    const double mean_return = recent_returns_.empty()
-        ? std::nan("")
-        : std::accumulate(recent_returns_.begin(), recent_returns_.end(), 0.0) / recent_returns_.size();
-    ROS_INFO("ppos_trainer: %ld/%ld steps (%.1f%%) | %.0f steps/s | %s left | return %.2f (last %zu) | "
-             "entropy %.3f | clip %.3f | max|r-1| %.3f",
-             s.env_steps, total, 100.0 * s.env_steps / total, rate,
-             format_duration(rate > 0 ? (total - s.env_steps) / rate : NAN).c_str(), mean_return,
-             recent_returns_.size(), s.entropy, s.clip_fraction, s.max_ratio_deviation);
-    if (checkpoint_every_ > 0 && s.update_index % checkpoint_every_ == 0) save(checkpoint_path_, nullptr);
+    const double mean_return =
+        recent_returns_.empty()
+            ? std::nan("")
+            : std::accumulate(recent_returns_.begin(), recent_returns_.end(), 0.0) /
+                  recent_returns_.size();
+    ROS_INFO(
+        "ppos_trainer: %ld/%ld steps (%.1f%%) | %.0f steps/s | %s left | return %.2f (last %zu) | "
+        "entropy %.3f | clip %.3f | max|r-1| %.3f",
+        s.env_steps, total, 100.0 * s.env_steps / total, rate,
+        format_duration(rate > 0 ? (total - s.env_steps) / rate : NAN).c_str(), mean_return,
+        recent_returns_.size(), s.entropy, s.clip_fraction, s.max_ratio_deviation);
+    if (checkpoint_every_ > 0 && s.update_index % checkpoint_every_ == 0)
+      save(checkpoint_path_, nullptr);
   });
 
   get_action_srv_ = service_nh_.advertiseService("get_action", &TrainerNode::on_get_action, this);
-  save_srv_ = service_nh_.advertiseService("save_checkpoint", &TrainerNode::on_save_checkpoint, this);
+  save_srv_ =
+      service_nh_.advertiseService("save_checkpoint", &TrainerNode::on_save_checkpoint, this);
   info_srv_ = service_nh_.advertiseService("env_info", &TrainerNode::on_env_info, this);
   service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
   service_spinner_->start();
@@ -193,19 +201,21 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
                            ros::TransportHints().tcpNoDelay());
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
   const core::PpoAgent& agent = trainer_->agent();
-  ROS_INFO("ppos_trainer: %s on %s (obs %u, act %u, %u envs), alpha %.4f (%s), eps %.2f, seed %llu, "
-           "budget %ld steps; checkpoint %s",
-           core::to_string(agent.config().method).c_str(), env_.task.c_str(), env_.obs_dim,
-           env_.act_dim, env_.num_envs, agent.alpha(), alpha_setting_.c_str(), agent.config().eps,
-           static_cast<unsigned long long>(agent.config().seed), agent.config().total_steps,
-           checkpoint_path_.c_str());
+  ROS_INFO(
+      "ppos_trainer: %s on %s (obs %u, act %u, %u envs), alpha %.4f (%s), eps %.2f, seed %llu, "
+      "budget %ld steps; checkpoint %s",
+      core::to_string(agent.config().method).c_str(), env_.task.c_str(), env_.obs_dim, env_.act_dim,
+      env_.num_envs, agent.alpha(), alpha_setting_.c_str(), agent.config().eps,
+      static_cast<unsigned long long>(agent.config().seed), agent.config().total_steps,
+      checkpoint_path_.c_str());
   if (trainer_->finished()) finish();
 }
 
 TrainerNode::~TrainerNode() {
   if (service_spinner_) service_spinner_->stop();
   // Shutdown checkpoint (a finished run has written its final one already).
-  if (trainer_ && !trainer_->finished() && !checkpoint_path_.empty()) save(checkpoint_path_, nullptr);
+  if (trainer_ && !trainer_->finished() && !checkpoint_path_.empty())
+    save(checkpoint_path_, nullptr);
 }
 
 core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
@@ -213,14 +223,17 @@ core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
   // "default": the task's Table 2 value for PPOS, the PPORB authors' 0.3 for PPORB.
   alpha_setting_ = pnh_.param<std::string>("alpha", "default");
   XmlRpc::XmlRpcValue alpha_value;
-  if (pnh_.getParam("alpha", alpha_value) && alpha_value.getType() != XmlRpc::XmlRpcValue::TypeString) {
+  if (pnh_.getParam("alpha", alpha_value) &&
+      alpha_value.getType() != XmlRpc::XmlRpcValue::TypeString) {
     alpha_setting_ = param_to_text(alpha_value);
   }
   std::string alpha = alpha_setting_;
   if (alpha == "default") {
-    const std::string key = config.method == core::ClipMethod::kPporb ? "alpha_pporb" : "alpha_ppos";
+    const std::string key =
+        config.method == core::ClipMethod::kPporb ? "alpha_pporb" : "alpha_ppos";
     XmlRpc::XmlRpcValue v;
-    alpha = pnh_.getParam(key, v) ? param_to_text(v) : (config.method == core::ClipMethod::kPporb ? "0.3" : "auto");
+    alpha = pnh_.getParam(key, v) ? param_to_text(v)
+                                  : (config.method == core::ClipMethod::kPporb ? "0.3" : "auto");
   }
   config.set("alpha", alpha);
   config.num_envs = static_cast<int>(info.num_envs);
@@ -257,7 +270,9 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
   const std::size_t n = env_.num_envs, d = env_.obs_dim;
   if (msg->task != env_.task || msg->num_envs != env_.num_envs || msg->obs_dim != env_.obs_dim ||
       msg->observations.size() != n * d) {
-    ROS_ERROR_THROTTLE(5.0, "ppos_trainer: ignoring an observation of %s x %u (obs %u, %zu values); training %s x %zu (obs %zu)",
+    ROS_ERROR_THROTTLE(5.0,
+                       "ppos_trainer: ignoring an observation of %s x %u (obs %u, %zu values); "
+                       "training %s x %zu (obs %zu)",
                        msg->task.c_str(), msg->num_envs, msg->obs_dim, msg->observations.size(),
                        env_.task.c_str(), n, d);
     return;
@@ -299,7 +314,8 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
     lock.unlock();
     Reset reset;
     reset.request.seed = -1;
-    if (!ros::service::call(nh_.resolveName(pnh_.param<std::string>("sim", "ppos_sim") + "/reset"), reset)) {
+    if (!ros::service::call(nh_.resolveName(pnh_.param<std::string>("sim", "ppos_sim") + "/reset"),
+                            reset)) {
       ROS_ERROR("ppos_trainer: the simulator's reset service did not answer");
     }
     return;
@@ -335,11 +351,14 @@ void TrainerNode::maybe_evaluate() {
   const auto start = ros::SteadyTime::now();
   evaluation::EvaluationResult r;
   try {
-    r = evaluator_->evaluate(policy, record ? evaluation::StepObserver(
-        [this](int t, const envs::Task& task, const double* obs, const double* action, double reward,
-               bool terminated, bool truncated) {
+    r = evaluator_->evaluate(
+        policy,
+        record ? evaluation::StepObserver([this](int t, const envs::Task& task, const double* obs,
+                                                 const double* action, double reward,
+                                                 bool terminated, bool truncated) {
           record_step(t, task, obs, action, reward, terminated, truncated);
-        }) : evaluation::StepObserver());
+        })
+               : evaluation::StepObserver());
   } catch (const std::exception& e) {
     ROS_ERROR("ppos_trainer: evaluation of epoch %ld failed: %s", epoch, e.what());
     return;
@@ -354,13 +373,16 @@ void TrainerNode::maybe_evaluate() {
   msg.mean_length = r.mean_length;
   msg.returns = r.returns;
   evaluation_pub_.publish(msg);
-  ROS_INFO("ppos_trainer: epoch %ld/%d at %ld steps: test return %.2f +- %.2f over %zu episodes (%.2f s)",
-           epoch, epochs_, agent.env_steps(), r.mean_return, r.std_return, r.returns.size(),
-           (ros::SteadyTime::now() - start).toSec());
+  ROS_INFO(
+      "ppos_trainer: epoch %ld/%d at %ld steps: test return %.2f +- %.2f over %zu episodes (%.2f "
+      "s)",
+      epoch, epochs_, agent.env_steps(), r.mean_return, r.std_return, r.returns.size(),
+      (ros::SteadyTime::now() - start).toSec());
 }
 
-void TrainerNode::record_step(int t, const envs::Task& task, const double* obs, const double* action,
-                              double reward, bool terminated, bool truncated) {
+void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
+                              const double* action, double reward, bool terminated,
+                              bool truncated) {
   const bool done = terminated || truncated;
   const ros::Time stamp = bag_time_ + ros::Duration(t * task.dt());
   EnvObservation o;
@@ -388,21 +410,7 @@ void TrainerNode::record_step(int t, const envs::Task& task, const double* obs, 
   if (!done) {
     // Body poses of the state reached (on the last step the pool has reset the env already).
     tf2_msgs::TFMessage tf;
-    const mjData* d = task.data();
-    for (int b = 1; b < task.model()->nbody; ++b) {
-      geometry_msgs::TransformStamped x;
-      x.header.stamp = stamp;
-      x.header.frame_id = "world";
-      x.child_frame_id = eval_frames_[static_cast<std::size_t>(b)];
-      x.transform.translation.x = d->xpos[3 * b];
-      x.transform.translation.y = d->xpos[3 * b + 1];
-      x.transform.translation.z = d->xpos[3 * b + 2];
-      x.transform.rotation.w = d->xquat[4 * b];
-      x.transform.rotation.x = d->xquat[4 * b + 1];
-      x.transform.rotation.y = d->xquat[4 * b + 2];
-      x.transform.rotation.z = d->xquat[4 * b + 3];
-      tf.transforms.push_back(x);
-    }
+    append_body_transforms(task.model(), task.data(), eval_frames_, "world", stamp, tf.transforms);
     episode_bag_->write("/tf", stamp, tf);
   } else {
     bag_time_ = stamp + ros::Duration(1.0);  // a pause between recorded episodes
@@ -433,10 +441,13 @@ bool TrainerNode::save(const std::string& path, std::string* message) {
                            {"alpha_setting", alpha_setting_},
                            {"reward_term_names", [&] {
                               std::string s;
-                              for (const auto& t : env_.reward_term_names) s += (s.empty() ? "" : ",") + t;
+                              for (const auto& t : env_.reward_term_names)
+                                s += (s.empty() ? "" : ",") + t;
                               return s;
                             }()}});
-    if (message) *message = "checkpoint written to " + path + " at " + std::to_string(agent.env_steps()) + " steps";
+    if (message)
+      *message =
+          "checkpoint written to " + path + " at " + std::to_string(agent.env_steps()) + " steps";
     return true;
   } catch (const std::exception& e) {
     ROS_ERROR("ppos_trainer: %s", e.what());
@@ -459,15 +470,7 @@ bool TrainerNode::on_get_action(GetAction::Request& req, GetAction::Response& re
     served_ = *snapshot;
     served_source_ = snapshot;
   }
-  try {
-    res.action = served_.act(req.observation);
-    res.success = true;
-  } catch (const std::exception& e) {
-    res.success = false;
-    res.message = e.what();
-    ROS_ERROR_THROTTLE(1.0, "ppos_trainer: get_action: %s", e.what());
-  }
-  return true;
+  return answer_get_action(served_, req, res, "ppos_trainer");
 }
 
 bool TrainerNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
@@ -481,8 +484,10 @@ void TrainerNode::on_watchdog(const ros::SteadyTimerEvent&) {
   if (trainer_->finished() || stalled_) return;
   if ((ros::SteadyTime::now() - last_obs_time_).toSec() > stall_warning_) {
     stalled_ = true;
-    ROS_WARN("ppos_trainer: no observation for %.0f s; waiting for the simulator (collected data are kept)",
-             stall_warning_);
+    ROS_WARN(
+        "ppos_trainer: no observation for %.0f s; waiting for the simulator (collected data are "
+        "kept)",
+        stall_warning_);
   }
 }
 

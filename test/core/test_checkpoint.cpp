@@ -101,7 +101,8 @@ TEST_F(Checkpoint, SavingAgainReplacesTheFileAtomically) {
   train_on_lqr(agent, 512);
   save_checkpoint(path_, agent);
   EXPECT_EQ(load_checkpoint(path_).agent.updates(), agent.updates());
-  EXPECT_THROW(save_checkpoint((dir_ / "no_such_dir" / "x.ckpt").string(), agent), std::runtime_error);
+  EXPECT_THROW(save_checkpoint((dir_ / "no_such_dir" / "x.ckpt").string(), agent),
+               std::runtime_error);
 }
 
 TEST_F(Checkpoint, EveryCorruptionFailsWithTheFileNameAndLeavesTheAgentUntouched) {

@@ -43,8 +43,10 @@ TEST(Clip, PporbValuesAreTheRollbackLines) {
 
 TEST(Clip, PposValuesFollowTheContinuousForm) {
   // 1 + eps + alpha tanh(eps) - alpha tanh(r - 1) and its mirror.
-  EXPECT_NEAR(clip_ppos(1.5, kEps, kAlpha), 1.2 + 0.3 * std::tanh(0.2) - 0.3 * std::tanh(0.5), 1e-15);
-  EXPECT_NEAR(clip_ppos(0.5, kEps, kAlpha), 0.8 - 0.3 * std::tanh(0.2) - 0.3 * std::tanh(-0.5), 1e-15);
+  EXPECT_NEAR(clip_ppos(1.5, kEps, kAlpha), 1.2 + 0.3 * std::tanh(0.2) - 0.3 * std::tanh(0.5),
+              1e-15);
+  EXPECT_NEAR(clip_ppos(0.5, kEps, kAlpha), 0.8 - 0.3 * std::tanh(0.2) - 0.3 * std::tanh(-0.5),
+              1e-15);
   // The misprinted form would give 0.68 at r = 1 + eps; the continuous one gives 1.2.
   EXPECT_NEAR(clip_ppos(1.2, kEps, kAlpha), 1.2, 1e-15);
 }
@@ -87,7 +89,8 @@ TEST(Clip, PposSlopeDecaysToZeroAndValueStaysBounded) {
     previous = f;
   }
   // Lower side: ratios are positive, so the value at r -> 0 is the bound.
-  EXPECT_NEAR(clip_ppos(0.0, kEps, kAlpha), 0.8 - 0.3 * std::tanh(0.2) + 0.3 * std::tanh(1.0), 1e-15);
+  EXPECT_NEAR(clip_ppos(0.0, kEps, kAlpha), 0.8 - 0.3 * std::tanh(0.2) + 0.3 * std::tanh(1.0),
+              1e-15);
 }
 
 TEST(Surrogate, TakesTheSmallerTermAndItsSlope) {

@@ -49,7 +49,8 @@ TEST_P(Determinism, SameSeedGivesBitIdenticalUpdates) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, Determinism,
-                         ::testing::Values(ClipMethod::kPpo, ClipMethod::kPporb, ClipMethod::kPpos));
+                         ::testing::Values(ClipMethod::kPpo, ClipMethod::kPporb,
+                                           ClipMethod::kPpos));
 
 TEST(Determinism, DifferentSeedsGiveDifferentRuns) {
   PpoAgent a = make(3), b = make(4);

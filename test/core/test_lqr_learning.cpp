@@ -33,4 +33,5 @@ TEST_P(LqrLearning, ReachesTheOptimalCostWithinTenPercent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, LqrLearning,
-                         ::testing::Values(ClipMethod::kPpo, ClipMethod::kPporb, ClipMethod::kPpos));
+                         ::testing::Values(ClipMethod::kPpo, ClipMethod::kPporb,
+                                           ClipMethod::kPpos));

@@ -86,7 +86,8 @@ TEST(RewardScaler, DividesByTheStdOfTheDiscountedReturn) {
   EXPECT_NEAR(r(0), 1.0, 1e-12);
   EXPECT_NEAR(r(1), 3.0, 1e-12);
   // Env 1 ended, so its G restarts. Step 2: G = [0.5 + 2, 0 + 2] = [2.5, 2].
-  // Samples so far {1, 3, 2.5, 2}: mean 2.125, var = (1.265625 + 0.765625 + 0.140625 + 0.015625) / 4
+  // Samples so far {1, 3, 2.5, 2}: mean 2.125, var = (1.265625 + 0.765625 + 0.140625 + 0.015625) /
+  // 4
   r << 2.0, 2.0;
   done << 0.0, 0.0;
   scaler.scale(r, done);

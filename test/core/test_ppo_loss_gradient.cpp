@@ -78,8 +78,8 @@ void expect_gradient(const Vector& analytic, Vector& params, const std::function
 
 }  // namespace
 
-class PpoLossGradient
-    : public ::testing::TestWithParam<std::tuple<ClipMethod, Activation, bool>> {};
+class PpoLossGradient : public ::testing::TestWithParam<std::tuple<ClipMethod, Activation, bool>> {
+};
 
 TEST_P(PpoLossGradient, MatchesFiniteDifferencesForEveryParameter) {
   const auto [method, activation, value_clip] = GetParam();
@@ -103,8 +103,7 @@ TEST_P(PpoLossGradient, MatchesFiniteDifferencesForEveryParameter) {
 INSTANTIATE_TEST_SUITE_P(
     AllMethods, PpoLossGradient,
     ::testing::Combine(::testing::Values(ClipMethod::kPpo, ClipMethod::kPporb, ClipMethod::kPpos),
-                       ::testing::Values(Activation::kRelu, Activation::kTanh),
-                       ::testing::Bool()));
+                       ::testing::Values(Activation::kRelu, Activation::kTanh), ::testing::Bool()));
 
 TEST(PpoLoss, TermsHaveTheirDefinitions) {
   Problem p = make_problem(Activation::kTanh, 5);

@@ -1,6 +1,6 @@
-// Task tests: model facts against the spec (/work/shared/spec/tasks.md), rewards recomputed from
-// the simulator state, termination, truncation, determinism, action validation and clipping,
-// observation layouts and error messages.
+// Task tests: model facts against Gym's (v2/v3 tasks compiled with MuJoCo 2.2.2), rewards
+// recomputed from the simulator state, termination, truncation, determinism, action validation and
+// clipping, observation layouts and error messages.
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>

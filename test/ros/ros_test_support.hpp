@@ -40,7 +40,9 @@ inline int node_pid(const std::string& node) {
   XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
   XmlRpc::XmlRpcValue call_args, reply;
   call_args[0] = ros::this_node::getName();
-  if (!client.execute("getPid", call_args, reply) || reply.getType() != XmlRpc::XmlRpcValue::TypeArray) return -1;
+  if (!client.execute("getPid", call_args, reply) ||
+      reply.getType() != XmlRpc::XmlRpcValue::TypeArray)
+    return -1;
   return static_cast<int>(reply[2]);
 }
 

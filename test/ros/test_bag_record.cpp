@@ -24,7 +24,9 @@ namespace fs = std::filesystem;
 
 namespace {
 int g_evaluations = 0;
-void on_evaluation(const ppos::Evaluation::ConstPtr&) { ++g_evaluations; }
+void on_evaluation(const ppos::Evaluation::ConstPtr&) {
+  ++g_evaluations;
+}
 }  // namespace
 
 TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
@@ -33,14 +35,16 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
   ASSERT_TRUE(pnh.getParam("bag", bag_path));
   ASSERT_TRUE(pnh.getParam("episode_bag", episode_bag_path));
   ros::Subscriber sub = nh.subscribe("/ppos_trainer/evaluations", 10, on_evaluation);
-  ASSERT_TRUE(spin_until([] { return g_evaluations >= 4; }, 200.0)) << g_evaluations << " evaluations";
+  ASSERT_TRUE(spin_until([] { return g_evaluations >= 4; }, 200.0))
+      << g_evaluations << " evaluations";
   ros::WallDuration(1.0).sleep();  // the recorder receives the last messages too
 
   // Stop the recorder as roslaunch would (SIGINT), so that it closes the bag.
   const int pid = ppos::test::node_pid("/ppos_record");
   ASSERT_GT(pid, 0);
   ASSERT_EQ(::kill(pid, SIGINT), 0);
-  ASSERT_TRUE(spin_until([&] { return fs::exists(bag_path) && !fs::exists(bag_path + ".active"); }, 30.0));
+  ASSERT_TRUE(
+      spin_until([&] { return fs::exists(bag_path) && !fs::exists(bag_path + ".active"); }, 30.0));
 
   rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
   std::map<std::string, int> count;
@@ -51,7 +55,8 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
     ++count[m.getTopic()];
     if (auto r = m.instantiate<ppos::RunInfo>()) info = *r;
     if (auto e = m.instantiate<ppos::Evaluation>()) evaluations.push_back(*e);
-    if (auto u = m.instantiate<ppos::UpdateStats>()) last_update_steps = static_cast<long>(u->env_steps);
+    if (auto u = m.instantiate<ppos::UpdateStats>())
+      last_update_steps = static_cast<long>(u->env_steps);
   }
   EXPECT_EQ(count["/ppos_trainer/run_info"], 1);
   EXPECT_GT(count["/ppos_trainer/episodes"], 20);
@@ -84,8 +89,8 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
         EXPECT_EQ(m->observations.size(), 4u);
         ++observations;
       });
-  ros::Subscriber tf_sub = nh.subscribe<tf2_msgs::TFMessage>(
-      "/tf", 1000, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+  ros::Subscriber tf_sub =
+      nh.subscribe<tf2_msgs::TFMessage>("/tf", 1000, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
         for (const auto& t : m->transforms) frames.insert(t.child_frame_id);
         ++transforms;
       });

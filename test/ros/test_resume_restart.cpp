@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-
 #include <signal.h>
 
 #include <cstdio>
@@ -27,10 +26,12 @@ struct Recorder {
   ros::Subscriber update_sub, episode_sub;
   explicit Recorder(const std::string& ns) {
     ros::NodeHandle nh;
-    update_sub = nh.subscribe<ppos::UpdateStats>(ns + "/updates", 1000,
-                                                 [this](const ppos::UpdateStats::ConstPtr& m) { updates.push_back(*m); });
-    episode_sub = nh.subscribe<ppos::Episode>(ns + "/episodes", 10000,
-                                              [this](const ppos::Episode::ConstPtr& m) { episodes.push_back(*m); });
+    update_sub = nh.subscribe<ppos::UpdateStats>(
+        ns + "/updates", 1000,
+        [this](const ppos::UpdateStats::ConstPtr& m) { updates.push_back(*m); });
+    episode_sub = nh.subscribe<ppos::Episode>(
+        ns + "/episodes", 10000,
+        [this](const ppos::Episode::ConstPtr& m) { episodes.push_back(*m); });
   }
   long steps() const { return updates.empty() ? 0 : static_cast<long>(updates.back().env_steps); }
   double mean_return(std::size_t begin, std::size_t end) const {
@@ -40,7 +41,8 @@ struct Recorder {
   }
 };
 
-void set_trainer_params(const std::string& ns, const std::string& checkpoint, int total_steps, bool resume) {
+void set_trainer_params(const std::string& ns, const std::string& checkpoint, int total_steps,
+                        bool resume) {
   ros::NodeHandle p(ns);
   p.setParam("method", std::string("ppos"));
   p.setParam("seed", 3);
@@ -78,7 +80,8 @@ TEST(ResumeRestart, SurvivesASimulatorKillAndResumesFromTheCheckpoint) {
     const int pid = ppos::test::node_pid("/ppos_sim");
     ASSERT_GT(pid, 0) << "no pid for /ppos_sim";
     ASSERT_EQ(::kill(pid, SIGKILL), 0) << "could not kill the simulator (pid " << pid << ")";
-    ASSERT_TRUE(spin_until([&] { return trainer.finished(); }, 200.0)) << "stopped at " << a.steps();
+    ASSERT_TRUE(spin_until([&] { return trainer.finished(); }, 200.0))
+        << "stopped at " << a.steps();
     ros::WallDuration(0.5).sleep();  // let the last messages arrive
     ASSERT_EQ(a.updates.size(), 20u);
     for (std::size_t k = 0; k < a.updates.size(); ++k) {
@@ -102,7 +105,8 @@ TEST(ResumeRestart, SurvivesASimulatorKillAndResumesFromTheCheckpoint) {
   {
     set_trainer_params("/trainer_b", checkpoint, 30 * kPerUpdate, true);
     ppos::nodes::TrainerNode trainer(ros::NodeHandle(), ros::NodeHandle("/trainer_b"));
-    ASSERT_TRUE(spin_until([&] { return trainer.finished(); }, 200.0)) << "stopped at " << b.steps();
+    ASSERT_TRUE(spin_until([&] { return trainer.finished(); }, 200.0))
+        << "stopped at " << b.steps();
     ros::WallDuration(0.5).sleep();
   }
   ASSERT_EQ(b.updates.size(), 10u);

@@ -126,8 +126,12 @@ TEST_F(SimNodeTest, BadAndStaleActionsAreRefusedAndStepNothing) {
   ppos::EnvAction other_session = action_for(first, pattern(1));
   other_session.session ^= 1;
   pub_.publish(other_session);
-  ASSERT_TRUE(spin_until([&] { return info().refused_invalid >= before.refused_invalid + 3 &&
-                                      info().refused_stale >= before.refused_stale + 2; }, 10.0));
+  ASSERT_TRUE(spin_until(
+      [&] {
+        return info().refused_invalid >= before.refused_invalid + 3 &&
+               info().refused_stale >= before.refused_stale + 2;
+      },
+      10.0));
   const ppos::EnvInfo::Response after = info();
   EXPECT_EQ(after.step, before.step) << "a refused action stepped the simulation";
   EXPECT_EQ(received_.size(), 1u) << "a refused action produced an observation";

@@ -27,7 +27,8 @@ void on_update(const ppos::UpdateStats::ConstPtr& msg) {
   g_updates = static_cast<long>(msg->update);
 }
 
-bool query(const std::string& service, const std::vector<double>& obs, ppos::GetAction::Response& out) {
+bool query(const std::string& service, const std::vector<double>& obs,
+           ppos::GetAction::Response& out) {
   ppos::GetAction srv;
   srv.request.observation = obs;
   if (!ros::service::call(service, srv)) return false;
@@ -42,7 +43,8 @@ class TrainerTest : public ::testing::Test {
     static ros::Subscriber sub = nh.subscribe("/ppos_trainer/updates", 100, on_update);
     ros::NodeHandle("~").param("budget", budget_, 60000);
     // Training runs in the nodes; the test waits for the whole budget.
-    ASSERT_TRUE(spin_until([] { return g_steps >= budget_; }, 500.0)) << "training stopped at " << g_steps;
+    ASSERT_TRUE(spin_until([] { return g_steps >= budget_; }, 500.0))
+        << "training stopped at " << g_steps;
   }
   static int budget_;
 };
@@ -65,7 +67,8 @@ TEST_F(TrainerTest, LearnsInvertedPendulumWithinTheBudget) {
       ppos::GetAction::Response r;
       ASSERT_TRUE(query("/ppos_trainer/get_action", obs, r));
       ASSERT_TRUE(r.success) << r.message;
-      const ppos::envs::StepOutcome out = task->step(r.action.data(), static_cast<int>(r.action.size()), obs.data());
+      const ppos::envs::StepOutcome out =
+          task->step(r.action.data(), static_cast<int>(r.action.size()), obs.data());
       episode_return += out.reward;
       done = out.terminated || out.truncated;
     }

@@ -33,7 +33,8 @@ class LinearQuadraticRegulator {
     bool truncated = false;
   };
 
-  explicit LinearQuadraticRegulator(std::uint64_t seed) : LinearQuadraticRegulator(seed, Options{}) {}
+  explicit LinearQuadraticRegulator(std::uint64_t seed)
+      : LinearQuadraticRegulator(seed, Options{}) {}
   LinearQuadraticRegulator(std::uint64_t seed, Options options);
 
   static constexpr int kObsDim = 2;

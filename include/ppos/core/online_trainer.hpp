@@ -19,13 +19,13 @@ namespace ppos::core {
 /// One step of N environments, as a simulator reports it. Arrays are row-major and must stay
 /// valid for the duration of OnlineTrainer::step().
 struct EnvStepView {
-  bool is_reset = false;                   ///< first observations of a (re)started stream
-  const double* observations = nullptr;    ///< [N x obs_dim], after automatic resets
-  const double* rewards = nullptr;         ///< [N] (ignored when is_reset)
-  const std::uint8_t* terminated = nullptr;  ///< [N]
-  const std::uint8_t* truncated = nullptr;   ///< [N]
+  bool is_reset = false;                       ///< first observations of a (re)started stream
+  const double* observations = nullptr;        ///< [N x obs_dim], after automatic resets
+  const double* rewards = nullptr;             ///< [N] (ignored when is_reset)
+  const std::uint8_t* terminated = nullptr;    ///< [N]
+  const std::uint8_t* truncated = nullptr;     ///< [N]
   const double* final_observations = nullptr;  ///< [N x obs_dim], rows valid where done
-  const double* reward_terms = nullptr;    ///< [N x num_terms], or nullptr
+  const double* reward_terms = nullptr;        ///< [N x num_terms], or nullptr
 };
 
 /// A finished training episode.
@@ -34,8 +34,8 @@ struct EpisodeSummary {
   double episode_return = 0.0;
   long length = 0;
   bool terminated = false;
-  long env_steps = 0;                 ///< trainer's step count when it ended
-  std::vector<double> reward_terms;   ///< per-term sums
+  long env_steps = 0;                ///< trainer's step count when it ended
+  std::vector<double> reward_terms;  ///< per-term sums
   double mean_entropy = 0.0;
 };
 
@@ -45,8 +45,8 @@ struct EpisodeSummary {
 class OnlineTrainer {
  public:
   using EpisodeCallback = std::function<void(const EpisodeSummary&)>;
-  using UpdateCallback = std::function<void(const UpdateStats&, double steps_per_second,
-                                            double update_seconds)>;
+  using UpdateCallback =
+      std::function<void(const UpdateStats&, double steps_per_second, double update_seconds)>;
 
   /// Takes ownership of `agent`. `num_reward_terms` is the width of EnvStepView::reward_terms.
   OnlineTrainer(PpoAgent agent, int num_reward_terms);

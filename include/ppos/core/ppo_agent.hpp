@@ -20,19 +20,19 @@ namespace ppos::core {
 
 /// Statistics of one update (means over its minibatches unless said otherwise).
 struct UpdateStats {
-  long update_index = 0;    ///< 1 for the first update
-  long env_steps = 0;       ///< environment steps collected so far (all envs)
-  long samples = 0;         ///< transitions in the rollout
-  int minibatches = 0;      ///< gradient steps taken
+  long update_index = 0;  ///< 1 for the first update
+  long env_steps = 0;     ///< environment steps collected so far (all envs)
+  long samples = 0;       ///< transitions in the rollout
+  int minibatches = 0;    ///< gradient steps taken
   double policy_loss = 0.0;
   double value_loss = 0.0;
-  double entropy = 0.0;               ///< policy entropy after the update (nats)
+  double entropy = 0.0;  ///< policy entropy after the update (nats)
   double approx_kl = 0.0;
-  double clip_fraction = 0.0;         ///< fraction of samples with |r - 1| > eps
-  double max_ratio_deviation = 0.0;   ///< largest |r - 1| over the whole update
-  double learning_rate = 0.0;         ///< rate used by this update
-  double grad_norm = 0.0;             ///< mean global gradient norm before clipping
-  double explained_variance = 0.0;    ///< 1 - Var(returns - V) / Var(returns), before the update
+  double clip_fraction = 0.0;        ///< fraction of samples with |r - 1| > eps
+  double max_ratio_deviation = 0.0;  ///< largest |r - 1| over the whole update
+  double learning_rate = 0.0;        ///< rate used by this update
+  double grad_norm = 0.0;            ///< mean global gradient norm before clipping
+  double explained_variance = 0.0;   ///< 1 - Var(returns - V) / Var(returns), before the update
 };
 
 /// The learner. Use it as a stepping loop:

@@ -30,12 +30,12 @@ struct PpoConfig {
 
   // --- optimisation
   double learning_rate = 3e-4;
-  bool lr_decay = true;         ///< linear decay to 0 over total_steps (Tianshou)
-  double max_grad_norm = 0.5;   ///< global gradient-norm clip, <= 0 disables (Tianshou)
+  bool lr_decay = true;        ///< linear decay to 0 over total_steps (Tianshou)
+  double max_grad_norm = 0.5;  ///< global gradient-norm clip, <= 0 disables (Tianshou)
   int minibatch_size = 128;
-  int repeat = 2;               ///< passes over each rollout
-  bool norm_adv = true;         ///< normalise advantages per minibatch
-  bool recompute_adv = true;    ///< recompute values and advantages before each pass
+  int repeat = 2;             ///< passes over each rollout
+  bool norm_adv = true;       ///< normalise advantages per minibatch
+  bool recompute_adv = true;  ///< recompute values and advantages before each pass
 
   // --- returns
   double gamma = 0.99;
@@ -43,8 +43,9 @@ struct PpoConfig {
 
   // --- data
   int num_envs = 8;
-  int rollout_steps = 1250;  ///< steps per environment per update: 8 x 1250 = 10,000 (the paper's 10 episodes)
-  long total_steps = 250000; ///< environment-step budget (sets the learning-rate schedule)
+  int rollout_steps =
+      1250;  ///< steps per environment per update: 8 x 1250 = 10,000 (the paper's 10 episodes)
+  long total_steps = 250000;  ///< environment-step budget (sets the learning-rate schedule)
   bool obs_norm = true;
   double obs_clip = 10.0;
   bool reward_scale = true;

@@ -29,11 +29,11 @@ struct LossSettings {
 
 /// Values of the loss and its diagnostics for one minibatch.
 struct LossTerms {
-  double total = 0.0;        ///< policy_loss + vf_coef * value_loss - ent_coef * entropy
-  double policy_loss = 0.0;  ///< -mean(min(r A, F(r) A))
-  double value_loss = 0.0;   ///< mean((V - return)^2)
-  double entropy = 0.0;      ///< policy entropy (nats)
-  double approx_kl = 0.0;    ///< mean(log pi_old - log pi)
+  double total = 0.0;                ///< policy_loss + vf_coef * value_loss - ent_coef * entropy
+  double policy_loss = 0.0;          ///< -mean(min(r A, F(r) A))
+  double value_loss = 0.0;           ///< mean((V - return)^2)
+  double entropy = 0.0;              ///< policy entropy (nats)
+  double approx_kl = 0.0;            ///< mean(log pi_old - log pi)
   double clip_fraction = 0.0;        ///< fraction of samples with |r - 1| > eps
   double max_ratio_deviation = 0.0;  ///< largest |r - 1|
 };

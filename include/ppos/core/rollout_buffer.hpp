@@ -13,8 +13,8 @@ class RolloutBuffer {
   RolloutBuffer() = default;
   RolloutBuffer(int steps, int num_envs, int obs_dim, int act_dim);
 
-  int capacity() const { return steps_; }      ///< steps per environment
-  int size() const { return filled_; }         ///< steps stored so far
+  int capacity() const { return steps_; }  ///< steps per environment
+  int size() const { return filled_; }     ///< steps stored so far
   bool full() const { return filled_ == steps_; }
   int num_envs() const { return num_envs_; }
   int num_samples() const { return filled_ * num_envs_; }
@@ -22,9 +22,8 @@ class RolloutBuffer {
   /// Appends one step of all environments. obs, next_obs: [obs_dim x N] (normalised as the
   /// policy saw them; next_obs is the final observation where the episode ended);
   /// actions: [act_dim x N], the unclipped samples; the others [N].
-  void add(const Matrix& obs, const Matrix& actions, const Vector& log_prob,
-           const Vector& rewards, const Vector& terminated, const Vector& truncated,
-           const Matrix& next_obs);
+  void add(const Matrix& obs, const Matrix& actions, const Vector& log_prob, const Vector& rewards,
+           const Vector& terminated, const Vector& truncated, const Matrix& next_obs);
 
   /// Marks the last stored step of every environment as truncated, so that GAE neither
   /// bootstraps across nor mixes the episodes on either side of a break in the stream.

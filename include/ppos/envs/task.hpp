@@ -2,8 +2,8 @@
 
 /// @file
 /// The MuJoCo task interface: one environment instance (one mjData) of a Gym-style locomotion or
-/// control task. The task logic follows /work/shared/spec/tasks.md ("v3 rules where v3 exists,
-/// v2 otherwise", v2 observation layouts).
+/// control task. The task logic follows Gym's MuJoCo tasks: v3 rules where v3 exists, v2
+/// otherwise, and v2 observation layouts (the paper's "-v2" tasks).
 
 #include <mujoco/mujoco.h>
 

@@ -19,7 +19,7 @@ struct EvaluationResult {
   std::vector<double> returns;  ///< one per episode, undiscounted
   std::vector<int> lengths;     ///< steps per episode
   double mean_return = 0.0;
-  double std_return = 0.0;      ///< population standard deviation over the episodes
+  double std_return = 0.0;  ///< population standard deviation over the episodes
   double mean_length = 0.0;
 };
 

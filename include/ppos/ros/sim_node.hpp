@@ -23,20 +23,20 @@ namespace ppos::nodes {
 ///
 /// | name          | default      | meaning                                                       |
 /// |---------------|--------------|---------------------------------------------------------------|
-/// | task          | HalfCheetah  | task name (HalfCheetah, Ant, Humanoid, Swimmer, Reacher, ...)   |
+/// | task          | HalfCheetah  | task name (HalfCheetah, Ant, Humanoid, Swimmer, Reacher, ...) |
 /// | num_envs      | 8            | environments stepped together                                 |
 /// | num_threads   | 2            | threads stepping them                                         |
-/// | seed          | 0            | seed of the environments' random streams                       |
-/// | mode          | lockstep     | `lockstep`: each step waits for the action that answers it;    |
-/// |               |              | `realtime`: steps at the model's rate holding the last action |
-/// | realtime_factor | 1.0        | realtime mode: simulated seconds per wall-clock second         |
-/// | tf_rate       | 20.0         | body poses broadcast per simulated second (0: none)           |
-/// | tf_envs       | 1            | environments whose bodies are broadcast (frames `envI/<body>`) |
-/// | world_frame   | world        | parent frame of the body frames                               |
-/// | republish_period | 1.0       | lockstep: seconds after which an unanswered observation is     |
-/// |               |              | published again (a late subscriber still gets it)             |
-/// | zero_contact_forces | false  | Ant/Humanoid: contact forces read as zeros (mujoco-py parity)  |
-/// | model_dir     | (package)    | directory of the MJCF files                                   |
+/// | seed          | 0            | seed of the environments' random streams | | mode          |
+/// lockstep     | `lockstep`: each step waits for the action that answers it;    | | | |
+/// `realtime`: steps at the model's rate holding the last action | | realtime_factor | 1.0        |
+/// realtime mode: simulated seconds per wall-clock second         | | tf_rate       | 20.0 | body
+/// poses broadcast per simulated second (0: none)           | | tf_envs       | 1            |
+/// environments whose bodies are broadcast (frames `envI/<body>`) | | world_frame   | world |
+/// parent frame of the body frames                               | | republish_period | 1.0       |
+/// lockstep: seconds after which an unanswered observation is     | |               | | published
+/// again (a late subscriber still gets it)             | | zero_contact_forces | false  |
+/// Ant/Humanoid: contact forces read as zeros (mujoco-py parity)  | | model_dir     | (package) |
+/// directory of the MJCF files                                   |
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true, and tf.
@@ -78,18 +78,18 @@ class SimNode {
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
 
   std::uint64_t session_ = 0;
-  std::uint64_t step_ = 0;        ///< index of the last published observation
-  double sim_time_ = 0.0;         ///< seconds simulated in this node's lifetime
+  std::uint64_t step_ = 0;  ///< index of the last published observation
+  double sim_time_ = 0.0;   ///< seconds simulated in this node's lifetime
   envs::StepBatch batch_;
   std::vector<double> last_actions_;  ///< realtime mode: held between action messages
   bool last_was_reset_ = true;
   ros::SteadyTime last_publish_;
   double republish_period_ = 1.0;
 
-  int tf_every_ = 0;              ///< steps between tf broadcasts (0: off)
+  int tf_every_ = 0;  ///< steps between tf broadcasts (0: off)
   int tf_envs_ = 1;
   std::string world_frame_;
-  std::vector<std::string> body_frames_;  ///< [tf_envs x nbody], "" for the world body
+  std::vector<std::vector<std::string>> body_frames_;  ///< per broadcast env, per body
 
   std::uint64_t refused_stale_ = 0;
   std::uint64_t refused_invalid_ = 0;

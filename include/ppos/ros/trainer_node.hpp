@@ -25,22 +25,22 @@ namespace ppos::nodes {
 /// The trainer node. Parameters (private namespace): every field of core::PpoConfig (see
 /// config/<task>.yaml; `method`, `alpha`, `eps`, `seed`, `total_steps`, ...), and
 ///
-/// | name             | default                     | meaning                                      |
+/// | name             | default                     | meaning |
 /// |------------------|-----------------------------|----------------------------------------------|
-/// | sim              | ppos_sim                    | namespace of the simulator's services         |
-/// | alpha            | default                     | `default` (alpha_ppos / alpha_pporb of the   |
-/// |                  |                             | task config), `auto` (alpha(|O|)) or a number |
-/// | checkpoint       | ~/.ros/ppos_<task>_<method>_<seed>.ckpt | checkpoint file                 |
-/// | checkpoint_every | 10                          | updates between periodic checkpoints (0: off)|
-/// | resume           | false                       | continue from `checkpoint`, steps and all    |
-/// | shutdown_when_done | true                      | stop the node after total_steps              |
-/// | stall_warning    | 5.0                         | seconds without observations before a warning |
-/// | epochs           | 100                         | evaluations over the budget (0: none)        |
-/// | test_episodes    | 10                          | deterministic test episodes per evaluation   |
-/// | episode_bag      | (empty)                     | bag receiving test episode 0 of every        |
-/// |                  |                             | `record_every`-th evaluation, step by step, |
-/// |                  |                             | on the simulated timeline (for rosbag play) |
-/// | record_every     | 10                          | evaluations between recorded episodes        |
+/// | sim              | ppos_sim                    | namespace of the simulator's services | |
+/// alpha            | default                     | `default` (alpha_ppos / alpha_pporb of the   |
+/// |                  |                             | task config), `auto` (alpha(|O|)) or a number
+/// | | checkpoint       | ~/.ros/ppos_<task>_<method>_<seed>.ckpt | checkpoint file | |
+/// checkpoint_every | 10                          | updates between periodic checkpoints (0: off)|
+/// | resume           | false                       | continue from `checkpoint`, steps and all |
+/// | shutdown_when_done | true                      | stop the node after total_steps | |
+/// stall_warning    | 5.0                         | seconds without observations before a warning |
+/// | epochs           | 100                         | evaluations over the budget (0: none) | |
+/// test_episodes    | 10                          | deterministic test episodes per evaluation   |
+/// | episode_bag      | (empty)                     | bag receiving test episode 0 of every | | |
+/// | `record_every`-th evaluation, step by step, | |                  | | on the simulated timeline
+/// (for rosbag play) | | record_every     | 10                          | evaluations between
+/// recorded episodes        |
 ///
 /// Evaluations run on test environments of the trainer's own (seeded apart from the
 /// simulator's), with the training normaliser statistics frozen, after every
@@ -75,13 +75,13 @@ class TrainerNode {
   void finish();
 
   ros::NodeHandle nh_, pnh_;
-  ros::NodeHandle service_nh_;            ///< on its own queue and thread: answers during updates
+  ros::NodeHandle service_nh_;  ///< on its own queue and thread: answers during updates
   ros::CallbackQueue service_queue_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
 
-  EnvInfo::Response env_;                 ///< what the simulator runs
+  EnvInfo::Response env_;  ///< what the simulator runs
   std::unique_ptr<core::OnlineTrainer> trainer_;
-  std::mutex agent_mutex_;                ///< held while the learner steps or is saved
+  std::mutex agent_mutex_;  ///< held while the learner steps or is saved
   std::string checkpoint_path_;
   int checkpoint_every_ = 10;
   bool shutdown_when_done_ = true;
@@ -96,12 +96,12 @@ class TrainerNode {
   long last_epoch_ = 0;
   std::unique_ptr<rosbag::Bag> episode_bag_;
   int record_every_ = 10;
-  ros::Time bag_time_;                     ///< simulated timeline of the episode bag
-  std::vector<std::string> eval_frames_;   ///< tf frame per body of the test environment
+  ros::Time bag_time_;                    ///< simulated timeline of the episode bag
+  std::vector<std::string> eval_frames_;  ///< tf frame per body of the test environment
   ros::ServiceServer get_action_srv_, save_srv_, info_srv_;
   ros::SteadyTimer watchdog_;
 
-  std::uint64_t session_ = 0;             ///< simulator session being answered
+  std::uint64_t session_ = 0;  ///< simulator session being answered
   bool in_session_ = false;
   std::uint64_t last_step_ = 0;
   ros::SteadyTime last_obs_time_;
@@ -109,7 +109,7 @@ class TrainerNode {
   bool stalled_ = false;
   ros::SteadyTime start_time_;
   long start_steps_ = 0;
-  std::deque<double> recent_returns_;     ///< last episodes, for the progress log
+  std::deque<double> recent_returns_;  ///< last episodes, for the progress log
 
   // get_action answers from its own copy of the latest snapshot (service thread only).
   std::shared_ptr<const core::DeterministicPolicy> served_source_;

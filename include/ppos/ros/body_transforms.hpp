@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// MuJoCo body poses as tf2 transforms.
+
+#include <geometry_msgs/TransformStamped.h>
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+namespace ppos::nodes {
+
+/// Frame names of every body of `model` but the world: `<prefix><body name>` ("body<i>" for
+/// unnamed bodies); entry 0 (the world body) is empty.
+std::vector<std::string> body_frame_names(const mjModel* model, const std::string& prefix);
+
+/// The world-frame pose of every body of `data` but the world, from xpos/xquat, as transforms
+/// from `world_frame` to `frames[b]`, appended to `out`.
+void append_body_transforms(const mjModel* model, const mjData* data,
+                            const std::vector<std::string>& frames, const std::string& world_frame,
+                            const ros::Time& stamp,
+                            std::vector<geometry_msgs::TransformStamped>& out);
+
+}  // namespace ppos::nodes

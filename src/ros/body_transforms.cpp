@@ -1,0 +1,36 @@
+#include "ppos/ros/body_transforms.hpp"
+
+namespace ppos::nodes {
+
+std::vector<std::string> body_frame_names(const mjModel* model, const std::string& prefix) {
+  std::vector<std::string> frames(static_cast<std::size_t>(model->nbody));
+  for (int b = 1; b < model->nbody; ++b) {
+    const char* name = mj_id2name(model, mjOBJ_BODY, b);
+    frames[static_cast<std::size_t>(b)] =
+        prefix + (name && *name ? name : "body" + std::to_string(b));
+  }
+  return frames;
+}
+
+void append_body_transforms(const mjModel* model, const mjData* data,
+                            const std::vector<std::string>& frames, const std::string& world_frame,
+                            const ros::Time& stamp,
+                            std::vector<geometry_msgs::TransformStamped>& out) {
+  for (int b = 1; b < model->nbody; ++b) {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = stamp;
+    t.header.frame_id = world_frame;
+    t.child_frame_id = frames[static_cast<std::size_t>(b)];
+    t.transform.translation.x = data->xpos[3 * b];
+    t.transform.translation.y = data->xpos[3 * b + 1];
+    t.transform.translation.z = data->xpos[3 * b + 2];
+    // MuJoCo stores quaternions as (w, x, y, z).
+    t.transform.rotation.w = data->xquat[4 * b];
+    t.transform.rotation.x = data->xquat[4 * b + 1];
+    t.transform.rotation.y = data->xquat[4 * b + 2];
+    t.transform.rotation.z = data->xquat[4 * b + 3];
+    out.push_back(t);
+  }
+}
+
+}  // namespace ppos::nodes
