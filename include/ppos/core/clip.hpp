@@ -7,13 +7,12 @@
 /// r = pi(a|s) / pi_old(a|s) and an advantage A, and differs only in F. Inside the clip
 /// range (1-eps, 1+eps) all three have F(r) = r. Outside:
 ///
-/// | method | r <= 1-eps                                   | r >= 1+eps |
-/// |--------|----------------------------------------------|----------------------------------------------|
-/// | PPO    | 1-eps                                        | 1+eps | | PPORB  | -alpha*r +
-/// (1+alpha)*(1-eps)                  | -alpha*r + (1+alpha)*(1+eps)                  | | PPOS   |
-/// 1-eps - alpha*tanh(eps) - alpha*tanh(r-1)     | 1+eps + alpha*tanh(eps) - alpha*tanh(r-1)     |
+/// - PPO:   F = 1-eps below the range, 1+eps above it.
+/// - PPORB: F = -alpha*r + (1+alpha)*(1-eps) below, -alpha*r + (1+alpha)*(1+eps) above.
+/// - PPOS:  F = 1-eps - alpha*tanh(eps) - alpha*tanh(r-1) below,
+///          F = 1+eps + alpha*tanh(eps) - alpha*tanh(r-1) above.
 ///
-/// The PPOS row is the continuous form: the paper's printed equation swaps the two constants
+/// The PPOS form is the continuous one: the paper's printed equation swaps the two constants
 /// between its branches, which would make F jump at both edges of the range.
 
 #include <string>

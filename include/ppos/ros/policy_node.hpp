@@ -14,16 +14,12 @@
 
 namespace ppos::nodes {
 
-/// The policy node. Parameters (private namespace):
-///
-/// | name       | default  | meaning                                                          |
-/// |------------|----------|------------------------------------------------------------------|
-/// | checkpoint | (needed) | checkpoint file written by ppos_trainer                          |
-/// | wait_for_checkpoint | 0 | seconds to wait for the file to appear                      |
-/// | evaluate   | false    | drive the simulator with the deterministic policy                |
-/// | episodes   | 10       | evaluate: episodes to average over                               |
-/// | sim        | ppos_sim | evaluate: namespace of the simulator's services                  |
-/// | shutdown_when_done | true | evaluate: stop the node after the episodes                   |
+/// The policy node. Parameters (private namespace, default in brackets):
+/// - `checkpoint` [required]: checkpoint file written by ppos_trainer;
+///   `wait_for_checkpoint` [0]: seconds to wait for the file to appear.
+/// - `evaluate` [false]: drive the simulator with the deterministic policy for `episodes`
+///   [10] episodes, from the simulator in namespace `sim` [ppos_sim]; then stop the node if
+///   `shutdown_when_done` [true].
 ///
 /// Services: `~get_action` (ppos/GetAction), `~env_info`. With evaluate: subscribes
 /// `observations`, publishes `actions` and `~evaluation` (ppos/Evaluation, latched).

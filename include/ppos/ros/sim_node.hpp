@@ -19,24 +19,21 @@
 
 namespace ppos::nodes {
 
-/// The simulator node. Parameters (private namespace):
-///
-/// | name          | default      | meaning                                                       |
-/// |---------------|--------------|---------------------------------------------------------------|
-/// | task          | HalfCheetah  | task name (HalfCheetah, Ant, Humanoid, Swimmer, Reacher, ...) |
-/// | num_envs      | 8            | environments stepped together                                 |
-/// | num_threads   | 2            | threads stepping them                                         |
-/// | seed          | 0            | seed of the environments' random streams | | mode          |
-/// lockstep     | `lockstep`: each step waits for the action that answers it;    | | | |
-/// `realtime`: steps at the model's rate holding the last action | | realtime_factor | 1.0        |
-/// realtime mode: simulated seconds per wall-clock second         | | tf_rate       | 20.0 | body
-/// poses broadcast per simulated second (0: none)           | | tf_envs       | 1            |
-/// environments whose bodies are broadcast (frames `envI/<body>`) | | world_frame   | world |
-/// parent frame of the body frames                               | | republish_period | 1.0       |
-/// lockstep: seconds after which an unanswered observation is     | |               | | published
-/// again (a late subscriber still gets it)             | | zero_contact_forces | false  |
-/// Ant/Humanoid: contact forces read as zeros (mujoco-py parity)  | | model_dir     | (package) |
-/// directory of the MJCF files                                   |
+/// The simulator node. Parameters (private namespace, default in brackets):
+/// - `task` [HalfCheetah]: HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d or
+///   InvertedPendulum.
+/// - `num_envs` [8]: environments stepped together; `num_threads` [2]: threads stepping them.
+/// - `seed` [0]: seed of the environments' random streams.
+/// - `mode` [lockstep]: `lockstep`, each step waits for the action that answers it;
+///   `realtime`, steps at the model's rate (times `realtime_factor` [1.0]) holding the last
+///   action.
+/// - `tf_rate` [20.0]: body poses broadcast per simulated second (0: none); `tf_envs` [1]:
+///   environments whose bodies are broadcast (frames `envI/<body>`); `world_frame` [world].
+/// - `republish_period` [1.0]: lockstep, seconds after which an unanswered observation is
+///   published again (so a late or restarted subscriber still gets it; 0: never).
+/// - `zero_contact_forces` [false]: Ant/Humanoid contact forces read as zeros (mujoco-py
+///   parity).
+/// - `model_dir` [the package's models/]: directory of the MJCF files.
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true, and tf.

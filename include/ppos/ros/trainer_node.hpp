@@ -22,25 +22,21 @@
 
 namespace ppos::nodes {
 
-/// The trainer node. Parameters (private namespace): every field of core::PpoConfig (see
-/// config/<task>.yaml; `method`, `alpha`, `eps`, `seed`, `total_steps`, ...), and
-///
-/// | name             | default                     | meaning |
-/// |------------------|-----------------------------|----------------------------------------------|
-/// | sim              | ppos_sim                    | namespace of the simulator's services | |
-/// alpha            | default                     | `default` (alpha_ppos / alpha_pporb of the   |
-/// |                  |                             | task config), `auto` (alpha(|O|)) or a number
-/// | | checkpoint       | ~/.ros/ppos_<task>_<method>_<seed>.ckpt | checkpoint file | |
-/// checkpoint_every | 10                          | updates between periodic checkpoints (0: off)|
-/// | resume           | false                       | continue from `checkpoint`, steps and all |
-/// | shutdown_when_done | true                      | stop the node after total_steps | |
-/// stall_warning    | 5.0                         | seconds without observations before a warning |
-/// | epochs           | 100                         | evaluations over the budget (0: none) | |
-/// test_episodes    | 10                          | deterministic test episodes per evaluation   |
-/// | episode_bag      | (empty)                     | bag receiving test episode 0 of every | | |
-/// | `record_every`-th evaluation, step by step, | |                  | | on the simulated timeline
-/// (for rosbag play) | | record_every     | 10                          | evaluations between
-/// recorded episodes        |
+/// The trainer node. Parameters (private namespace, default in brackets): every field of
+/// core::PpoConfig (see config/<task>.yaml: `method`, `eps`, `seed`, `total_steps`, ...), and
+/// - `sim` [ppos_sim]: namespace of the simulator's services.
+/// - `alpha` [default]: `default` (alpha_ppos or alpha_pporb of the task config), `auto`
+///   (alpha(|O|) = 0.3333 exp(-0.0048 |O|)) or a number.
+/// - `checkpoint` [~/.ros/ppos_<task>_<method>_<seed>.ckpt]; `checkpoint_every` [10]: updates
+///   between periodic checkpoints (0: none); `resume` [false]: continue from `checkpoint`,
+///   steps and all.
+/// - `shutdown_when_done` [true]: stop the node after total_steps.
+/// - `stall_warning` [5.0]: seconds without observations before a warning.
+/// - `epochs` [100]: evaluations over the budget (0: none); `test_episodes` [10]:
+///   deterministic test episodes per evaluation; `test_threads` [2]: threads stepping them;
+///   `model_dir` [the package's models/]: their MJCF directory.
+/// - `episode_bag` [empty]: bag receiving test episode 0 of every `record_every` [10]-th
+///   evaluation, step by step, on the simulated timeline (for rosbag play).
 ///
 /// Evaluations run on test environments of the trainer's own (seeded apart from the
 /// simulator's), with the training normaliser statistics frozen, after every
