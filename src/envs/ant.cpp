@@ -1,4 +1,4 @@
-// Ant (spec section 2): quadruped; v3 reward and termination, v2 observation (111 with the
+// Ant: quadruped; v3 reward and termination, v2 observation (111 with the
 // clipped external contact forces).
 
 #include <algorithm>

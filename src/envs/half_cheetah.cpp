@@ -1,4 +1,4 @@
-// HalfCheetah (spec section 1): planar runner; v3 reward, v2 observation; never terminates.
+// HalfCheetah: planar runner; v3 reward, v2 observation; never terminates.
 
 #include "ppos/envs/task.hpp"
 

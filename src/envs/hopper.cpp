@@ -1,4 +1,4 @@
-// Hopper (spec section 6): planar one-legged hopper; v3 reward and health rule.
+// Hopper: planar one-legged hopper; v3 reward and health rule.
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-// Humanoid (spec section 3): 3-D biped; v3 reward (with the capped contact cost) and termination,
+// Humanoid: 3-D biped; v3 reward (with the capped contact cost) and termination,
 // v2 observation (376).
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// InvertedPendulum (spec section 8): cart-pole balancing; v2 rules (there is no v3).
+// InvertedPendulum: cart-pole balancing; v2 rules (there is no v3).
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// Reacher (spec section 5): two-link arm reaching a random target; v2 rules (there is no v3).
+// Reacher: two-link arm reaching a random target; v2 rules (there is no v3).
 
 #include <cmath>
 

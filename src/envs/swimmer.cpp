@@ -1,4 +1,4 @@
-// Swimmer (spec section 4): three-link swimmer in a viscous medium; never terminates.
+// Swimmer: three-link swimmer in a viscous medium; never terminates.
 
 #include "ppos/envs/task.hpp"
 

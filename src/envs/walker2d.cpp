@@ -1,4 +1,4 @@
-// Walker2d (spec section 7): planar biped; v3 reward and health rule.
+// Walker2d: planar biped; v3 reward and health rule.
 
 #include <algorithm>
 

@@ -44,7 +44,7 @@ struct BodyMass {
   const char* mass;  // kg, as printed in the spec
 };
 
-// The spec's facts per task (section 0.2 and each task's section).
+// The facts of each Gym task (gym 0.26.2, compiled with MuJoCo 2.2.2).
 struct TaskFacts {
   const char* name;
   int nq, nv, nu, obs_dim;
@@ -259,7 +259,7 @@ int body(const mjModel* m, const char* name) {
   return id;
 }
 
-// The spec's reward formula (section X.3 of each task), recomputed from the simulator state.
+// Gym's reward formula of each task, recomputed from the simulator state.
 double spec_reward(const Task& t, const Before& before, const std::vector<double>& a) {
   const std::string& name = t.name();
   const mjModel* m = t.model();
