@@ -65,6 +65,10 @@ double percentile(std::vector<double> v, double p) {
   return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
 }
 
+double median(const std::vector<double>& v) {
+  return percentile(v, 0.5);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -78,9 +82,15 @@ int main(int argc, char** argv) {
   ros::Subscriber sub = nh.subscribe<ppos::UpdateStats>(
       "/ppos_trainer/updates", 10,
       [&](const ppos::UpdateStats::ConstPtr& m) { rates.push_back(m->steps_per_second); });
-  while (ros::ok() && rates.size() < 2) ros::spinOnce(), ros::WallDuration(0.01).sleep();
+  const int rollouts = pnh.param("rollouts", 6);
+  while (ros::ok() && static_cast<int>(rates.size()) < rollouts) {
+    ros::spinOnce();
+    ros::WallDuration(0.01).sleep();
+  }
   if (!ros::ok()) return 1;
-  const double ros_rate = rates[1];  // the second rollout: connections warm
+  // The first rollout warms the connections up; the median of the others resists the noise of
+  // a shared machine.
+  const double ros_rate = median(std::vector<double>(rates.begin() + 1, rates.end()));
 
   // 2. get_action round trips, as rosservice-style clients (a new connection per call) and
   //    with a persistent client.
@@ -106,15 +116,17 @@ int main(int argc, char** argv) {
   const std::vector<double> fresh = time_calls(false, 500);
   const std::vector<double> persistent = time_calls(true, 5000);
 
-  // 3. The same collection in one process; best of three, since the machine is shared.
-  double local_rate = 0.0;
-  for (int k = 0; k < 3; ++k)
-    local_rate = std::max(local_rate, in_process_rate(rollout_steps, 4000));
+  // 3. The same collection in one process, as many times; the median likewise.
+  std::vector<double> local_rates;
+  for (int k = 1; k < rollouts; ++k) local_rates.push_back(in_process_rate(rollout_steps, 4000));
+  const double local_rate = median(local_rates);
 
   std::printf("\nppos_bench_nodes (%s): HalfCheetah, 8 envs, lockstep, sampling included\n",
               transport.c_str());
-  std::printf("  through the nodes   %10.0f env steps/s\n", ros_rate);
-  std::printf("  in one process      %10.0f env steps/s\n", local_rate);
+  std::printf("  through the nodes   %10.0f env steps/s (median of %zu rollouts)\n", ros_rate,
+              rates.size() - 1);
+  std::printf("  in one process      %10.0f env steps/s (median of %zu runs)\n", local_rate,
+              local_rates.size());
   std::printf("  ratio               %10.1f %%  (targets: 70%% over TCPROS, 90%% with nodelets)\n",
               100.0 * ros_rate / local_rate);
   if (!fresh.empty() && !persistent.empty()) {

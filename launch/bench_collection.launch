@@ -1,5 +1,5 @@
 <!-- Benchmark of collection through the nodes against one process, and of get_action. The
-     trainer collects two rollouts and then idles, so that the in-process measurement that
+     trainer collects `rollouts` rollouts and then idles, so that the in-process measurement that
      follows has the machine to itself:
        roslaunch ppos bench_collection.launch nodelet:=false   (TCPROS)
        roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager) -->
@@ -7,11 +7,12 @@
   <arg name="nodelet" default="false"/>
   <arg name="num_threads" default="2" doc="simulator threads"/>
   <arg name="rollout_steps" default="4000" doc="32,000 env steps per rollout: no update during a measurement"/>
+  <arg name="rollouts" default="6" doc="rollouts measured (the first is a warm-up)"/>
   <include file="$(find ppos)/launch/train.launch">
     <arg name="task" value="HalfCheetah"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
     <arg name="num_threads" value="$(arg num_threads)"/>
-    <arg name="total_steps" value="$(eval 2 * 8 * rollout_steps)"/>
+    <arg name="total_steps" value="$(eval rollouts * 8 * rollout_steps)"/>
     <arg name="shutdown_when_done" value="false"/>
     <arg name="epochs" value="0"/>
     <arg name="tf_rate" value="0"/>
@@ -23,5 +24,6 @@
   <node pkg="ppos" type="ppos_bench_nodes" name="ppos_bench_nodes" output="screen" required="true">
     <param name="transport" value="$(eval 'nodelet' if nodelet else 'tcpros')"/>
     <param name="rollout_steps" value="$(arg rollout_steps)"/>
+    <param name="rollouts" value="$(arg rollouts)"/>
   </node>
 </launch>
