@@ -36,6 +36,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_,
                                           pnh_.param<std::string>("model_dir", ""), options);
   use_sim_time_ = ros::param::param("/use_sim_time", false);
+  // One simulator drives /clock; others in the same system set publish_clock to false.
+  publish_clock_ = pnh_.param("publish_clock", use_sim_time_);
   republish_period_ = pnh_.param("republish_period", 1.0);
 
   const double dt = pool_->task(0).dt();
@@ -50,7 +52,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   if (tf_every_ > 0 && tf_envs_ > 0) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
   obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
-  if (use_sim_time_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
+  if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
   action_sub_ =
       nh_.subscribe("actions", 32, &SimNode::on_action, this, ros::TransportHints().tcpNoDelay());
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
@@ -114,7 +116,7 @@ void SimNode::publish_observation(bool is_reset) {
 }
 
 void SimNode::publish_clock_and_tf() {
-  if (use_sim_time_) {
+  if (publish_clock_) {
     rosgraph_msgs::Clock clock;
     clock.clock = ros::Time(sim_time_);
     clock_pub_.publish(clock);

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <cmath>
+#include <set>
 #include <vector>
 
 #include "ppos/EnvAction.h"
@@ -158,6 +161,53 @@ TEST_F(SimNodeTest, LockstepGivesTheSameTrajectoryForTheSameSeed) {
   }
   EXPECT_EQ(runs[0], runs[1]);
   EXPECT_NE(runs[0], runs[2]);
+}
+
+TEST_F(SimNodeTest, PublishesSimulatedClockAndBodyPoses) {
+  // /use_sim_time is set in the launch file: /clock follows the simulation, and every body of
+  // env 0 is broadcast on tf (HalfCheetah: 0.05 s per step, tf at 20 Hz = every step).
+  std::vector<double> clock;
+  std::set<std::string> frames;
+  ros::Subscriber clock_sub = nh_.subscribe<rosgraph_msgs::Clock>(
+      "/clock", 100,
+      [&](const rosgraph_msgs::Clock::ConstPtr& m) { clock.push_back(m->clock.toSec()); });
+  ros::Subscriber tf_sub =
+      nh_.subscribe<tf2_msgs::TFMessage>("/tf", 100, [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+        for (const auto& t : m->transforms) {
+          frames.insert(t.child_frame_id);
+          EXPECT_EQ(t.header.frame_id, "world");
+        }
+      });
+  ASSERT_TRUE(spin_until(
+      [&] { return clock_sub.getNumPublishers() > 0 && tf_sub.getNumPublishers() > 0; }, 10.0));
+  ppos::EnvObservation obs = reset(-1);
+  for (int t = 0; t < 5; ++t) obs = step(action_for(obs, pattern(t)));
+  ASSERT_TRUE(spin_until([&] { return clock.size() >= 5 && frames.size() >= 7; }, 10.0));
+  for (std::size_t k = 1; k < clock.size(); ++k) EXPECT_NEAR(clock[k] - clock[k - 1], 0.05, 1e-9);
+  for (const char* body : {"torso", "bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"}) {
+    EXPECT_TRUE(frames.count(std::string("env0/") + body)) << "no frame env0/" << body;
+  }
+  EXPECT_EQ(frames.count("env1/torso"), 0u);  // tf_envs defaults to 1
+}
+
+TEST(RealtimeSimNode, StepsAtTheModelRateWithoutActions) {
+  ros::NodeHandle nh;
+  std::vector<ppos::EnvObservation> got;
+  ros::Subscriber sub = nh.subscribe<ppos::EnvObservation>(
+      "/rt/observations", 100, [&](const ppos::EnvObservation::ConstPtr& m) { got.push_back(*m); });
+  ASSERT_TRUE(spin_until([&] { return got.size() >= 2; }, 20.0));
+  const std::size_t before = got.size();
+  const ros::WallTime start = ros::WallTime::now();
+  spin_until([] { return false; }, 1.0);
+  const double rate =
+      static_cast<double>(got.size() - before) / (ros::WallTime::now() - start).toSec();
+  // InvertedPendulum: dt = 0.04 s, so 25 steps per second of wall time.
+  // Paced, not free-running (which would be thousands per second) and not stalled; wide
+  // bounds because the machine is shared.
+  EXPECT_GT(rate, 5.0);
+  EXPECT_LT(rate, 40.0);
+  EXPECT_GT(got.back().step, got[before - 1].step);
+  EXPECT_FALSE(got.back().is_reset);
 }
 
 int main(int argc, char** argv) {

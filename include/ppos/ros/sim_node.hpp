@@ -34,9 +34,12 @@ namespace ppos::nodes {
 /// - `zero_contact_forces` [false]: Ant/Humanoid contact forces read as zeros (mujoco-py
 ///   parity).
 /// - `model_dir` [the package's models/]: directory of the MJCF files.
+/// - `publish_clock` [the value of /use_sim_time]: publish `/clock` from the simulation (one
+///   simulator per system should).
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
-/// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true, and tf.
+/// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
+/// simulated time), and tf.
 /// Services: `~env_info`, `~reset`.
 class SimNode {
  public:
@@ -67,6 +70,7 @@ class SimNode {
   std::uint64_t seed_ = 0;
   bool lockstep_ = true;
   bool use_sim_time_ = false;
+  bool publish_clock_ = false;
 
   ros::Publisher obs_pub_, clock_pub_;
   ros::Subscriber action_sub_;
