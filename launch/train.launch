@@ -15,7 +15,7 @@
   <arg name="resume" default="false" doc="continue from the checkpoint"/>
   <arg name="bag" default="" doc="record the run to this bag file (empty: no bag)"/>
   <arg name="epochs" default="100" doc="evaluations over the budget (the paper: 100 epochs)"/>
-  <arg name="test_episodes" default="10" doc="deterministic test episodes per evaluation (the paper: 100)"/>
+  <arg name="test_episodes" default="0" doc="deterministic test episodes per evaluation; 0: total_steps / 25000 within 5..100 (the paper: 100)"/>
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
   <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')"/>

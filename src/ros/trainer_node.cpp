@@ -2,6 +2,7 @@
 
 #include <tf2_msgs/TFMessage.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -116,7 +117,12 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 
   epochs_ = std::max(0, pnh_.param("epochs", 100));
   if (epochs_ > 0) {
-    const int episodes = std::max(1, pnh_.param("test_episodes", 10));
+    // Default sized to the budget: 10 episodes for the paper's 250k steps, up to the paper's
+    // 100 for 2.5M, at least 5.
+    const long budget = trainer_->agent().config().total_steps;
+    const int sized = static_cast<int>(std::clamp(budget / 25000, 5L, 100L));
+    const int requested = pnh_.param("test_episodes", 0);
+    const int episodes = requested > 0 ? requested : sized;
     evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
         env_.task, episodes, std::max(1, pnh_.param("test_threads", 2)),
         trainer_->agent().config().seed + 1000003ULL, pnh_.param<std::string>("model_dir", ""));

@@ -32,9 +32,10 @@ namespace ppos::nodes {
 ///   steps and all.
 /// - `shutdown_when_done` [true]: stop the node after total_steps.
 /// - `stall_warning` [5.0]: seconds without observations before a warning.
-/// - `epochs` [100]: evaluations over the budget (0: none); `test_episodes` [10]:
-///   deterministic test episodes per evaluation; `test_threads` [2]: threads stepping them;
-///   `model_dir` [the package's models/]: their MJCF directory.
+/// - `epochs` [100]: evaluations over the budget (0: none); `test_episodes` [0: sized to the
+///   budget, total_steps / 25,000 within 5..100]: deterministic test episodes per evaluation;
+///   `test_threads` [2]: threads stepping them; `model_dir` [the package's models/]: their MJCF
+///   directory.
 /// - `episode_bag` [empty]: bag receiving test episode 0 of every `record_every` [10]-th
 ///   evaluation, step by step, on the simulated timeline (for rosbag play).
 ///
