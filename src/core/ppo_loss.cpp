@@ -56,8 +56,9 @@ LossTerms ppo_loss(const GaussianPolicy& policy, const Mlp& critic, const LossSe
       const double v_clipped = old + std::clamp(v - old, -clip.eps, clip.eps);
       const double error_clipped = v_clipped - target;
       if (error_clipped * error_clipped > error * error) {
-        const bool inside = std::abs(v - old) < clip.eps;
-        d_v = inside ? 2.0 * error_clipped : 0.0;
+        // Only possible when the clamp is active (v outside old +- eps), where V_clipped does
+        // not depend on V: no gradient.
+        d_v = 0.0;
         error = error_clipped;
       }
     }

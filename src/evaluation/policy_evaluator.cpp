@@ -6,6 +6,23 @@
 
 namespace ppos::evaluation {
 
+EvaluationResult summarize_episodes(std::vector<double> returns, std::vector<int> lengths) {
+  if (returns.empty() || returns.size() != lengths.size()) {
+    throw std::invalid_argument("summarize_episodes: " + std::to_string(returns.size()) +
+                                " returns and " + std::to_string(lengths.size()) + " lengths");
+  }
+  EvaluationResult result;
+  const double count = static_cast<double>(returns.size());
+  result.mean_return = std::accumulate(returns.begin(), returns.end(), 0.0) / count;
+  double var = 0.0;
+  for (double r : returns) var += (r - result.mean_return) * (r - result.mean_return);
+  result.std_return = std::sqrt(var / count);
+  result.mean_length = std::accumulate(lengths.begin(), lengths.end(), 0.0) / count;
+  result.returns = std::move(returns);
+  result.lengths = std::move(lengths);
+  return result;
+}
+
 PolicyEvaluator::PolicyEvaluator(const std::string& task, int episodes, int num_threads,
                                  std::uint64_t seed, const std::string& model_dir,
                                  const envs::TaskOptions& options)
@@ -63,13 +80,7 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
     }
     obs_ = batch_.obs;
   }
-  const double count = static_cast<double>(n);
-  result.mean_return = std::accumulate(result.returns.begin(), result.returns.end(), 0.0) / count;
-  double var = 0.0;
-  for (double r : result.returns) var += (r - result.mean_return) * (r - result.mean_return);
-  result.std_return = std::sqrt(var / count);
-  result.mean_length = std::accumulate(result.lengths.begin(), result.lengths.end(), 0.0) / count;
-  return result;
+  return summarize_episodes(std::move(result.returns), std::move(result.lengths));
 }
 
 }  // namespace ppos::evaluation

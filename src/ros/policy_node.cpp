@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <numeric>
 #include <sstream>
 
 #include "ppos/EnvAction.h"
@@ -100,7 +99,7 @@ void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
       ++running_length_[i];
       if (msg->terminated[i] || msg->truncated[i]) {
         returns_.push_back(running_return_[i]);
-        lengths_.push_back(running_length_[i]);
+        lengths_.push_back(static_cast<int>(running_length_[i]));
         running_return_[i] = 0.0;
         running_length_[i] = 0;
         done_ = static_cast<int>(returns_.size()) >= episodes_wanted_;
@@ -111,14 +110,12 @@ void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
   if (done_) {
     Evaluation ev;
     ev.header.stamp = ros::Time::now();
-    ev.episodes = static_cast<std::uint32_t>(returns_.size());
-    const double mean = std::accumulate(returns_.begin(), returns_.end(), 0.0) / returns_.size();
-    double var = 0.0;
-    for (double r : returns_) var += (r - mean) * (r - mean);
-    ev.mean_return = mean;
-    ev.std_return = std::sqrt(var / returns_.size());
-    ev.mean_length = std::accumulate(lengths_.begin(), lengths_.end(), 0.0) / lengths_.size();
-    ev.returns = returns_;
+    const evaluation::EvaluationResult r = evaluation::summarize_episodes(returns_, lengths_);
+    ev.episodes = static_cast<std::uint32_t>(r.returns.size());
+    ev.mean_return = r.mean_return;
+    ev.std_return = r.std_return;
+    ev.mean_length = r.mean_length;
+    ev.returns = r.returns;
     evaluation_pub_.publish(ev);
     ROS_INFO(
         "ppos_policy: %s: mean return %.3f +- %.3f over %zu deterministic episodes (mean length "

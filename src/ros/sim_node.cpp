@@ -33,8 +33,9 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   lockstep_ = mode == "lockstep";
   envs::TaskOptions options;
   options.zero_contact_forces = pnh_.param("zero_contact_forces", false);
-  pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_,
-                                          pnh_.param<std::string>("model_dir", ""), options);
+  model_dir_ = pnh_.param<std::string>("model_dir", "");
+  pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_, model_dir_,
+                                          options);
   use_sim_time_ = ros::param::param("/use_sim_time", false);
   // One simulator drives /clock; others in the same system set publish_clock to false.
   publish_clock_ = pnh_.param("publish_clock", use_sim_time_);
@@ -217,9 +218,8 @@ bool SimNode::on_reset(Reset::Request& req, Reset::Response& res) {
     seed_ = static_cast<std::uint64_t>(req.seed);
     try {
       envs::TaskOptions options = pool_->task(0).options();
-      pool_ =
-          std::make_unique<envs::EnvPool>(task_name_, pool_->num_envs(), pool_->num_threads(),
-                                          seed_, pnh_.param<std::string>("model_dir", ""), options);
+      pool_ = std::make_unique<envs::EnvPool>(task_name_, pool_->num_envs(), pool_->num_threads(),
+                                              seed_, model_dir_, options);
     } catch (const std::exception& e) {
       res.success = false;
       res.message = e.what();

@@ -54,6 +54,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 
   const std::string sim = pnh_.param<std::string>("sim", "ppos_sim");
   const std::string info_name = nh_.resolveName(sim + "/env_info");
+  sim_reset_service_ = nh_.resolveName(sim + "/reset");
   ROS_INFO("ppos_trainer: waiting for the simulator (%s)", info_name.c_str());
   EnvInfo info;
   while (ros::ok()) {
@@ -227,12 +228,8 @@ TrainerNode::~TrainerNode() {
 core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
   core::PpoConfig config = read_ppo_config(pnh_, core::PpoConfig{}, {"alpha"});
   // "default": the task's Table 2 value for PPOS, the PPORB authors' 0.3 for PPORB.
-  alpha_setting_ = pnh_.param<std::string>("alpha", "default");
-  XmlRpc::XmlRpcValue alpha_value;
-  if (pnh_.getParam("alpha", alpha_value) &&
-      alpha_value.getType() != XmlRpc::XmlRpcValue::TypeString) {
-    alpha_setting_ = param_to_text(alpha_value);
-  }
+  XmlRpc::XmlRpcValue alpha_value;  // a string ("auto", "default") or a number
+  alpha_setting_ = pnh_.getParam("alpha", alpha_value) ? param_to_text(alpha_value) : "default";
   std::string alpha = alpha_setting_;
   if (alpha == "default") {
     const std::string key =
@@ -320,8 +317,7 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
     lock.unlock();
     Reset reset;
     reset.request.seed = -1;
-    if (!ros::service::call(nh_.resolveName(pnh_.param<std::string>("sim", "ppos_sim") + "/reset"),
-                            reset)) {
+    if (!ros::service::call(sim_reset_service_, reset)) {
       ROS_ERROR("ppos_trainer: the simulator's reset service did not answer");
     }
     return;

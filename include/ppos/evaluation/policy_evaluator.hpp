@@ -23,6 +23,9 @@ struct EvaluationResult {
   double mean_length = 0.0;
 };
 
+/// Mean and population std of `returns`, mean of `lengths` (same number of episodes, >= 1).
+EvaluationResult summarize_episodes(std::vector<double> returns, std::vector<int> lengths);
+
 /// Called for every step of test environment 0 during an evaluation: its step index within
 /// the episode (0 = the reset observation, no action or reward yet), the task, the
 /// observation reached, the action that led to it, its reward, and whether the episode ended

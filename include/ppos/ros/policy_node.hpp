@@ -11,6 +11,7 @@
 #include "ppos/EnvObservation.h"
 #include "ppos/GetAction.h"
 #include "ppos/core/deterministic_policy.hpp"
+#include "ppos/evaluation/policy_evaluator.hpp"
 
 namespace ppos::nodes {
 
@@ -49,7 +50,7 @@ class PolicyNode {
   std::vector<double> running_return_;
   std::vector<std::uint32_t> running_length_;
   std::vector<double> returns_;
-  std::vector<double> lengths_;
+  std::vector<int> lengths_;
   bool done_ = false;
 };
 

@@ -68,6 +68,7 @@ class SimNode {
   std::string task_name_;
   std::unique_ptr<envs::EnvPool> pool_;
   std::uint64_t seed_ = 0;
+  std::string model_dir_;  ///< "": the package's models/
   bool lockstep_ = true;
   bool use_sim_time_ = false;
   bool publish_clock_ = false;

@@ -76,7 +76,8 @@ class TrainerNode {
   ros::CallbackQueue service_queue_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
 
-  EnvInfo::Response env_;  ///< what the simulator runs
+  EnvInfo::Response env_;          ///< what the simulator runs
+  std::string sim_reset_service_;  ///< called when the stream cannot go on
   std::unique_ptr<core::OnlineTrainer> trainer_;
   std::mutex agent_mutex_;  ///< held while the learner steps or is saved
   std::string checkpoint_path_;
