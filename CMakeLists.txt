@@ -121,6 +121,7 @@ add_library(ppos_nodes
   src/ros/sim_node.cpp
   src/ros/trainer_node.cpp
   src/ros/policy_node.cpp
+  src/ros/network_thread_queue.cpp
 )
 target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -222,6 +223,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_checkpoint.cpp
     test/core/test_determinism.cpp
     test/core/test_lqr_learning.cpp
+    test/core/test_online_trainer.cpp
   )
   target_link_libraries(test_core ppos_core)
   ppos_strict_warnings(test_core)
@@ -233,6 +235,11 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_envs ppos_envs)
   ppos_strict_warnings(test_envs)
+
+  # The ROS wrappers' own pieces, without a roscore.
+  catkin_add_gtest(test_network_thread_queue test/ros/test_network_thread_queue.cpp)
+  target_link_libraries(test_network_thread_queue ppos_nodes)
+  ppos_strict_warnings(test_network_thread_queue)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)

@@ -114,4 +114,12 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
   return &agent_.act();
 }
 
+bool OnlineTrainer::next_step_updates() const {
+  if (finished_) return false;
+  // step() stores one transition per env and updates when the buffer is full or the budget
+  // is spent (with anything stored; the next step stores something).
+  return agent_.rollout_size() + 1 >= agent_.config().rollout_steps ||
+         agent_.env_steps() + agent_.num_envs() >= agent_.config().total_steps;
+}
+
 }  // namespace ppos::core

@@ -2,5 +2,6 @@
 #include "ppos/ros/sim_node.hpp"
 
 int main(int argc, char** argv) {
-  return ppos::nodes::run_node<ppos::nodes::SimNode>(argc, argv, "ppos_sim");
+  return ppos::nodes::run_node<ppos::nodes::SimNode>(argc, argv, "ppos_sim",
+                                                     ppos::nodes::LockstepThread::kNetwork);
 }

@@ -20,7 +20,10 @@ std::uint64_t new_session_id() {
 }
 }  // namespace
 
-SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockstep_thread)
+    : nh_(nh), pnh_(pnh) {
+  // Callbacks may start as soon as the subscription exists.
+  std::lock_guard<std::mutex> lock(mutex_);
   task_name_ = pnh_.param<std::string>("task", "HalfCheetah");
   const int num_envs = pnh_.param("num_envs", 8);
   const int num_threads = pnh_.param("num_threads", 2);
@@ -54,8 +57,15 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
 
   obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
   if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
-  action_sub_ =
-      nh_.subscribe("actions", 32, &SimNode::on_action, this, ros::TransportHints().tcpNoDelay());
+  ros::SubscribeOptions actions;
+  actions.init<EnvAction>("actions", 32,
+                          [this](const EnvAction::ConstPtr& msg) { on_action(msg); });
+  actions.transport_hints = ros::TransportHints().tcpNoDelay();
+  if (lockstep_ && lockstep_thread == LockstepThread::kNetwork) {
+    action_queue_ = std::make_unique<NetworkThreadQueue>(nh_.getCallbackQueue());
+    actions.callback_queue = action_queue_.get();
+  }
+  action_sub_ = nh_.subscribe(actions);
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::on_reset, this);
 
@@ -74,6 +84,11 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   ROS_INFO("ppos_sim: %s x %d (%s, %d threads, seed %llu), obs %d, act %d, dt %.4f s",
            task_name_.c_str(), num_envs, mode.c_str(), pool_->num_threads(),
            static_cast<unsigned long long>(seed_), pool_->obs_dim(), pool_->act_dim(), dt);
+}
+
+SimNode::~SimNode() {
+  // Waits for a callback in progress in the network thread; none starts after.
+  action_sub_.shutdown();
 }
 
 void SimNode::start_session() {
@@ -142,6 +157,7 @@ void SimNode::step_and_publish(const double* actions) {
 }
 
 void SimNode::on_action(const EnvAction::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
   const std::size_t expected = last_actions_.size();
   if (lockstep_ && (msg->session != session_ || msg->step != step_)) {
     ++refused_stale_;
@@ -183,10 +199,12 @@ void SimNode::on_action(const EnvAction::ConstPtr& msg) {
 }
 
 void SimNode::on_realtime_tick(const ros::SteadyTimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
   step_and_publish(last_actions_.data());
 }
 
 void SimNode::on_republish(const ros::SteadyTimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
   // A lockstep simulator whose observation went unanswered sends it again, so that a trainer
   // that subscribed late (or restarted) still gets the step it must answer.
   if ((ros::SteadyTime::now() - last_publish_).toSec() >= republish_period_) {
@@ -195,6 +213,7 @@ void SimNode::on_republish(const ros::SteadyTimerEvent&) {
 }
 
 bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
   const envs::Task& t = pool_->task(0);
   res.task = task_name_;
   res.obs_dim = static_cast<std::uint32_t>(pool_->obs_dim());
@@ -214,6 +233,7 @@ bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
 }
 
 bool SimNode::on_reset(Reset::Request& req, Reset::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (req.seed >= 0) {
     seed_ = static_cast<std::uint64_t>(req.seed);
     try {

@@ -47,7 +47,8 @@ std::string format_duration(double seconds) {
 
 }  // namespace
 
-TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
+TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockstep_thread)
+    : nh_(nh), pnh_(pnh) {
   // Services get their own queue and thread so that get_action answers during updates.
   service_nh_ = pnh_;
   service_nh_.setCallbackQueue(&service_queue_);
@@ -203,9 +204,18 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 
   start_time_ = ros::SteadyTime::now();
   start_steps_ = trainer_->agent().env_steps();
-  last_obs_time_ = start_time_;
-  obs_sub_ = nh_.subscribe("observations", 16, &TrainerNode::on_observation, this,
-                           ros::TransportHints().tcpNoDelay());
+  last_obs_ns_ = static_cast<std::int64_t>(start_time_.toNSec());
+  long_step_next_ = next_step_is_long();
+  ros::SubscribeOptions observations;
+  observations.init<EnvObservation>(
+      "observations", 16, [this](const EnvObservation::ConstPtr& msg) { on_observation(msg); });
+  observations.transport_hints = ros::TransportHints().tcpNoDelay();
+  if (lockstep_thread == LockstepThread::kNetwork) {
+    obs_queue_ = std::make_unique<NetworkThreadQueue>(
+        nh_.getCallbackQueue(), [this] { return long_step_next_.load(std::memory_order_acquire); });
+    observations.callback_queue = obs_queue_.get();
+  }
+  obs_sub_ = nh_.subscribe(observations);
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
   const core::PpoAgent& agent = trainer_->agent();
   ROS_INFO(
@@ -219,6 +229,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
 }
 
 TrainerNode::~TrainerNode() {
+  // Waits for an observation callback in progress in the network thread; none starts after.
+  obs_sub_.shutdown();
+  nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
   if (service_spinner_) service_spinner_->stop();
   // Shutdown checkpoint (a finished run has written its final one already).
   if (trainer_ && !trainer_->finished() && !checkpoint_path_.empty())
@@ -264,11 +277,9 @@ void TrainerNode::publish_run_info() {
 }
 
 void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
-  last_obs_time_ = ros::SteadyTime::now();
-  if (stalled_) {
-    ROS_INFO("ppos_trainer: the simulator answers again");
-    stalled_ = false;
-  }
+  last_obs_ns_.store(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()),
+                     std::memory_order_relaxed);
+  if (stalled_.exchange(false)) ROS_INFO("ppos_trainer: the simulator answers again");
   if (trainer_->finished()) return;
   const std::size_t n = env_.num_envs, d = env_.obs_dim;
   if (msg->task != env_.task || msg->num_envs != env_.num_envs || msg->obs_dim != env_.obs_dim ||
@@ -315,14 +326,11 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
               static_cast<unsigned long long>(msg->step), e.what());
     in_session_ = false;
     lock.unlock();
-    Reset reset;
-    reset.request.seed = -1;
-    if (!ros::service::call(sim_reset_service_, reset)) {
-      ROS_ERROR("ppos_trainer: the simulator's reset service did not answer");
-    }
+    request_sim_reset();
     return;
   }
   maybe_evaluate();
+  long_step_next_.store(next_step_is_long(), std::memory_order_release);
   lock.unlock();
   session_ = msg->session;
   last_step_ = msg->step;
@@ -340,6 +348,27 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
   // [act_dim x N] column-major is the row-major [N x act_dim] the message carries.
   out->actions.assign(actions->data(), actions->data() + actions->size());
   action_pub_.publish(EnvAction::ConstPtr(out));
+}
+
+bool TrainerNode::next_step_is_long() const {
+  if (trainer_->next_step_updates()) return true;
+  if (!evaluator_ || trainer_->finished()) return false;
+  const core::PpoAgent& agent = trainer_->agent();
+  // maybe_evaluate()'s test, one step ahead.
+  return (agent.env_steps() + agent.num_envs()) * epochs_ / agent.config().total_steps >
+         last_epoch_;
+}
+
+void TrainerNode::request_sim_reset() {
+  nh_.getCallbackQueue()->addCallback(
+      boost::make_shared<DeferredCall>([this] {
+        Reset reset;
+        reset.request.seed = -1;
+        if (!ros::service::call(sim_reset_service_, reset)) {
+          ROS_ERROR("ppos_trainer: the simulator's reset service did not answer");
+        }
+      }),
+      reinterpret_cast<std::uint64_t>(this));
 }
 
 void TrainerNode::maybe_evaluate() {
@@ -483,8 +512,14 @@ bool TrainerNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
 }
 
 void TrainerNode::on_watchdog(const ros::SteadyTimerEvent&) {
-  if (trainer_->finished() || stalled_) return;
-  if ((ros::SteadyTime::now() - last_obs_time_).toSec() > stall_warning_) {
+  {
+    std::lock_guard<std::mutex> lock(agent_mutex_);
+    if (trainer_->finished()) return;
+  }
+  if (stalled_) return;
+  const std::int64_t now = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
+  if (1e-9 * static_cast<double>(now - last_obs_ns_.load(std::memory_order_relaxed)) >
+      stall_warning_) {
     stalled_ = true;
     ROS_WARN(
         "ppos_trainer: no observation for %.0f s; waiting for the simulator (collected data are "

@@ -63,6 +63,11 @@ class OnlineTrainer {
   /// True once config().total_steps environment steps have been collected and learned from.
   bool finished() const { return finished_; }
 
+  /// True if the next step of a continuing stream (not a reset) runs an update or spends the
+  /// budget: the one step of a rollout that takes long. A caller that must stay responsive
+  /// runs that step on a thread where blocking is harmless.
+  bool next_step_updates() const;
+
   /// The current deterministic policy; safe to call from any thread.
   std::shared_ptr<const DeterministicPolicy> policy_snapshot() const;
 

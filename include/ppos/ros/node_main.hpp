@@ -9,13 +9,14 @@
 
 namespace ppos::nodes {
 
-template <typename Node>
-int run_node(int argc, char** argv, const char* name) {
+/// `args` follow the node handles into Node's constructor.
+template <typename Node, typename... Args>
+int run_node(int argc, char** argv, const char* name, Args... args) {
   ros::init(argc, argv, name);
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   try {
-    Node node(nh, pnh);
+    Node node(nh, pnh, args...);
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("%s: %s", name, e.what());

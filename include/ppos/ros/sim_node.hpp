@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@
 #include "ppos/EnvObservation.h"
 #include "ppos/Reset.h"
 #include "ppos/envs/env_pool.hpp"
+#include "ppos/ros/network_thread_queue.hpp"
 
 namespace ppos::nodes {
 
@@ -41,14 +43,15 @@ namespace ppos::nodes {
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
 /// simulated time), and tf.
 /// Services: `~env_info`, `~reset`.
+///
+/// In lockstep the action callback runs in the thread that `lockstep_thread` names; the
+/// other callbacks run on the node handle's queue; a mutex keeps them apart.
 class SimNode {
  public:
   /// Builds the pool and starts. Throws std::exception (bad parameters, model errors).
-  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh);
-
-  /// Counters of refused actions.
-  std::uint64_t refused_stale() const { return refused_stale_; }
-  std::uint64_t refused_invalid() const { return refused_invalid_; }
+  SimNode(ros::NodeHandle nh, ros::NodeHandle pnh,
+          LockstepThread lockstep_thread = LockstepThread::kSpinner);
+  ~SimNode();
 
  private:
   void on_action(const EnvAction::ConstPtr& msg);
@@ -65,6 +68,9 @@ class SimNode {
   void publish_clock_and_tf();
 
   ros::NodeHandle nh_, pnh_;
+  /// Held by every callback: the action callback may run in the network thread.
+  std::mutex mutex_;
+  std::unique_ptr<NetworkThreadQueue> action_queue_;  ///< LockstepThread::kNetwork only
   std::string task_name_;
   std::unique_ptr<envs::EnvPool> pool_;
   std::uint64_t seed_ = 0;

@@ -7,6 +7,7 @@
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 
+#include <atomic>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -19,6 +20,7 @@
 #include "ppos/SaveCheckpoint.h"
 #include "ppos/core/online_trainer.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
+#include "ppos/ros/network_thread_queue.hpp"
 
 namespace ppos::nodes {
 
@@ -47,8 +49,11 @@ namespace ppos::nodes {
 /// Services: `~get_action` (ppos/GetAction), `~save_checkpoint`, `~env_info`.
 class TrainerNode {
  public:
-  /// Waits for the simulator's env_info, builds (or resumes) the learner and starts.
-  TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  /// Waits for the simulator's env_info, builds (or resumes) the learner and starts. With
+  /// LockstepThread::kNetwork, observations are answered in roscpp's network thread, except
+  /// the steps that update or evaluate, which run on the node handle's queue.
+  TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
+              LockstepThread lockstep_thread = LockstepThread::kSpinner);
   ~TrainerNode();
 
   /// True once the step budget has been spent.
@@ -70,6 +75,11 @@ class TrainerNode {
   void record_step(int t, const envs::Task& task, const double* obs, const double* action,
                    double reward, bool terminated, bool truncated);
   void finish();
+  /// True if the next step will update, evaluate or end the run. Needs agent_mutex_.
+  bool next_step_is_long() const;
+  /// Asks the simulator for fresh episodes, from the node handle's queue (a service call
+  /// must not be made in the network thread).
+  void request_sim_reset();
 
   ros::NodeHandle nh_, pnh_;
   ros::NodeHandle service_nh_;  ///< on its own queue and thread: answers during updates
@@ -86,6 +96,8 @@ class TrainerNode {
   std::string alpha_setting_;
 
   ros::Subscriber obs_sub_;
+  std::unique_ptr<NetworkThreadQueue> obs_queue_;  ///< LockstepThread::kNetwork only
+  std::atomic<bool> long_step_next_{false};        ///< divert the next observation
   ros::Publisher action_pub_, episode_pub_, update_pub_, run_info_pub_, evaluation_pub_;
 
   // Evaluation.
@@ -102,9 +114,9 @@ class TrainerNode {
   std::uint64_t session_ = 0;  ///< simulator session being answered
   bool in_session_ = false;
   std::uint64_t last_step_ = 0;
-  ros::SteadyTime last_obs_time_;
+  std::atomic<std::int64_t> last_obs_ns_{0};  ///< steady time of the last observation
   double stall_warning_ = 5.0;
-  bool stalled_ = false;
+  std::atomic<bool> stalled_{false};
   ros::SteadyTime start_time_;
   long start_steps_ = 0;
   std::deque<double> recent_returns_;  ///< last episodes, for the progress log

@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// A callback queue that runs a subscription's callbacks in roscpp's network thread, as soon
+/// as a message has been read, instead of queueing them for a spinner thread.
+///
+/// Why: over TCPROS a queued callback costs two thread wake-ups per message (the network
+/// thread reads, the spinner runs the callback), and a publish made from a spinner thread
+/// wakes the network thread once more to write. In lockstep every step pays that twice, and
+/// on a virtual machine each wake-up of an idle vCPU costs tens of microseconds, as much as
+/// stepping the environments. Run in the network thread, the callback reads, computes and
+/// publishes without waking anything; the write goes out as the network thread returns.
+///
+/// The price is that the node's network thread does nothing else while the callback runs.
+/// Callbacks must therefore be short and must never wait on ROS (a service call or
+/// ros::shutdown() from there would deadlock: their answers are read by that same thread).
+/// Long ones are diverted, by a predicate asked at each delivery, to an ordinary queue.
+
+#include <ros/callback_queue_interface.h>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+
+namespace ppos::nodes {
+
+/// Where a node runs the callback of its lockstep subscription.
+enum class LockstepThread {
+  kSpinner,  ///< the node handle's callback queue (nodelets: the manager's threads)
+  kNetwork,  ///< roscpp's network thread, through NetworkThreadQueue (executables)
+};
+
+/// Runs callbacks inside addCallback() (roscpp's network thread for a TCPROS subscription),
+/// and hands them to `fallback` when:
+/// - `divert()` returns true (the callback would take long);
+/// - the callback answers TryAgain (another thread is running the same subscription);
+/// - addCallback() is reached from inside a callback this queue is running (an intraprocess
+///   publish from that callback), so that chains of callbacks never recurse.
+class NetworkThreadQueue : public ros::CallbackQueueInterface {
+ public:
+  /// `fallback` must outlive this queue; `divert` may be empty (never divert). `divert` is
+  /// called in the network thread and must be cheap and thread-safe.
+  explicit NetworkThreadQueue(ros::CallbackQueueInterface* fallback,
+                              std::function<bool()> divert = {});
+
+  void addCallback(const ros::CallbackInterfacePtr& callback, uint64_t owner_id) override;
+  void removeByID(uint64_t owner_id) override;
+
+  /// Callbacks run here / handed to the fallback queue so far (for tests and diagnostics).
+  std::uint64_t ran_here() const { return ran_here_.load(std::memory_order_relaxed); }
+  std::uint64_t diverted() const { return diverted_.load(std::memory_order_relaxed); }
+
+ private:
+  ros::CallbackQueueInterface* fallback_;
+  std::function<bool()> divert_;
+  std::atomic<std::uint64_t> ran_here_{0};
+  std::atomic<std::uint64_t> diverted_{0};
+};
+
+/// A function to run once on a callback queue: posts work from the network thread to a
+/// spinner (a service call, for instance, which must not be made in the network thread).
+class DeferredCall : public ros::CallbackInterface {
+ public:
+  explicit DeferredCall(std::function<void()> fn) : fn_(std::move(fn)) {}
+  CallResult call() override {
+    fn_();
+    return Success;
+  }
+
+ private:
+  std::function<void()> fn_;
+};
+
+}  // namespace ppos::nodes

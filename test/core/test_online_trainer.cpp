@@ -1,0 +1,154 @@
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "ppos/core/online_trainer.hpp"
+#include "ppos/core/rng.hpp"
+
+using namespace ppos::core;
+
+namespace {
+
+constexpr int kEnvs = 3, kObs = 2, kAct = 1;
+
+PpoConfig small_config() {
+  PpoConfig c;
+  c.num_envs = kEnvs;
+  c.rollout_steps = 7;
+  c.repeat = 1;
+  c.minibatch_size = 7;
+  c.actor_hidden = {8};
+  c.critic_hidden = {8};
+  c.total_steps = 100;  // not a multiple of rollout_steps * num_envs: the last rollout is short
+  c.seed = 3;
+  return c;
+}
+
+OnlineTrainer make_trainer() {
+  return OnlineTrainer(
+      PpoAgent(small_config(), kObs, kAct, Vector::Constant(1, -1.0), Vector::Constant(1, 1.0)),
+      /*num_reward_terms=*/1);
+}
+
+/// A synthetic stream: env i ends an episode every 4 + i steps; rewards are known.
+struct Stream {
+  std::vector<double> obs = std::vector<double>(kEnvs * kObs, 0.0);
+  std::vector<double> final_obs = obs;
+  std::vector<double> rewards = std::vector<double>(kEnvs, 0.0);
+  std::vector<double> terms = std::vector<double>(kEnvs, 0.0);
+  std::vector<std::uint8_t> terminated = std::vector<std::uint8_t>(kEnvs, 0);
+  std::vector<std::uint8_t> truncated = std::vector<std::uint8_t>(kEnvs, 0);
+  Rng rng{11};
+  long t = 0;
+
+  EnvStepView next() {
+    ++t;
+    for (int i = 0; i < kEnvs; ++i) {
+      for (int k = 0; k < kObs; ++k) obs[i * kObs + k] = rng.normal();
+      final_obs = obs;
+      rewards[i] = 1.0 + i;
+      terms[i] = 0.5 * rewards[i];
+      const bool done = t % (4 + i) == 0;
+      terminated[i] = done && i == 0;  // env 0 terminates, the others are truncated
+      truncated[i] = done && i != 0;
+    }
+    EnvStepView v;
+    v.observations = obs.data();
+    v.rewards = rewards.data();
+    v.terminated = terminated.data();
+    v.truncated = truncated.data();
+    v.final_observations = final_obs.data();
+    v.reward_terms = terms.data();
+    return v;
+  }
+};
+
+}  // namespace
+
+TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
+  OnlineTrainer trainer = make_trainer();
+  int updates = 0;
+  trainer.on_update([&](const UpdateStats&, double, double) { ++updates; });
+  Stream stream;
+  EnvStepView reset;
+  reset.is_reset = true;
+  reset.observations = stream.obs.data();
+  ASSERT_NE(trainer.step(reset), nullptr);
+  int predicted = 0, steps = 0;
+  while (!trainer.finished()) {
+    const bool predict = trainer.next_step_updates();
+    const int before = updates;
+    const Matrix* actions = trainer.step(stream.next());
+    ++steps;
+    const bool long_step = updates != before || actions == nullptr;
+    EXPECT_EQ(predict, long_step) << "at step " << steps;
+    predicted += predict ? 1 : 0;
+  }
+  // 100 steps of 3 envs: 34 steps, rollouts of 7 end at steps 7, 14, 21, 28 and the budget at 34.
+  EXPECT_EQ(steps, 34);
+  EXPECT_EQ(updates, 5);
+  EXPECT_EQ(predicted, 5);
+  EXPECT_FALSE(trainer.next_step_updates());  // finished: nothing more to run
+}
+
+TEST(OnlineTrainer, ReportsEpisodesWithTheirReturnsAndLengths) {
+  OnlineTrainer trainer = make_trainer();
+  std::vector<EpisodeSummary> episodes;
+  trainer.on_episode([&](const EpisodeSummary& e) { episodes.push_back(e); });
+  Stream stream;
+  EnvStepView reset;
+  reset.is_reset = true;
+  reset.observations = stream.obs.data();
+  trainer.step(reset);
+  for (int k = 0; k < 12; ++k) trainer.step(stream.next());
+  // Env 0 ends at steps 4, 8, 12; env 1 at 5, 10; env 2 at 6, 12.
+  ASSERT_EQ(episodes.size(), 7u);
+  EXPECT_EQ(trainer.episodes(), 7);
+  for (const EpisodeSummary& e : episodes) {
+    EXPECT_EQ(e.length, 4 + e.env);
+    EXPECT_DOUBLE_EQ(e.episode_return, (1.0 + e.env) * e.length);
+    ASSERT_EQ(e.reward_terms.size(), 1u);
+    EXPECT_DOUBLE_EQ(e.reward_terms[0], 0.5 * e.episode_return);
+    EXPECT_EQ(e.terminated, e.env == 0);
+    EXPECT_GT(e.mean_entropy, -10.0);
+  }
+}
+
+TEST(OnlineTrainer, SnapshotChangesWithEachUpdateAndStaysReadable) {
+  OnlineTrainer trainer = make_trainer();
+  Stream stream;
+  EnvStepView reset;
+  reset.is_reset = true;
+  reset.observations = stream.obs.data();
+  trainer.step(reset);
+  const auto before = trainer.policy_snapshot();
+  ASSERT_NE(before, nullptr);
+  const std::vector<double> probe = {0.3, -0.7};
+  const auto act = [&](const std::shared_ptr<const DeterministicPolicy>& p) {
+    DeterministicPolicy copy = *p;  // act() uses scratch space: one copy per reader
+    return copy.act(probe);
+  };
+  const std::vector<double> a0 = act(before);
+  for (int k = 0; k < 7; ++k) trainer.step(stream.next());  // one rollout: one update
+  const auto after = trainer.policy_snapshot();
+  EXPECT_NE(after, before);
+  EXPECT_NE(act(after), a0);
+  EXPECT_EQ(act(before), a0);  // an old snapshot is untouched by the update
+}
+
+TEST(OnlineTrainer, RefusesAStepWithoutRewardsAndStoresNothing) {
+  OnlineTrainer trainer = make_trainer();
+  Stream stream;
+  EnvStepView reset;
+  reset.is_reset = true;
+  reset.observations = stream.obs.data();
+  trainer.step(reset);
+  EnvStepView bad = stream.next();
+  bad.rewards = nullptr;
+  EXPECT_THROW(trainer.step(bad), std::invalid_argument);
+  EXPECT_EQ(trainer.agent().rollout_size(), 0);
+  EXPECT_EQ(trainer.agent().env_steps(), 0);
+  EXPECT_NE(trainer.step(stream.next()), nullptr);
+  EXPECT_EQ(trainer.agent().rollout_size(), 1);
+}
