@@ -97,6 +97,7 @@ add_library(ppos_envs
   src/envs/walker2d.cpp
   src/envs/inverted_pendulum.cpp
   src/envs/env_pool.cpp
+  src/envs/thread_affinity.cpp
 )
 target_include_directories(ppos_envs PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -19,12 +19,21 @@
 #include "ppos/UpdateStats.h"
 #include "ppos/core/online_trainer.hpp"
 #include "ppos/envs/env_pool.hpp"
+#include "ppos/envs/thread_affinity.hpp"
 
 namespace {
 
 /// Collection without ROS: the same pool and trainer loop in this process. Returns steps/s.
-double in_process_rate(int rollout_steps, int batches) {
-  ppos::envs::EnvPool pool("HalfCheetah", 8, 2, 0);
+double in_process_rate(int rollout_steps, int batches, int num_threads, bool cpu_affinity) {
+  ppos::envs::EnvPool pool("HalfCheetah", 8, num_threads, 0);
+  if (cpu_affinity) {
+    // As train.launch cpu_affinity:=true places the nodes: this thread (the nodes' lockstep
+    // threads) on CPU 0, the workers on CPUs 1...
+    ppos::envs::pin_current_thread(0);
+    std::vector<int> cpus;
+    for (int c = 1; c < std::max(2, num_threads); ++c) cpus.push_back(c);
+    pool.pin_workers(cpus);
+  }
   ppos::core::PpoConfig config;
   config.num_envs = 8;
   config.rollout_steps = rollout_steps;
@@ -118,11 +127,17 @@ int main(int argc, char** argv) {
 
   // 3. The same collection in one process, as many times; the median likewise.
   std::vector<double> local_rates;
-  for (int k = 1; k < rollouts; ++k) local_rates.push_back(in_process_rate(rollout_steps, 4000));
+  const int num_threads = pnh.param("num_threads", 2);
+  const bool cpu_affinity = pnh.param("cpu_affinity", false);
+  for (int k = 1; k < rollouts; ++k) {
+    local_rates.push_back(in_process_rate(rollout_steps, 4000, num_threads, cpu_affinity));
+  }
   const double local_rate = median(local_rates);
 
-  std::printf("\nppos_bench_nodes (%s): HalfCheetah, 8 envs, lockstep, sampling included\n",
-              transport.c_str());
+  std::printf(
+      "\nppos_bench_nodes (%s%s): HalfCheetah, 8 envs, %d sim threads, lockstep, sampling "
+      "included\n",
+      transport.c_str(), cpu_affinity ? ", cpu_affinity" : "", num_threads);
   std::printf("  through the nodes   %10.0f env steps/s (median of %zu rollouts)\n", ros_rate,
               rates.size() - 1);
   std::printf("  in one process      %10.0f env steps/s (median of %zu runs)\n", local_rate,

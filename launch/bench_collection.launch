@@ -2,15 +2,18 @@
      trainer collects `rollouts` rollouts and then idles, so that the in-process measurement that
      follows has the machine to itself:
        roslaunch ppos bench_collection.launch nodelet:=false   (TCPROS)
+       roslaunch ppos bench_collection.launch cpu_affinity:=true   (TCPROS, pinned)
        roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager) -->
 <launch>
   <arg name="nodelet" default="false"/>
+  <arg name="cpu_affinity" default="false" doc="TCPROS: pin the lockstep threads to CPU 0 and the workers to CPU 1.. (the in-process run likewise)"/>
   <arg name="num_threads" default="2" doc="simulator threads"/>
   <arg name="rollout_steps" default="4000" doc="32,000 env steps per rollout: no update during a measurement"/>
   <arg name="rollouts" default="6" doc="rollouts measured (the first is a warm-up)"/>
   <include file="$(find ppos)/launch/train.launch">
     <arg name="task" value="HalfCheetah"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="num_threads" value="$(arg num_threads)"/>
     <arg name="total_steps" value="$(eval rollouts * 8 * rollout_steps)"/>
     <arg name="shutdown_when_done" value="false"/>
@@ -25,5 +28,7 @@
     <param name="transport" value="$(eval 'nodelet' if nodelet else 'tcpros')"/>
     <param name="rollout_steps" value="$(arg rollout_steps)"/>
     <param name="rollouts" value="$(arg rollouts)"/>
+    <param name="num_threads" value="$(arg num_threads)"/>
+    <param name="cpu_affinity" value="$(arg cpu_affinity)"/>
   </node>
 </launch>

@@ -20,6 +20,7 @@
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
   <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager"/>
+  <arg name="cpu_affinity" default="false" doc="TCPROS: pin both nodes' lockstep threads to CPU 0 and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run)"/>
   <arg name="tf_rate" default="20.0"/>
   <arg name="shutdown_when_done" default="true" doc="stop the trainer (and the launch) at the end of the budget"/>
   <arg name="output" default="screen"/>
@@ -35,9 +36,12 @@
       <param name="seed" value="$(arg seed)"/>
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
+      <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
+      <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, max(2, int(num_threads))))))"/>
     </node>
     <node pkg="ppos" type="ppos_trainer" name="ppos_trainer" output="$(arg output)" required="true">
       <rosparam command="load" file="$(arg config)"/>
+      <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
       <param name="method" value="$(arg method)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="total_steps" value="$(arg total_steps)"/>

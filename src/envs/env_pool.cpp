@@ -8,6 +8,7 @@
 
 #include "ppos/envs/random.hpp"
 #include "ppos/envs/task_registry.hpp"
+#include "ppos/envs/thread_affinity.hpp"
 
 namespace ppos::envs {
 
@@ -169,6 +170,18 @@ void EnvPool::step_env(int i) {
   } else {
     out.episode_return[u] = 0;
     out.episode_length[u] = 0;
+  }
+}
+
+void EnvPool::pin_workers(const std::vector<int>& cpus) {
+  if (cpus.empty()) throw std::invalid_argument("EnvPool: pin_workers: no CPUs given");
+  for (std::size_t w = 0; w < workers_.size(); ++w) {
+    const int cpu = cpus[w % cpus.size()];
+    try {
+      pin_thread(workers_[w], cpu);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("EnvPool: worker " + std::to_string(w + 1) + ": " + e.what());
+    }
   }
 }
 

@@ -1,7 +1,11 @@
 #include "ppos/ros/network_thread_queue.hpp"
 
+#include <ros/console.h>
+
 #include <stdexcept>
 #include <utility>
+
+#include "ppos/envs/thread_affinity.hpp"
 
 namespace ppos::nodes {
 
@@ -16,8 +20,22 @@ NetworkThreadQueue::NetworkThreadQueue(ros::CallbackQueueInterface* fallback,
   if (fallback_ == nullptr) throw std::invalid_argument("NetworkThreadQueue: fallback is null");
 }
 
+void NetworkThreadQueue::pin_delivering_thread(int cpu) {
+  envs::require_available_cpu(cpu);
+  pin_cpu_ = cpu;
+}
+
 void NetworkThreadQueue::addCallback(const ros::CallbackInterfacePtr& callback, uint64_t owner_id) {
   if (running_depth == 0 && !(divert_ && divert_()) && callback->ready()) {
+    const int cpu = pin_cpu_.exchange(-1);
+    if (cpu >= 0) {
+      try {
+        envs::pin_current_thread(cpu);
+        ROS_INFO("pinned the lockstep thread to CPU %d", cpu);
+      } catch (const std::exception& e) {
+        ROS_ERROR("could not pin the lockstep thread: %s", e.what());
+      }
+    }
     ++running_depth;
     ros::CallbackInterface::CallResult result;
     try {

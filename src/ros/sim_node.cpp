@@ -39,6 +39,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   model_dir_ = pnh_.param<std::string>("model_dir", "");
   pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_, model_dir_,
                                           options);
+  pnh_.getParam("worker_cpus", worker_cpus_);
+  pin_workers();
   use_sim_time_ = ros::param::param("/use_sim_time", false);
   // One simulator drives /clock; others in the same system set publish_clock to false.
   publish_clock_ = pnh_.param("publish_clock", use_sim_time_);
@@ -66,6 +68,19 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
     actions.callback_queue = action_queue_.get();
   }
   action_sub_ = nh_.subscribe(actions);
+  const int lockstep_cpu = pnh_.param("lockstep_cpu", -1);
+  if (lockstep_cpu >= 0) {
+    if (!action_queue_) {
+      ROS_WARN("ppos_sim: lockstep_cpu applies to lockstep in the ppos_sim executable only");
+    } else {
+      try {
+        action_queue_->pin_delivering_thread(lockstep_cpu);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("parameter '" + pnh_.resolveName("lockstep_cpu") +
+                                    "': " + e.what());
+      }
+    }
+  }
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::on_reset, this);
 
@@ -84,6 +99,15 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   ROS_INFO("ppos_sim: %s x %d (%s, %d threads, seed %llu), obs %d, act %d, dt %.4f s",
            task_name_.c_str(), num_envs, mode.c_str(), pool_->num_threads(),
            static_cast<unsigned long long>(seed_), pool_->obs_dim(), pool_->act_dim(), dt);
+}
+
+void SimNode::pin_workers() {
+  if (worker_cpus_.empty()) return;
+  try {
+    pool_->pin_workers(worker_cpus_);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("worker_cpus") + "': " + e.what());
+  }
 }
 
 SimNode::~SimNode() {
@@ -240,6 +264,7 @@ bool SimNode::on_reset(Reset::Request& req, Reset::Response& res) {
       envs::TaskOptions options = pool_->task(0).options();
       pool_ = std::make_unique<envs::EnvPool>(task_name_, pool_->num_envs(), pool_->num_threads(),
                                               seed_, model_dir_, options);
+      pin_workers();
     } catch (const std::exception& e) {
       res.success = false;
       res.message = e.what();

@@ -2,6 +2,7 @@
 // bad actions rejected before any environment is stepped.
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <cmath>
 #include <cstring>
@@ -9,11 +10,13 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "ppos/envs/env_pool.hpp"
 #include "ppos/envs/random.hpp"
 #include "ppos/envs/task_registry.hpp"
+#include "ppos/envs/thread_affinity.hpp"
 
 namespace ppos::envs {
 namespace {
@@ -44,8 +47,9 @@ struct Record {
 };
 
 Record run_pool(const std::string& task, int num_envs, int num_threads, const TaskOptions& options,
-                int steps = 200) {
+                int steps = 200, const std::vector<int>& worker_cpus = {}) {
   EnvPool pool(task, num_envs, num_threads, 2024, "", options);
+  if (!worker_cpus.empty()) pool.pin_workers(worker_cpus);
   EXPECT_EQ(pool.num_threads(), std::min(num_threads, num_envs));
   Record rec;
   std::vector<double> obs(static_cast<std::size_t>(num_envs * pool.obs_dim()));
@@ -98,6 +102,54 @@ TEST(EnvPool, OneAndTwoThreadsGiveBitIdenticalResultsWithTruncations) {
   EXPECT_EQ(one.dones, 4 * (200 / 30));
   expect_same(one, two);
   expect_same(one, many);
+}
+
+int first_allowed_cpu() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  EXPECT_EQ(sched_getaffinity(0, sizeof(set), &set), 0);
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &set)) return c;
+  }
+  return -1;
+}
+
+TEST(EnvPool, PinnedWorkersGiveTheSameResults) {
+  // Both workers on one CPU: the list is cycled.
+  TaskOptions options;
+  options.max_episode_steps = 30;
+  const Record free = run_pool("HalfCheetah", 4, 3, options);
+  const Record pinned = run_pool("HalfCheetah", 4, 3, options, 200, {first_allowed_cpu()});
+  expect_same(free, pinned);
+}
+
+TEST(EnvPool, PinWorkersRefusesAnEmptyListOrAnUnavailableCpu) {
+  EnvPool pool("HalfCheetah", 2, 2, 0);
+  EXPECT_THROW(pool.pin_workers({}), std::invalid_argument);
+  try {
+    pool.pin_workers({CPU_SETSIZE + 5});
+    FAIL() << "an unavailable CPU was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("worker 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::to_string(CPU_SETSIZE + 5)), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ThreadAffinity, PinsTheCallingThread) {
+  const int cpu = first_allowed_cpu();
+  std::thread t([cpu] {
+    pin_current_thread(cpu);
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    ASSERT_EQ(sched_getaffinity(0, sizeof(set), &set), 0);
+    EXPECT_EQ(CPU_COUNT(&set), 1);
+    EXPECT_TRUE(CPU_ISSET(cpu, &set));
+    EXPECT_EQ(sched_getcpu(), cpu);
+  });
+  t.join();
+  EXPECT_THROW(pin_current_thread(-1), std::invalid_argument);
+  EXPECT_THROW(pin_current_thread(CPU_SETSIZE + 5), std::invalid_argument);
 }
 
 TEST(EnvPool, FinalObservationAndEpisodeStatisticsOnAutoReset) {

@@ -58,6 +58,11 @@ class EnvPool {
   int num_reward_terms() const { return num_terms_; }
   const Task& task(int i) const { return *tasks_.at(static_cast<std::size_t>(i)); }
 
+  /// Pins worker thread w (w = 1 .. num_threads() - 1; the calling thread is not the pool's)
+  /// to cpus[(w - 1) % cpus.size()]. Throws std::invalid_argument for an empty list or a CPU
+  /// the process may not use (see pin_thread()).
+  void pin_workers(const std::vector<int>& cpus);
+
   /// Resets all environments; env i is first re-seeded with env_seed(seed, i) (SplitMix64), so
   /// each reset() restarts the pool's reproducible sequence. obs_out: [num_envs x obs_dim].
   void reset(double* obs_out);

@@ -42,6 +42,12 @@ class NetworkThreadQueue : public ros::CallbackQueueInterface {
   explicit NetworkThreadQueue(ros::CallbackQueueInterface* fallback,
                               std::function<bool()> divert = {});
 
+  /// Pins the thread that runs the callbacks here (roscpp's network thread) to `cpu` at the
+  /// next delivery: with the peer node's network thread on the same CPU, a lockstep message
+  /// costs a context switch instead of waking another CPU. Throws std::invalid_argument if
+  /// the process may not use `cpu`.
+  void pin_delivering_thread(int cpu);
+
   void addCallback(const ros::CallbackInterfacePtr& callback, uint64_t owner_id) override;
   void removeByID(uint64_t owner_id) override;
 
@@ -52,6 +58,7 @@ class NetworkThreadQueue : public ros::CallbackQueueInterface {
  private:
   ros::CallbackQueueInterface* fallback_;
   std::function<bool()> divert_;
+  std::atomic<int> pin_cpu_{-1};  ///< CPU to pin the delivering thread to at its next run
   std::atomic<std::uint64_t> ran_here_{0};
   std::atomic<std::uint64_t> diverted_{0};
 };

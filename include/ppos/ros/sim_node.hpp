@@ -38,6 +38,9 @@ namespace ppos::nodes {
 /// - `model_dir` [the package's models/]: directory of the MJCF files.
 /// - `publish_clock` [the value of /use_sim_time]: publish `/clock` from the simulation (one
 ///   simulator per system should).
+/// - `lockstep_cpu` [-1]: CPU to pin the thread that answers actions in lockstep (the
+///   executable's network thread) to; put the trainer's on the same one. -1: not pinned.
+/// - `worker_cpus` [[]]: CPUs of the pool's worker threads, cycled (empty: not pinned).
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
@@ -66,6 +69,8 @@ class SimNode {
   void step_and_publish(const double* actions);
   void publish_observation(bool is_reset);
   void publish_clock_and_tf();
+  /// Pins the pool's workers to worker_cpus_ (if any); throws naming the parameter.
+  void pin_workers();
 
   ros::NodeHandle nh_, pnh_;
   /// Held by every callback: the action callback may run in the network thread.
@@ -74,7 +79,8 @@ class SimNode {
   std::string task_name_;
   std::unique_ptr<envs::EnvPool> pool_;
   std::uint64_t seed_ = 0;
-  std::string model_dir_;  ///< "": the package's models/
+  std::string model_dir_;         ///< "": the package's models/
+  std::vector<int> worker_cpus_;  ///< CPUs of the pool's worker threads (empty: not pinned)
   bool lockstep_ = true;
   bool use_sim_time_ = false;
   bool publish_clock_ = false;
