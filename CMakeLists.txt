@@ -122,7 +122,7 @@ add_library(ppos_nodes
   src/ros/sim_node.cpp
   src/ros/trainer_node.cpp
   src/ros/policy_node.cpp
-  src/ros/network_thread_queue.cpp
+  src/ros/immediate_callback_queue.cpp
 )
 target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -238,9 +238,9 @@ if(CATKIN_ENABLE_TESTING)
   ppos_strict_warnings(test_envs)
 
   # The ROS wrappers' own pieces, without a roscore.
-  catkin_add_gtest(test_network_thread_queue test/ros/test_network_thread_queue.cpp)
-  target_link_libraries(test_network_thread_queue ppos_nodes)
-  ppos_strict_warnings(test_network_thread_queue)
+  catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)
+  target_link_libraries(test_immediate_callback_queue ppos_nodes)
+  ppos_strict_warnings(test_immediate_callback_queue)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)

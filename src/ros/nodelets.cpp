@@ -13,7 +13,8 @@
 
 namespace ppos::nodes {
 
-template <typename Node>
+/// `NodeArgs` follow the node handles into Node's constructor.
+template <typename Node, auto... NodeArgs>
 class NodeletOf : public nodelet::Nodelet {
  private:
   void onInit() override {
@@ -21,7 +22,7 @@ class NodeletOf : public nodelet::Nodelet {
     // loading thread so that nodelets loaded into the same manager do not wait for each other.
     init_thread_ = std::thread([this] {
       try {
-        node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle());
+        node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle(), NodeArgs...);
       } catch (const std::exception& e) {
         NODELET_FATAL("%s", e.what());
       }
@@ -38,8 +39,11 @@ class NodeletOf : public nodelet::Nodelet {
   std::unique_ptr<Node> node_;
 };
 
-class SimNodelet : public NodeletOf<SimNode> {};
-class TrainerNodelet : public NodeletOf<TrainerNode> {};
+// In one manager the lockstep callbacks run in the publishing thread: the trainer's action
+// publish steps the simulator right there, and only the observation goes through a manager
+// thread (the queue never recurses), one thread hand-off per step instead of two.
+class SimNodelet : public NodeletOf<SimNode, LockstepThread::kDelivering> {};
+class TrainerNodelet : public NodeletOf<TrainerNode, LockstepThread::kDelivering> {};
 class PolicyNodelet : public NodeletOf<PolicyNode> {};
 
 }  // namespace ppos::nodes

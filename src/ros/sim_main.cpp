@@ -3,5 +3,5 @@
 
 int main(int argc, char** argv) {
   return ppos::nodes::run_node<ppos::nodes::SimNode>(argc, argv, "ppos_sim",
-                                                     ppos::nodes::LockstepThread::kNetwork);
+                                                     ppos::nodes::LockstepThread::kDelivering);
 }

@@ -63,15 +63,15 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   actions.init<EnvAction>("actions", 32,
                           [this](const EnvAction::ConstPtr& msg) { on_action(msg); });
   actions.transport_hints = ros::TransportHints().tcpNoDelay();
-  if (lockstep_ && lockstep_thread == LockstepThread::kNetwork) {
-    action_queue_ = std::make_unique<NetworkThreadQueue>(nh_.getCallbackQueue());
+  if (lockstep_ && lockstep_thread == LockstepThread::kDelivering) {
+    action_queue_ = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue());
     actions.callback_queue = action_queue_.get();
   }
   action_sub_ = nh_.subscribe(actions);
   const int lockstep_cpu = pnh_.param("lockstep_cpu", -1);
   if (lockstep_cpu >= 0) {
     if (!action_queue_) {
-      ROS_WARN("ppos_sim: lockstep_cpu applies to lockstep in the ppos_sim executable only");
+      ROS_WARN("ppos_sim: lockstep_cpu applies to lockstep mode only");
     } else {
       try {
         action_queue_->pin_delivering_thread(lockstep_cpu);
@@ -111,7 +111,7 @@ void SimNode::pin_workers() {
 }
 
 SimNode::~SimNode() {
-  // Waits for a callback in progress in the network thread; none starts after.
+  // Waits for a callback in progress in a delivering thread; none starts after.
   action_sub_.shutdown();
 }
 

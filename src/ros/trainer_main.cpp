@@ -3,5 +3,5 @@
 
 int main(int argc, char** argv) {
   return ppos::nodes::run_node<ppos::nodes::TrainerNode>(argc, argv, "ppos_trainer",
-                                                         ppos::nodes::LockstepThread::kNetwork);
+                                                         ppos::nodes::LockstepThread::kDelivering);
 }

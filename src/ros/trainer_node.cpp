@@ -210,8 +210,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   observations.init<EnvObservation>(
       "observations", 16, [this](const EnvObservation::ConstPtr& msg) { on_observation(msg); });
   observations.transport_hints = ros::TransportHints().tcpNoDelay();
-  if (lockstep_thread == LockstepThread::kNetwork) {
-    obs_queue_ = std::make_unique<NetworkThreadQueue>(
+  if (lockstep_thread == LockstepThread::kDelivering) {
+    obs_queue_ = std::make_unique<ImmediateCallbackQueue>(
         nh_.getCallbackQueue(), [this] { return long_step_next_.load(std::memory_order_acquire); });
     observations.callback_queue = obs_queue_.get();
   }
@@ -219,7 +219,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   const int lockstep_cpu = pnh_.param("lockstep_cpu", -1);
   if (lockstep_cpu >= 0) {
     if (!obs_queue_) {
-      ROS_WARN("ppos_trainer: lockstep_cpu applies to the ppos_trainer executable only");
+      ROS_WARN("ppos_trainer: lockstep_cpu needs LockstepThread::kDelivering; not pinned");
     } else {
       try {
         obs_queue_->pin_delivering_thread(lockstep_cpu);
@@ -242,7 +242,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
 }
 
 TrainerNode::~TrainerNode() {
-  // Waits for an observation callback in progress in the network thread; none starts after.
+  // Waits for an observation callback in progress in a delivering thread; none starts after.
   obs_sub_.shutdown();
   nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
   if (service_spinner_) service_spinner_->stop();

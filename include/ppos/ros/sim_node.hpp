@@ -17,7 +17,7 @@
 #include "ppos/EnvObservation.h"
 #include "ppos/Reset.h"
 #include "ppos/envs/env_pool.hpp"
-#include "ppos/ros/network_thread_queue.hpp"
+#include "ppos/ros/immediate_callback_queue.hpp"
 
 namespace ppos::nodes {
 
@@ -73,9 +73,9 @@ class SimNode {
   void pin_workers();
 
   ros::NodeHandle nh_, pnh_;
-  /// Held by every callback: the action callback may run in the network thread.
+  /// Held by every callback: the action callback may run in the delivering thread.
   std::mutex mutex_;
-  std::unique_ptr<NetworkThreadQueue> action_queue_;  ///< LockstepThread::kNetwork only
+  std::unique_ptr<ImmediateCallbackQueue> action_queue_;  ///< LockstepThread::kDelivering only
   std::string task_name_;
   std::unique_ptr<envs::EnvPool> pool_;
   std::uint64_t seed_ = 0;

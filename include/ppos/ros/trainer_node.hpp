@@ -20,7 +20,7 @@
 #include "ppos/SaveCheckpoint.h"
 #include "ppos/core/online_trainer.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
-#include "ppos/ros/network_thread_queue.hpp"
+#include "ppos/ros/immediate_callback_queue.hpp"
 
 namespace ppos::nodes {
 
@@ -52,8 +52,9 @@ namespace ppos::nodes {
 class TrainerNode {
  public:
   /// Waits for the simulator's env_info, builds (or resumes) the learner and starts. With
-  /// LockstepThread::kNetwork, observations are answered in roscpp's network thread, except
-  /// the steps that update or evaluate, which run on the node handle's queue.
+  /// LockstepThread::kDelivering, observations are answered in the thread that delivers them
+  /// (roscpp's network thread over TCPROS), except the steps that update or evaluate, which
+  /// run on the node handle's queue.
   TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh,
               LockstepThread lockstep_thread = LockstepThread::kSpinner);
   ~TrainerNode();
@@ -80,7 +81,7 @@ class TrainerNode {
   /// True if the next step will update, evaluate or end the run. Needs agent_mutex_.
   bool next_step_is_long() const;
   /// Asks the simulator for fresh episodes, from the node handle's queue (a service call
-  /// must not be made in the network thread).
+  /// must not be made in roscpp's network thread).
   void request_sim_reset();
 
   ros::NodeHandle nh_, pnh_;
@@ -98,8 +99,8 @@ class TrainerNode {
   std::string alpha_setting_;
 
   ros::Subscriber obs_sub_;
-  std::unique_ptr<NetworkThreadQueue> obs_queue_;  ///< LockstepThread::kNetwork only
-  std::atomic<bool> long_step_next_{false};        ///< divert the next observation
+  std::unique_ptr<ImmediateCallbackQueue> obs_queue_;  ///< LockstepThread::kDelivering only
+  std::atomic<bool> long_step_next_{false};            ///< divert the next observation
   ros::Publisher action_pub_, episode_pub_, update_pub_, run_info_pub_, evaluation_pub_;
 
   // Evaluation.

@@ -1,4 +1,4 @@
-// NetworkThreadQueue without a roscore: callbacks run where addCallback() is called, or go to
+// ImmediateCallbackQueue without a roscore: callbacks run where addCallback() is called, or go to
 // the fallback queue when they must.
 
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include "ppos/ros/network_thread_queue.hpp"
+#include "ppos/ros/immediate_callback_queue.hpp"
 
-using ppos::nodes::NetworkThreadQueue;
+using ppos::nodes::ImmediateCallbackQueue;
 
 namespace {
 
@@ -38,9 +38,9 @@ class Probe : public ros::CallbackInterface {
 
 }  // namespace
 
-TEST(NetworkThreadQueue, RunsCallbacksAtOnceInTheDeliveringThread) {
+TEST(ImmediateCallbackQueue, RunsCallbacksAtOnceInTheDeliveringThread) {
   ros::CallbackQueue fallback;
-  NetworkThreadQueue queue(&fallback);
+  ImmediateCallbackQueue queue(&fallback);
   auto probe = boost::make_shared<Probe>();
   queue.addCallback(probe, 1);
   EXPECT_EQ(probe->calls, 1);  // before addCallback returned
@@ -50,10 +50,10 @@ TEST(NetworkThreadQueue, RunsCallbacksAtOnceInTheDeliveringThread) {
   EXPECT_EQ(queue.diverted(), 0u);
 }
 
-TEST(NetworkThreadQueue, DivertsToTheFallbackWhenThePredicateSaysSo) {
+TEST(ImmediateCallbackQueue, DivertsToTheFallbackWhenThePredicateSaysSo) {
   ros::CallbackQueue fallback;
   bool divert = true;
-  NetworkThreadQueue queue(&fallback, [&] { return divert; });
+  ImmediateCallbackQueue queue(&fallback, [&] { return divert; });
   auto probe = boost::make_shared<Probe>();
   queue.addCallback(probe, 1);
   EXPECT_EQ(probe->calls, 0);
@@ -69,9 +69,9 @@ TEST(NetworkThreadQueue, DivertsToTheFallbackWhenThePredicateSaysSo) {
   EXPECT_EQ(queue.ran_here(), 1u);
 }
 
-TEST(NetworkThreadQueue, HandsOnCallbacksThatAreNotReadyOrAskToTryAgain) {
+TEST(ImmediateCallbackQueue, HandsOnCallbacksThatAreNotReadyOrAskToTryAgain) {
   ros::CallbackQueue fallback;
-  NetworkThreadQueue queue(&fallback);
+  ImmediateCallbackQueue queue(&fallback);
   auto busy = boost::make_shared<Probe>(std::function<void()>{}, ros::CallbackInterface::TryAgain);
   queue.addCallback(busy, 1);
   EXPECT_EQ(busy->calls, 1);
@@ -84,11 +84,11 @@ TEST(NetworkThreadQueue, HandsOnCallbacksThatAreNotReadyOrAskToTryAgain) {
   EXPECT_EQ(queue.ran_here(), 0u);
 }
 
-TEST(NetworkThreadQueue, NeverRecursesIntoItself) {
+TEST(ImmediateCallbackQueue, NeverRecursesIntoItself) {
   // A callback that publishes intraprocess reaches addCallback() again on the same thread: the
   // inner callback must wait for the fallback, or lockstep chains would recurse without end.
   ros::CallbackQueue fallback;
-  NetworkThreadQueue queue(&fallback);
+  ImmediateCallbackQueue queue(&fallback);
   auto inner = boost::make_shared<Probe>();
   auto outer = boost::make_shared<Probe>([&] { queue.addCallback(inner, 2); });
   queue.addCallback(outer, 1);
@@ -101,9 +101,9 @@ TEST(NetworkThreadQueue, NeverRecursesIntoItself) {
   EXPECT_EQ(inner->calls, 2);
 }
 
-TEST(NetworkThreadQueue, AnExceptionLeavesTheQueueUsable) {
+TEST(ImmediateCallbackQueue, AnExceptionLeavesTheQueueUsable) {
   ros::CallbackQueue fallback;
-  NetworkThreadQueue queue(&fallback);
+  ImmediateCallbackQueue queue(&fallback);
   auto thrower = boost::make_shared<Probe>([] { throw std::runtime_error("boom"); });
   EXPECT_THROW(queue.addCallback(thrower, 1), std::runtime_error);
   auto probe = boost::make_shared<Probe>();
@@ -111,9 +111,9 @@ TEST(NetworkThreadQueue, AnExceptionLeavesTheQueueUsable) {
   EXPECT_EQ(probe->calls, 1);  // not mistaken for a recursive delivery
 }
 
-TEST(NetworkThreadQueue, RemoveByIdDropsDivertedCallbacksOfThatOwner) {
+TEST(ImmediateCallbackQueue, RemoveByIdDropsDivertedCallbacksOfThatOwner) {
   ros::CallbackQueue fallback;
-  NetworkThreadQueue queue(&fallback, [] { return true; });
+  ImmediateCallbackQueue queue(&fallback, [] { return true; });
   auto mine = boost::make_shared<Probe>();
   auto other = boost::make_shared<Probe>();
   queue.addCallback(mine, 7);
@@ -124,8 +124,8 @@ TEST(NetworkThreadQueue, RemoveByIdDropsDivertedCallbacksOfThatOwner) {
   EXPECT_EQ(other->calls, 1);
 }
 
-TEST(NetworkThreadQueue, RefusesANullFallback) {
-  EXPECT_THROW(NetworkThreadQueue(nullptr), std::invalid_argument);
+TEST(ImmediateCallbackQueue, RefusesANullFallback) {
+  EXPECT_THROW(ImmediateCallbackQueue(nullptr), std::invalid_argument);
 }
 
 TEST(DeferredCall, RunsItsFunctionOnTheQueueThatCallsIt) {

@@ -1,4 +1,4 @@
-#include "ppos/ros/network_thread_queue.hpp"
+#include "ppos/ros/immediate_callback_queue.hpp"
 
 #include <ros/console.h>
 
@@ -10,22 +10,23 @@
 namespace ppos::nodes {
 
 namespace {
-// Depth of NetworkThreadQueue callbacks running on this thread.
+// Depth of ImmediateCallbackQueue callbacks running on this thread.
 thread_local int running_depth = 0;
 }  // namespace
 
-NetworkThreadQueue::NetworkThreadQueue(ros::CallbackQueueInterface* fallback,
-                                       std::function<bool()> divert)
+ImmediateCallbackQueue::ImmediateCallbackQueue(ros::CallbackQueueInterface* fallback,
+                                               std::function<bool()> divert)
     : fallback_(fallback), divert_(std::move(divert)) {
-  if (fallback_ == nullptr) throw std::invalid_argument("NetworkThreadQueue: fallback is null");
+  if (fallback_ == nullptr) throw std::invalid_argument("ImmediateCallbackQueue: fallback is null");
 }
 
-void NetworkThreadQueue::pin_delivering_thread(int cpu) {
+void ImmediateCallbackQueue::pin_delivering_thread(int cpu) {
   envs::require_available_cpu(cpu);
   pin_cpu_ = cpu;
 }
 
-void NetworkThreadQueue::addCallback(const ros::CallbackInterfacePtr& callback, uint64_t owner_id) {
+void ImmediateCallbackQueue::addCallback(const ros::CallbackInterfacePtr& callback,
+                                         uint64_t owner_id) {
   if (running_depth == 0 && !(divert_ && divert_()) && callback->ready()) {
     const int cpu = pin_cpu_.exchange(-1);
     if (cpu >= 0) {
@@ -54,7 +55,7 @@ void NetworkThreadQueue::addCallback(const ros::CallbackInterfacePtr& callback, 
   fallback_->addCallback(callback, owner_id);
 }
 
-void NetworkThreadQueue::removeByID(uint64_t owner_id) {
+void ImmediateCallbackQueue::removeByID(uint64_t owner_id) {
   // Nothing is held here; diverted callbacks wait in the fallback queue.
   fallback_->removeByID(owner_id);
 }

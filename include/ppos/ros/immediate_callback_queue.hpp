@@ -1,19 +1,22 @@
 #pragma once
 /// @file
-/// A callback queue that runs a subscription's callbacks in roscpp's network thread, as soon
-/// as a message has been read, instead of queueing them for a spinner thread.
+/// A callback queue that runs a subscription's callbacks in the thread that delivers the
+/// message, as soon as it is delivered, instead of queueing them for a spinner thread: over
+/// TCPROS that is roscpp's network thread, right after it has read the message; within a
+/// process (nodelets) it is the thread that published.
 ///
 /// Why: over TCPROS a queued callback costs two thread wake-ups per message (the network
 /// thread reads, the spinner runs the callback), and a publish made from a spinner thread
 /// wakes the network thread once more to write. In lockstep every step pays that twice, and
 /// on a virtual machine each wake-up of an idle vCPU costs tens of microseconds, as much as
-/// stepping the environments. Run in the network thread, the callback reads, computes and
+/// stepping the environments. Run where it is delivered, the callback reads, computes and
 /// publishes without waking anything; the write goes out as the network thread returns.
 ///
-/// The price is that the node's network thread does nothing else while the callback runs.
+/// The price is that the delivering thread does nothing else while the callback runs.
 /// Callbacks must therefore be short and must never wait on ROS (a service call or
-/// ros::shutdown() from there would deadlock: their answers are read by that same thread).
-/// Long ones are diverted, by a predicate asked at each delivery, to an ordinary queue.
+/// ros::shutdown() from the network thread would deadlock: their answers are read by that
+/// same thread). Long ones are diverted, by a predicate asked at each delivery, to an
+/// ordinary queue.
 
 #include <ros/callback_queue_interface.h>
 
@@ -25,26 +28,26 @@ namespace ppos::nodes {
 
 /// Where a node runs the callback of its lockstep subscription.
 enum class LockstepThread {
-  kSpinner,  ///< the node handle's callback queue (nodelets: the manager's threads)
-  kNetwork,  ///< roscpp's network thread, through NetworkThreadQueue (executables)
+  kSpinner,     ///< the node handle's callback queue (nodelets: the manager's threads)
+  kDelivering,  ///< the delivering thread, through ImmediateCallbackQueue
 };
 
-/// Runs callbacks inside addCallback() (roscpp's network thread for a TCPROS subscription),
-/// and hands them to `fallback` when:
+/// Runs callbacks inside addCallback() (roscpp's network thread for a TCPROS subscription, the
+/// publishing thread for an intraprocess one), and hands them to `fallback` when:
 /// - `divert()` returns true (the callback would take long);
 /// - the callback answers TryAgain (another thread is running the same subscription);
 /// - addCallback() is reached from inside a callback this queue is running (an intraprocess
 ///   publish from that callback), so that chains of callbacks never recurse.
-class NetworkThreadQueue : public ros::CallbackQueueInterface {
+class ImmediateCallbackQueue : public ros::CallbackQueueInterface {
  public:
   /// `fallback` must outlive this queue; `divert` may be empty (never divert). `divert` is
   /// called in the network thread and must be cheap and thread-safe.
-  explicit NetworkThreadQueue(ros::CallbackQueueInterface* fallback,
-                              std::function<bool()> divert = {});
+  explicit ImmediateCallbackQueue(ros::CallbackQueueInterface* fallback,
+                                  std::function<bool()> divert = {});
 
-  /// Pins the thread that runs the callbacks here (roscpp's network thread) to `cpu` at the
-  /// next delivery: with the peer node's network thread on the same CPU, a lockstep message
-  /// costs a context switch instead of waking another CPU. Throws std::invalid_argument if
+  /// Pins the thread that runs the callbacks here (over TCPROS, roscpp's network thread) to
+  /// `cpu` at the next delivery: with the peer node's network thread on the same CPU, a lockstep
+  /// message costs a context switch instead of waking another CPU. Throws std::invalid_argument if
   /// the process may not use `cpu`.
   void pin_delivering_thread(int cpu);
 
