@@ -1,5 +1,7 @@
 #include "ppos/ros/parameters.hpp"
 
+#include <ros/console.h>
+
 #include <sstream>
 #include <stdexcept>
 
@@ -44,6 +46,24 @@ core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
   }
   base.validate();
   return base;
+}
+
+void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue) {
+  const int cpu = pnh.param("lockstep_cpu", -1);
+  if (cpu < 0) return;
+  const std::string name = pnh.resolveName("lockstep_cpu");
+  if (queue == nullptr) {
+    ROS_WARN(
+        "%s is set, but this node does not run lockstep callbacks where they are "
+        "delivered (realtime mode, or built that way): not pinned",
+        name.c_str());
+    return;
+  }
+  try {
+    queue->pin_delivering_thread(cpu);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter '" + name + "': " + e.what());
+  }
 }
 
 }  // namespace ppos::nodes

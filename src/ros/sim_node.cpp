@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "ppos/ros/body_transforms.hpp"
+#include "ppos/ros/parameters.hpp"
 
 namespace ppos::nodes {
 
@@ -68,19 +69,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
     actions.callback_queue = action_queue_.get();
   }
   action_sub_ = nh_.subscribe(actions);
-  const int lockstep_cpu = pnh_.param("lockstep_cpu", -1);
-  if (lockstep_cpu >= 0) {
-    if (!action_queue_) {
-      ROS_WARN("ppos_sim: lockstep_cpu applies to lockstep mode only");
-    } else {
-      try {
-        action_queue_->pin_delivering_thread(lockstep_cpu);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument("parameter '" + pnh_.resolveName("lockstep_cpu") +
-                                    "': " + e.what());
-      }
-    }
-  }
+  apply_lockstep_cpu(pnh_, action_queue_.get());
+
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::on_reset, this);
 

@@ -216,19 +216,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     observations.callback_queue = obs_queue_.get();
   }
   obs_sub_ = nh_.subscribe(observations);
-  const int lockstep_cpu = pnh_.param("lockstep_cpu", -1);
-  if (lockstep_cpu >= 0) {
-    if (!obs_queue_) {
-      ROS_WARN("ppos_trainer: lockstep_cpu needs LockstepThread::kDelivering; not pinned");
-    } else {
-      try {
-        obs_queue_->pin_delivering_thread(lockstep_cpu);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument("parameter '" + pnh_.resolveName("lockstep_cpu") +
-                                    "': " + e.what());
-      }
-    }
-  }
+  apply_lockstep_cpu(pnh_, obs_queue_.get());
+
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
   const core::PpoAgent& agent = trainer_->agent();
   ROS_INFO(

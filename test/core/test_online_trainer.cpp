@@ -42,6 +42,13 @@ struct Stream {
   Rng rng{11};
   long t = 0;
 
+  EnvStepView reset_view() {
+    EnvStepView v;
+    v.is_reset = true;
+    v.observations = obs.data();
+    return v;
+  }
+
   EnvStepView next() {
     ++t;
     for (int i = 0; i < kEnvs; ++i) {
@@ -71,10 +78,7 @@ TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
   int updates = 0;
   trainer.on_update([&](const UpdateStats&, double, double) { ++updates; });
   Stream stream;
-  EnvStepView reset;
-  reset.is_reset = true;
-  reset.observations = stream.obs.data();
-  ASSERT_NE(trainer.step(reset), nullptr);
+  ASSERT_NE(trainer.step(stream.reset_view()), nullptr);
   int predicted = 0, steps = 0;
   while (!trainer.finished()) {
     const bool predict = trainer.next_step_updates();
@@ -97,10 +101,7 @@ TEST(OnlineTrainer, ReportsEpisodesWithTheirReturnsAndLengths) {
   std::vector<EpisodeSummary> episodes;
   trainer.on_episode([&](const EpisodeSummary& e) { episodes.push_back(e); });
   Stream stream;
-  EnvStepView reset;
-  reset.is_reset = true;
-  reset.observations = stream.obs.data();
-  trainer.step(reset);
+  trainer.step(stream.reset_view());
   for (int k = 0; k < 12; ++k) trainer.step(stream.next());
   // Env 0 ends at steps 4, 8, 12; env 1 at 5, 10; env 2 at 6, 12.
   ASSERT_EQ(episodes.size(), 7u);
@@ -118,10 +119,7 @@ TEST(OnlineTrainer, ReportsEpisodesWithTheirReturnsAndLengths) {
 TEST(OnlineTrainer, SnapshotChangesWithEachUpdateAndStaysReadable) {
   OnlineTrainer trainer = make_trainer();
   Stream stream;
-  EnvStepView reset;
-  reset.is_reset = true;
-  reset.observations = stream.obs.data();
-  trainer.step(reset);
+  trainer.step(stream.reset_view());
   const auto before = trainer.policy_snapshot();
   ASSERT_NE(before, nullptr);
   const std::vector<double> probe = {0.3, -0.7};
@@ -140,10 +138,7 @@ TEST(OnlineTrainer, SnapshotChangesWithEachUpdateAndStaysReadable) {
 TEST(OnlineTrainer, RefusesAStepWithoutRewardsAndStoresNothing) {
   OnlineTrainer trainer = make_trainer();
   Stream stream;
-  EnvStepView reset;
-  reset.is_reset = true;
-  reset.observations = stream.obs.data();
-  trainer.step(reset);
+  trainer.step(stream.reset_view());
   EnvStepView bad = stream.next();
   bad.rewards = nullptr;
   EXPECT_THROW(trainer.step(bad), std::invalid_argument);

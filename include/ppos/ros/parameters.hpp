@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ppos/core/ppo_config.hpp"
+#include "ppos/ros/immediate_callback_queue.hpp"
 
 namespace ppos::nodes {
 
@@ -20,5 +21,11 @@ std::string param_to_text(const XmlRpc::XmlRpcValue& value);
 /// std::invalid_argument naming the parameter at fault. Keys in `skip` are left alone.
 core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
                                 const std::set<std::string>& skip = {});
+
+/// Applies the private parameter `lockstep_cpu` (default -1: not pinned): pins the thread
+/// that runs `queue`'s callbacks. `queue` is null when the node does not run its lockstep
+/// callbacks where they are delivered; a set `lockstep_cpu` is then ignored with a warning.
+/// Throws std::invalid_argument naming the parameter for a CPU that is not available.
+void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue);
 
 }  // namespace ppos::nodes
