@@ -5,8 +5,8 @@
 #include <sstream>
 
 #include "ppos/EnvAction.h"
-#include "ppos/Evaluation.h"
 #include "ppos/core/checkpoint.hpp"
+#include "ppos/ros/evaluation_message.hpp"
 #include "ppos/ros/get_action_service.hpp"
 
 namespace ppos::nodes {
@@ -108,14 +108,7 @@ void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
   }
   last_step_ = msg->step;
   if (done_) {
-    Evaluation ev;
-    ev.header.stamp = ros::Time::now();
-    const evaluation::EvaluationResult r = evaluation::summarize_episodes(returns_, lengths_);
-    ev.episodes = static_cast<std::uint32_t>(r.returns.size());
-    ev.mean_return = r.mean_return;
-    ev.std_return = r.std_return;
-    ev.mean_length = r.mean_length;
-    ev.returns = r.returns;
+    const Evaluation ev = to_evaluation_message(evaluation::summarize_episodes(returns_, lengths_));
     evaluation_pub_.publish(ev);
     ROS_INFO(
         "ppos_policy: %s: mean return %.3f +- %.3f over %zu deterministic episodes (mean length "

@@ -10,12 +10,12 @@
 #include <stdexcept>
 
 #include "ppos/Episode.h"
-#include "ppos/Evaluation.h"
 #include "ppos/Reset.h"
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/ros/body_transforms.hpp"
+#include "ppos/ros/evaluation_message.hpp"
 #include "ppos/ros/get_action_service.hpp"
 #include "ppos/ros/parameters.hpp"
 
@@ -128,8 +128,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
         env_.task, episodes, std::max(1, pnh_.param("test_threads", 2)),
         trainer_->agent().config().seed + 1000003ULL, pnh_.param<std::string>("model_dir", ""));
-    const long total = trainer_->agent().config().total_steps;
-    last_epoch_ = trainer_->agent().env_steps() * epochs_ / total;
+    last_epoch_ = epoch_at(trainer_->agent().env_steps());
   }
   const std::string episode_bag = pnh_.param<std::string>("episode_bag", "");
   if (!episode_bag.empty() && evaluator_) {
@@ -356,9 +355,11 @@ bool TrainerNode::next_step_is_long() const {
   if (trainer_->next_step_updates()) return true;
   if (!evaluator_ || trainer_->finished()) return false;
   const core::PpoAgent& agent = trainer_->agent();
-  // maybe_evaluate()'s test, one step ahead.
-  return (agent.env_steps() + agent.num_envs()) * epochs_ / agent.config().total_steps >
-         last_epoch_;
+  return epoch_at(agent.env_steps() + agent.num_envs()) > last_epoch_;  // maybe_evaluate's test
+}
+
+long TrainerNode::epoch_at(long env_steps) const {
+  return env_steps * epochs_ / trainer_->agent().config().total_steps;
 }
 
 void TrainerNode::request_sim_reset() {
@@ -376,7 +377,7 @@ void TrainerNode::request_sim_reset() {
 void TrainerNode::maybe_evaluate() {
   if (!evaluator_) return;
   const core::PpoAgent& agent = trainer_->agent();
-  const long epoch = agent.env_steps() * epochs_ / agent.config().total_steps;
+  const long epoch = epoch_at(agent.env_steps());
   if (epoch <= last_epoch_) return;
   last_epoch_ = epoch;
   core::DeterministicPolicy policy(agent);  // normaliser statistics frozen as they are now
@@ -396,15 +397,9 @@ void TrainerNode::maybe_evaluate() {
     ROS_ERROR("ppos_trainer: evaluation of epoch %ld failed: %s", epoch, e.what());
     return;
   }
-  Evaluation msg;
-  msg.header.stamp = ros::Time::now();
+  Evaluation msg = to_evaluation_message(r);
   msg.epoch = static_cast<std::uint32_t>(epoch);
   msg.env_steps = static_cast<std::uint64_t>(agent.env_steps());
-  msg.episodes = static_cast<std::uint32_t>(r.returns.size());
-  msg.mean_return = r.mean_return;
-  msg.std_return = r.std_return;
-  msg.mean_length = r.mean_length;
-  msg.returns = r.returns;
   evaluation_pub_.publish(msg);
   ROS_INFO(
       "ppos_trainer: epoch %ld/%d at %ld steps: test return %.2f +- %.2f over %zu episodes (%.2f "
