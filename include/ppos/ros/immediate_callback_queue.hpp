@@ -28,8 +28,9 @@ namespace ppos::nodes {
 
 /// Where a node runs the callback of its lockstep subscription.
 enum class LockstepThread {
-  kSpinner,     ///< the node handle's callback queue (nodelets: the manager's threads)
-  kDelivering,  ///< the delivering thread, through ImmediateCallbackQueue
+  kSpinner,     ///< the node handle's callback queue (in a nodelet: the manager's threads)
+  kDelivering,  ///< the delivering thread, through ImmediateCallbackQueue (executables and
+                ///< the package's nodelets)
 };
 
 /// Runs callbacks inside addCallback() (roscpp's network thread for a TCPROS subscription, the

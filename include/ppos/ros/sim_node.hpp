@@ -38,8 +38,9 @@ namespace ppos::nodes {
 /// - `model_dir` [the package's models/]: directory of the MJCF files.
 /// - `publish_clock` [the value of /use_sim_time]: publish `/clock` from the simulation (one
 ///   simulator per system should).
-/// - `lockstep_cpu` [-1]: CPU to pin the thread that answers actions in lockstep (the
-///   executable's network thread) to; put the trainer's on the same one. -1: not pinned.
+/// - `lockstep_cpu` [-1]: CPU to pin the thread that answers actions in lockstep to (over
+///   TCPROS roscpp's network thread; put the trainer's on the same CPU). -1: not pinned.
+///   Leave it unset in a nodelet manager, where the delivering thread is the publisher's.
 /// - `worker_cpus` [[]]: CPUs of the pool's worker threads, cycled (empty: not pinned).
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`

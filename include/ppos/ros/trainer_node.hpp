@@ -34,8 +34,9 @@ namespace ppos::nodes {
 ///   steps and all.
 /// - `shutdown_when_done` [true]: stop the node after total_steps.
 /// - `stall_warning` [5.0]: seconds without observations before a warning.
-/// - `lockstep_cpu` [-1]: CPU to pin the thread that answers observations (the executable's
-///   network thread) to, the simulator's `lockstep_cpu`. -1: not pinned.
+/// - `lockstep_cpu` [-1]: CPU to pin the thread that answers observations to (over TCPROS
+///   roscpp's network thread), the simulator's `lockstep_cpu`. -1: not pinned; leave it
+///   unset in a nodelet manager.
 /// - `epochs` [100]: evaluations over the budget (0: none); `test_episodes` [0: sized to the
 ///   budget, total_steps / 25,000 within 5..100]: deterministic test episodes per evaluation;
 ///   `test_threads` [2]: threads stepping them; `model_dir` [the package's models/]: their MJCF
