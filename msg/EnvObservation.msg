@@ -1,7 +1,7 @@
 # What every environment of one simulator node saw after one step (or after a reset).
 # Arrays are row-major: environment i's observation is observations[i*obs_dim : (i+1)*obs_dim].
 
-Header header                # stamp: simulation time of the step (the first env's data.time)
+Header header                # stamp: simulated time of the step when /use_sim_time is set, else wall-clock time of publishing
 uint64 session               # random id of the simulator process; a new value means it restarted
 uint64 step                  # step index within the session; the EnvAction answering it repeats it
 bool is_reset                # first observation of a session (or after the reset service): no rewards
@@ -14,4 +14,6 @@ string[] reward_term_names   # e.g. [forward, ctrl_cost]; the terms sum to the r
 float64[] reward_terms       # [num_envs x num_terms]
 uint8[] terminated           # [num_envs], 1 where the episode ended in a terminal state
 uint8[] truncated            # [num_envs], 1 where the episode hit the time limit
-float64[] final_observations # [num_envs x obs_dim], last observation where terminated or truncated (zeros elsewhere)
+float64[] final_observations # [num_envs x obs_dim], every env's observation after the step, before any automatic
+                             # reset: where terminated or truncated, the episode's last observation; elsewhere
+                             # equal to the row of observations (zeros in the is_reset message)
