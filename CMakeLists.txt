@@ -143,10 +143,9 @@ target_link_libraries(ppos_nodelets ppos_nodes)
 ppos_strict_warnings(ppos_nodelets)
 
 # ---------------------------------------------------------------------------------------------------
-# ppos_analysis and ppos_analyze: Table 1, curves and figures from training bags. Only
-# bag_reader knows rosbag; the statistics and aggregation are plain C++ (tested on plain data).
+# ppos_analysis and ppos_analyze: Table 1, curves and figures from training bags. bag_reader and
+# bag_recovery read the bags; the statistics and aggregation work on the message structs.
 # ---------------------------------------------------------------------------------------------------
-find_package(BZip2 REQUIRED)  # whole bz2 chunks when recovering a truncated bag
 add_library(ppos_analysis
   src/analysis/run_record.cpp
   src/analysis/run_grouping.cpp
@@ -163,7 +162,7 @@ add_library(ppos_analysis
 target_include_directories(ppos_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ppos_analysis SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} BZip2::BZip2)
+target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES})
 add_dependencies(ppos_analysis ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_analysis)
 

@@ -7,114 +7,51 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
-#include <sstream>
+#include <optional>
 
-#include "ppos/Episode.h"
-#include "ppos/Evaluation.h"
-#include "ppos/RunInfo.h"
-#include "ppos/UpdateStats.h"
 #include "ppos/analysis/bag_recovery.hpp"
 
 namespace ppos::analysis {
 
 namespace {
 
-const std::vector<std::string>& analysed_topics() {
-  static const std::vector<std::string> kTopics = {kRunInfoTopic, kEpisodesTopic, kUpdatesTopic,
-                                                   kEvaluationsTopic};
-  return kTopics;
-}
-
-/// Throws unless a message of (datatype, md5sum) on `topic` can be read as M.
-template <class M>
-void check_message_type(const std::string& path, const std::string& topic,
-                        const std::string& datatype, const std::string& md5sum) {
-  const std::string expected_type = ros::message_traits::datatype<M>();
-  const std::string expected_md5 = ros::message_traits::md5sum<M>();
-  if (datatype != expected_type) {
-    throw BagReadError(path,
-                       "topic " + topic + " holds " + datatype + ", expected " + expected_type);
-  }
-  if (md5sum != "*" && md5sum != expected_md5) {
-    throw BagReadError(path, "topic " + topic + " holds " + datatype +
-                                 " of another definition (md5 " + md5sum +
-                                 ", this tool reads md5 " + expected_md5 + ")");
-  }
-}
-
 /// Collects the messages of one bag into a RunRecord.
 class RunRecordBuilder {
  public:
   explicit RunRecordBuilder(const std::string& path) { run_.source = path; }
 
-  void add(const ppos::RunInfo& m) {
-    RunIdentity id;
-    id.task = m.task;
-    id.method = m.method;
-    id.alpha = m.alpha;
-    id.alpha_setting = m.alpha_setting;
-    id.eps = m.eps;
-    id.seed = m.seed;
-    id.total_steps = m.total_steps;
-    id.obs_dim = m.obs_dim;
-    id.act_dim = m.act_dim;
-    id.num_envs = m.num_envs;
-    id.ppos_version = m.ppos_version;
-    id.config = m.config;
-    if (!have_identity_) {
-      run_.identity = id;
-      have_identity_ = true;
-    } else if (id.task != run_.identity.task || id.method != run_.identity.method ||
-               id.seed != run_.identity.seed || id.alpha != run_.identity.alpha) {
-      // A restarted trainer publishes its run_info again; a different identity means two runs
-      // were recorded into one bag.
-      different_identity_ = true;
+  /// Adds the message on `topic` that `read(message)` fills in (false: it cannot, and the
+  /// message is skipped); other topics are ignored. `read` is called with the message type of
+  /// the topic, once the type recorded for it is checked.
+  template <class Read>
+  void add(const std::string& topic, const std::string& datatype, const std::string& md5sum,
+           Read read) {
+    bool added = false;
+    if (topic == kRunInfoTopic) {
+      const std::optional<ppos::RunInfo> m = checked<ppos::RunInfo>(topic, datatype, md5sum, read);
+      if (m) add_identity(*m);
+      added = m.has_value();
+    } else if (topic == kEvaluationsTopic) {
+      added = append(run_.evaluations, checked<ppos::Evaluation>(topic, datatype, md5sum, read));
+    } else if (topic == kEpisodesTopic) {
+      added = append(run_.episodes, checked<ppos::Episode>(topic, datatype, md5sum, read));
+    } else if (topic == kUpdatesTopic) {
+      added = append(run_.updates, checked<ppos::UpdateStats>(topic, datatype, md5sum, read));
     }
+    if (added) ++counts_[topic];
   }
 
-  void add(const ppos::Evaluation& m) {
-    EvaluationPoint e;
-    e.epoch = m.epoch;
-    e.env_steps = m.env_steps;
-    e.episodes = m.episodes;
-    e.mean_return = m.mean_return;
-    e.std_return = m.std_return;
-    e.mean_length = m.mean_length;
-    run_.evaluations.push_back(e);
+  std::size_t count(const char* topic) const {
+    const auto it = counts_.find(topic);
+    return it == counts_.end() ? 0 : it->second;
   }
-
-  void add(const ppos::Episode& m) {
-    EpisodePoint e;
-    e.env_steps = m.env_steps;
-    e.episode_return = m.episode_return;
-    e.length = m.length;
-    e.terminated = m.terminated;
-    e.mean_entropy = m.mean_entropy;
-    run_.episodes.push_back(e);
-  }
-
-  void add(const ppos::UpdateStats& m) {
-    UpdatePoint u;
-    u.update = m.update;
-    u.env_steps = m.env_steps;
-    u.entropy = m.entropy;
-    u.approx_kl = m.approx_kl;
-    u.clip_fraction = m.clip_fraction;
-    u.max_ratio_deviation = m.max_ratio_deviation;
-    u.policy_loss = m.policy_loss;
-    u.value_loss = m.value_loss;
-    u.learning_rate = m.learning_rate;
-    u.steps_per_second = m.steps_per_second;
-    run_.updates.push_back(u);
-  }
-
   void warn(const std::string& warning) { run_.warnings.push_back(warning); }
   void set_recovered() { run_.recovered = true; }
 
   /// Checks that the bag is a training run and puts its series in order.
   RunRecord finish() {
     const std::string& path = run_.source;
-    if (!have_identity_) {
+    if (count(kRunInfoTopic) == 0) {
       throw BagReadError(path, std::string("no message on ") + kRunInfoTopic +
                                    ": not a ppos training bag, or recorded without that topic");
     }
@@ -130,149 +67,135 @@ class RunRecordBuilder {
     }
     // One evaluation per epoch: a resumed trainer may evaluate an epoch again; the later
     // evaluation is the one of the run that continued.
-    std::stable_sort(
-        run_.evaluations.begin(), run_.evaluations.end(),
-        [](const EvaluationPoint& a, const EvaluationPoint& b) { return a.epoch < b.epoch; });
-    std::vector<EvaluationPoint> unique;
-    for (const EvaluationPoint& e : run_.evaluations) {
+    auto& evaluations = run_.evaluations;
+    std::stable_sort(evaluations.begin(), evaluations.end(),
+                     [](const auto& a, const auto& b) { return a.epoch < b.epoch; });
+    std::vector<ppos::Evaluation> unique;
+    for (const ppos::Evaluation& e : evaluations) {
       if (!unique.empty() && unique.back().epoch == e.epoch) {
         unique.back() = e;
       } else {
         unique.push_back(e);
       }
     }
-    if (unique.size() != run_.evaluations.size()) {
-      warn(std::to_string(run_.evaluations.size() - unique.size()) +
+    if (unique.size() != evaluations.size()) {
+      warn(std::to_string(evaluations.size() - unique.size()) +
            " evaluation(s) repeat an epoch already evaluated; kept the last of each epoch");
     }
-    run_.evaluations = std::move(unique);
-    std::stable_sort(
-        run_.episodes.begin(), run_.episodes.end(),
-        [](const EpisodePoint& a, const EpisodePoint& b) { return a.env_steps < b.env_steps; });
-    std::stable_sort(
-        run_.updates.begin(), run_.updates.end(),
-        [](const UpdatePoint& a, const UpdatePoint& b) { return a.update < b.update; });
+    evaluations = std::move(unique);
+    std::stable_sort(run_.episodes.begin(), run_.episodes.end(),
+                     [](const auto& a, const auto& b) { return a.env_steps < b.env_steps; });
+    std::stable_sort(run_.updates.begin(), run_.updates.end(),
+                     [](const auto& a, const auto& b) { return a.update < b.update; });
     return std::move(run_);
   }
 
  private:
+  /// The message `read` fills in, after checking that (datatype, md5sum) on `topic` is M.
+  template <class M, class Read>
+  std::optional<M> checked(const std::string& topic, const std::string& datatype,
+                           const std::string& md5sum, Read& read) const {
+    const std::string expected_type = ros::message_traits::datatype<M>();
+    const std::string expected_md5 = ros::message_traits::md5sum<M>();
+    if (datatype != expected_type) {
+      throw BagReadError(run_.source,
+                         "topic " + topic + " holds " + datatype + ", expected " + expected_type);
+    }
+    if (md5sum != "*" && md5sum != expected_md5) {
+      throw BagReadError(run_.source, "topic " + topic + " holds " + datatype +
+                                          " of another definition (md5 " + md5sum +
+                                          ", this tool reads md5 " + expected_md5 + ")");
+    }
+    M message;
+    if (!read(message)) return std::nullopt;
+    return message;
+  }
+
+  template <class M>
+  static bool append(std::vector<M>& series, std::optional<M>&& message) {
+    if (message) series.push_back(std::move(*message));
+    return message.has_value();
+  }
+
+  void add_identity(const ppos::RunInfo& id) {
+    if (count(kRunInfoTopic) == 0) {
+      run_.identity = id;
+    } else if (id.task != run_.identity.task || id.method != run_.identity.method ||
+               id.seed != run_.identity.seed || id.alpha != run_.identity.alpha) {
+      // A restarted trainer publishes its run_info again; a different identity means two runs
+      // were recorded into one bag.
+      different_identity_ = true;
+    }
+  }
+
   RunRecord run_;
-  bool have_identity_ = false;
+  std::map<std::string, std::size_t> counts_;
   bool different_identity_ = false;
 };
 
-template <class M>
-M instantiate(const rosbag::MessageInstance& instance, const std::string& path) {
-  check_message_type<M>(path, instance.getTopic(), instance.getDataType(), instance.getMD5Sum());
-  const boost::shared_ptr<M> message = instance.instantiate<M>();
-  if (!message) throw BagReadError(path, "cannot read a message on " + instance.getTopic());
-  return *message;
-}
-
 /// The normal path: an intact, indexed bag. Throws rosbag's exceptions when it is not one.
 RunRecord read_indexed(const std::string& path) {
-  rosbag::Bag bag;
-  bag.open(path, rosbag::bagmode::Read);
+  rosbag::Bag bag(path, rosbag::bagmode::Read);
   RunRecordBuilder builder(path);
-  rosbag::View view(bag, rosbag::TopicQuery(analysed_topics()));
-  for (const rosbag::MessageInstance& m : view) {
-    const std::string& topic = m.getTopic();
-    if (topic == kRunInfoTopic) {
-      builder.add(instantiate<ppos::RunInfo>(m, path));
-    } else if (topic == kEvaluationsTopic) {
-      builder.add(instantiate<ppos::Evaluation>(m, path));
-    } else if (topic == kEpisodesTopic) {
-      builder.add(instantiate<ppos::Episode>(m, path));
-    } else if (topic == kUpdatesTopic) {
-      builder.add(instantiate<ppos::UpdateStats>(m, path));
-    }
+  const std::vector<std::string> topics = {kRunInfoTopic, kEpisodesTopic, kUpdatesTopic,
+                                           kEvaluationsTopic};
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topics))) {
+    builder.add(m.getTopic(), m.getDataType(), m.getMD5Sum(), [&](auto& message) {
+      const auto read = m.instantiate<std::decay_t<decltype(message)>>();
+      if (!read) throw BagReadError(path, "cannot read a message on " + m.getTopic());
+      message = *read;
+      return true;
+    });
   }
-  bag.close();
   return builder.finish();
 }
 
-/// Deserializes a recovered message; false (message skipped) when its bytes do not decode.
-template <class M>
-bool deserialize(const RawBagMessage& raw, const std::string& path, M& message) {
-  check_message_type<M>(path, raw.topic, raw.datatype, raw.md5sum);
-  try {
-    // IStream only reads, but takes a non-const pointer.
-    ros::serialization::IStream stream(const_cast<std::uint8_t*>(raw.data.data()),
-                                       static_cast<std::uint32_t>(raw.data.size()));
-    ros::serialization::deserialize(stream, message);
-    return true;
-  } catch (const ros::Exception&) {
-    return false;
-  }
-}
-
-template <class M>
-void add_recovered(const RawBagMessage& raw, const std::string& path, RunRecordBuilder& builder,
-                   std::size_t& undecodable) {
-  M message;
-  if (deserialize(raw, path, message)) {
-    builder.add(message);
-  } else {
-    ++undecodable;
-  }
-}
-
-/// The fallback: scan the file for its whole messages.
+/// The fallback: the whole messages a scan of the file finds.
 RunRecord read_recovered(const std::string& path, const std::string& rosbag_error) {
-  BagRecovery recovery;
+  RunRecordBuilder builder(path);
+  builder.set_recovered();
+  std::size_t undecodable = 0;
+  BagScan scan;
   try {
-    const std::vector<std::string>& topics = analysed_topics();
-    recovery = recover_bag_messages(path, std::set<std::string>(topics.begin(), topics.end()));
+    scan = scan_uncompressed_bag(
+        path, [&](const BagConnection& c, std::uint8_t* data, std::uint32_t size) {
+          builder.add(c.topic, c.datatype, c.md5sum, [&](auto& message) {
+            try {
+              ros::serialization::IStream stream(data, size);
+              ros::serialization::deserialize(stream, message);
+              return true;
+            } catch (const ros::Exception&) {
+              ++undecodable;
+              return false;
+            }
+          });
+        });
+  } catch (const BagReadError&) {
+    throw;
   } catch (const std::runtime_error& e) {
     std::string problem = e.what();
     if (problem.rfind(path + ": ", 0) == 0) problem.erase(0, path.size() + 2);
     throw BagReadError(path, problem + " (rosbag: " + rosbag_error + ")");
   }
-  RunRecordBuilder builder(path);
-  builder.set_recovered();
-  std::size_t undecodable = 0;
-  std::map<std::string, std::size_t> counts;
-  for (const RawBagMessage& raw : recovery.messages) {
-    ++counts[raw.topic];
-    if (raw.topic == kRunInfoTopic) {
-      add_recovered<ppos::RunInfo>(raw, path, builder, undecodable);
-    } else if (raw.topic == kEvaluationsTopic) {
-      add_recovered<ppos::Evaluation>(raw, path, builder, undecodable);
-    } else if (raw.topic == kEpisodesTopic) {
-      add_recovered<ppos::Episode>(raw, path, builder, undecodable);
-    } else if (raw.topic == kUpdatesTopic) {
-      add_recovered<ppos::UpdateStats>(raw, path, builder, undecodable);
-    }
-  }
 
-  std::ostringstream warning;
-  warning << "rosbag cannot read it (" << rosbag_error
-          << "): truncated or unindexed (a recording killed before it closed the bag?); "
-             "recovered by scanning up to byte "
-          << recovery.whole_bytes << " of " << recovery.file_bytes << ": "
-          << counts[kEvaluationsTopic] << " evaluations, " << counts[kEpisodesTopic]
-          << " episodes, " << counts[kUpdatesTopic] << " updates from " << recovery.whole_chunks
-          << " whole chunk(s)";
-  if (recovery.partial_chunks > 0) warning << " and " << recovery.partial_chunks << " partial one";
-  warning << "; "
-          << (recovery.stop_reason.empty() ? "the file ends after its last whole record"
-                                           : recovery.stop_reason);
-  if (recovery.dropped_chunks > 0) warning << " (its messages are lost)";
-  builder.warn(warning.str());
+  const std::string summary =
+      "rosbag cannot read it (" + rosbag_error +
+      "): truncated or unindexed (a recording killed before it closed the bag?); recovered by "
+      "scanning up to byte " +
+      std::to_string(scan.whole_bytes) + " of " + std::to_string(scan.file_bytes) + ": " +
+      std::to_string(builder.count(kEvaluationsTopic)) + " evaluations, " +
+      std::to_string(builder.count(kEpisodesTopic)) + " episodes, " +
+      std::to_string(builder.count(kUpdatesTopic)) + " updates; " +
+      (scan.stop_reason.empty() ? "the file ends after its last whole record" : scan.stop_reason);
+  builder.warn(summary);
   if (undecodable > 0) {
     builder.warn(std::to_string(undecodable) + " recovered message(s) did not decode; skipped");
-  }
-  if (recovery.unknown_connection_messages > 0) {
-    builder.warn(std::to_string(recovery.unknown_connection_messages) +
-                 " message(s) precede their connection record; skipped");
   }
   try {
     return builder.finish();
   } catch (const BagReadError& e) {
     // What is missing may have been lost with the end of the file: say what was recovered.
-    std::string problem = e.what();
-    problem.erase(0, path.size() + 2);
-    throw BagReadError(path, problem + "; " + warning.str());
+    throw BagReadError(path, std::string(e.what()).substr(path.size() + 2) + "; " + summary);
   }
 }
 

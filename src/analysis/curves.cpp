@@ -59,19 +59,19 @@ Series extract_series(const RunRecord& run, CurveMetric metric) {
   };
   switch (metric) {
     case CurveMetric::kEvaluationReturn:
-      for (const EvaluationPoint& e : run.evaluations) add(e.env_steps, e.mean_return);
+      for (const ppos::Evaluation& e : run.evaluations) add(e.env_steps, e.mean_return);
       break;
     case CurveMetric::kTrainingReturn:
-      for (const EpisodePoint& e : run.episodes) add(e.env_steps, e.episode_return);
+      for (const ppos::Episode& e : run.episodes) add(e.env_steps, e.episode_return);
       break;
     case CurveMetric::kEntropy:
-      for (const UpdatePoint& u : run.updates) add(u.env_steps, u.entropy);
+      for (const ppos::UpdateStats& u : run.updates) add(u.env_steps, u.entropy);
       break;
     case CurveMetric::kClipFraction:
-      for (const UpdatePoint& u : run.updates) add(u.env_steps, u.clip_fraction);
+      for (const ppos::UpdateStats& u : run.updates) add(u.env_steps, u.clip_fraction);
       break;
     case CurveMetric::kMaxRatioDeviation:
-      for (const UpdatePoint& u : run.updates) add(u.env_steps, u.max_ratio_deviation);
+      for (const ppos::UpdateStats& u : run.updates) add(u.env_steps, u.max_ratio_deviation);
       break;
   }
   std::stable_sort(series.begin(), series.end(), [](const CurvePoint& a, const CurvePoint& b) {
@@ -182,19 +182,19 @@ RunCsv run_csv(const RunRecord& run) {
   RunCsv files;
   std::ostringstream evaluations, episodes, updates;
   evaluations << "epoch,env_steps,mean_return,std_return,mean_length,episodes\n";
-  for (const EvaluationPoint& e : run.evaluations) {
+  for (const ppos::Evaluation& e : run.evaluations) {
     evaluations << e.epoch << "," << e.env_steps << "," << csv_number(e.mean_return) << ","
                 << csv_number(e.std_return) << "," << csv_number(e.mean_length) << "," << e.episodes
                 << "\n";
   }
   episodes << "env_steps,episode_return,length,terminated,mean_entropy\n";
-  for (const EpisodePoint& e : run.episodes) {
+  for (const ppos::Episode& e : run.episodes) {
     episodes << e.env_steps << "," << csv_number(e.episode_return) << "," << e.length << ","
              << (e.terminated ? 1 : 0) << "," << csv_number(e.mean_entropy) << "\n";
   }
   updates << "update,env_steps,entropy,clip_fraction,max_ratio_deviation,approx_kl,"
              "policy_loss,value_loss,learning_rate,steps_per_second\n";
-  for (const UpdatePoint& u : run.updates) {
+  for (const ppos::UpdateStats& u : run.updates) {
     updates << u.update << "," << u.env_steps << "," << csv_number(u.entropy) << ","
             << csv_number(u.clip_fraction) << "," << csv_number(u.max_ratio_deviation) << ","
             << csv_number(u.approx_kl) << "," << csv_number(u.policy_loss) << ","

@@ -81,8 +81,8 @@ std::vector<std::string> grouping_warnings(const std::vector<RunGroup>& groups) 
     const RunRecord& first = *group.runs.front();
     const std::string what = describe_group(group.key);
     for (const RunRecord* run : group.runs) {
-      const RunIdentity& a = first.identity;
-      const RunIdentity& b = run->identity;
+      const ppos::RunInfo& a = first.identity;
+      const ppos::RunInfo& b = run->identity;
       if (a.eps != b.eps || a.total_steps != b.total_steps) {
         warnings.push_back(what + ": " + run->source + " differs from " + first.source +
                            " in eps or total_steps; the mean over seeds mixes them");

@@ -11,7 +11,7 @@ bool method_uses_alpha(const std::string& method) {
 std::vector<double> evaluation_returns(const RunRecord& run) {
   std::vector<double> returns;
   returns.reserve(run.evaluations.size());
-  for (const EvaluationPoint& e : run.evaluations) returns.push_back(e.mean_return);
+  for (const ppos::Evaluation& e : run.evaluations) returns.push_back(e.mean_return);
   return returns;
 }
 
@@ -32,7 +32,7 @@ std::string format_alpha(double alpha) {
 }
 
 std::string run_label(const RunRecord& run) {
-  const RunIdentity& id = run.identity;
+  const ppos::RunInfo& id = run.identity;
   std::string label = file_name_safe(id.task) + "_" + file_name_safe(id.method);
   if (method_uses_alpha(id.method)) label += "_alpha" + format_alpha(id.alpha);
   return label + "_seed" + std::to_string(id.seed);

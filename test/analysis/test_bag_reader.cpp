@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "ppos/analysis/bag_reader.hpp"
 #include "ppos/analysis/bag_recovery.hpp"
@@ -78,12 +79,10 @@ TEST(BagReader, ReadsAnIntactBag) {
   EXPECT_DOUBLE_EQ(run.episodes[1].episode_return, 101.0);
 }
 
-/// A bag written whole and then cut (at 70% of its size), for each chunk layout and compression.
+/// A bag written whole and then cut at 70% of its size, for each chunk layout.
 struct CutCase {
   const char* name;
   std::uint32_t chunk_threshold;
-  rosbag::compression::CompressionType compression;
-  double kept_fraction;
 };
 
 class CutBag : public ::testing::TestWithParam<CutCase> {};
@@ -92,9 +91,9 @@ TEST_P(CutBag, CutShortKeepsItsFirstEpochsWithAWarning) {
   TempDir dir;
   const RunSpec spec = forty_epochs();
   const std::string whole = dir.file("whole.bag");
-  test_support::write_training_bag(whole, spec, GetParam().chunk_threshold, GetParam().compression);
+  test_support::write_training_bag(whole, spec, GetParam().chunk_threshold);
   const std::string cut = dir.file("cut.bag");
-  test_support::copy_prefix(whole, cut, GetParam().kept_fraction);
+  test_support::copy_prefix(whole, cut, 0.7);
 
   const RunRecord run = read_run_record(cut);
   EXPECT_TRUE(run.recovered);
@@ -113,47 +112,57 @@ TEST_P(CutBag, CutShortKeepsItsFirstEpochsWithAWarning) {
   EXPECT_GT(extract_series(run, CurveMetric::kEntropy).size(), 10u);
 }
 
-// bz2 shrinks the test's small chunks so much that the index after them is over 30% of the
-// file: cutting at 70% would only remove index, so that case is cut at 50%.
-INSTANTIATE_TEST_SUITE_P(
-    Layouts, CutBag,
-    ::testing::Values(
-        CutCase{"many_uncompressed_chunks", 2048, rosbag::compression::Uncompressed, 0.7},
-        CutCase{"one_uncompressed_chunk", 768 * 1024, rosbag::compression::Uncompressed, 0.7},
-        CutCase{"lz4_chunks", 2048, rosbag::compression::LZ4, 0.7},
-        CutCase{"bz2_chunks", 2048, rosbag::compression::BZ2, 0.5}),
-    [](const ::testing::TestParamInfo<CutCase>& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Layouts, CutBag,
+                         ::testing::Values(CutCase{"one_kilobyte_chunks", 1024},
+                                           CutCase{"many_chunks", 2048},
+                                           CutCase{"one_chunk", 768 * 1024}),
+                         [](const ::testing::TestParamInfo<CutCase>& info) {
+                           return std::string(info.param.name);
+                         });
+
+TEST(BagReader, CompressedBagIsReadWholeAndCutIsAnErrorNamingTheCompression) {
+  // Complete lz4 and bz2 bags are rosbag's to read; cut, their chunks cannot be recovered.
+  for (auto compression : {rosbag::compression::LZ4, rosbag::compression::BZ2}) {
+    TempDir dir;
+    const RunSpec spec = forty_epochs();
+    const std::string whole = dir.file("whole.bag");
+    test_support::write_training_bag(whole, spec, 2048, compression);
+    EXPECT_EQ(read_run_record(whole).evaluations.size(), 40u);
+    const std::string cut = dir.file("cut.bag");
+    test_support::copy_prefix(whole, cut, 0.5);
+    expect_read_error([&] { read_run_record(cut); }, cut,
+                      "only uncompressed chunks can be recovered");
+  }
+}
 
 TEST(BagReader, AnyCutPointGivesAPrefixOrAnErrorNamingTheFile) {
-  // Every truncation point (every 97 bytes) of a bag of small chunks, compressed and not: never
-  // a crash or a wrong value; more of the file never gives fewer evaluations.
-  for (auto compression : {rosbag::compression::Uncompressed, rosbag::compression::LZ4}) {
-    TempDir dir;
-    RunSpec spec = forty_epochs();
-    spec.eval_returns.resize(12);
-    const std::string whole = dir.file("whole.bag");
-    test_support::write_training_bag(whole, spec, 1024, compression);
-    const std::string bytes = test_support::read_file(whole);
-    std::size_t previous = 0;
-    for (std::size_t size = 0; size < bytes.size(); size += 97) {
-      const std::string cut = dir.file("cut.bag");
-      {
-        std::ofstream out(cut, std::ios::binary | std::ios::trunc);
-        out.write(bytes.data(), static_cast<std::streamsize>(size));
-      }
-      try {
-        const RunRecord run = read_run_record(cut);
-        EXPECT_TRUE(run.recovered) << size;
-        expect_prefix_of(run, spec);
-        EXPECT_GE(run.evaluations.size(), previous) << size;
-        previous = run.evaluations.size();
-      } catch (const BagReadError& e) {
-        EXPECT_EQ(std::string(e.what()).rfind(cut, 0), 0u) << e.what();
-        EXPECT_EQ(previous, 0u) << "error after a readable prefix at " << size << ": " << e.what();
-      }
+  // Every truncation point (every 97 bytes) of a bag of small chunks: never a crash or a wrong
+  // value; more of the file never gives fewer evaluations.
+  TempDir dir;
+  RunSpec spec = forty_epochs();
+  spec.eval_returns.resize(12);
+  const std::string whole = dir.file("whole.bag");
+  test_support::write_training_bag(whole, spec, 1024);
+  const std::string bytes = test_support::read_file(whole);
+  std::size_t previous = 0;
+  for (std::size_t size = 0; size < bytes.size(); size += 97) {
+    const std::string cut = dir.file("cut.bag");
+    {
+      std::ofstream out(cut, std::ios::binary | std::ios::trunc);
+      out.write(bytes.data(), static_cast<std::streamsize>(size));
     }
-    EXPECT_GT(previous, 5u);
+    try {
+      const RunRecord run = read_run_record(cut);
+      EXPECT_TRUE(run.recovered) << size;
+      expect_prefix_of(run, spec);
+      EXPECT_GE(run.evaluations.size(), previous) << size;
+      previous = run.evaluations.size();
+    } catch (const BagReadError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(cut, 0), 0u) << e.what();
+      EXPECT_EQ(previous, 0u) << "error after a readable prefix at " << size << ": " << e.what();
+    }
   }
+  EXPECT_GT(previous, 5u);
 }
 
 TEST(BagReader, BagActiveOfAWriterKilledWithSigkill) {
@@ -198,18 +207,45 @@ TEST(BagReader, BagActiveOfAWriterKilledWithSigkill) {
   EXPECT_TRUE(mentions(by_final_name.warnings, "read " + active));
 }
 
+TEST(BagReader, BagActiveOfAKilledLz4WriterHasNothingToRecover) {
+  // What train.launch's recorder left before it wrote uncompressed chunks: the lz4 chunk it
+  // was filling is not on disk, so a killed run lost every message.
+  TempDir dir;
+  const std::string active = dir.file("run.bag.active");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    rosbag::Bag bag;
+    bag.open(active, rosbag::bagmode::Write);
+    bag.setCompression(rosbag::compression::LZ4);
+    write_run(bag, forty_epochs(), [](std::uint32_t epoch) {
+      if (epoch == 30) kill(getpid(), SIGKILL);
+    });
+    _exit(0);  // not reached
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  expect_read_error([&] { read_run_record(active); }, active, "is compressed (lz4)");
+}
+
 TEST(BagRecovery, WholeBagScanFindsEveryMessage) {
   TempDir dir;
   const RunSpec spec = forty_epochs();
   const std::string bag = dir.file("run.bag");
-  test_support::write_training_bag(bag, spec, 2048, rosbag::compression::LZ4);
-  const BagRecovery recovery = recover_bag_messages(bag, {kEvaluationsTopic});
-  EXPECT_EQ(recovery.messages.size(), 40u);
-  EXPECT_EQ(recovery.whole_bytes, recovery.file_bytes);
-  EXPECT_TRUE(recovery.stop_reason.empty()) << recovery.stop_reason;
-  EXPECT_GT(recovery.whole_chunks, 1u);
-  EXPECT_EQ(recovery.messages[0].datatype, "ppos/Evaluation");
-  EXPECT_EQ(recovery.messages[0].topic, kEvaluationsTopic);
+  test_support::write_training_bag(bag, spec, 2048);
+  std::map<std::string, int> count;
+  const BagScan scan =
+      scan_uncompressed_bag(bag, [&](const BagConnection& c, std::uint8_t*, std::uint32_t) {
+        ++count[c.topic];
+        if (c.topic == kEvaluationsTopic) {
+          EXPECT_EQ(c.datatype, "ppos/Evaluation");
+        }
+      });
+  EXPECT_EQ(count[kEvaluationsTopic], 40);
+  EXPECT_EQ(count[kEpisodesTopic], 80);
+  EXPECT_EQ(count[kRunInfoTopic], 1);
+  EXPECT_EQ(scan.whole_bytes, scan.file_bytes);
+  EXPECT_TRUE(scan.stop_reason.empty()) << scan.stop_reason;
 }
 
 TEST(BagReader, NotABagIsAnErrorNamingTheFile) {

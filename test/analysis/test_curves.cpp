@@ -149,7 +149,7 @@ TEST(Curves, SameRunTwiceGetsDistinctFiles) {
   run.source = "a.bag";
   run.identity.task = "Ant";
   run.identity.method = "ppo";
-  run.evaluations.push_back({1, 100, 1, 1.0, 0.0, 1.0});
+  run.evaluations.push_back(test_support::evaluation(1, 100, 1.0));
   std::vector<RunRecord> runs = {run, run};
   runs[1].source = "b.bag";
   write_curves(group_runs(runs), dir.path(), 10);

@@ -149,6 +149,36 @@ inline std::string read_file(const std::string& path) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+/// An evaluation of one episode of length 1 with return `mean_return` (plain data for tests
+/// that need no bag).
+inline ppos::Evaluation evaluation(std::uint32_t epoch, std::uint64_t env_steps,
+                                   double mean_return) {
+  ppos::Evaluation e;
+  e.epoch = epoch;
+  e.env_steps = env_steps;
+  e.episodes = 1;
+  e.mean_return = mean_return;
+  e.mean_length = 1.0;
+  return e;
+}
+
+/// A run identity with a budget of 1000 steps, 111 x 8 dimensions and 8 environments.
+inline ppos::RunInfo identity(const std::string& task, const std::string& method, double alpha,
+                              std::uint64_t seed, const std::string& alpha_setting = "x") {
+  ppos::RunInfo id;
+  id.task = task;
+  id.method = method;
+  id.alpha = alpha;
+  id.alpha_setting = alpha_setting;
+  id.eps = 0.2;
+  id.seed = seed;
+  id.total_steps = 1000;
+  id.obs_dim = 111;
+  id.act_dim = 8;
+  id.num_envs = 8;
+  return id;
+}
+
 /// Returns 1, 2, ..., n as doubles.
 inline std::vector<double> ramp(std::size_t n, double start = 1.0) {
   std::vector<double> v(n);

@@ -112,7 +112,7 @@ TEST(Table1, PaperOrderOfRowsAndColumns) {
       run.source = std::string(task) + "_" + method;
       run.identity.task = task;
       run.identity.method = method;
-      run.evaluations.push_back({1, 100, 1, 1.0, 0.0, 1.0});
+      run.evaluations.push_back(test_support::evaluation(1, 100, 1.0));
       runs.push_back(run);
     }
   }
@@ -135,8 +135,8 @@ TEST(Table1, SeveralAlphaValuesShowTheBestAndASweepTable) {
   for (const auto& [alpha, score] : runs_of) {
     RunRecord run;
     run.source = "ant_" + std::to_string(seed);
-    run.identity = {"Ant", "ppos", alpha, "x", 0.2, ++seed, 1000, 111, 8, 8, "", ""};
-    run.evaluations.push_back({1, 1000, 1, score, 0.0, 1.0});
+    run.identity = test_support::identity("Ant", "ppos", alpha, ++seed, "x");
+    run.evaluations.push_back(test_support::evaluation(1, 1000, score));
     runs.push_back(run);
   }
   const Table1 table = compute_table1(group_runs(runs), 50);
@@ -155,7 +155,7 @@ TEST(Table1, SeveralAlphaValuesShowTheBestAndASweepTable) {
 
 TEST(RunGrouping, WarnsAboutTheSameSeedTwiceAndMixedSettings) {
   std::vector<RunRecord> runs(3);
-  runs[0].identity = {"Ant", "ppos", 0.2, "0.2", 0.2, 1, 1000, 111, 8, 8, "", ""};
+  runs[0].identity = test_support::identity("Ant", "ppos", 0.2, 1, "0.2");
   runs[1].identity = runs[0].identity;
   runs[2].identity = runs[0].identity;
   runs[2].identity.seed = 2;
@@ -169,9 +169,9 @@ TEST(RunGrouping, WarnsAboutTheSameSeedTwiceAndMixedSettings) {
 
 TEST(Table1, PpoRunsWithDifferentRecordedAlphaAreOneGroup) {
   std::vector<RunRecord> runs(2);
-  runs[0].identity = {"Ant", "ppo", 0.196, "auto", 0.2, 1, 1000, 111, 8, 8, "", ""};
-  runs[1].identity = {"Ant", "ppo", 0.3, "0.3", 0.2, 2, 1000, 111, 8, 8, "", ""};
-  for (RunRecord& run : runs) run.evaluations.push_back({1, 1000, 1, 1.0, 0.0, 1.0});
+  runs[0].identity = test_support::identity("Ant", "ppo", 0.196, 1, "auto");
+  runs[1].identity = test_support::identity("Ant", "ppo", 0.3, 2, "0.3");
+  for (RunRecord& run : runs) run.evaluations.push_back(test_support::evaluation(1, 1000, 1.0));
   const std::vector<RunGroup> groups = group_runs(runs);
   ASSERT_EQ(groups.size(), 1u);
   EXPECT_FALSE(groups[0].key.alpha.has_value());

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Reading one training bag into a RunRecord: the only part of the analysis that knows rosbag.
+/// Reading one training bag into a RunRecord, with rosbag (an intact bag) or with the scan of
+/// bag_recovery.hpp (a bag rosbag cannot open). The rest of the analysis sees only RunRecords.
 
 #include <stdexcept>
 #include <string>
@@ -22,11 +23,12 @@ class BagReadError : public std::runtime_error {
 
 /// Reads the run in the bag at `path`.
 ///
-/// An intact bag is read with rosbag::Bag and rosbag::View. When rosbag cannot open or read it
-/// (unindexed `.bag.active` left by a killed recorder, file cut short), the bag is recovered
-/// with recover_bag_messages() up to its last whole message, and a warning in
-/// RunRecord::warnings says so and how much was lost. When `path` does not exist but
-/// `path.active` does (what `rosbag record -O path` leaves when killed), that file is read.
+/// An intact bag (any compression) is read with rosbag::Bag and rosbag::View. When rosbag
+/// cannot open or read it (unindexed `.bag.active` left by a killed recorder, file cut short),
+/// its uncompressed chunks are recovered with scan_uncompressed_bag() up to the last whole
+/// message, and a warning in RunRecord::warnings says so and how much was read. When `path` does
+/// not exist but `path.active` does (what `rosbag record -O path` leaves when killed), that file is
+/// read.
 ///
 /// Throws BagReadError when the file cannot be read or is not a bag, when a topic holds a
 /// message type other than the ppos one (or a ppos type of another definition), or when the

@@ -1,56 +1,50 @@
 #pragma once
 /// @file
-/// Recovery of the messages of a bag that rosbag::Bag cannot open: a recording killed with
-/// SIGKILL (an unindexed `.bag.active` file, its last chunk unterminated) or a file cut short
-/// (the index at its end, and part of the data, missing).
+/// The messages of a training bag that rosbag cannot open: a recording killed with SIGKILL (an
+/// unindexed `NAME.bag.active`, its last chunk unterminated) or a file cut short (its index,
+/// and part of its data, missing).
 ///
-/// rosbag::Bag has no public reindexing, and `rosbag reindex` (Python) drops the whole
-/// unterminated last chunk, rewrites the file in place and needs a copy and a Python
-/// installation. This scanner instead reads the file front to back as rosbag format 2.0
-/// records (file header, chunks, connection and message records; index and chunk-info records
-/// are skipped) and returns every whole message of the wanted topics, up to the last whole
-/// record:
-/// - whole chunks: uncompressed, bz2 or lz4;
-/// - a cut or unterminated uncompressed chunk: its whole records (a killed recorder's last
-///   chunk has its sizes still 0);
-/// - a cut or unterminated compressed chunk cannot be decoded in part and is dropped (rosbag
-///   only writes a compressed chunk's data when the chunk is finished, so a killed lz4 recorder
-///   loses at most the messages of its last chunk, about 768 KB, anyway).
-/// It never reads past a size it has not checked against the file, so any truncation point is
-/// safe. It reads one chunk at a time, so its memory use does not grow with the bag.
+/// Why not rosbag itself: rosbag's C++ Bag::open throws on an unindexed or truncated bag and
+/// has no reindexing. The Python `rosbag reindex` (run on a copy, then read with rosbag::View)
+/// keeps only terminated chunks: it drops the chunk the recorder was writing when it was
+/// killed, and a chunk cut by the end of the file. train.launch records uncompressed chunks
+/// of 1 KB, which the recorder writes through to the file as it goes; the last one holds the
+/// most recent messages, and only this scan reads them.
+///
+/// So this reads rosbag format 2.0 (http://wiki.ros.org/Bags/Format/2.0) only as far as the
+/// recorder writes it: uncompressed chunks, whole, cut or unterminated, up to their last whole
+/// message record. A compressed chunk ends the scan (its data cannot be decoded in part, and a
+/// complete lz4 or bz2 bag is read by rosbag anyway). Every size is checked against the file,
+/// so any truncation point is safe. The file is read into memory whole (a 250k-step run is
+/// about 100 KB).
 
 #include <cstdint>
-#include <set>
+#include <functional>
 #include <string>
-#include <vector>
 
 namespace ppos::analysis {
 
-/// One message as stored in the bag: its connection's identity and its serialized bytes.
-struct RawBagMessage {
+/// The connection (topic and message type) a recovered message was recorded on.
+struct BagConnection {
   std::string topic;
   std::string datatype;  ///< e.g. "ppos/Evaluation"
   std::string md5sum;    ///< of the message definition that wrote it
-  std::uint32_t stamp_sec = 0;
-  std::uint32_t stamp_nsec = 0;
-  std::vector<std::uint8_t> data;  ///< ROS serialization of the message
 };
 
-/// What a scan found.
-struct BagRecovery {
-  std::vector<RawBagMessage> messages;  ///< of the wanted topics, in file order
-  std::uint64_t file_bytes = 0;         ///< size of the file
-  std::uint64_t whole_bytes = 0;        ///< bytes up to the end of the last whole record used
-  std::size_t whole_chunks = 0;         ///< chunks read completely
-  std::size_t partial_chunks = 0;       ///< cut or unterminated chunks read in part
-  std::size_t dropped_chunks = 0;       ///< cut or unterminated compressed chunks skipped
-  std::size_t unknown_connection_messages = 0;  ///< messages before their connection record
-  std::string stop_reason;  ///< why the scan ended before the end of the file; empty otherwise
+/// Called for every whole message record, in file order, with its ROS serialization.
+using RecoveredMessageHandler =
+    std::function<void(const BagConnection& connection, std::uint8_t* data, std::uint32_t size)>;
+
+/// How far a scan got.
+struct BagScan {
+  std::uint64_t file_bytes = 0;   ///< size of the file
+  std::uint64_t whole_bytes = 0;  ///< bytes up to the end of the last whole record read
+  std::string stop_reason;        ///< why the scan ended before the end of the file, if it did
 };
 
-/// Scans the bag file at `path` and returns the messages of `topics` (all topics when
-/// empty). Throws std::runtime_error naming the file when it cannot be read, is not a rosbag
-/// (no "#ROSBAG V2.0" line), is of the old 1.2 format, or is encrypted.
-BagRecovery recover_bag_messages(const std::string& path, const std::set<std::string>& topics);
+/// Scans the bag file at `path` and hands every whole message to `on_message`. Throws
+/// std::runtime_error naming the file when it cannot be read, is not a rosbag of format 2.0
+/// (no "#ROSBAG V2.0" line), or is encrypted.
+BagScan scan_uncompressed_bag(const std::string& path, const RecoveredMessageHandler& on_message);
 
 }  // namespace ppos::analysis

@@ -1,12 +1,17 @@
 #pragma once
 /// @file
 /// What one training bag says about its run: who the run is (its RunInfo) and the series it
-/// recorded. Plain data with no ROS types, so the statistics and the aggregation built on it
-/// can be tested without a bag.
+/// recorded, as the generated message types the trainer published (msg/*.msg documents every
+/// field). Those are plain structs, so the statistics and the aggregation built on them are
+/// tested on data made in the test, without a bag or a roscore.
 
-#include <cstdint>
 #include <string>
 #include <vector>
+
+#include "ppos/Episode.h"
+#include "ppos/Evaluation.h"
+#include "ppos/RunInfo.h"
+#include "ppos/UpdateStats.h"
 
 namespace ppos::analysis {
 
@@ -16,62 +21,13 @@ inline constexpr const char* kEpisodesTopic = "/ppos_trainer/episodes";
 inline constexpr const char* kUpdatesTopic = "/ppos_trainer/updates";
 inline constexpr const char* kEvaluationsTopic = "/ppos_trainer/evaluations";
 
-/// Identity of a training run, as its trainer published it on `/ppos_trainer/run_info`.
-struct RunIdentity {
-  std::string task;           ///< e.g. "HalfCheetah"
-  std::string method;         ///< "ppo", "pporb" or "ppos", as published (lower case)
-  double alpha = 0.0;         ///< resolved clipping coefficient
-  std::string alpha_setting;  ///< as given to the trainer: a number, "auto" or "default"
-  double eps = 0.0;           ///< clip range
-  std::uint64_t seed = 0;
-  std::uint64_t total_steps = 0;  ///< environment-step budget
-  std::uint32_t obs_dim = 0;
-  std::uint32_t act_dim = 0;
-  std::uint32_t num_envs = 0;
-  std::string ppos_version;
-  std::string config;  ///< the learner's configuration, "key = value" lines
-};
-
-/// One end-of-epoch evaluation (deterministic test episodes): the data Table 1 is built from.
-struct EvaluationPoint {
-  std::uint32_t epoch = 0;      ///< 1 for the first epoch
-  std::uint64_t env_steps = 0;  ///< training environment steps when the evaluation ran
-  std::uint32_t episodes = 0;   ///< test episodes averaged
-  double mean_return = 0.0;
-  double std_return = 0.0;
-  double mean_length = 0.0;  ///< steps
-};
-
-/// One finished training episode.
-struct EpisodePoint {
-  std::uint64_t env_steps = 0;  ///< trainer's environment-step count when the episode ended
-  double episode_return = 0.0;  ///< undiscounted
-  std::uint32_t length = 0;     ///< steps
-  bool terminated = false;      ///< ended in a terminal state (not a time limit)
-  double mean_entropy = 0.0;    ///< nats
-};
-
-/// Statistics of one PPO/PPORB/PPOS update.
-struct UpdatePoint {
-  std::uint64_t update = 0;     ///< 1 for the first update
-  std::uint64_t env_steps = 0;  ///< environment steps collected so far
-  double entropy = 0.0;         ///< policy entropy after the update, nats
-  double approx_kl = 0.0;
-  double clip_fraction = 0.0;        ///< fraction of samples with |r - 1| > eps
-  double max_ratio_deviation = 0.0;  ///< largest |r - 1|
-  double policy_loss = 0.0;
-  double value_loss = 0.0;
-  double learning_rate = 0.0;
-  double steps_per_second = 0.0;  ///< collection rate, environment steps per second
-};
-
 /// Everything the analysis uses from one bag.
 struct RunRecord {
-  std::string source;  ///< path of the bag it was read from (used in every message about it)
-  RunIdentity identity;
-  std::vector<EvaluationPoint> evaluations;  ///< sorted by epoch, one per epoch
-  std::vector<EpisodePoint> episodes;        ///< sorted by env_steps
-  std::vector<UpdatePoint> updates;          ///< sorted by update
+  std::string source;      ///< path of the bag it was read from (used in every message about it)
+  ppos::RunInfo identity;  ///< the run's identity (its first run_info)
+  std::vector<ppos::Evaluation> evaluations;  ///< sorted by epoch, one per epoch
+  std::vector<ppos::Episode> episodes;        ///< sorted by env_steps
+  std::vector<ppos::UpdateStats> updates;     ///< sorted by update
   /// True when the bag had to be recovered by scanning (unindexed or truncated file).
   bool recovered = false;
   /// Problems that did not stop the analysis of this bag (truncation, duplicates, ...).
