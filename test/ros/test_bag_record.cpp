@@ -1,16 +1,26 @@
-// What a training bag holds, read back with the rosbag API after the recorder closed it, and
-// rosbag play of the recorded test episodes.
+// train.launch's recording of a run, through real trainings started by this test with
+// roslaunch: the complete bag, read with the rosbag API, holds the run and its recorded test
+// episodes play back; that bag cut in half, and the bag of a launch killed with SIGKILL in the
+// middle of its run (recorder included), still give ppos_analyze every message they hold on
+// disk: all of the first half, every evaluation published until a few seconds before the kill.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <tf2_msgs/TFMessage.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
+#include <sstream>
 
 #include "ppos/EnvObservation.h"
 #include "ppos/Episode.h"
@@ -23,26 +33,157 @@ using ppos::test::spin_until;
 namespace fs = std::filesystem;
 
 namespace {
-int g_evaluations = 0;
-void on_evaluation(const ppos::Evaluation::ConstPtr&) {
-  ++g_evaluations;
+
+std::string prefix() {
+  std::string prefix;
+  ros::NodeHandle("~").getParam("prefix", prefix);
+  return prefix;
 }
-}  // namespace
+
+/// `roslaunch ppos train.launch ARGS` on this test's master, its output in `log`.
+class TrainLaunch {
+ public:
+  TrainLaunch(const std::vector<std::string>& args, const std::string& log) {
+    std::vector<std::string> argv = {"roslaunch", "ppos", "train.launch"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> c_argv;
+      for (std::string& a : argv) c_argv.push_back(a.data());
+      c_argv.push_back(nullptr);
+      execvp(c_argv[0], c_argv.data());
+      _exit(127);
+    }
+  }
+  ~TrainLaunch() {
+    if (!ended()) {
+      ::kill(pid_, SIGINT);  // roslaunch stops its nodes
+      if (!spin_until([&] { return ended(); }, 30.0)) kill_all();
+    }
+  }
+
+  /// Waits until the launch's three nodes are registered and remembers their processes.
+  bool wait_for_nodes(double timeout) {
+    return spin_until(
+               [&] {
+                 nodes_.clear();
+                 for (const char* node : {"/ppos_record", "/ppos_trainer", "/ppos_sim"}) {
+                   const int pid = ppos::test::node_pid(node);
+                   if (pid > 0) nodes_.push_back(pid);
+                 }
+                 return nodes_.size() == 3 || ended();
+               },
+               timeout) &&
+           !ended();
+  }
+  /// The recorder's process id (after wait_for_nodes()).
+  int recorder_pid() const { return nodes_.at(0); }
+
+  /// SIGKILL to the recorder, the trainer, the simulator and roslaunch, in that order.
+  void kill_all() {
+    for (int pid : nodes_) ::kill(pid, SIGKILL);
+    ::kill(pid_, SIGKILL);
+    for (int pid : nodes_) {
+      spin_until([pid] { return ::kill(pid, 0) != 0; }, 10.0);
+    }
+    spin_until([&] { return ended(); }, 10.0);
+  }
+
+  bool ended() {
+    if (exited_) return true;
+    int status = 0;
+    exited_ = waitpid(pid_, &status, WNOHANG) == pid_;
+    return exited_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  std::vector<int> nodes_;
+};
+
+/// The arguments of the short InvertedPendulum trainings.
+std::vector<std::string> training_args(const std::string& bag, const std::string& more) {
+  std::vector<std::string> args = {"task:=InvertedPendulum", "bag:=" + bag,
+                                   "checkpoint:=" + bag + ".ckpt", "output:=screen"};
+  std::istringstream words(more);
+  for (std::string word; words >> word;) args.push_back(word);
+  return args;
+}
+
+/// Runs ppos_analyze (built next to this test) on `bag` into `out`; returns its exit status.
+int run_ppos_analyze(const std::string& bag, const std::string& out) {
+  const fs::path analyze = fs::read_symlink("/proc/self/exe").parent_path() / "ppos_analyze";
+  EXPECT_TRUE(fs::exists(analyze)) << analyze;
+  const std::string command =
+      analyze.string() + " --no-figures --out " + out + " " + bag + " >" + out + ".log 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// The data rows of a CSV file written by ppos_analyze (first field of each row).
+std::vector<std::string> csv_first_fields(const std::string& path) {
+  std::vector<std::string> fields;
+  std::istringstream text(read_file(path));
+  std::string line;
+  std::getline(text, line);  // header
+  while (std::getline(text, line)) fields.push_back(line.substr(0, line.find(',')));
+  return fields;
+}
+
+/// The one file below `dir` whose name ends with `suffix`; empty if there is not exactly one.
+std::string only_file_ending(const std::string& dir, const std::string& suffix) {
+  std::vector<std::string> found;
+  if (!fs::is_directory(dir)) return "";
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().string();
+    if (name.size() >= suffix.size() &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      found.push_back(name);
+    }
+  }
+  return found.size() == 1 ? found[0] : "";
+}
+
+/// The serialization of `m`, as a bag stores it.
+template <class M>
+std::string serialized(const M& m) {
+  std::string bytes(ros::serialization::serializationLength(m), '\0');
+  ros::serialization::OStream stream(reinterpret_cast<std::uint8_t*>(bytes.data()),
+                                     static_cast<std::uint32_t>(bytes.size()));
+  ros::serialization::serialize(stream, m);
+  return bytes;
+}
+
+std::string g_complete_bag;  // written by the first test, cut by the second
 
 TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
-  ros::NodeHandle nh, pnh("~");
-  std::string bag_path, episode_bag_path;
-  ASSERT_TRUE(pnh.getParam("bag", bag_path));
-  ASSERT_TRUE(pnh.getParam("episode_bag", episode_bag_path));
-  ros::Subscriber sub = nh.subscribe("/ppos_trainer/evaluations", 10, on_evaluation);
-  ASSERT_TRUE(spin_until([] { return g_evaluations >= 4; }, 200.0))
-      << g_evaluations << " evaluations";
+  ros::NodeHandle nh;
+  const std::string bag_path = prefix() + ".bag", episode_bag_path = prefix() + "_episodes.bag";
+  int evaluations_seen = 0;
+  ros::Subscriber sub = nh.subscribe<ppos::Evaluation>(
+      "/ppos_trainer/evaluations", 10,
+      [&](const ppos::Evaluation::ConstPtr&) { ++evaluations_seen; });
+  TrainLaunch launch(training_args(bag_path,
+                                   "method:=pporb seed:=2 total_steps:=8192 epochs:=4 "
+                                   "test_episodes:=3 record_episodes:=true record_every:=2 "
+                                   "shutdown_when_done:=false"),
+                     prefix() + "_complete.log");
+  ASSERT_TRUE(launch.wait_for_nodes(60.0)) << read_file(prefix() + "_complete.log");
+  ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 4; }, 200.0))
+      << evaluations_seen << " evaluations";
   ros::WallDuration(1.0).sleep();  // the recorder receives the last messages too
 
   // Stop the recorder as roslaunch would (SIGINT), so that it closes the bag.
-  const int pid = ppos::test::node_pid("/ppos_record");
-  ASSERT_GT(pid, 0);
-  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  ASSERT_EQ(::kill(launch.recorder_pid(), SIGINT), 0);
   ASSERT_TRUE(
       spin_until([&] { return fs::exists(bag_path) && !fs::exists(bag_path + ".active"); }, 30.0));
 
@@ -78,6 +219,7 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
     EXPECT_EQ(evaluations[k].env_steps, 2048u * (k + 1));
   }
   bag.close();
+  g_complete_bag = bag_path;
 
   // Test episodes of epochs 2 and 4, step by step; rosbag play republishes them.
   ASSERT_TRUE(fs::exists(episode_bag_path));
@@ -100,13 +242,128 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
   EXPECT_TRUE(frames.count("eval/pole")) << "no eval/pole frame";
   EXPECT_TRUE(frames.count("eval/cart")) << "no eval/cart frame";
   spin_until([] { return false; }, 1.0);
-  fs::remove(bag_path);
   fs::remove(episode_bag_path);
 }
+
+TEST(BagRecord, TheBagCutInHalfKeepsTheMessagesOfItsFirstHalf) {
+  // As a full disk leaves it: the first half of the complete bag, without its index.
+  ASSERT_FALSE(g_complete_bag.empty()) << "the complete bag was not written";
+  const std::string bytes = read_file(g_complete_bag);
+  const std::size_t half = bytes.size() / 2;
+  const std::string cut = prefix() + "_cut.bag";
+  std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(half));
+
+  // The messages whose bytes lie in the first half, found in the file by their serialization.
+  std::map<std::string, std::size_t> in_first_half;
+  std::vector<ppos::Evaluation> evaluations;
+  {
+    rosbag::Bag bag(g_complete_bag, rosbag::bagmode::Read);
+    for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+      std::string data;
+      if (auto e = m.instantiate<ppos::Evaluation>()) {
+        data = serialized(*e);
+        evaluations.push_back(*e);
+      } else if (auto p = m.instantiate<ppos::Episode>()) {
+        data = serialized(*p);
+      } else if (auto u = m.instantiate<ppos::UpdateStats>()) {
+        data = serialized(*u);
+      } else {
+        continue;
+      }
+      const std::size_t at = bytes.find(data);
+      ASSERT_NE(at, std::string::npos)
+          << "a message on " << m.getTopic() << " is not in the file as it was published "
+          << "(the recorder compressed it?)";
+      if (at + data.size() <= half) ++in_first_half[m.getTopic()];
+    }
+  }
+  ASSERT_GT(in_first_half["/ppos_trainer/evaluations"], 0u) << "the first half holds no evaluation";
+
+  const std::string out = prefix() + "_cut_analysis";
+  EXPECT_EQ(run_ppos_analyze(cut, out), 0) << read_file(out + ".log");
+  EXPECT_NE(read_file(out + ".log").find("recovered by scanning"), std::string::npos)
+      << read_file(out + ".log");
+  const std::vector<std::string> epochs =
+      csv_first_fields(only_file_ending(out + "/runs", "_evaluations.csv"));
+  ASSERT_EQ(epochs.size(), in_first_half["/ppos_trainer/evaluations"]) << read_file(out + ".log");
+  for (std::size_t k = 0; k < epochs.size(); ++k) EXPECT_EQ(epochs[k], std::to_string(k + 1));
+  EXPECT_EQ(csv_first_fields(only_file_ending(out + "/runs", "_episodes.csv")).size(),
+            in_first_half["/ppos_trainer/episodes"]);
+  EXPECT_EQ(csv_first_fields(only_file_ending(out + "/runs", "_updates.csv")).size(),
+            in_first_half["/ppos_trainer/updates"]);
+  fs::remove_all(out);
+  fs::remove(out + ".log");
+  fs::remove(cut);
+  fs::remove(g_complete_bag);
+}
+
+TEST(BagRecord, ALaunchKilledMidRunKeepsEveryEvaluationUntilSecondsBeforeTheKill) {
+  constexpr double kMargin = 3.0;  // seconds before the kill: what a killed run may lose
+  constexpr int kEpochs = 100;
+  ros::NodeHandle nh;
+  const std::string bag_path = prefix() + "_killed.bag";
+  std::vector<std::pair<ros::WallTime, ppos::Evaluation>> received;
+  ros::Subscriber sub = nh.subscribe<ppos::Evaluation>(
+      "/ppos_trainer/evaluations", 100, [&](const ppos::Evaluation::ConstPtr& m) {
+        received.emplace_back(ros::WallTime::now(), *m);
+      });
+  // 2000 steps per epoch: an evaluation every second or two, for far longer than the test.
+  TrainLaunch launch(training_args(bag_path,
+                                   "method:=ppos seed:=3 total_steps:=200000 "
+                                   "epochs:=" +
+                                       std::to_string(kEpochs) + " test_episodes:=2"),
+                     prefix() + "_killed.log");
+  ASSERT_TRUE(launch.wait_for_nodes(60.0)) << read_file(prefix() + "_killed.log");
+  ASSERT_TRUE(spin_until([&] { return received.size() >= 5; }, 200.0))
+      << received.size() << " evaluations";
+  spin_until([] { return false; }, kMargin + 0.5);
+  const ros::WallTime kill_time = ros::WallTime::now();
+  launch.kill_all();
+  ASSERT_LT(received.size(), static_cast<std::size_t>(kEpochs)) << "the run was not killed mid-run";
+  ASSERT_TRUE(fs::exists(bag_path + ".active"));
+  ASSERT_FALSE(fs::exists(bag_path));
+
+  std::size_t published_before_margin = 0;
+  for (const auto& [time, evaluation] : received) {
+    if ((kill_time - time).toSec() >= kMargin) ++published_before_margin;
+  }
+  ASSERT_GE(published_before_margin, 5u);
+
+  // ppos_analyze, asked for the bag, reads the .active file the killed recorder left.
+  const std::string out = prefix() + "_killed_analysis";
+  EXPECT_EQ(run_ppos_analyze(bag_path, out), 0) << read_file(out + ".log");
+  EXPECT_NE(read_file(out + ".log").find("unindexed"), std::string::npos)
+      << read_file(out + ".log");
+  const std::string csv = only_file_ending(out + "/runs", "_evaluations.csv");
+  const std::vector<std::string> epochs = csv_first_fields(csv);
+  EXPECT_GE(epochs.size(), published_before_margin)
+      << "recovered " << epochs.size() << " of the " << published_before_margin
+      << " evaluations published " << kMargin << " s before the kill (" << received.size()
+      << " in all)\n"
+      << read_file(out + ".log");
+  EXPECT_LE(epochs.size(), received.size());
+  for (std::size_t k = 0; k < epochs.size() && k < received.size(); ++k) {
+    EXPECT_EQ(epochs[k], std::to_string(received[k].second.epoch));
+  }
+  fs::remove_all(out);
+  fs::remove(out + ".log");
+  fs::remove(bag_path + ".active");
+  fs::remove(bag_path + ".ckpt");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_bag_record");
   ros::NodeHandle keep_alive;
-  return RUN_ALL_TESTS();
+  const int status = RUN_ALL_TESTS();
+  // The logs and checkpoints of the launches, and anything a failed test left.
+  const fs::path stem = prefix();
+  for (const auto& entry : fs::directory_iterator(stem.parent_path())) {
+    if (entry.path().filename().string().rfind(stem.filename().string(), 0) == 0) {
+      fs::remove_all(entry.path());
+    }
+  }
+  return status;
 }

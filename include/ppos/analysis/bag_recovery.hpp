@@ -4,12 +4,13 @@
 /// unindexed `NAME.bag.active`, its last chunk unterminated) or a file cut short (its index,
 /// and part of its data, missing).
 ///
-/// Why not rosbag itself: rosbag's C++ Bag::open throws on an unindexed or truncated bag and
-/// has no reindexing. The Python `rosbag reindex` (run on a copy, then read with rosbag::View)
-/// keeps only terminated chunks: it drops the chunk the recorder was writing when it was
-/// killed, and a chunk cut by the end of the file. train.launch records uncompressed chunks
-/// of 1 KB, which the recorder writes through to the file as it goes; the last one holds the
-/// most recent messages, and only this scan reads them.
+/// Why not rosbag itself: rosbag's C++ Bag::open throws on an unindexed or truncated bag ("Bag
+/// unindexed") and has no reindexing. The Python `rosbag reindex` (run on a copy, then read
+/// with rosbag::View) keeps only terminated chunks: it drops the chunk the recorder was
+/// writing when it was killed, and a chunk cut by the end of the file. train.launch records
+/// uncompressed 4 KB chunks, written to the file message by message; the dropped chunk holds
+/// the most recent messages (a HalfCheetah run killed after 60 s: reindex kept 6 of its 12
+/// evaluations, this scan all 12), and with the default 768 KB chunk it is the whole run.
 ///
 /// So this reads rosbag format 2.0 (http://wiki.ros.org/Bags/Format/2.0) only as far as the
 /// recorder writes it: uncompressed chunks, whole, cut or unterminated, up to their last whole
