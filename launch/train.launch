@@ -89,8 +89,9 @@
   <!-- Uncompressed chunks: the recorder writes each message to the file as it records the
        next one, so a run killed with SIGKILL keeps all but its last message in BAG.active
        (ppos_analyze reads it). A compressed chunk reaches the file only when it is closed:
-       lz4's default 768 KB chunk held a whole run, all of it lost. 4 KB chunks (+10% size
-       against 768 KB) let `rosbag reindex` on a copy of BAG.active keep all but the last 4 KB. -->
+       lz4's default 768 KB chunk held a whole run, all of it lost. 4 KB chunks (HalfCheetah,
+       250k steps: 85 KB, against 80 KB in one chunk and 48 KB with lz4) let `rosbag reindex`
+       on a copy of BAG.active keep all but its last chunk too. -->
   <node if="$(eval bag != '')" pkg="rosbag" type="record" name="ppos_record" output="log"
         args="--chunksize=4 -O $(arg bag) /ppos_trainer/run_info /ppos_trainer/episodes /ppos_trainer/updates /ppos_trainer/evaluations"/>
 </launch>

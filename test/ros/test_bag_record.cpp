@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <set>
 #include <sstream>
@@ -342,6 +343,9 @@ TEST(BagRecord, ALaunchKilledMidRunKeepsEveryEvaluationUntilSecondsBeforeTheKill
       << " in all)\n"
       << read_file(out + ".log");
   EXPECT_LE(epochs.size(), received.size());
+  std::cout << "killed after " << received.size() << " evaluations (" << published_before_margin
+            << " of them " << kMargin << " s before the kill): " << epochs.size() << " recovered"
+            << std::endl;
   for (std::size_t k = 0; k < epochs.size() && k < received.size(); ++k) {
     EXPECT_EQ(epochs[k], std::to_string(received[k].second.epoch));
   }

@@ -10,14 +10,15 @@
 /// writing when it was killed, and a chunk cut by the end of the file. train.launch records
 /// uncompressed 4 KB chunks, written to the file message by message; the dropped chunk holds
 /// the most recent messages (a HalfCheetah run killed after 60 s: reindex kept 6 of its 12
-/// evaluations, this scan all 12), and with the default 768 KB chunk it is the whole run.
+/// evaluations, this scan all 12; its complete bag cut in half: 154 messages against 181), and
+/// with the default 768 KB chunk it is the whole run.
 ///
 /// So this reads rosbag format 2.0 (http://wiki.ros.org/Bags/Format/2.0) only as far as the
 /// recorder writes it: uncompressed chunks, whole, cut or unterminated, up to their last whole
 /// message record. A compressed chunk ends the scan (its data cannot be decoded in part, and a
 /// complete lz4 or bz2 bag is read by rosbag anyway). Every size is checked against the file,
-/// so any truncation point is safe. The file is read into memory whole (a 250k-step run is
-/// about 100 KB).
+/// so any truncation point is safe. The file is read into memory whole (a 250k-step
+/// HalfCheetah run is 85 KB).
 
 #include <cstdint>
 #include <functional>
