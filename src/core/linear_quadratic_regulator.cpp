@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ppos/core/deterministic_policy.hpp"
+#include "ppos/core/episode_tracker.hpp"
 
 namespace ppos::core {
 
@@ -82,7 +83,8 @@ void train_on_lqr(PpoAgent& agent, long env_steps, const LqrProgress& progress,
   Matrix obs(2, n), next_obs(2, n), final_obs(2, n);
   for (int i = 0; i < n; ++i) envs[i].reset(obs.col(i).data());
   agent.reset(obs);
-  Vector rewards(n), terminated = Vector::Zero(n), truncated(n), episode_return = Vector::Zero(n);
+  Vector rewards(n), terminated = Vector::Zero(n), truncated(n);
+  EpisodeTracker in_progress(n);
   double finished_sum = 0.0;
   int finished = 0;
   while (agent.env_steps() < env_steps) {
@@ -91,13 +93,12 @@ void train_on_lqr(PpoAgent& agent, long env_steps, const LqrProgress& progress,
       const auto step = envs[i].step(actions.col(i).data(), next_obs.col(i).data());
       rewards(i) = step.reward;
       truncated(i) = step.truncated ? 1.0 : 0.0;
-      episode_return(i) += step.reward;
+      in_progress.add(i, step.reward);
       if (step.truncated) {
         final_obs.col(i) = next_obs.col(i);
         envs[i].reset(next_obs.col(i).data());
-        finished_sum += episode_return(i);
+        finished_sum += in_progress.end(i).episode_return;
         ++finished;
-        episode_return(i) = 0.0;
       }
     }
     agent.observe(rewards, terminated, truncated, next_obs, final_obs);

@@ -10,10 +10,7 @@ OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms)
   if (num_reward_terms < 0)
     throw std::invalid_argument("OnlineTrainer: negative number of reward terms");
   const int n = agent_.num_envs();
-  ep_return_ = Vector::Zero(n);
-  ep_entropy_ = Vector::Zero(n);
-  ep_length_.assign(static_cast<std::size_t>(n), 0);
-  ep_terms_ = Matrix::Zero(num_terms_, n);
+  in_progress_ = EpisodeTracker(n, num_terms_);
   obs_.resize(agent_.obs_dim(), n);
   final_obs_.resize(agent_.obs_dim(), n);
   rewards_.resize(n);
@@ -44,10 +41,7 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
   obs_ = ConstMatrixMap(view.observations, d, n);
   if (view.is_reset) {
     agent_.reset(obs_);  // also marks the stored steps as the end of their episodes
-    ep_return_.setZero();
-    ep_entropy_.setZero();
-    ep_terms_.setZero();
-    std::fill(ep_length_.begin(), ep_length_.end(), 0);
+    in_progress_.clear();
     last_update_time_ = std::chrono::steady_clock::now();
     last_update_steps_ = agent_.env_steps();
     return &agent_.act();
@@ -66,29 +60,19 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
   const double entropy = agent_.policy().entropy();  // of the policy that chose these actions
   agent_.observe(rewards_, terminated_, truncated_, obs_, final_obs_);  // validates
 
+  const bool terms = view.reward_terms != nullptr && num_terms_ > 0;
   for (int i = 0; i < n; ++i) {
-    ep_return_(i) += rewards_(i);
-    ep_entropy_(i) += entropy;
-    ++ep_length_[static_cast<std::size_t>(i)];
-    if (view.reward_terms != nullptr && num_terms_ > 0) {
-      ep_terms_.col(i) += ConstVectorMap(
-          view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_, num_terms_);
-    }
+    in_progress_.add(
+        i, rewards_(i),
+        terms ? view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_ : nullptr, entropy);
     if (terminated_(i) > 0.5 || truncated_(i) > 0.5) {
       EpisodeSummary e;
+      static_cast<EpisodeTotals&>(e) = in_progress_.end(i);
       e.env = i;
-      e.episode_return = ep_return_(i);
-      e.length = ep_length_[static_cast<std::size_t>(i)];
       e.terminated = terminated_(i) > 0.5;
       e.env_steps = agent_.env_steps();
-      e.reward_terms.assign(ep_terms_.col(i).data(), ep_terms_.col(i).data() + num_terms_);
-      e.mean_entropy = ep_entropy_(i) / static_cast<double>(e.length);
       ++episodes_;
       if (on_episode_) on_episode_(e);
-      ep_return_(i) = 0.0;
-      ep_entropy_(i) = 0.0;
-      ep_length_[static_cast<std::size_t>(i)] = 0;
-      ep_terms_.col(i).setZero();
     }
   }
 

@@ -270,19 +270,6 @@ void PpoAgent::set_total_steps(long total_steps) {
   config_ = changed;
 }
 
-void PpoAgent::deterministic_action(const Matrix& raw_obs, Matrix& env_actions) const {
-  if (raw_obs.rows() != obs_dim_) {
-    throw std::invalid_argument("PpoAgent: observation has " + std::to_string(raw_obs.rows()) +
-                                " values, expected " + std::to_string(obs_dim_));
-  }
-  require_finite("observation", raw_obs);
-  Matrix obs, mean;
-  MlpCache cache;
-  obs_norm_.normalize(raw_obs, obs);
-  policy_.mean(obs, mean, cache);
-  to_env_actions(mean, env_actions);
-}
-
 // Serialised layout (all little-endian; see BinaryWriter):
 //   str config text | i64 obs_dim | i64 act_dim | vec action_low | vec action_high |
 //   vec actor params | vec log_std | vec critic params |

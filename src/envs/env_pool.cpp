@@ -32,7 +32,6 @@ EnvPool::EnvPool(const std::string& task, int num_envs, int num_threads, std::ui
   obs_dim_ = tasks_[0]->obs_dim();
   act_dim_ = tasks_[0]->act_dim();
   num_terms_ = static_cast<int>(tasks_[0]->reward_term_names().size());
-  running_return_.assign(static_cast<std::size_t>(num_envs), 0.0);
 
   num_slices_ = std::min(num_threads, num_envs);
   failures_.resize(static_cast<std::size_t>(num_slices_));
@@ -137,7 +136,6 @@ void EnvPool::run_slice(int slice) {
         Task& t = *tasks_[static_cast<std::size_t>(i)];
         t.seed(env_seed(seed_, i));
         t.reset(job_obs_ + static_cast<std::size_t>(i) * obs_dim_);
-        running_return_[static_cast<std::size_t>(i)] = 0;
       } else {
         step_env(i);
       }
@@ -161,16 +159,7 @@ void EnvPool::step_env(int i) {
   std::copy(t.reward_terms().begin(), t.reward_terms().end(),
             out.reward_terms.begin() + static_cast<std::ptrdiff_t>(u * num_terms_));
   std::copy(obs, obs + od, out.final_obs.data() + u * od);
-  running_return_[u] += r.reward;
-  if (r.terminated || r.truncated) {
-    out.episode_return[u] = running_return_[u];
-    out.episode_length[u] = t.elapsed_steps();
-    running_return_[u] = 0;
-    t.reset(obs);
-  } else {
-    out.episode_return[u] = 0;
-    out.episode_length[u] = 0;
-  }
+  if (r.terminated || r.truncated) t.reset(obs);
 }
 
 void EnvPool::pin_workers(const std::vector<int>& cpus) {
@@ -209,8 +198,6 @@ void EnvPool::step(const double* actions, StepBatch& out) {
   out.terminated.resize(un);
   out.truncated.resize(un);
   out.reward_terms.resize(un * num_terms_);
-  out.episode_return.resize(un);
-  out.episode_length.resize(un);
   job_actions_ = actions;
   job_out_ = &out;
   run_job(Job::kStep);

@@ -4,6 +4,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "ppos/core/episode_tracker.hpp"
+
 namespace ppos::evaluation {
 
 EvaluationResult summarize_episodes(std::vector<double> returns, std::vector<int> lengths) {
@@ -45,14 +47,15 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
   pool_->reset(obs_.data());
   if (observer) observer(0, pool_->task(0), obs_.data(), nullptr, 0.0, false, false);
 
-  EvaluationResult result;
-  result.returns.assign(static_cast<std::size_t>(n), 0.0);
-  result.lengths.assign(static_cast<std::size_t>(n), 0);
+  // Each environment's first episode is the test; it then idles on zero actions, and its
+  // next episodes are not counted.
+  core::EpisodeTracker in_progress(n);
+  std::vector<double> returns(static_cast<std::size_t>(n), 0.0);
+  std::vector<int> lengths(static_cast<std::size_t>(n), 0);
   std::vector<bool> finished(static_cast<std::size_t>(n), false);
   int remaining = n;
   while (remaining > 0) {
     for (int i = 0; i < n; ++i) {
-      // Finished environments idle on zero actions; their new episodes are not counted.
       if (!finished[static_cast<std::size_t>(i)]) {
         policy.act(obs_.data() + static_cast<std::ptrdiff_t>(i) * d, d,
                    actions_.data() + static_cast<std::ptrdiff_t>(i) * a);
@@ -62,16 +65,18 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
     for (int i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       if (finished[k]) continue;
-      result.returns[k] += batch_.reward[k];
-      ++result.lengths[k];
+      in_progress.add(i, batch_.reward[k]);
+      const bool done = batch_.terminated[k] || batch_.truncated[k];
       if (i == 0 && observer) {
         // The state just reached: the final observation if the episode ended.
-        const bool done = batch_.terminated[k] || batch_.truncated[k];
-        observer(result.lengths[k], pool_->task(0), (done ? batch_.final_obs : batch_.obs).data(),
-                 actions_.data(), batch_.reward[k], batch_.terminated[k] != 0,
-                 batch_.truncated[k] != 0);
+        observer(static_cast<int>(in_progress.length(i)), pool_->task(0),
+                 (done ? batch_.final_obs : batch_.obs).data(), actions_.data(), batch_.reward[k],
+                 batch_.terminated[k] != 0, batch_.truncated[k] != 0);
       }
-      if (batch_.terminated[k] || batch_.truncated[k]) {
+      if (done) {
+        const core::EpisodeTotals e = in_progress.end(i);
+        returns[k] = e.episode_return;
+        lengths[k] = static_cast<int>(e.length);
         finished[k] = true;
         --remaining;
         std::fill(actions_.begin() + static_cast<std::ptrdiff_t>(i) * a,
@@ -80,7 +85,7 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
     }
     obs_ = batch_.obs;
   }
-  return summarize_episodes(std::move(result.returns), std::move(result.lengths));
+  return summarize_episodes(std::move(returns), std::move(lengths));
 }
 
 }  // namespace ppos::evaluation

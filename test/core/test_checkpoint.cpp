@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ppos/core/checkpoint.hpp"
+#include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/linear_quadratic_regulator.hpp"
 
 using namespace ppos::core;
@@ -88,11 +89,10 @@ TEST_F(Checkpoint, RoundTripRestoresEverything) {
   expect_same_state(agent, loaded.agent);
   EXPECT_EQ(loaded.metadata.at("task"), "LQR");
   EXPECT_EQ(loaded.ppos_version, PPOS_VERSION);
-  Matrix obs(2, 3), a1, a2;
-  obs << 0.3, -1.0, 2.0, 0.1, 0.0, -0.5;
-  agent.deterministic_action(obs, a1);
-  loaded.agent.deterministic_action(obs, a2);
-  EXPECT_EQ(a1, a2);
+  DeterministicPolicy before(agent), after(loaded.agent);
+  for (const std::vector<double>& obs : {std::vector<double>{0.3, 0.1}, {-1.0, 0.0}, {2.0, -0.5}}) {
+    EXPECT_EQ(before.act(obs), after.act(obs));
+  }
 }
 
 TEST_F(Checkpoint, SavingAgainReplacesTheFileAtomically) {

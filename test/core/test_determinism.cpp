@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "ppos/core/checkpoint.hpp"
+#include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/linear_quadratic_regulator.hpp"
 
 using namespace ppos::core;
@@ -114,8 +115,12 @@ TEST(PpoAgent, ActionsStayWithinTheBounds) {
     EXPECT_TRUE((a.col(j).array() >= low.array()).all());
     EXPECT_TRUE((a.col(j).array() <= high.array()).all());
   }
-  Matrix det;
-  agent.deterministic_action(Matrix::Zero(3, 1), det);
-  EXPECT_TRUE((det.array() >= low.array()).all() && (det.array() <= high.array()).all());
-  EXPECT_THROW(agent.deterministic_action(Matrix::Zero(2, 1), det), std::invalid_argument);
+  DeterministicPolicy policy(agent);
+  const std::vector<double> det = policy.act(std::vector<double>(3, 0.0));
+  ASSERT_EQ(det.size(), 2u);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_GE(det[static_cast<std::size_t>(j)], low(j));
+    EXPECT_LE(det[static_cast<std::size_t>(j)], high(j));
+  }
+  EXPECT_THROW(policy.act(std::vector<double>(2, 0.0)), std::invalid_argument);
 }

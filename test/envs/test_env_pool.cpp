@@ -40,9 +40,8 @@ bool bit_equal(const std::vector<T>& a, const std::vector<T>& b) {
 
 // The whole record of a 200-step run, auto-resets included.
 struct Record {
-  std::vector<double> obs, final_obs, reward, terms, ep_return;
+  std::vector<double> obs, final_obs, reward, terms;
   std::vector<std::uint8_t> terminated, truncated;
-  std::vector<int> ep_length;
   int dones = 0;
 };
 
@@ -65,10 +64,8 @@ Record run_pool(const std::string& task, int num_envs, int num_threads, const Ta
     append(rec.final_obs, batch.final_obs);
     append(rec.reward, batch.reward);
     append(rec.terms, batch.reward_terms);
-    append(rec.ep_return, batch.episode_return);
     append(rec.terminated, batch.terminated);
     append(rec.truncated, batch.truncated);
-    append(rec.ep_length, batch.episode_length);
     for (int i = 0; i < num_envs; ++i) rec.dones += batch.terminated[i] || batch.truncated[i];
   }
   return rec;
@@ -79,10 +76,8 @@ void expect_same(const Record& a, const Record& b) {
   EXPECT_TRUE(bit_equal(a.final_obs, b.final_obs));
   EXPECT_TRUE(bit_equal(a.reward, b.reward));
   EXPECT_TRUE(bit_equal(a.terms, b.terms));
-  EXPECT_TRUE(bit_equal(a.ep_return, b.ep_return));
   EXPECT_TRUE(bit_equal(a.terminated, b.terminated));
   EXPECT_TRUE(bit_equal(a.truncated, b.truncated));
-  EXPECT_TRUE(bit_equal(a.ep_length, b.ep_length));
   EXPECT_EQ(a.dones, b.dones);
 }
 
@@ -152,7 +147,7 @@ TEST(ThreadAffinity, PinsTheCallingThread) {
   EXPECT_THROW(pin_current_thread(CPU_SETSIZE + 5), std::invalid_argument);
 }
 
-TEST(EnvPool, FinalObservationAndEpisodeStatisticsOnAutoReset) {
+TEST(EnvPool, FinalObservationOnAutoReset) {
   TaskOptions options;
   options.max_episode_steps = 7;
   EnvPool pool("Reacher", 3, 2, 5, "", options);
@@ -161,7 +156,6 @@ TEST(EnvPool, FinalObservationAndEpisodeStatisticsOnAutoReset) {
   pool.reset(obs.data());
   std::mt19937_64 gen(3);
   StepBatch batch;
-  std::vector<double> returns(3, 0.0);
   int done_seen = 0;
   for (int s = 1; s <= 15; ++s) {
     const std::vector<double> a = random_actions(pool, gen);
@@ -169,7 +163,6 @@ TEST(EnvPool, FinalObservationAndEpisodeStatisticsOnAutoReset) {
     ASSERT_EQ(batch.obs.size(), static_cast<std::size_t>(3 * od));
     ASSERT_EQ(batch.reward_terms.size(), static_cast<std::size_t>(3 * pool.num_reward_terms()));
     for (int i = 0; i < 3; ++i) {
-      returns[i] += batch.reward[i];
       const std::vector<double> row(batch.obs.begin() + i * od, batch.obs.begin() + (i + 1) * od);
       const std::vector<double> final_row(batch.final_obs.begin() + i * od,
                                           batch.final_obs.begin() + (i + 1) * od);
@@ -183,13 +176,9 @@ TEST(EnvPool, FinalObservationAndEpisodeStatisticsOnAutoReset) {
         ++done_seen;
         EXPECT_EQ(pool.task(i).elapsed_steps(), 0);  // already reset
         EXPECT_NE(final_row, row);
-        EXPECT_EQ(batch.episode_length[i], 7);
-        EXPECT_DOUBLE_EQ(batch.episode_return[i], returns[i]);
-        returns[i] = 0;
       } else {
         EXPECT_EQ(final_row, row);
-        EXPECT_EQ(batch.episode_length[i], 0);
-        EXPECT_EQ(batch.episode_return[i], 0.0);
+        EXPECT_EQ(pool.task(i).elapsed_steps(), s % 7);
       }
     }
   }

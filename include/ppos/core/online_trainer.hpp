@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ppos/core/deterministic_policy.hpp"
+#include "ppos/core/episode_tracker.hpp"
 #include "ppos/core/ppo_agent.hpp"
 
 namespace ppos::core {
@@ -28,15 +29,12 @@ struct EnvStepView {
   const double* reward_terms = nullptr;        ///< [N x num_terms], or nullptr
 };
 
-/// A finished training episode.
-struct EpisodeSummary {
+/// A finished training episode: its totals (mean_entropy: of the policies that chose its
+/// actions), where and when it ended.
+struct EpisodeSummary : EpisodeTotals {
   int env = 0;
-  double episode_return = 0.0;
-  long length = 0;
   bool terminated = false;
-  long env_steps = 0;                ///< trainer's step count when it ended
-  std::vector<double> reward_terms;  ///< per-term sums
-  double mean_entropy = 0.0;
+  long env_steps = 0;  ///< trainer's step count when it ended
 };
 
 /// Drives a PpoAgent from batched steps: tracks episodes, updates when a rollout is full,
@@ -87,10 +85,7 @@ class OnlineTrainer {
   bool finished_ = false;
   long episodes_ = 0;
 
-  // Per environment, the episode in progress.
-  Vector ep_return_, ep_entropy_;
-  std::vector<long> ep_length_;
-  Matrix ep_terms_;  ///< [num_terms x N]
+  EpisodeTracker in_progress_;  ///< per environment, the episode in progress
 
   // Scratch, reused every step.
   Matrix obs_, final_obs_;

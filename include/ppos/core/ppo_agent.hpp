@@ -83,10 +83,6 @@ class PpoAgent {
   /// Runs config().repeat passes of minibatch updates over the stored rollout and clears it.
   UpdateStats update();
 
-  /// Deterministic actions (means, mapped to the bounds) for raw observations
-  /// [obs_dim x B], with the normaliser's statistics as they are (not updated).
-  void deterministic_action(const Matrix& raw_obs, Matrix& env_actions) const;
-
   /// Maps policy outputs [act_dim x B] to environment actions (clip, then scale).
   void to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const;
 

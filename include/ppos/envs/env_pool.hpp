@@ -25,9 +25,6 @@ struct StepBatch {
   std::vector<double> reward;     ///< [N]
   std::vector<std::uint8_t> terminated, truncated;  ///< [N], 0 or 1
   std::vector<double> reward_terms;                 ///< [N x num_reward_terms]
-  std::vector<double> episode_return;  ///< [N]; return of the episode that just finished where
-                                       ///< done, otherwise 0
-  std::vector<int> episode_length;     ///< [N]; its length in steps where done, otherwise 0
 };
 
 /// Steps N environments of one task on persistent worker threads.
@@ -90,7 +87,6 @@ class EnvPool {
   std::vector<std::unique_ptr<Task>> tasks_;
   std::uint64_t seed_;
   int obs_dim_ = 0, act_dim_ = 0, num_terms_ = 0, num_slices_ = 1;
-  std::vector<double> running_return_;  // [N], return of the current episode so far
 
   // Arguments of the job in flight (set by the caller thread before waking the workers).
   Job job_ = Job::kStep;
