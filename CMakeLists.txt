@@ -225,6 +225,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_determinism.cpp
     test/core/test_lqr_learning.cpp
     test/core/test_online_trainer.cpp
+    test/core/test_episode_tracker.cpp
   )
   target_link_libraries(test_core ppos_core)
   ppos_strict_warnings(test_core)
@@ -241,6 +242,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)
   target_link_libraries(test_immediate_callback_queue ppos_nodes)
   ppos_strict_warnings(test_immediate_callback_queue)
+  catkin_add_gtest(test_lockstep_stream test/ros/test_lockstep_stream.cpp)
+  target_include_directories(test_lockstep_stream PRIVATE ${PROJECT_SOURCE_DIR}/include)
+  ppos_strict_warnings(test_lockstep_stream)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)

@@ -68,6 +68,7 @@
       <param name="seed" value="$(arg seed)"/>
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
+      <param name="trainer" value="ppos_manager"/>  <!-- nodelets publish as their manager -->
     </node>
     <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)">
       <rosparam command="load" file="$(arg config)"/>

@@ -60,8 +60,8 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
       throw std::runtime_error("checkpoint '" + checkpoint_ + "' is for " + info_.task +
                                ", the simulator runs " + sim.response.task);
     }
-    running_return_.assign(sim.response.num_envs, 0.0);
-    running_length_.assign(sim.response.num_envs, 0);
+    in_progress_ = core::EpisodeTracker(static_cast<int>(sim.response.num_envs));
+    stream_.set_publisher(sim.response.node);
     action_pub_ = nh_.advertise<EnvAction>("actions", 4);
     evaluation_pub_ = pnh_.advertise<Evaluation>("evaluation", 1, /*latch=*/true);
     obs_sub_ = nh_.subscribe("observations", 16, &PolicyNode::on_observation, this,
@@ -79,34 +79,41 @@ bool PolicyNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   return true;
 }
 
-void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
+void PolicyNode::on_observation(const ros::MessageEvent<const EnvObservation>& event) {
   if (done_) return;
-  const std::size_t n = running_return_.size(), d = info_.obs_dim, a = info_.act_dim;
-  if (msg->observations.size() != n * d) {
+  const EnvObservation& msg = *event.getConstMessage();
+  const std::size_t n = static_cast<std::size_t>(in_progress_.num_envs()), d = info_.obs_dim,
+                    a = info_.act_dim;
+  const StreamMessage kind =
+      stream_.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
+  if (kind == StreamMessage::kForeign) {
+    ROS_WARN_THROTTLE(5.0,
+                      "ppos_policy: refused an observation published by %s (the simulator is "
+                      "%s); %llu refused so far",
+                      event.getPublisherName().c_str(), stream_.publisher().c_str(),
+                      static_cast<unsigned long long>(stream_.refused_foreign()));
+    return;
+  }
+  if (kind == StreamMessage::kAnswered) return;  // republished
+  if (msg.observations.size() != n * d) {
     ROS_ERROR_THROTTLE(5.0, "ppos_policy: observation message of the wrong size");
     return;
   }
-  if (msg->session == session_ && !msg->is_reset && msg->step <= last_step_) return;  // republished
-  if (msg->session != session_ || msg->is_reset) {
-    // A new stream: episodes in progress do not count.
-    session_ = msg->session;
-    std::fill(running_return_.begin(), running_return_.end(), 0.0);
-    std::fill(running_length_.begin(), running_length_.end(), 0u);
-  } else if (msg->rewards.size() == n && msg->terminated.size() == n &&
-             msg->truncated.size() == n) {
+  if (starts_stream(kind)) {
+    in_progress_.clear();  // a new stream: episodes in progress do not count
+  } else if (msg.rewards.size() == n && msg.terminated.size() == n && msg.truncated.size() == n) {
     for (std::size_t i = 0; i < n && !done_; ++i) {
-      running_return_[i] += msg->rewards[i];
-      ++running_length_[i];
-      if (msg->terminated[i] || msg->truncated[i]) {
-        returns_.push_back(running_return_[i]);
-        lengths_.push_back(static_cast<int>(running_length_[i]));
-        running_return_[i] = 0.0;
-        running_length_[i] = 0;
+      const int env = static_cast<int>(i);
+      in_progress_.add(env, msg.rewards[i]);
+      if (msg.terminated[i] || msg.truncated[i]) {
+        const core::EpisodeTotals e = in_progress_.end(env);
+        returns_.push_back(e.episode_return);
+        lengths_.push_back(static_cast<int>(e.length));
         done_ = static_cast<int>(returns_.size()) >= episodes_wanted_;
       }
     }
   }
-  last_step_ = msg->step;
+  stream_.answered(msg.session, msg.step);
   if (done_) {
     const Evaluation ev = to_evaluation_message(evaluation::summarize_episodes(returns_, lengths_));
     evaluation_pub_.publish(ev);
@@ -118,19 +125,19 @@ void PolicyNode::on_observation(const EnvObservation::ConstPtr& msg) {
     return;
   }
   EnvAction::Ptr out(new EnvAction);
-  out->header.stamp = msg->header.stamp;
-  out->session = msg->session;
-  out->step = msg->step;
+  out->header.stamp = msg.header.stamp;
+  out->session = msg.session;
+  out->step = msg.step;
   out->num_envs = static_cast<std::uint32_t>(n);
   out->act_dim = static_cast<std::uint32_t>(a);
   out->actions.resize(n * a);
   try {
     for (std::size_t i = 0; i < n; ++i) {
-      policy_.act(msg->observations.data() + i * d, static_cast<int>(d),
+      policy_.act(msg.observations.data() + i * d, static_cast<int>(d),
                   out->actions.data() + i * a);
     }
   } catch (const std::exception& e) {
-    ROS_ERROR("ppos_policy: step %llu: %s", static_cast<unsigned long long>(msg->step), e.what());
+    ROS_ERROR("ppos_policy: step %llu: %s", static_cast<unsigned long long>(msg.step), e.what());
     return;
   }
   action_pub_.publish(EnvAction::ConstPtr(out));

@@ -46,6 +46,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   // One simulator drives /clock; others in the same system set publish_clock to false.
   publish_clock_ = pnh_.param("publish_clock", use_sim_time_);
   republish_period_ = pnh_.param("republish_period", 1.0);
+  const std::string trainer = pnh_.param<std::string>("trainer", "");
+  if (!trainer.empty()) trainer_ = ros::names::resolve(trainer);
 
   const double dt = pool_->task(0).dt();
   const double tf_rate = pnh_.param("tf_rate", 20.0);
@@ -61,8 +63,9 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
   if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
   ros::SubscribeOptions actions;
-  actions.init<EnvAction>("actions", 32,
-                          [this](const EnvAction::ConstPtr& msg) { on_action(msg); });
+  // The whole event: its publisher's caller id decides whether the action is the owner's.
+  actions.initByFullCallbackType<const ros::MessageEvent<const EnvAction>&>(
+      "actions", 32, [this](const ros::MessageEvent<const EnvAction>& event) { on_action(event); });
   actions.transport_hints = ros::TransportHints().tcpNoDelay();
   if (lockstep_ && lockstep_thread == LockstepThread::kDelivering) {
     action_queue_ = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue());
@@ -108,6 +111,7 @@ SimNode::~SimNode() {
 void SimNode::start_session() {
   session_ = new_session_id();
   step_ = 0;
+  owner_ = trainer_;  // empty: the first node whose action is applied
   const std::size_t n = static_cast<std::size_t>(pool_->num_envs());
   const std::size_t d = static_cast<std::size_t>(pool_->obs_dim());
   batch_.obs.resize(n * d);
@@ -170,40 +174,60 @@ void SimNode::step_and_publish(const double* actions) {
   publish_clock_and_tf();
 }
 
-void SimNode::on_action(const EnvAction::ConstPtr& msg) {
+void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
   std::lock_guard<std::mutex> lock(mutex_);
+  const EnvAction& msg = *event.getConstMessage();
+  const std::string& sender = event.getPublisherName();
   const std::size_t expected = last_actions_.size();
-  if (lockstep_ && (msg->session != session_ || msg->step != step_)) {
+  if (!owner_.empty() && sender != owner_) {
+    // Applied, it would step the session with an action its trainer never chose (and the
+    // trainer's own would then be refused as stale).
+    ++refused_foreign_;
+    ROS_WARN_THROTTLE(5.0,
+                      "ppos_sim: refused an action published by %s for session %llx step %llu: "
+                      "the session is answered by %s; %llu refused so far",
+                      sender.c_str(), static_cast<unsigned long long>(msg.session),
+                      static_cast<unsigned long long>(msg.step), owner_.c_str(),
+                      static_cast<unsigned long long>(refused_foreign_));
+    return;
+  }
+  if (lockstep_ && (msg.session != session_ || msg.step != step_)) {
     ++refused_stale_;
     ROS_WARN_THROTTLE(
         5.0,
         "ppos_sim: refused an action for session %llx step %llu (now %llx step %llu); %llu refused "
         "so far",
-        static_cast<unsigned long long>(msg->session), static_cast<unsigned long long>(msg->step),
+        static_cast<unsigned long long>(msg.session), static_cast<unsigned long long>(msg.step),
         static_cast<unsigned long long>(session_), static_cast<unsigned long long>(step_),
         static_cast<unsigned long long>(refused_stale_));
     return;
   }
-  if (msg->actions.size() != expected) {
+  if (msg.actions.size() != expected) {
     ++refused_invalid_;
     ROS_ERROR_THROTTLE(5.0,
                        "ppos_sim: refused an action message with %zu values, expected %zu (%d envs "
                        "x %d); %llu refused so far",
-                       msg->actions.size(), expected, pool_->num_envs(), pool_->act_dim(),
+                       msg.actions.size(), expected, pool_->num_envs(), pool_->act_dim(),
                        static_cast<unsigned long long>(refused_invalid_));
     return;
   }
   try {
     if (lockstep_) {
-      step_and_publish(msg->actions.data());
+      step_and_publish(msg.actions.data());
+      if (owner_.empty()) {
+        // The first node to answer the session owns it.
+        owner_ = sender;
+        ROS_INFO("ppos_sim: session %llx is answered by %s; actions of other nodes are refused",
+                 static_cast<unsigned long long>(session_), owner_.c_str());
+      }
     } else {
       // Realtime: validate now, apply from the timer until the next message.
       const int act_dim = pool_->act_dim();
       for (int i = 0; i < pool_->num_envs(); ++i) {
         pool_->task(i).validate_action(
-            msg->actions.data() + static_cast<std::ptrdiff_t>(i) * act_dim, act_dim);
+            msg.actions.data() + static_cast<std::ptrdiff_t>(i) * act_dim, act_dim);
       }
-      last_actions_ = msg->actions;
+      last_actions_ = msg.actions;
     }
   } catch (const std::invalid_argument& e) {
     ++refused_invalid_;
@@ -242,6 +266,9 @@ bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res.step = step_;
   res.refused_stale = refused_stale_;
   res.refused_invalid = refused_invalid_;
+  res.node = ros::this_node::getName();
+  res.peer = owner_;
+  res.refused_foreign = refused_foreign_;
   res.success = true;
   return true;
 }

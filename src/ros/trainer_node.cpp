@@ -67,6 +67,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   }
   if (!ros::ok()) throw std::runtime_error("shut down while waiting for " + info_name);
   env_ = info.response;
+  // Observations are taken from the simulator's node only (its caller id; an older
+  // simulator that does not say it is trusted whoever it is).
+  stream_.set_publisher(env_.node);
 
   const core::PpoConfig config = load_config(env_);
   checkpoint_path_ = pnh_.param<std::string>(
@@ -206,8 +209,10 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   last_obs_ns_ = static_cast<std::int64_t>(start_time_.toNSec());
   long_step_next_ = next_step_is_long();
   ros::SubscribeOptions observations;
-  observations.init<EnvObservation>(
-      "observations", 16, [this](const EnvObservation::ConstPtr& msg) { on_observation(msg); });
+  // The whole event: its publisher's caller id is checked against the simulator's.
+  observations.initByFullCallbackType<const ros::MessageEvent<const EnvObservation>&>(
+      "observations", 16,
+      [this](const ros::MessageEvent<const EnvObservation>& event) { on_observation(event); });
   observations.transport_hints = ros::TransportHints().tcpNoDelay();
   if (lockstep_thread == LockstepThread::kDelivering) {
     obs_queue_ = std::make_unique<ImmediateCallbackQueue>(
@@ -277,44 +282,62 @@ void TrainerNode::publish_run_info() {
   run_info_pub_.publish(msg);
 }
 
-void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
+void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& event) {
+  const EnvObservation& msg = *event.getConstMessage();
+  const StreamMessage kind =
+      stream_.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
+  if (kind == StreamMessage::kForeign) {
+    // Anyone can publish on the topic: forged steps would be learned from, and their
+    // episodes published as the simulator's.
+    ROS_WARN_THROTTLE(5.0,
+                      "ppos_trainer: refused an observation published by %s (session %llx step "
+                      "%llu): the simulator is %s; %llu refused so far",
+                      event.getPublisherName().c_str(),
+                      static_cast<unsigned long long>(msg.session),
+                      static_cast<unsigned long long>(msg.step), stream_.publisher().c_str(),
+                      static_cast<unsigned long long>(stream_.refused_foreign()));
+    return;
+  }
   last_obs_ns_.store(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()),
                      std::memory_order_relaxed);
   if (stalled_.exchange(false)) ROS_INFO("ppos_trainer: the simulator answers again");
   if (trainer_->finished()) return;
   const std::size_t n = env_.num_envs, d = env_.obs_dim;
-  if (msg->task != env_.task || msg->num_envs != env_.num_envs || msg->obs_dim != env_.obs_dim ||
-      msg->observations.size() != n * d) {
+  if (msg.task != env_.task || msg.num_envs != env_.num_envs || msg.obs_dim != env_.obs_dim ||
+      msg.observations.size() != n * d) {
     ROS_ERROR_THROTTLE(5.0,
                        "ppos_trainer: ignoring an observation of %s x %u (obs %u, %zu values); "
                        "training %s x %zu (obs %zu)",
-                       msg->task.c_str(), msg->num_envs, msg->obs_dim, msg->observations.size(),
+                       msg.task.c_str(), msg.num_envs, msg.obs_dim, msg.observations.size(),
                        env_.task.c_str(), n, d);
     return;
   }
+  if (kind == StreamMessage::kAnswered) return;  // a republished step already answered
   core::EnvStepView view;
-  view.observations = msg->observations.data();
-  const bool new_session = !in_session_ || msg->session != session_;
-  if (!new_session && msg->step <= last_step_) return;  // a republished step already answered
-  if (new_session || msg->is_reset || msg->step != last_step_ + 1) {
-    if (in_session_ && msg->session != session_) {
+  view.observations = msg.observations.data();
+  if (starts_stream(kind)) {
+    if (kind == StreamMessage::kNewSession) {
       ROS_WARN("ppos_trainer: the simulator restarted (session %llx); episodes in progress are cut",
-               static_cast<unsigned long long>(msg->session));
+               static_cast<unsigned long long>(msg.session));
+    } else if (kind == StreamMessage::kGap) {
+      ROS_WARN("ppos_trainer: steps %llu to %llu were not received; episodes in progress are cut",
+               static_cast<unsigned long long>(stream_.last_step() + 1),
+               static_cast<unsigned long long>(msg.step - 1));
     }
     view.is_reset = true;
   } else {
     const std::size_t terms = env_.reward_term_names.size();
-    if (msg->rewards.size() != n || msg->terminated.size() != n || msg->truncated.size() != n ||
-        msg->final_observations.size() != n * d || msg->reward_terms.size() != n * terms) {
+    if (msg.rewards.size() != n || msg.terminated.size() != n || msg.truncated.size() != n ||
+        msg.final_observations.size() != n * d || msg.reward_terms.size() != n * terms) {
       ROS_ERROR("ppos_trainer: malformed observation message at step %llu; restarting the stream",
-                static_cast<unsigned long long>(msg->step));
+                static_cast<unsigned long long>(msg.step));
       view.is_reset = true;
     } else {
-      view.rewards = msg->rewards.data();
-      view.terminated = msg->terminated.data();
-      view.truncated = msg->truncated.data();
-      view.final_observations = msg->final_observations.data();
-      view.reward_terms = terms ? msg->reward_terms.data() : nullptr;
+      view.rewards = msg.rewards.data();
+      view.terminated = msg.terminated.data();
+      view.truncated = msg.truncated.data();
+      view.final_observations = msg.final_observations.data();
+      view.reward_terms = terms ? msg.reward_terms.data() : nullptr;
     }
   }
   const core::Matrix* actions = nullptr;
@@ -324,8 +347,8 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
   } catch (const std::exception& e) {
     // Nothing was stored. The stream cannot go on from a bad state: ask for fresh episodes.
     ROS_ERROR("ppos_trainer: step %llu refused: %s; resetting the simulator",
-              static_cast<unsigned long long>(msg->step), e.what());
-    in_session_ = false;
+              static_cast<unsigned long long>(msg.step), e.what());
+    stream_.lose();
     lock.unlock();
     request_sim_reset();
     return;
@@ -333,17 +356,15 @@ void TrainerNode::on_observation(const EnvObservation::ConstPtr& msg) {
   maybe_evaluate();
   long_step_next_.store(next_step_is_long(), std::memory_order_release);
   lock.unlock();
-  session_ = msg->session;
-  last_step_ = msg->step;
-  in_session_ = true;
+  stream_.answered(msg.session, msg.step);
   if (actions == nullptr) {
     finish();
     return;
   }
   EnvAction::Ptr out(new EnvAction);
-  out->header.stamp = msg->header.stamp;
-  out->session = msg->session;
-  out->step = msg->step;
+  out->header.stamp = msg.header.stamp;
+  out->session = msg.session;
+  out->step = msg.step;
   out->num_envs = env_.num_envs;
   out->act_dim = env_.act_dim;
   // [act_dim x N] column-major is the row-major [N x act_dim] the message carries.
@@ -504,6 +525,11 @@ bool TrainerNode::on_get_action(GetAction::Request& req, GetAction::Response& re
 bool TrainerNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res = env_;
   res.mode = "trainer";
+  res.node = ros::this_node::getName();
+  res.peer = stream_.publisher();
+  res.refused_foreign = stream_.refused_foreign();
+  res.refused_stale = 0;  // the simulator's counts when the trainer started: not the trainer's
+  res.refused_invalid = 0;
   res.success = true;
   return true;
 }

@@ -1,5 +1,5 @@
-// ppos_sim through ROS: dimensions, lockstep stepping, refusal of bad and stale actions, and
-// reproducible trajectories.
+// ppos_sim through ROS: dimensions, lockstep stepping, refusal of bad and stale actions and of
+// actions from another node than the session's trainer, and reproducible trajectories.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -7,7 +7,10 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <set>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "ppos/EnvAction.h"
@@ -145,6 +148,66 @@ TEST_F(SimNodeTest, BadAndStaleActionsAreRefusedAndStepNothing) {
   pub_.publish(action_for(first, pattern(1)));
   ASSERT_TRUE(spin_until([&] { return info().refused_stale >= after.refused_stale + 1; }, 10.0));
   EXPECT_EQ(info().step, next.step);
+}
+
+TEST_F(SimNodeTest, TheFirstNodeToAnswerASessionOwnsIt) {
+  const ppos::EnvObservation first = reset(-1);
+  EXPECT_EQ(info().peer, "") << "a new session has no owner yet";
+  EXPECT_EQ(info().node, "/ppos_sim");
+  const ppos::EnvObservation next = step(action_for(first, pattern(0)));
+  const ppos::EnvInfo::Response owned = info();
+  EXPECT_EQ(owned.peer, ros::this_node::getName());
+  // Another node (rostopic) sends a valid action for the step the simulator waits for.
+  std::ostringstream values;
+  for (double v : pattern(1)) values << (values.tellp() > 0 ? ", " : "") << v;
+  const std::string rogue =
+      "rostopic pub -1 /actions ppos/EnvAction \"{session: " + std::to_string(next.session) +
+      ", step: " + std::to_string(next.step) + ", num_envs: 2, act_dim: 6, actions: [" +
+      values.str() + "]}\" > /dev/null 2>&1";
+  ASSERT_EQ(std::system(rogue.c_str()), 0) << rogue;
+  ASSERT_TRUE(
+      spin_until([&] { return info().refused_foreign >= owned.refused_foreign + 1; }, 20.0));
+  const ppos::EnvInfo::Response after = info();
+  EXPECT_EQ(after.refused_foreign, owned.refused_foreign + 1);
+  EXPECT_EQ(after.refused_stale, owned.refused_stale);
+  EXPECT_EQ(after.step, next.step) << "the other node's action was applied";
+  // The owner's own action for that step is applied.
+  EXPECT_EQ(step(action_for(next, pattern(1))).step, next.step + 1);
+  // A new session is anyone's again.
+  reset(-1);
+  EXPECT_EQ(info().peer, "");
+}
+
+TEST(OwnedSimNode, TakesActionsFromTheNamedTrainerOnly) {
+  ros::NodeHandle nh;
+  std::vector<ppos::EnvObservation> got;
+  ros::Subscriber sub = nh.subscribe<ppos::EnvObservation>(
+      "/owned/observations", 10,
+      [&](const ppos::EnvObservation::ConstPtr& m) { got.push_back(*m); });
+  ros::Publisher pub = nh.advertise<ppos::EnvAction>("/owned/actions", 10);
+  ASSERT_TRUE(ros::service::waitForService("/owned/ppos_sim/env_info", ros::Duration(30.0)));
+  ASSERT_TRUE(ppos::test::wait_for_subscriber(pub, 10.0));
+  ASSERT_TRUE(spin_until([&] { return !got.empty(); }, 10.0));  // republished every second
+  ppos::EnvInfo before;
+  ASSERT_TRUE(ros::service::call("/owned/ppos_sim/env_info", before));
+  EXPECT_EQ(before.response.peer, "/ppos_trainer");
+  ppos::EnvAction a;
+  a.session = before.response.session;
+  a.step = before.response.step;
+  a.num_envs = 2;
+  a.act_dim = 6;
+  a.actions = pattern(0);
+  pub.publish(a);
+  ppos::EnvInfo after;
+  ASSERT_TRUE(spin_until(
+      [&] {
+        return ros::service::call("/owned/ppos_sim/env_info", after) &&
+               after.response.refused_foreign >= before.response.refused_foreign + 1;
+      },
+      10.0));
+  EXPECT_EQ(after.response.refused_foreign, before.response.refused_foreign + 1);
+  EXPECT_EQ(after.response.step, before.response.step) << "an action of the test was applied";
+  EXPECT_EQ(after.response.session, before.response.session);
 }
 
 TEST_F(SimNodeTest, LockstepGivesTheSameTrajectoryForTheSameSeed) {

@@ -1,13 +1,20 @@
-// ppos_trainer and ppos_policy through ROS: online learning to a stated return, the
-// get_action service, and agreement between trainer and policy node.
+// ppos_trainer and ppos_policy through ROS: actions and observations of a third node refused
+// while the trainer trains, online learning to a stated return, the get_action service, and
+// agreement between trainer and policy node.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
+#include "ppos/EnvAction.h"
+#include "ppos/EnvInfo.h"
+#include "ppos/EnvObservation.h"
+#include "ppos/Episode.h"
 #include "ppos/GetAction.h"
 #include "ppos/SaveCheckpoint.h"
 #include "ppos/UpdateStats.h"
@@ -35,6 +42,114 @@ bool query(const std::string& service, const std::vector<double>& obs,
   out = srv.response;
   return true;
 }
+
+ppos::EnvInfo::Response env_info(const std::string& node) {
+  ppos::EnvInfo srv;
+  EXPECT_TRUE(ros::service::call(node + "/env_info", srv));
+  return srv.response;
+}
+
+}  // namespace
+
+// Defined first, so that it runs while the trainer trains. The test is the rogue node: it
+// answers the simulator's observations with valid actions for the step it waits for, and
+// publishes forged observations that would, taken, jump the trainer's stream ahead (stalling
+// it) and end every episode with a return of 1e6.
+TEST(LockstepSecurity, ActionsAndObservationsOfAnotherNodeAreRefusedAndCounted) {
+  ros::NodeHandle nh;
+  const std::string me = ros::this_node::getName();
+  ppos::EnvInfo::Response sim;
+  // The simulator's session belongs to the trainer once the trainer has answered it.
+  ASSERT_TRUE(spin_until(
+      [&] {
+        sim = env_info("/ppos_sim");
+        return sim.peer == "/ppos_trainer" && sim.step > 10;
+      },
+      120.0))
+      << "session answered by '" << sim.peer << "'";
+  EXPECT_EQ(sim.node, "/ppos_sim");
+  const ppos::EnvInfo::Response trainer_before = env_info("/ppos_trainer");
+  EXPECT_EQ(trainer_before.node, "/ppos_trainer");
+  EXPECT_EQ(trainer_before.peer, "/ppos_sim");
+
+  std::vector<ppos::EnvObservation> seen;  // the simulator's, not the ones forged here
+  std::vector<ppos::Episode> episodes;
+  ros::Subscriber obs_sub = nh.subscribe<ppos::EnvObservation>(
+      "/observations", 100, [&](const ros::MessageEvent<const ppos::EnvObservation>& event) {
+        if (event.getPublisherName() != me) seen.push_back(*event.getConstMessage());
+      });
+  ros::Subscriber episode_sub = nh.subscribe<ppos::Episode>(
+      "/ppos_trainer/episodes", 1000,
+      [&](const ppos::Episode::ConstPtr& m) { episodes.push_back(*m); });
+  ros::Publisher action_pub = nh.advertise<ppos::EnvAction>("/actions", 100);
+  ros::Publisher obs_pub = nh.advertise<ppos::EnvObservation>("/observations", 10);
+  ASSERT_TRUE(spin_until(
+      [&] {
+        return obs_sub.getNumPublishers() > 0 && episode_sub.getNumPublishers() > 0 &&
+               action_pub.getNumSubscribers() > 0 && obs_pub.getNumSubscribers() > 1;
+      },
+      30.0));
+  const ppos::EnvInfo::Response sim_before = env_info("/ppos_sim");
+
+  // Valid actions for the step the simulator waits for, as soon as it is published.
+  const std::size_t rogue_actions = 50;
+  std::size_t answered = 0;
+  ASSERT_TRUE(spin_until(
+      [&] {
+        for (; answered < seen.size() && answered < rogue_actions; ++answered) {
+          const ppos::EnvObservation& o = seen[answered];
+          ppos::EnvAction a;
+          a.session = o.session;
+          a.step = o.step;
+          a.num_envs = o.num_envs;
+          a.act_dim = 1;
+          a.actions.assign(o.num_envs, 0.5);
+          action_pub.publish(a);
+        }
+        return answered >= rogue_actions;
+      },
+      60.0));
+
+  // Forged observations of the simulator's session: one far ahead, then its next step with
+  // every episode ending on a huge reward.
+  ppos::EnvObservation forged = seen.back();
+  forged.is_reset = false;
+  forged.step += 100000;
+  obs_pub.publish(forged);
+  forged.step += 1;
+  std::fill(forged.rewards.begin(), forged.rewards.end(), 1e6);
+  std::fill(forged.terminated.begin(), forged.terminated.end(), 1);
+  std::fill(forged.final_observations.begin(), forged.final_observations.end(), 0.0);
+  obs_pub.publish(forged);
+
+  ppos::EnvInfo::Response sim_after, trainer_after;
+  ASSERT_TRUE(spin_until(
+      [&] {
+        sim_after = env_info("/ppos_sim");
+        trainer_after = env_info("/ppos_trainer");
+        return sim_after.refused_foreign >= sim_before.refused_foreign + rogue_actions &&
+               trainer_after.refused_foreign >= trainer_before.refused_foreign + 2;
+      },
+      30.0))
+      << "simulator refused " << sim_after.refused_foreign - sim_before.refused_foreign
+      << " foreign actions, trainer "
+      << trainer_after.refused_foreign - trainer_before.refused_foreign << " foreign observations";
+  EXPECT_EQ(sim_after.refused_foreign, sim_before.refused_foreign + rogue_actions);
+  EXPECT_EQ(trainer_after.refused_foreign, trainer_before.refused_foreign + 2);
+  // Every action of the trainer was applied: none refused as stale (a rogue action applied
+  // first would have made the trainer's stale) and training goes on past the forged steps.
+  EXPECT_EQ(sim_after.refused_stale, sim_before.refused_stale);
+  EXPECT_EQ(sim_after.refused_invalid, sim_before.refused_invalid);
+  EXPECT_EQ(sim_after.peer, "/ppos_trainer");
+  const std::uint64_t step = sim_after.step;
+  EXPECT_TRUE(spin_until([&] { return env_info("/ppos_sim").step > step + 100; }, 30.0))
+      << "the simulator stopped at step " << step;
+  for (const ppos::Episode& e : episodes) {
+    EXPECT_LT(e.episode_return, 1e5) << "a forged episode was published (env " << e.env << ")";
+  }
+}
+
+namespace {
 
 class TrainerTest : public ::testing::Test {
  protected:

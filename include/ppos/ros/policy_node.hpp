@@ -11,7 +11,9 @@
 #include "ppos/EnvObservation.h"
 #include "ppos/GetAction.h"
 #include "ppos/core/deterministic_policy.hpp"
+#include "ppos/core/episode_tracker.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
+#include "ppos/ros/lockstep_stream.hpp"
 
 namespace ppos::nodes {
 
@@ -19,8 +21,8 @@ namespace ppos::nodes {
 /// - `checkpoint` [required]: checkpoint file written by ppos_trainer;
 ///   `wait_for_checkpoint` [0]: seconds to wait for the file to appear.
 /// - `evaluate` [false]: drive the simulator with the deterministic policy for `episodes`
-///   [10] episodes, from the simulator in namespace `sim` [ppos_sim]; then stop the node if
-///   `shutdown_when_done` [true].
+///   [10] episodes, from the simulator in namespace `sim` [ppos_sim] (observations of other
+///   publishers are refused); then stop the node if `shutdown_when_done` [true].
 ///
 /// Services: `~get_action` (ppos/GetAction), `~env_info`. With evaluate: subscribes
 /// `observations`, publishes `actions` and `~evaluation` (ppos/Evaluation, latched).
@@ -32,7 +34,7 @@ class PolicyNode {
  private:
   bool on_get_action(GetAction::Request& req, GetAction::Response& res);
   bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
-  void on_observation(const EnvObservation::ConstPtr& msg);
+  void on_observation(const ros::MessageEvent<const EnvObservation>& event);
 
   ros::NodeHandle nh_, pnh_;
   core::DeterministicPolicy policy_;
@@ -45,10 +47,8 @@ class PolicyNode {
   ros::Publisher action_pub_, evaluation_pub_;
   int episodes_wanted_ = 10;
   bool shutdown_when_done_ = true;
-  std::uint64_t session_ = 0;
-  std::uint64_t last_step_ = 0;
-  std::vector<double> running_return_;
-  std::vector<std::uint32_t> running_length_;
+  LockstepStream stream_;             ///< observations of the simulator's node only
+  core::EpisodeTracker in_progress_;  ///< per simulator environment
   std::vector<double> returns_;
   std::vector<int> lengths_;
   bool done_ = false;

@@ -42,6 +42,11 @@ namespace ppos::nodes {
 ///   TCPROS roscpp's network thread; put the trainer's on the same CPU). -1: not pinned.
 ///   Leave it unset in a nodelet manager, where the delivering thread is the publisher's.
 /// - `worker_cpus` [[]]: CPUs of the pool's worker threads, cycled (empty: not pinned).
+/// - `trainer` [empty]: node name (caller id) of the only node whose actions are applied, in
+///   every session and both modes; in a nodelet manager every nodelet publishes as the
+///   manager, so give the manager's name. Empty: in lockstep, each session belongs to the
+///   first node whose action it applies (logged); realtime takes anyone's.
+///   Actions of any other node are refused, counted (`refused_foreign`) and logged.
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
@@ -58,7 +63,7 @@ class SimNode {
   ~SimNode();
 
  private:
-  void on_action(const EnvAction::ConstPtr& msg);
+  void on_action(const ros::MessageEvent<const EnvAction>& event);
   bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
   bool on_reset(Reset::Request& req, Reset::Response& res);
   void on_realtime_tick(const ros::SteadyTimerEvent& event);
@@ -106,8 +111,12 @@ class SimNode {
   std::string world_frame_;
   std::vector<std::vector<std::string>> body_frames_;  ///< per broadcast env, per body
 
+  std::string trainer_;  ///< `~trainer`, resolved: the only node whose actions are taken
+  std::string owner_;    ///< node answering this session (empty: not known yet)
+
   std::uint64_t refused_stale_ = 0;
   std::uint64_t refused_invalid_ = 0;
+  std::uint64_t refused_foreign_ = 0;
 };
 
 }  // namespace ppos::nodes

@@ -21,12 +21,15 @@
 #include "ppos/core/online_trainer.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
 #include "ppos/ros/immediate_callback_queue.hpp"
+#include "ppos/ros/lockstep_stream.hpp"
 
 namespace ppos::nodes {
 
 /// The trainer node. Parameters (private namespace, default in brackets): every field of
 /// core::PpoConfig (see config/<task>.yaml: `method`, `eps`, `seed`, `total_steps`, ...), and
-/// - `sim` [ppos_sim]: namespace of the simulator's services.
+/// - `sim` [ppos_sim]: namespace of the simulator's services. Observations are learned from
+///   that simulator's node only (the caller id its env_info names); those of any other
+///   publisher are refused, counted (`~env_info` refused_foreign) and logged.
 /// - `alpha` [default]: `default` (alpha_ppos or alpha_pporb of the task config), `auto`
 ///   (alpha(|O|) = 0.3333 exp(-0.0048 |O|)) or a number.
 /// - `checkpoint` [~/.ros/ppos_<task>_<method>_<seed>.ckpt]; `checkpoint_every` [10]: updates
@@ -64,7 +67,7 @@ class TrainerNode {
   bool finished() const { return trainer_ && trainer_->finished(); }
 
  private:
-  void on_observation(const EnvObservation::ConstPtr& msg);
+  void on_observation(const ros::MessageEvent<const EnvObservation>& event);
   bool on_get_action(GetAction::Request& req, GetAction::Response& res);
   bool on_save_checkpoint(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res);
   bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
@@ -118,9 +121,7 @@ class TrainerNode {
   ros::ServiceServer get_action_srv_, save_srv_, info_srv_;
   ros::SteadyTimer watchdog_;
 
-  std::uint64_t session_ = 0;  ///< simulator session being answered
-  bool in_session_ = false;
-  std::uint64_t last_step_ = 0;
+  LockstepStream stream_;                     ///< the simulator's session and last step answered
   std::atomic<std::int64_t> last_obs_ns_{0};  ///< steady time of the last observation
   double stall_warning_ = 5.0;
   std::atomic<bool> stalled_{false};
