@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -43,10 +44,22 @@ bool query(const std::string& service, const std::vector<double>& obs,
   return true;
 }
 
-ppos::EnvInfo::Response env_info(const std::string& node) {
+/// `node`'s env_info; false when the call fails (the node is not up yet).
+bool env_info(const std::string& node, ppos::EnvInfo::Response& out) {
   ppos::EnvInfo srv;
-  EXPECT_TRUE(ros::service::call(node + "/env_info", srv));
-  return srv.response;
+  if (!ros::service::call(node + "/env_info", srv)) return false;
+  out = srv.response;
+  return true;
+}
+
+/// Like spin_until, asking `done()` (which calls services) ten times a second only.
+bool poll_until(const std::function<bool()>& done, double timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  for (;;) {
+    if (done()) return true;
+    if (!ros::ok() || ros::WallTime::now() >= end) return false;
+    spin_until([] { return false; }, 0.1);
+  }
 }
 
 }  // namespace
@@ -60,15 +73,13 @@ TEST(LockstepSecurity, ActionsAndObservationsOfAnotherNodeAreRefusedAndCounted) 
   const std::string me = ros::this_node::getName();
   ppos::EnvInfo::Response sim;
   // The simulator's session belongs to the trainer once the trainer has answered it.
-  ASSERT_TRUE(spin_until(
-      [&] {
-        sim = env_info("/ppos_sim");
-        return sim.peer == "/ppos_trainer" && sim.step > 10;
-      },
+  ASSERT_TRUE(poll_until(
+      [&] { return env_info("/ppos_sim", sim) && sim.peer == "/ppos_trainer" && sim.step > 10; },
       120.0))
       << "session answered by '" << sim.peer << "'";
   EXPECT_EQ(sim.node, "/ppos_sim");
-  const ppos::EnvInfo::Response trainer_before = env_info("/ppos_trainer");
+  ppos::EnvInfo::Response trainer_before;
+  ASSERT_TRUE(env_info("/ppos_trainer", trainer_before));
   EXPECT_EQ(trainer_before.node, "/ppos_trainer");
   EXPECT_EQ(trainer_before.peer, "/ppos_sim");
 
@@ -89,7 +100,8 @@ TEST(LockstepSecurity, ActionsAndObservationsOfAnotherNodeAreRefusedAndCounted) 
                action_pub.getNumSubscribers() > 0 && obs_pub.getNumSubscribers() > 1;
       },
       30.0));
-  const ppos::EnvInfo::Response sim_before = env_info("/ppos_sim");
+  ppos::EnvInfo::Response sim_before;
+  ASSERT_TRUE(env_info("/ppos_sim", sim_before));
 
   // Valid actions for the step the simulator waits for, as soon as it is published.
   const std::size_t rogue_actions = 50;
@@ -122,12 +134,12 @@ TEST(LockstepSecurity, ActionsAndObservationsOfAnotherNodeAreRefusedAndCounted) 
   std::fill(forged.final_observations.begin(), forged.final_observations.end(), 0.0);
   obs_pub.publish(forged);
 
+  // (EXPECT, not ASSERT: when they are not refused, the checks below say what they did.)
   ppos::EnvInfo::Response sim_after, trainer_after;
-  ASSERT_TRUE(spin_until(
+  EXPECT_TRUE(poll_until(
       [&] {
-        sim_after = env_info("/ppos_sim");
-        trainer_after = env_info("/ppos_trainer");
-        return sim_after.refused_foreign >= sim_before.refused_foreign + rogue_actions &&
+        return env_info("/ppos_sim", sim_after) && env_info("/ppos_trainer", trainer_after) &&
+               sim_after.refused_foreign >= sim_before.refused_foreign + rogue_actions &&
                trainer_after.refused_foreign >= trainer_before.refused_foreign + 2;
       },
       30.0))
@@ -142,7 +154,9 @@ TEST(LockstepSecurity, ActionsAndObservationsOfAnotherNodeAreRefusedAndCounted) 
   EXPECT_EQ(sim_after.refused_invalid, sim_before.refused_invalid);
   EXPECT_EQ(sim_after.peer, "/ppos_trainer");
   const std::uint64_t step = sim_after.step;
-  EXPECT_TRUE(spin_until([&] { return env_info("/ppos_sim").step > step + 100; }, 30.0))
+  ppos::EnvInfo::Response later;
+  EXPECT_TRUE(
+      poll_until([&] { return env_info("/ppos_sim", later) && later.step > step + 100; }, 30.0))
       << "the simulator stopped at step " << step;
   for (const ppos::Episode& e : episodes) {
     EXPECT_LT(e.episode_return, 1e5) << "a forged episode was published (env " << e.env << ")";
