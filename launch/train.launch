@@ -28,6 +28,7 @@
   <!-- roscpp resolves the host name; loopback keeps the default independent of DNS. -->
   <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
 
+  <param name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays) -->
   <group unless="$(arg nodelet)">
     <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">
       <param name="task" value="$(arg task)"/>
@@ -68,7 +69,6 @@
       <param name="seed" value="$(arg seed)"/>
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
-      <param name="trainer" value="ppos_manager"/>  <!-- nodelets publish as their manager -->
     </node>
     <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)">
       <rosparam command="load" file="$(arg config)"/>
