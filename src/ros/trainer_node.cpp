@@ -67,8 +67,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   }
   if (!ros::ok()) throw std::runtime_error("shut down while waiting for " + info_name);
   env_ = info.response;
-  // Observations are taken from the simulator's node only (its caller id; an older
-  // simulator that does not say it is trusted whoever it is).
+  // Observations are taken from the simulator's node only, by caller id (a simulator too old
+  // to name itself leaves it empty: then from any publisher).
   stream_.set_publisher(env_.node);
 
   const core::PpoConfig config = load_config(env_);
