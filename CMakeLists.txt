@@ -222,6 +222,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_adam.cpp
     test/core/test_ppo_loss_gradient.cpp
     test/core/test_checkpoint.cpp
+    test/core/test_checkpoint_file_kinds.cpp
     test/core/test_determinism.cpp
     test/core/test_lqr_learning.cpp
     test/core/test_online_trainer.cpp
@@ -241,10 +242,13 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)
   target_link_libraries(test_immediate_callback_queue ppos_nodes)
   ppos_strict_warnings(test_immediate_callback_queue)
+  catkin_add_gtest(test_parameters test/ros/test_parameters.cpp)
+  target_link_libraries(test_parameters ppos_nodes)
+  ppos_strict_warnings(test_parameters)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)
-  foreach(suite sim_node trainer resume_restart bag_record)
+  foreach(suite sim_node trainer resume_restart bag_record launch_files)
     add_rostest_gtest(test_${suite} test/ros/${suite}.test test/ros/test_${suite}.cpp)
     target_link_libraries(test_${suite} ppos_nodes)
     ppos_strict_warnings(test_${suite})

@@ -3,32 +3,40 @@
      follows has the machine to itself:
        roslaunch ppos bench_collection.launch nodelet:=false   (TCPROS)
        roslaunch ppos bench_collection.launch cpu_affinity:=true   (TCPROS, pinned)
-       roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager) -->
+       roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager)
+     Everything runs in the namespace ppos_bench, apart from a training's /ppos_sim and /ppos_trainer. -->
 <launch>
   <arg name="nodelet" default="false"/>
   <arg name="cpu_affinity" default="false" doc="TCPROS: pin the lockstep threads to CPU 0 and the workers to CPU 1.. (the in-process run likewise)"/>
   <arg name="num_threads" default="2" doc="simulator threads"/>
   <arg name="rollout_steps" default="4000" doc="32,000 env steps per rollout: no update during a measurement"/>
   <arg name="rollouts" default="6" doc="rollouts measured (the first is a warm-up)"/>
-  <include file="$(find ppos)/launch/train.launch">
-    <arg name="task" value="HalfCheetah"/>
-    <arg name="nodelet" value="$(arg nodelet)"/>
-    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
-    <arg name="num_threads" value="$(arg num_threads)"/>
-    <arg name="total_steps" value="$(eval rollouts * 8 * rollout_steps)"/>
-    <arg name="shutdown_when_done" value="false"/>
-    <arg name="epochs" value="0"/>
-    <arg name="tf_rate" value="0"/>
-    <arg name="checkpoint" value="/tmp/$(anon ppos_bench).ckpt"/>
-    <arg name="checkpoint_every" value="0"/>
-    <arg name="output" value="log"/>
-  </include>
-  <param name="ppos_trainer/rollout_steps" value="$(arg rollout_steps)"/>
-  <node pkg="ppos" type="ppos_bench_nodes" name="ppos_bench_nodes" output="screen" required="true">
-    <param name="transport" value="$(eval 'nodelet' if nodelet else 'tcpros')"/>
-    <param name="rollout_steps" value="$(arg rollout_steps)"/>
-    <param name="rollouts" value="$(arg rollouts)"/>
-    <param name="num_threads" value="$(arg num_threads)"/>
-    <param name="cpu_affinity" value="$(arg cpu_affinity)"/>
-  </node>
+  <group ns="ppos_bench">
+    <include file="$(find ppos)/launch/train.launch">
+      <arg name="task" value="HalfCheetah"/>
+      <!-- The paper's networks (1 x 128 ReLU), as every figure of this benchmark so far. -->
+      <arg name="preset" value="paper"/>
+      <arg name="nodelet" value="$(arg nodelet)"/>
+      <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
+      <arg name="num_threads" value="$(arg num_threads)"/>
+      <arg name="total_steps" value="$(eval rollouts * 8 * rollout_steps)"/>
+      <arg name="shutdown_when_done" value="false"/>
+      <arg name="epochs" value="0"/>
+      <arg name="tf_rate" value="0"/>
+      <arg name="checkpoint" value="/tmp/$(anon ppos_bench).ckpt"/>
+      <arg name="checkpoint_every" value="0"/>
+      <arg name="output" value="log"/>
+    </include>
+    <param name="ppos_trainer/rollout_steps" value="$(arg rollout_steps)"/>
+    <node pkg="ppos" type="ppos_bench_nodes" name="ppos_bench_nodes" output="screen" required="true" clear_params="true">
+      <!-- ppos_bench_nodes names the trainer's topics and services absolutely. -->
+      <remap from="/ppos_trainer/updates" to="/ppos_bench/ppos_trainer/updates"/>
+      <remap from="/ppos_trainer/get_action" to="/ppos_bench/ppos_trainer/get_action"/>
+      <param name="transport" value="$(eval 'nodelet' if nodelet else 'tcpros')"/>
+      <param name="rollout_steps" value="$(arg rollout_steps)"/>
+      <param name="rollouts" value="$(arg rollouts)"/>
+      <param name="num_threads" value="$(arg num_threads)"/>
+      <param name="cpu_affinity" value="$(arg cpu_affinity)"/>
+    </node>
+  </group>
 </launch>

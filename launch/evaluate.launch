@@ -1,7 +1,9 @@
 <!-- Evaluates a saved policy in closed loop: the mean return over `episodes` deterministic
-     episodes, published on /ppos_policy/evaluation and logged.
+     episodes, published on /ppos_evaluate/ppos_policy/evaluation and logged.
        roslaunch ppos evaluate.launch checkpoint:=PATH task:=HalfCheetah episodes:=10
-     With realtime:=true the simulator runs at the model's rate (for watching in RViz). -->
+     With realtime:=true the simulator runs at the model's rate (for watching in RViz).
+     The nodes run in the namespace `ns` (default ppos_evaluate), so that an evaluation next to a
+     training (/ppos_sim, /ppos_trainer) or a served policy (/ppos_policy) replaces none of them. -->
 <launch>
   <arg name="checkpoint"/>
   <arg name="task" default="HalfCheetah"/>
@@ -9,17 +11,20 @@
   <arg name="num_envs" default="1"/>
   <arg name="seed" default="1000"/>
   <arg name="realtime" default="false"/>
+  <arg name="ns" default="ppos_evaluate" doc="namespace of the simulator, the policy node and their topics"/>
   <arg name="output" default="screen"/>
   <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
-  <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">
-    <param name="task" value="$(arg task)"/>
-    <param name="num_envs" value="$(arg num_envs)"/>
-    <param name="seed" value="$(arg seed)"/>
-    <param name="mode" value="$(eval 'realtime' if realtime else 'lockstep')"/>
-  </node>
-  <node pkg="ppos" type="ppos_policy" name="ppos_policy" output="$(arg output)" required="true">
-    <param name="checkpoint" value="$(arg checkpoint)"/>
-    <param name="evaluate" value="true"/>
-    <param name="episodes" value="$(arg episodes)"/>
-  </node>
+  <group ns="$(arg ns)">
+    <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
+      <param name="task" value="$(arg task)"/>
+      <param name="num_envs" value="$(arg num_envs)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="mode" value="$(eval 'realtime' if realtime else 'lockstep')"/>
+    </node>
+    <node pkg="ppos" type="ppos_policy" name="ppos_policy" output="$(arg output)" required="true" clear_params="true">
+      <param name="checkpoint" value="$(arg checkpoint)"/>
+      <param name="evaluate" value="true"/>
+      <param name="episodes" value="$(arg episodes)"/>
+    </node>
+  </group>
 </launch>

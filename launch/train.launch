@@ -1,18 +1,23 @@
 <!-- Online training: the simulator and the trainer, optionally in one nodelet manager, and a
      bag of the run. Ends when the trainer has spent its step budget.
-       roslaunch ppos train.launch task:=HalfCheetah method:=ppos seed:=0 total_steps:=250000 alpha:=auto bag:=/tmp/run.bag -->
+       roslaunch ppos train.launch task:=HalfCheetah method:=ppos seed:=0 total_steps:=250000 alpha:=auto bag:=/tmp/run.bag
+     Every node clears its private parameters first (clear_params): nothing set by an earlier
+     launch on the same roscore survives. Bad num_envs / num_threads end the launch before
+     anything starts (exit status 1); a simulator or trainer that fails at start ends it too
+     (both are required), with the node's error in the output. -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
   <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
   <arg name="seed" default="0"/>
-  <arg name="total_steps" default="250000" doc="environment-step budget"/>
-  <arg name="alpha" default="default" doc="default (config/TASK.yaml), auto (alpha(|O|) rule) or a number"/>
+  <arg name="total_steps" default="" doc="environment-step budget; empty: the config's (250000; 1000000 for Humanoid, Hopper, Walker2d), or on resume:=true the checkpoint's"/>
+  <arg name="alpha" default="default" doc="default (alpha_ppos / alpha_pporb of the config; on resume the checkpoint's), auto (alpha(|O|) rule) or a number"/>
   <arg name="num_envs" default="8"/>
   <arg name="num_threads" default="2" doc="threads stepping the environments"/>
-  <arg name="config" default="$(find ppos)/config/$(arg task).yaml" doc="trainer hyperparameters"/>
+  <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's literal settings)"/>
+  <arg name="config" default="" doc="a YAML file of your own, loaded after the preset's two (its keys win); not read on resume"/>
   <arg name="checkpoint" default="$(env HOME)/.ros/ppos_$(arg task)_$(arg method)_$(arg seed).ckpt"/>
   <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>
-  <arg name="resume" default="false" doc="continue from the checkpoint"/>
+  <arg name="resume" default="false" doc="continue from the checkpoint: its configuration and budget (unless total_steps is given); method, seed and alpha must match it"/>
   <arg name="bag" default="" doc="record the run to this bag file (empty: no bag)"/>
   <arg name="epochs" default="100" doc="evaluations over the budget (the paper: 100 epochs)"/>
   <arg name="test_episodes" default="0" doc="deterministic test episodes per evaluation; 0: total_steps / 25000 within 5..100 (the paper: 100)"/>
@@ -25,11 +30,19 @@
   <arg name="shutdown_when_done" default="true" doc="stop the trainer (and the launch) at the end of the budget"/>
   <arg name="output" default="screen"/>
 
+  <!-- The preset's files; the task file holds only what differs from the base. -->
+  <arg name="preset_dir" value="$(eval find('ppos') + '/config' + ('' if preset == 'default' else '/' + preset))"/>
+  <!-- Arguments the simulator would refuse end the launch here, with exit status 1 (roslaunch
+       exits 0 when a required node dies, so a node cannot give the launch a failing status). -->
+  <arg name="check_num_envs" value="$(eval 1 if str(num_envs).isdigit() and int(num_envs) > 0 else int('train.launch: num_envs:=%s must be a positive integer' % num_envs))"/>
+  <arg name="check_num_threads" value="$(eval 1 if str(num_threads).isdigit() and int(num_threads) > 0 else int('train.launch: num_threads:=%s must be a positive integer' % num_threads))"/>
+  <arg name="check_total_steps" value="$(eval 1 if total_steps == '' or str(total_steps).isdigit() and int(total_steps) > 0 else int('train.launch: total_steps:=%s must be a positive integer (or empty: the config\'s)' % total_steps))"/>
+
   <!-- roscpp resolves the host name; loopback keeps the default independent of DNS. -->
   <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
 
   <group unless="$(arg nodelet)">
-    <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">
+    <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
@@ -39,12 +52,14 @@
       <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
       <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, max(2, int(num_threads))))))"/>
     </node>
-    <node pkg="ppos" type="ppos_trainer" name="ppos_trainer" output="$(arg output)" required="true">
-      <rosparam command="load" file="$(arg config)"/>
+    <node pkg="ppos" type="ppos_trainer" name="ppos_trainer" output="$(arg output)" required="true" clear_params="true">
+      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
+      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/$(arg task).yaml"/>
+      <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
       <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
       <param name="method" value="$(arg method)"/>
       <param name="seed" value="$(arg seed)"/>
-      <param name="total_steps" value="$(arg total_steps)"/>
+      <param if="$(eval total_steps != '')" name="total_steps" value="$(arg total_steps)"/>
       <param name="alpha" type="str" value="$(arg alpha)"/>
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
@@ -58,10 +73,10 @@
   </group>
 
   <group if="$(arg nodelet)">
-    <node pkg="nodelet" type="nodelet" name="ppos_manager" args="manager" output="$(arg output)" required="true">
+    <node pkg="nodelet" type="nodelet" name="ppos_manager" args="manager" output="$(arg output)" required="true" clear_params="true">
       <param name="num_worker_threads" value="4"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)">
+    <node pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
@@ -69,11 +84,13 @@
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)">
-      <rosparam command="load" file="$(arg config)"/>
+    <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
+      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
+      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/$(arg task).yaml"/>
+      <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
       <param name="method" value="$(arg method)"/>
       <param name="seed" value="$(arg seed)"/>
-      <param name="total_steps" value="$(arg total_steps)"/>
+      <param if="$(eval total_steps != '')" name="total_steps" value="$(arg total_steps)"/>
       <param name="alpha" type="str" value="$(arg alpha)"/>
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>

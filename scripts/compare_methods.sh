@@ -5,7 +5,8 @@
 #   bash scripts/compare_methods.sh [task] [total_steps] [methods] [seeds]
 #   bash scripts/compare_methods.sh HalfCheetah 250000 "ppo ppos" "0 1"
 # Results in runs/compare_<task>/ (override with PPOS_RUN_DIR). Extra roslaunch arguments
-# (e.g. config:=...) can be given in PPOS_LAUNCH_ARGS. Needs a build (scripts/build.sh).
+# (e.g. preset:=paper, or config:=FILE) can be given in PPOS_LAUNCH_ARGS. Needs a build
+# (scripts/build.sh).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PPOS_BUILD_DIR:-$root/build}"

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job: installs the dependencies, builds, then runs a short real training of the
-# default task through the ROS nodes (PPOS on HalfCheetah, the paper's 250,000-step budget)
-# while recording a bag, analyses the bag into the paper's table and figures, and queries the
-# trained policy through the get_action service.
+# default task through the ROS nodes (PPOS on HalfCheetah, the paper's 250,000-step budget,
+# the default settings: config/base.yaml + config/HalfCheetah.yaml) while recording a bag,
+# analyses the bag into the paper's table and figures, and queries the trained policy through
+# the get_action service.
 #
 #   bash scripts/main_job.sh [task] [method] [total_steps]
 # Results go to runs/main_job/ (override with PPOS_RUN_DIR).
@@ -55,3 +56,4 @@ dim=$(rosservice call /ppos_policy/env_info | sed -n 's/^obs_dim: //p')
 obs="[$(python3 -c "print(', '.join(['0.0'] * int('$dim')))")]"
 echo "rosservice call /ppos_policy/get_action \"observation: $obs\""
 rosservice call /ppos_policy/get_action "observation: $obs"
+echo "== the paper's literal settings (config/paper/): roslaunch ppos train.launch task:=$task preset:=paper"

@@ -1,6 +1,7 @@
 #include "ppos/core/checkpoint.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +13,9 @@ namespace ppos::core {
 namespace {
 constexpr char kMagic[8] = {'P', 'P', 'O', 'S', 'C', 'K', 'P', 'T'};
 constexpr std::size_t kHeaderBytes = 28;
+/// Far above any learner's state (Humanoid with 2 x 1024 hidden units is about 60 MB): a
+/// larger file is refused before it is read into memory.
+constexpr std::uintmax_t kMaxCheckpointBytes = std::uintmax_t{1} << 30;
 }  // namespace
 
 void save_checkpoint(const std::string& path, const PpoAgent& agent,
@@ -51,6 +55,25 @@ void save_checkpoint(const std::string& path, const PpoAgent& agent,
 }
 
 LoadedCheckpoint load_checkpoint(const std::string& path) {
+  // Checked before opening: opening a FIFO blocks until a writer comes, and reading a device
+  // or a huge file would not end or fill the memory.
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status)) {
+    throw std::runtime_error("checkpoint '" + path + "': is a directory, not a checkpoint file");
+  }
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw std::runtime_error("checkpoint '" + path +
+                             "': not a regular file (a FIFO, socket or device); not read");
+  }
+  if (std::filesystem::is_regular_file(status)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxCheckpointBytes) {
+      throw std::runtime_error("checkpoint '" + path + "': file is " + std::to_string(size) +
+                               " bytes, more than the " + std::to_string(kMaxCheckpointBytes) +
+                               " a checkpoint may have; not read");
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("checkpoint '" + path + "': cannot open file");
   std::stringstream content;

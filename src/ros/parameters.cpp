@@ -1,9 +1,14 @@
 #include "ppos/ros/parameters.hpp"
 
 #include <ros/console.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 
 namespace ppos::nodes {
 
@@ -46,6 +51,108 @@ core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
   }
   base.validate();
   return base;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  // One row of the Wagner-Fischer table at a time: row[j] = distance(a[0..i), b[0..j)).
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];  // distance(a[0..i-1), b[0..j-1))
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitute = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
+      diagonal = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitute});
+    }
+  }
+  return row[b.size()];
+}
+
+std::string closest_key(const std::string& key, const std::set<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = 0;
+  for (const std::string& candidate : known) {
+    const std::size_t d = edit_distance(key, candidate);
+    if (best.empty() || d < best_distance) {
+      best = candidate;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+void check_known_parameters(const std::string& ns, const std::vector<std::string>& names,
+                            const std::set<std::string>& known) {
+  const std::string prefix = ns.empty() || ns.back() != '/' ? ns + "/" : ns;
+  std::set<std::string> unknown;
+  for (const std::string& name : names) {
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string key = name.substr(prefix.size());
+    if (!known.count(key.substr(0, key.find('/')))) unknown.insert(key);
+  }
+  if (unknown.empty()) return;
+  std::string message;
+  for (const std::string& key : unknown) {
+    message += (message.empty() ? "unknown parameter '" : "; unknown parameter '") + prefix + key +
+               "' (did you mean '" + closest_key(key, known) + "'?)";
+  }
+  throw std::invalid_argument(message +
+                              ". Known: every field of ppos::core::PpoConfig and the node's own "
+                              "parameters");
+}
+
+void check_writable_file(const std::string& path, const std::string& what) {
+  namespace fs = std::filesystem;
+  const auto fail = [&](const std::string& why) {
+    throw std::invalid_argument(what + ": '" + path + "' " + why);
+  };
+  if (path.empty()) fail("is empty");
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_directory(status)) fail("is a directory, not a file");
+  if (fs::exists(status) && !fs::is_regular_file(status)) fail("is not a regular file");
+  const fs::path dir = fs::path(path).parent_path();
+  if (!dir.empty()) {
+    fs::create_directories(dir, ec);
+    if (!fs::is_directory(dir)) {
+      fail("cannot be written: its directory cannot be created (" + ec.message() + ")");
+    }
+  }
+  // The checkpoint is written to a temporary file next to it and renamed: try exactly that.
+  const std::string probe = path + ".write_test." + std::to_string(::getpid());
+  if (!std::ofstream(probe, std::ios::binary | std::ios::trunc).good()) {
+    fail("cannot be written: no file can be created in its directory");
+  }
+  fs::remove(probe, ec);
+}
+
+std::vector<std::string> resume_conflicts(const core::PpoConfig& saved,
+                                          const std::map<std::string, std::string>& given,
+                                          int obs_dim) {
+  // The `key = value` line of to_text() is the field's canonical text.
+  const auto field = [](const core::PpoConfig& c, const std::string& key) {
+    std::istringstream lines(c.to_text());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.compare(0, key.size() + 3, key + " = ") == 0) return line.substr(key.size() + 3);
+    }
+    return std::string();
+  };
+  std::vector<std::string> conflicts;
+  for (const auto& [key, value] : given) {
+    if (key == "total_steps" || key == "num_envs") continue;
+    if (key == "alpha" && value == "default") continue;
+    core::PpoConfig asked = saved;
+    asked.set(key, value);
+    const bool same = key == "alpha"
+                          ? asked.resolved_alpha(obs_dim) == saved.resolved_alpha(obs_dim)
+                          : field(asked, key) == field(saved, key);
+    if (!same) {
+      conflicts.push_back(key + ": checkpoint " + field(saved, key) + ", parameter " +
+                          field(asked, key));
+    }
+  }
+  return conflicts;
 }
 
 void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue) {

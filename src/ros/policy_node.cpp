@@ -1,7 +1,7 @@
 #include "ppos/ros/policy_node.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <sstream>
 
 #include "ppos/EnvAction.h"
@@ -18,7 +18,8 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   // Optionally wait for the file: a policy node may be started before its trainer has written it.
   const double wait = pnh_.param("wait_for_checkpoint", 0.0);
   const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(std::max(0.0, wait));
-  while (wait > 0.0 && ros::ok() && !std::ifstream(checkpoint_).good() &&
+  // Whether the file exists, without opening it (opening a FIFO would block).
+  while (wait > 0.0 && ros::ok() && !std::filesystem::exists(checkpoint_) &&
          ros::WallTime::now() < give_up) {
     ros::WallDuration(0.1).sleep();
   }

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 
@@ -53,6 +53,29 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   service_nh_ = pnh_;
   service_nh_.setCallbackQueue(&service_queue_);
 
+  // Every parameter is checked before waiting for the simulator, so that a mistake stops the
+  // launch at once: a misspelled key would otherwise be ignored.
+  std::vector<std::string> names;
+  ros::param::getParamNames(names);
+  check_known_parameters(pnh_.getNamespace(), names, known_parameters());
+  checkpoint_every_ = read_at_least("checkpoint_every", 10, 0);
+  epochs_ = read_at_least("epochs", 100, 0);
+  const int test_episodes = read_at_least("test_episodes", 0, 0);
+  const int test_threads = read_at_least("test_threads", 2, 1);
+  record_every_ = read_at_least("record_every", 10, 1);
+  shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
+  stall_warning_ = pnh_.param("stall_warning", 5.0);
+  if (!(stall_warning_ > 0.0)) {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("stall_warning") +
+                                "' must be > 0, got " + std::to_string(stall_warning_));
+  }
+  const bool resume = pnh_.param("resume", false);
+  // The whole run's model goes to the checkpoint: a path that cannot be written fails now, not
+  // at the end. This also creates its directory (by default ~/.ros, which may not exist yet).
+  if (pnh_.getParam("checkpoint", checkpoint_path_)) {
+    check_writable_file(checkpoint_path_, "parameter '" + pnh_.resolveName("checkpoint") + "'");
+  }
+
   const std::string sim = pnh_.param<std::string>("sim", "ppos_sim");
   const std::string info_name = nh_.resolveName(sim + "/env_info");
   sim_reset_service_ = nh_.resolveName(sim + "/reset");
@@ -69,20 +92,15 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   env_ = info.response;
 
   const core::PpoConfig config = load_config(env_);
-  checkpoint_path_ = pnh_.param<std::string>(
-      "checkpoint",
-      default_checkpoint_path(env_.task, core::to_string(config.method), config.seed));
-  // Create the checkpoint's directory (by default ~/.ros, which may not exist yet).
-  const std::filesystem::path checkpoint_dir =
-      std::filesystem::path(checkpoint_path_).parent_path();
-  if (!checkpoint_dir.empty()) std::filesystem::create_directories(checkpoint_dir);
-  checkpoint_every_ = pnh_.param("checkpoint_every", 10);
-  shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
-  stall_warning_ = pnh_.param("stall_warning", 5.0);
+  if (!pnh_.hasParam("checkpoint")) {
+    checkpoint_path_ =
+        default_checkpoint_path(env_.task, core::to_string(config.method), config.seed);
+    check_writable_file(checkpoint_path_, "the default checkpoint");
+  }
   const Eigen::Map<const core::Vector> low(env_.action_low.data(), env_.act_dim);
   const Eigen::Map<const core::Vector> high(env_.action_high.data(), env_.act_dim);
 
-  if (pnh_.param("resume", false)) {
+  if (resume) {
     core::LoadedCheckpoint loaded = core::load_checkpoint(checkpoint_path_);  // throws, naming it
     const auto task = loaded.metadata.find("task");
     if (task == loaded.metadata.end() || task->second != env_.task) {
@@ -96,7 +114,35 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
       throw std::runtime_error("checkpoint '" + checkpoint_path_ +
                                "' was trained with other dimensions or number of environments");
     }
-    if (pnh_.hasParam("total_steps")) loaded.agent.set_total_steps(config.total_steps);
+    // The checkpoint's configuration is the run's: a parameter that asks for another value
+    // (method, seed, alpha, any other field) is refused rather than silently dropped or applied.
+    std::map<std::string, std::string> given;
+    for (const std::string& key : core::PpoConfig::keys()) {
+      XmlRpc::XmlRpcValue value;
+      if (pnh_.getParam(key, value)) given[key] = param_to_text(value);
+    }
+    const std::vector<std::string> conflicts =
+        resume_conflicts(loaded.agent.config(), given, static_cast<int>(env_.obs_dim));
+    if (!conflicts.empty()) {
+      std::string list;
+      for (const std::string& c : conflicts) list += (list.empty() ? "" : "; ") + c;
+      throw std::runtime_error("checkpoint '" + checkpoint_path_ +
+                               "' cannot be resumed with other settings (" + list +
+                               "): give the checkpoint's values (alpha:=default keeps its alpha), "
+                               "or start a new run with resume:=false");
+    }
+    // The budget is the checkpoint's unless total_steps is given (train.launch sets it only
+    // when total_steps:= is on its command line).
+    const long saved_budget = loaded.agent.config().total_steps;
+    if (pnh_.hasParam("total_steps") && config.total_steps != saved_budget) {
+      ROS_WARN(
+          "ppos_trainer: resuming with a new budget: %ld steps (total_steps given), the "
+          "checkpoint's was %ld",
+          config.total_steps, saved_budget);
+      loaded.agent.set_total_steps(config.total_steps);
+    } else {
+      ROS_INFO("ppos_trainer: resuming with the checkpoint's budget of %ld steps", saved_budget);
+    }
     alpha_setting_ = loaded.metadata.count("alpha_setting") ? loaded.metadata["alpha_setting"]
                                                             : loaded.agent.config().alpha;
     ROS_INFO("ppos_trainer: resuming '%s' at %ld steps, %ld updates", checkpoint_path_.c_str(),
@@ -117,22 +163,19 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   evaluation_pub_ = pnh_.advertise<Evaluation>("evaluations", 100);
   publish_run_info();
 
-  epochs_ = std::max(0, pnh_.param("epochs", 100));
   if (epochs_ > 0) {
     // Default sized to the budget: 10 episodes for the paper's 250k steps, up to the paper's
     // 100 for 2.5M, at least 5.
     const long budget = trainer_->agent().config().total_steps;
     const int sized = static_cast<int>(std::clamp(budget / 25000, 5L, 100L));
-    const int requested = pnh_.param("test_episodes", 0);
-    const int episodes = requested > 0 ? requested : sized;
+    const int episodes = test_episodes > 0 ? test_episodes : sized;
     evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
-        env_.task, episodes, std::max(1, pnh_.param("test_threads", 2)),
-        trainer_->agent().config().seed + 1000003ULL, pnh_.param<std::string>("model_dir", ""));
+        env_.task, episodes, test_threads, trainer_->agent().config().seed + 1000003ULL,
+        pnh_.param<std::string>("model_dir", ""));
     last_epoch_ = epoch_at(trainer_->agent().env_steps());
   }
   const std::string episode_bag = pnh_.param<std::string>("episode_bag", "");
   if (!episode_bag.empty() && evaluator_) {
-    record_every_ = std::max(1, pnh_.param("record_every", 10));
     episode_bag_ =
         std::make_unique<rosbag::Bag>(episode_bag, rosbag::bagmode::Write);  // throws naming it
     bag_time_ = ros::Time(1.0);
@@ -239,6 +282,28 @@ TrainerNode::~TrainerNode() {
     save(checkpoint_path_, nullptr);
 }
 
+std::set<std::string> TrainerNode::known_parameters() {
+  const std::vector<std::string> fields = core::PpoConfig::keys();
+  std::set<std::string> known(fields.begin(), fields.end());
+  // The node's own parameters (see the class comment), and the per-task alphas of the configs.
+  for (const char* key :
+       {"sim", "alpha_ppos", "alpha_pporb", "checkpoint", "checkpoint_every", "resume",
+        "shutdown_when_done", "stall_warning", "lockstep_cpu", "epochs", "test_episodes",
+        "test_threads", "model_dir", "episode_bag", "record_every"}) {
+    known.insert(key);
+  }
+  return known;
+}
+
+int TrainerNode::read_at_least(const std::string& key, int fallback, int minimum) const {
+  const int value = pnh_.param(key, fallback);
+  if (value < minimum) {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName(key) + "' must be >= " +
+                                std::to_string(minimum) + ", got " + std::to_string(value));
+  }
+  return value;
+}
+
 core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
   core::PpoConfig config = read_ppo_config(pnh_, core::PpoConfig{}, {"alpha"});
   // "default": the task's Table 2 value for PPOS, the PPORB authors' 0.3 for PPORB.
@@ -253,6 +318,11 @@ core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
                                   : (config.method == core::ClipMethod::kPporb ? "0.3" : "auto");
   }
   config.set("alpha", alpha);
+  const double resolved = config.resolved_alpha(static_cast<int>(info.obs_dim));
+  if (!std::isfinite(resolved) || resolved < 0.0) {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("alpha") + "' (" + alpha_setting_ +
+                                "): alpha must be a finite number >= 0, got " + alpha);
+  }
   config.num_envs = static_cast<int>(info.num_envs);
   config.validate();
   return config;
@@ -457,7 +527,16 @@ void TrainerNode::finish() {
     episode_bag_->close();  // complete and indexed: rosbag play can read it now
     episode_bag_.reset();
   }
-  if (shutdown_when_done_) ros::requestShutdown();
+  if (shutdown_when_done_) {
+    // roslaunch announces the end of a required node as "REQUIRED process [...] has died!":
+    // say first that this one is the normal end.
+    ROS_INFO(
+        "ppos_trainer: the budget of %ld steps is spent: the trainer ends, and the launch with it, "
+        "on purpose (roslaunch reports that as \"REQUIRED process [ppos_trainer] has died!\"; "
+        "this is the normal end)",
+        agent.config().total_steps);
+    ros::requestShutdown();
+  }
 }
 
 bool TrainerNode::save(const std::string& path, std::string* message) {

@@ -4,8 +4,10 @@
 
 #include <ros/node_handle.h>
 
+#include <map>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "ppos/core/ppo_config.hpp"
 #include "ppos/ros/immediate_callback_queue.hpp"
@@ -21,6 +23,38 @@ std::string param_to_text(const XmlRpc::XmlRpcValue& value);
 /// std::invalid_argument naming the parameter at fault. Keys in `skip` are left alone.
 core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
                                 const std::set<std::string>& skip = {});
+
+/// Number of single-character insertions, deletions and substitutions that turn `a` into `b`.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+/// The entry of `known` nearest to `key` by edit_distance (the first of equals); empty if
+/// `known` is empty.
+/// (PpoConfig::closest_key() is coming to the core; this one is to be folded into it.)
+std::string closest_key(const std::string& key, const std::set<std::string>& known);
+
+/// Checks the parameter names under the namespace `ns` (e.g. "/ppos_trainer") among `names`
+/// (full names, as ros::param::getParamNames() gives them) against `known` (names relative to
+/// `ns`; a nested name "a/b" counts as its first part "a"). Throws std::invalid_argument
+/// naming every unknown parameter and the closest known key of each, so that a misspelled
+/// setting (`learnig_rate`) stops the node instead of being ignored.
+void check_known_parameters(const std::string& ns, const std::vector<std::string>& names,
+                            const std::set<std::string>& known);
+
+/// Checks, before a run relies on it, that a file can be written at `path`: it is not a
+/// directory or another non-regular file, its directory exists (it is created if missing), and a
+/// temporary file next to it can be created and removed. Throws std::invalid_argument starting
+/// with `what` (e.g. "parameter '/ppos_trainer/checkpoint'") and naming the path.
+void check_writable_file(const std::string& path, const std::string& what);
+
+/// On resume, the PpoConfig fields given as parameters (`given`: key -> value as text, as
+/// param_to_text() gives it) that differ from the checkpoint's configuration `saved`, one
+/// "key: checkpoint V1, parameter V2" entry each. `alpha` is compared as the number it stands
+/// for with `obs_dim` observations, and "default" means the checkpoint's; `total_steps` (a new
+/// budget may be given) and `num_envs` (the simulator's) are not compared. Throws
+/// std::invalid_argument for a value that does not parse.
+std::vector<std::string> resume_conflicts(const core::PpoConfig& saved,
+                                          const std::map<std::string, std::string>& given,
+                                          int obs_dim);
 
 /// Applies the private parameter `lockstep_cpu` (default -1: not pinned): pins the thread
 /// that runs `queue`'s callbacks. `queue` is null when the node does not run its lockstep

@@ -11,6 +11,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include "ppos/EnvAction.h"
@@ -25,13 +26,15 @@
 namespace ppos::nodes {
 
 /// The trainer node. Parameters (private namespace, default in brackets): every field of
-/// core::PpoConfig (see config/<task>.yaml: `method`, `eps`, `seed`, `total_steps`, ...), and
+/// core::PpoConfig (see config/base.yaml: `method`, `eps`, `seed`, `total_steps`, ...), and
 /// - `sim` [ppos_sim]: namespace of the simulator's services.
 /// - `alpha` [default]: `default` (alpha_ppos or alpha_pporb of the task config), `auto`
 ///   (alpha(|O|) = 0.3333 exp(-0.0048 |O|)) or a number.
 /// - `checkpoint` [~/.ros/ppos_<task>_<method>_<seed>.ckpt]; `checkpoint_every` [10]: updates
-///   between periodic checkpoints (0: none); `resume` [false]: continue from `checkpoint`,
-///   steps and all.
+///   between periodic checkpoints (0: none); the path is checked writable at start.
+///   `resume` [false]: continue from `checkpoint`, steps and all, with its configuration: a
+///   PpoConfig parameter of another value (method, seed, alpha unless `default`, ...) is an
+///   error; `total_steps`, when set, replaces the checkpoint's budget (with a warning).
 /// - `shutdown_when_done` [true]: stop the node after total_steps.
 /// - `stall_warning` [5.0]: seconds without observations before a warning.
 /// - `lockstep_cpu` [-1]: CPU to pin the thread that answers observations to (over TCPROS
@@ -43,6 +46,9 @@ namespace ppos::nodes {
 ///   directory.
 /// - `episode_bag` [empty]: bag receiving test episode 0 of every `record_every` [10]-th
 ///   evaluation, step by step, on the simulated timeline (for rosbag play).
+///
+/// Any other parameter in the private namespace is an error at start, naming the closest known
+/// key; so are negative counts (`epochs`, `checkpoint_every`, `test_episodes`, ...) and alpha.
 ///
 /// Evaluations run on test environments of the trainer's own (seeded apart from the
 /// simulator's), with the training normaliser statistics frozen, after every
@@ -70,6 +76,10 @@ class TrainerNode {
   bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
   void on_watchdog(const ros::SteadyTimerEvent& event);
 
+  /// Every key the private namespace may hold: PpoConfig's fields and the node's own.
+  static std::set<std::string> known_parameters();
+  /// The private int parameter `key` (`fallback` when unset); throws naming it below `minimum`.
+  int read_at_least(const std::string& key, int fallback, int minimum) const;
   core::PpoConfig load_config(const EnvInfo::Response& info);
   /// Writes the checkpoint; returns false (and logs) on failure.
   bool save(const std::string& path, std::string* message);

@@ -1,0 +1,33 @@
+# Recommended settings, shared by every task (train.launch's preset:=default loads this file, then
+# config/<task>.yaml, which holds only what differs). Private parameters of ppos_trainer: every key
+# is a field of ppos::core::PpoConfig (include/ppos/core/ppo_config.hpp) or one of the trainer's
+# own parameters (alpha_ppos / alpha_pporb, used when alpha:=default); any other key is an error.
+#
+# The paper's objective, alpha and optimiser, with the rollout, passes, minibatch and networks of
+# Tianshou's MuJoCo PPO: 2,048-step rollouts (8 environments x 256 steps), 10 passes in
+# minibatches of 64, two hidden layers of 64 tanh units. With these, HalfCheetah runs within
+# the paper's 250,000 environment steps. The paper's literal settings (10-episode rollouts,
+# 2 passes, 1 x 128 ReLU) are in config/paper/ (preset:=paper); they take few gradient steps
+# and learn little within 250,000 environment steps.
+alpha_pporb: 0.3
+eps: 0.2
+learning_rate: 3.0e-4
+lr_decay: true
+gamma: 0.99
+gae_lambda: 0.95
+minibatch_size: 64
+repeat: 10
+rollout_steps: 256         # per environment per update: 8 x 256 = 2,048 steps
+actor_hidden: [64, 64]
+critic_hidden: [64, 64]
+activation: tanh
+initial_log_std: -0.5
+vf_coef: 0.25
+ent_coef: 0.0
+max_grad_norm: 0.5
+norm_adv: true
+recompute_adv: true
+obs_norm: true
+reward_scale: true
+action_scaling: true
+total_steps: 250000

@@ -1,0 +1,218 @@
+// train.launch, evaluate.launch, serve.launch and bench_collection.launch run as a user runs
+// them: `roslaunch` in a subprocess, on the test's roscore, within a time limit. A launch that
+// cannot work must end (never wait forever) and say why; a finished one must say it ended on
+// purpose; a launch must not read what an earlier one left on the parameter server.
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct LaunchResult {
+  int status = -1;         ///< roslaunch's exit status
+  bool timed_out = false;  ///< the time limit ended it
+  std::string output;      ///< stdout and stderr
+};
+
+/// Runs `roslaunch ARGS` and waits for it to end, at most `limit` seconds (then SIGINT, as
+/// Ctrl-C, and SIGKILL 20 s later).
+LaunchResult roslaunch(const std::string& args, int limit = 150) {
+  const std::string command =
+      "timeout -s INT -k 20 " + std::to_string(limit) + " roslaunch --no-summary " + args + " 2>&1";
+  LaunchResult r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
+    r.output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.timed_out = r.status == 124 || r.status == 128 + 9;
+  return r;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string temp_path(const std::string& name) {
+  return (fs::temp_directory_path() / ("ppos_launch_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+/// InvertedPendulum on 4 environments without evaluations; with kShortRun, 2,048 steps.
+const std::string kTask =
+    "ppos train.launch task:=InvertedPendulum epochs:=0 num_envs:=4 tf_rate:=0 ";
+const std::string kShortRun = kTask + "total_steps:=2048 ";
+
+}  // namespace
+
+// Names of nodes never collide between the package's launch files, so that none of them
+// replaces a node of another that runs (an evaluation next to a training, a benchmark...).
+TEST(LaunchFiles, NodeNamesNeverCollide) {
+  const std::map<std::string, std::string> launches = {
+      {"train", "ppos train.launch"},
+      {"train (nodelet)", "ppos train.launch nodelet:=true"},
+      {"evaluate", "ppos evaluate.launch checkpoint:=/tmp/x.ckpt"},
+      {"serve", "ppos serve.launch checkpoint:=/tmp/x.ckpt"},
+      {"bench_collection", "ppos bench_collection.launch"},
+      {"bench_collection (nodelet)", "ppos bench_collection.launch nodelet:=true"}};
+  std::map<std::string, std::set<std::string>> nodes;
+  for (const auto& [name, args] : launches) {
+    const LaunchResult r = roslaunch("--nodes " + args, 60);
+    ASSERT_EQ(r.status, 0) << name << ":\n" << r.output;
+    std::istringstream lines(r.output);
+    for (std::string line; std::getline(lines, line);) {
+      if (!line.empty() && line[0] == '/') nodes[name].insert(line);
+    }
+    ASSERT_FALSE(nodes[name].empty()) << name << ":\n" << r.output;
+  }
+  for (const auto& [a, nodes_a] : nodes) {
+    for (const auto& [b, nodes_b] : nodes) {
+      // The two variants of one launch file never run together.
+      if (a >= b || a.substr(0, a.find(' ')) == b.substr(0, b.find(' '))) continue;
+      for (const std::string& node : nodes_a) {
+        EXPECT_FALSE(nodes_b.count(node)) << node << " is started by " << a << " and " << b;
+      }
+    }
+  }
+}
+
+// Arguments the simulator refuses end the launch at once with a failing status and the reason.
+TEST(TrainLaunch, ArgumentsTheSimulatorRefusesFailTheLaunch) {
+  const std::map<std::string, std::string> cases = {
+      {"num_envs:=0", "num_envs:=0 must be a positive integer"},
+      {"num_threads:=0", "num_threads:=0 must be a positive integer"},
+      {"num_envs:=-2", "num_envs:=-2 must be a positive integer"},
+      {"task:=NoSuchTask", "NoSuchTask.yaml"}};
+  for (const auto& [args, reason] : cases) {
+    const LaunchResult r = roslaunch("ppos train.launch " + args, 90);
+    EXPECT_FALSE(r.timed_out) << args << " did not end:\n" << r.output;
+    EXPECT_NE(r.status, 0) << args << ":\n" << r.output;
+    EXPECT_TRUE(contains(r.output, reason)) << args << ":\n" << r.output;
+  }
+}
+
+// A simulator that fails at start (here: pinned to a CPU that does not exist) ends the launch
+// with its reason instead of leaving the trainer waiting for it. (roslaunch itself exits 0 when
+// a required node dies.)
+TEST(TrainLaunch, ASimulatorThatFailsAtStartEndsTheLaunch) {
+  const int cpus = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const std::string n = std::to_string(cpus + 1);
+  const LaunchResult r =
+      roslaunch(kShortRun + "cpu_affinity:=true num_threads:=" + n + " num_envs:=" + n +
+                " checkpoint:=" + temp_path("failing_sim.ckpt"));
+  EXPECT_FALSE(r.timed_out) << "the launch did not end:\n" << r.output;
+  EXPECT_TRUE(contains(r.output, "/ppos_sim/worker_cpus")) << r.output;
+  EXPECT_TRUE(contains(r.output, "REQUIRED process [ppos_sim")) << r.output;
+}
+
+class ShortTraining : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    checkpoint_ = temp_path("short.ckpt");
+    // What an earlier launch on this roscore could have left: pinned CPUs and a typo.
+    ros::param::set("/ppos_trainer/lockstep_cpu", 0);
+    ros::param::set("/ppos_sim/lockstep_cpu", 0);
+    ros::param::set("/ppos_sim/worker_cpus", std::vector<int>{1});
+    ros::param::set("/ppos_trainer/learnig_rate", 1e-3);
+    run_ = roslaunch(kShortRun + "method:=ppos seed:=4 checkpoint:=" + checkpoint_);
+  }
+  static void TearDownTestSuite() { fs::remove(checkpoint_); }
+  static std::string checkpoint_;
+  static LaunchResult run_;
+};
+std::string ShortTraining::checkpoint_;
+LaunchResult ShortTraining::run_;
+
+TEST_F(ShortTraining, ParametersLeftByAnEarlierLaunchAreCleared) {
+  EXPECT_FALSE(run_.timed_out) << run_.output;
+  EXPECT_EQ(run_.status, 0) << run_.output;
+  EXPECT_FALSE(ros::param::has("/ppos_trainer/lockstep_cpu"));
+  EXPECT_FALSE(ros::param::has("/ppos_sim/lockstep_cpu"));
+  EXPECT_FALSE(ros::param::has("/ppos_sim/worker_cpus"));
+  EXPECT_FALSE(ros::param::has("/ppos_trainer/learnig_rate"));
+  EXPECT_TRUE(ros::param::has("/ppos_trainer/learning_rate"));  // this launch's own
+}
+
+TEST_F(ShortTraining, TheNormalEndIsAnnouncedBeforeRoslaunchsBanner) {
+  const std::size_t announced = run_.output.find("the budget of 2048 steps is spent");
+  const std::size_t banner = run_.output.find("REQUIRED process [ppos_trainer");
+  ASSERT_NE(announced, std::string::npos) << run_.output;
+  ASSERT_NE(banner, std::string::npos) << run_.output;
+  EXPECT_LT(announced, banner) << run_.output;
+  EXPECT_TRUE(fs::is_regular_file(checkpoint_));
+}
+
+TEST_F(ShortTraining, ResumeKeepsTheCheckpointsBudgetUnlessAnotherIsGiven) {
+  const std::string resume = kTask + "resume:=true checkpoint:=" + checkpoint_ + " ";
+  LaunchResult r = roslaunch(resume + "method:=ppos seed:=4");
+  EXPECT_FALSE(r.timed_out) << r.output;
+  EXPECT_TRUE(contains(r.output, "resuming with the checkpoint's budget of 2048 steps"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, "budget 2048 steps")) << r.output;
+
+  r = roslaunch(resume + "method:=ppos seed:=4 total_steps:=3072");
+  EXPECT_FALSE(r.timed_out) << r.output;
+  EXPECT_TRUE(contains(r.output,
+                       "new budget: 3072 steps (total_steps given), the checkpoint's "
+                       "was 2048"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, "the budget of 3072 steps is spent")) << r.output;
+}
+
+TEST_F(ShortTraining, ResumeRefusesAnotherMethodSeedOrAlpha) {
+  const std::string resume = kTask + "resume:=true checkpoint:=" + checkpoint_ + " ";
+  const LaunchResult r = roslaunch(resume + "method:=ppo seed:=5 alpha:=0.9");
+  EXPECT_FALSE(r.timed_out) << r.output;
+  EXPECT_TRUE(contains(r.output,
+                       "cannot be resumed with other settings (alpha: checkpoint auto, "
+                       "parameter 0.9; method: checkpoint ppos, parameter ppo; seed: "
+                       "checkpoint 4, parameter 5)"))
+      << r.output;
+}
+
+// Mistakes in the trainer's parameters stop the launch at start, naming the parameter.
+TEST(TrainLaunch, BadTrainerParametersStopTheLaunchAtStart) {
+  const std::string config = temp_path("typo.yaml");
+  std::ofstream(config) << "learnig_rate: 1.0e-3\n";
+  const std::string dir = temp_path("a_directory");
+  fs::create_directories(dir);
+  const std::string checkpoint = " checkpoint:=" + temp_path("bad.ckpt");
+  const std::map<std::string, std::string> cases = {
+      {"config:=" + config + checkpoint,
+       "unknown parameter '/ppos_trainer/learnig_rate' (did you mean 'learning_rate'?)"},
+      {"epochs:=-1" + checkpoint, "parameter '/ppos_trainer/epochs' must be >= 0, got -1"},
+      {"checkpoint_every:=-1" + checkpoint,
+       "parameter '/ppos_trainer/checkpoint_every' must be >= 0, got -1"},
+      {"alpha:=-0.5" + checkpoint, "alpha must be a finite number >= 0, got -0.5"},
+      {"checkpoint:=" + dir, "'" + dir + "' is a directory"}};
+  for (const auto& [args, reason] : cases) {
+    const LaunchResult r = roslaunch(kShortRun + args);
+    EXPECT_FALSE(r.timed_out) << args << " did not end:\n" << r.output;
+    EXPECT_TRUE(contains(r.output, reason)) << args << ":\n" << r.output;
+    EXPECT_TRUE(contains(r.output, "REQUIRED process [ppos_trainer")) << args << ":\n" << r.output;
+  }
+  fs::remove(config);
+  fs::remove_all(dir);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_launch_files");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
