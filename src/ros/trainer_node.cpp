@@ -532,8 +532,8 @@ void TrainerNode::finish() {
     // say first that this one is the normal end.
     ROS_INFO(
         "ppos_trainer: the budget of %ld steps is spent: the trainer ends, and the launch with it, "
-        "on purpose (roslaunch reports that as \"REQUIRED process [ppos_trainer] has died!\"; "
-        "this is the normal end)",
+        "on purpose (roslaunch reports that as \"REQUIRED process [...] has died!\": this is "
+        "the normal end)",
         agent.config().total_steps);
     ros::requestShutdown();
   }
