@@ -23,7 +23,7 @@ set +u
 # shellcheck disable=SC1091
 source "$build/devel/setup.bash"
 set -u
-export ROS_HOSTNAME=localhost ROS_MASTER_URI=http://localhost:11311 ROS_HOME="${ROS_HOME:-$out/ros_home}"
+export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}" ROS_HOME="${ROS_HOME:-$out/ros_home}"
 mkdir -p "$out" "$ROS_HOME"
 bag="$out/${task}_${method}_${seed}.bag"
 checkpoint="$out/${task}_${method}_${seed}.ckpt"
