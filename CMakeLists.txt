@@ -142,6 +142,12 @@ add_library(ppos_nodelets src/ros/nodelets.cpp)
 target_link_libraries(ppos_nodelets ppos_nodes)
 ppos_strict_warnings(ppos_nodelets)
 
+# ppos_loopback_bind: preloaded by the launch files (LD_PRELOAD) so that roscpp's XML-RPC server
+# listens on loopback, like its TCPROS listener, when ROS_HOSTNAME/ROS_IP say loopback (see the file).
+add_library(ppos_loopback_bind SHARED src/net/loopback_bind.cpp)
+target_link_libraries(ppos_loopback_bind PRIVATE ${CMAKE_DL_LIBS})
+ppos_strict_warnings(ppos_loopback_bind)
+
 # ---------------------------------------------------------------------------------------------------
 # ppos_analysis and ppos_analyze: Table 1, curves and figures from training bags. Only
 # bag_reader knows rosbag; the statistics and aggregation are plain C++ (tested on plain data).
@@ -254,7 +260,7 @@ endif()
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_nodes ppos_nodelets
+install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_nodes ppos_nodelets ppos_loopback_bind
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

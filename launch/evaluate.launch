@@ -10,7 +10,11 @@
   <arg name="seed" default="1000"/>
   <arg name="realtime" default="false"/>
   <arg name="output" default="screen"/>
-  <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
+  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+       ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
+       server listen on loopback too when that address is a loopback one. -->
+  <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
+  <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
   <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">
     <param name="task" value="$(arg task)"/>
     <param name="num_envs" value="$(arg num_envs)"/>

@@ -25,8 +25,11 @@
   <arg name="shutdown_when_done" default="true" doc="stop the trainer (and the launch) at the end of the budget"/>
   <arg name="output" default="screen"/>
 
-  <!-- roscpp resolves the host name; loopback keeps the default independent of DNS. -->
-  <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
+  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+       ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
+       server listen on loopback too when that address is a loopback one. -->
+  <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
+  <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
 
   <group unless="$(arg nodelet)">
     <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">

@@ -1,0 +1,226 @@
+#!/usr/bin/env python3
+"""Network check: nothing of a training listens beyond loopback.
+
+Usage: check_loopback.py BUILD_DIR  (writes BUILD_DIR/test_results/network/loopback.xml)
+
+It starts a short training (roslaunch starts the master) and reads `ss -ltnp` while it runs:
+  - nodes_readme: the way README.md says, `roslaunch ppos train.launch ...` with
+    ROS_HOSTNAME=localhost exported. One case for the master and one for each process that the
+    launch file starts (ppos_sim, ppos_trainer, rosbag's recorder); roslaunch's own server and
+    rosout, which roslaunch starts from the user's environment, are listed in the log only.
+  - nodelet_scripts: nodelet:=true, started as scripts/main_job.sh does (LD_PRELOAD exported
+    as well): one case for every process of the launch, rosout and roslaunch included.
+A case fails when one of the process's TCP sockets listens on an address other than
+127.0.0.0/8 or ::1.
+A first group of cases checks libppos_loopback_bind on its own (bind() of a Python socket).
+"""
+import ipaddress
+import os
+import pathlib
+import re
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import xml.sax.saxutils as xmlesc
+
+PROBE = r"""
+import socket, sys
+family = socket.AF_INET6 if ":" in sys.argv[1] else socket.AF_INET
+kind = socket.SOCK_DGRAM if sys.argv[2] == "udp" else socket.SOCK_STREAM
+s = socket.socket(family, kind)
+s.bind((sys.argv[1], 0))
+print(s.getsockname()[0])
+"""
+
+
+class Results:
+    def __init__(self):
+        self.cases = []  # (classname, name, failure message or None)
+
+    def add(self, classname, name, failure=None):
+        self.cases.append((classname, name, failure))
+        print(f"check_loopback: {'FAIL' if failure else 'ok  '} {classname}.{name}"
+              + (f": {failure}" if failure else ""), flush=True)
+
+    def write(self, path):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        failures = sum(1 for c in self.cases if c[2])
+        with open(path, "w") as f:
+            f.write('<?xml version="1.0"?>\n<testsuites><testsuite name="network" '
+                    f'tests="{len(self.cases)}" failures="{failures}">\n')
+            for classname, name, failure in self.cases:
+                f.write(f'<testcase classname="{classname}" name="{name}"')
+                if failure:
+                    f.write(f"><failure message={xmlesc.quoteattr(failure)}/></testcase>\n")
+                else:
+                    f.write("/>\n")
+            f.write("</testsuite></testsuites>\n")
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def is_loopback(address):
+    return ipaddress.ip_address(address.strip("[]").split("%")[0]).is_loopback
+
+
+def check_preload(env, results):
+    """bind() through the shim: wildcard TCP goes to loopback only when the ROS env says so."""
+    cases = [  # (name, extra env, bind address, socket kind, expected address)
+        ("hostname_localhost_tcp4", {"ROS_HOSTNAME": "localhost"}, "0.0.0.0", "tcp", "127.0.0.1"),
+        ("hostname_localhost_tcp6", {"ROS_HOSTNAME": "localhost"}, "::", "tcp", "::1"),
+        ("ros_ip_loopback_tcp4", {"ROS_IP": "127.0.0.1"}, "0.0.0.0", "tcp", "127.0.0.1"),
+        ("ros_ip_of_an_interface_kept", {"ROS_IP": "192.0.2.7"}, "0.0.0.0", "tcp", "0.0.0.0"),
+        ("no_ros_address_kept", {}, "0.0.0.0", "tcp", "0.0.0.0"),
+        ("udp_kept", {"ROS_HOSTNAME": "localhost"}, "0.0.0.0", "udp", "0.0.0.0"),
+    ]
+    for name, extra, address, kind, expected in cases:
+        e = {k: v for k, v in env.items() if k not in ("ROS_IP", "ROS_HOSTNAME")}
+        e.update(extra)
+        e["LD_PRELOAD"] = "libppos_loopback_bind.so"
+        run = subprocess.run(["/usr/bin/python3", "-c", PROBE, address, kind], env=e,
+                             capture_output=True, text=True, timeout=60)
+        got = run.stdout.strip()
+        problem = None
+        if run.returncode != 0 or "cannot be preloaded" in run.stderr:
+            problem = f"probe failed ({run.returncode}): {run.stderr.strip()[:300]}"
+        elif got != expected:
+            problem = f"bind({address}) with {extra or 'no ROS_IP/ROS_HOSTNAME'} listened on {got}, expected {expected}"
+        results.add("loopback_bind", name, problem)
+
+
+def listeners():
+    """{pid: [(process name, local address, port)]} of every listening TCP socket."""
+    out = subprocess.run(["ss", "-Hltnp"], capture_output=True, text=True, check=True).stdout
+    found = {}
+    for line in out.splitlines():
+        fields = line.split()
+        if len(fields) < 6:
+            continue
+        address, _, port = fields[3].rpartition(":")
+        for name, pid in re.findall(r'\("([^"]+)",pid=(\d+),', line):
+            found.setdefault(int(pid), []).append((name, address, int(port)))
+    return found
+
+
+def children():
+    """{pid: (ppid, command line)} of every process."""
+    out = subprocess.run(["ps", "-e", "-o", "pid=,ppid=,args="], capture_output=True, text=True,
+                         check=True).stdout
+    table = {}
+    for line in out.splitlines():
+        pid, ppid, args = (line.split(None, 2) + [""])[:3]
+        table[int(pid)] = (int(ppid), args)
+    return table
+
+
+def descendants(root, table):
+    found, todo = set(), [root]
+    while todo:
+        parent = todo.pop()
+        for pid, (ppid, _) in table.items():
+            if ppid == parent and pid not in found:
+                found.add(pid)
+                todo.append(pid)
+    return found
+
+
+def role(args):
+    """Which part of the launch a process is, from its command line (None: not ours to judge)."""
+    if "rosmaster" in args:
+        return "master"
+    if "__name:=rosout" in args:
+        return "rosout"
+    if "/roslaunch " in args:
+        return "roslaunch"
+    for node in ("ppos_sim", "ppos_trainer", "ppos_manager", "ppos_record"):
+        if f"__name:={node}" in args:
+            return node
+    return None
+
+
+def check_training(build, env, nodelet, scripts_way, results, log):
+    port = free_port()
+    e = dict(env)
+    e.update(ROS_MASTER_URI=f"http://localhost:{port}", ROS_HOSTNAME="localhost")
+    e.pop("ROS_IP", None)
+    e.pop("LD_PRELOAD", None)
+    if scripts_way:  # as scripts/main_job.sh: the preload for roslaunch and rosout too
+        e["LD_PRELOAD"] = "libppos_loopback_bind.so"
+    tmp = tempfile.mkdtemp(prefix="ppos_loopback_")
+    e["ROS_HOME"] = tmp
+    tag = ("nodelet" if nodelet else "nodes") + ("_scripts" if scripts_way else "_readme")
+    command = (f"source {build}/devel/setup.bash && exec roslaunch -p {port} ppos train.launch "
+               f"task:=InvertedPendulum total_steps:=200000 epochs:=2 num_envs:=2 "
+               f"nodelet:={'true' if nodelet else 'false'} bag:={tmp}/run.bag "
+               f"checkpoint:={tmp}/run.ckpt")
+    launch = subprocess.Popen(["bash", "-c", command], env=e, stdout=log, stderr=subprocess.STDOUT,
+                              start_new_session=True)
+    expected = {"master", "ppos_sim", "ppos_trainer", "ppos_record"} | (
+        {"ppos_manager"} if nodelet else set())
+    seen = {}
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline and launch.poll() is None:
+            table = children()
+            sockets = listeners()
+            seen = {}
+            for pid in descendants(launch.pid, table) | {launch.pid}:
+                args = table.get(pid, (0, ""))[1]
+                r = role(args)
+                if r is None and pid in sockets:
+                    # rosbag's recorder is a child of its Python wrapper, the role of the parent.
+                    r = role(table.get(table[pid][0], (0, ""))[1]) if pid in table else None
+                seen.setdefault(r or " ".join(os.path.basename(a) for a in args.split()[:2]), []).extend(
+                    (pid, *s) for s in sockets.get(pid, []))
+            if expected <= {k for k, v in seen.items() if v}:
+                break
+            time.sleep(1)
+        if scripts_way:  # every process of the launch, rosout and roslaunch included
+            expected |= {k for k, v in seen.items() if v}
+        for r in sorted(expected):
+            socks = seen.get(r, [])
+            if not socks:
+                results.add(f"training_{tag}", r, "no listening socket found within 120 s "
+                            f"(launch status {launch.poll()})")
+                continue
+            wide = [f"{name}[{pid}] {addr}:{p}" for pid, name, addr, p in socks if not is_loopback(addr)]
+            results.add(f"training_{tag}", r,
+                        f"listens beyond loopback: {', '.join(wide)}" if wide else None)
+        for r, socks in sorted(seen.items()):
+            if r not in expected and socks:
+                print(f"check_loopback: ({tag}, not the package's) {r}: "
+                      + ", ".join(f"{a}:{p}" for _, _, a, p in socks), flush=True)
+    finally:
+        if launch.poll() is None:
+            os.killpg(launch.pid, signal.SIGINT)
+            try:
+                launch.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(launch.pid, signal.SIGKILL)
+                launch.wait()
+
+
+def main(build):
+    build = pathlib.Path(build).resolve()
+    out = build / "test_results" / "network"
+    out.mkdir(parents=True, exist_ok=True)
+    results = Results()
+    env = dict(os.environ)
+    env["LD_LIBRARY_PATH"] = f"{build}/devel/lib:" + env.get("LD_LIBRARY_PATH", "")
+    check_preload(env, results)
+    with open(out / "training.log", "w") as log:
+        check_training(build, env, False, False, results, log)
+        check_training(build, env, True, True, results, log)
+    results.write(out / "loopback.xml")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "build"))
