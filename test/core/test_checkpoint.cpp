@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -47,8 +48,10 @@ void write(const std::string& path, const std::string& bytes) {
 class Checkpoint : public ::testing::Test {
  protected:
   void SetUp() override {
+    // One directory per process and test: test suites of several checkouts run at once on a
+    // shared machine (gtest's random_seed is 0 in every process unless it shuffles).
     dir_ = fs::temp_directory_path() /
-           ("ppos_ckpt_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+           ("ppos_ckpt_" + std::to_string(::getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
     path_ = (dir_ / "agent.ckpt").string();

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <string>
 
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/core/linear_quadratic_regulator.hpp"
@@ -61,8 +63,10 @@ TEST(Determinism, DifferentSeedsGiveDifferentRuns) {
 }
 
 TEST(Determinism, ResumingFromACheckpointContinuesTheSameRun) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "ppos_resume_test.ckpt").string();
+  // One file per process: test suites of several checkouts run at once on a shared machine.
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ppos_resume_test_" + std::to_string(::getpid()) + ".ckpt"))
+                               .string();
   PpoAgent uninterrupted = make(9);
   train_on_lqr(uninterrupted, 1024);  // stops right after an update (rollouts of 256 steps)
   save_checkpoint(path, uninterrupted);
