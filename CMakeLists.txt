@@ -22,6 +22,17 @@ if(PPOS_MARCH)
 endif()
 # No -ffast-math: it would let the compiler reorder sums, and seeds must reproduce bit for bit.
 
+# Sanitizer builds for CI (scripts/sanitizer_tests.sh): a comma-separated list given to
+# -fsanitize, e.g. "address,undefined" or "thread", in a build directory of its own. Every target
+# of the project is instrumented; system libraries (roscpp, MuJoCo) are not. A sanitizer report
+# aborts the test binary instead of going on (-fno-sanitize-recover), so that it fails the test.
+set(PPOS_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (empty: none)")
+if(PPOS_SANITIZE)
+  add_compile_options(-fsanitize=${PPOS_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${PPOS_SANITIZE})
+endif()
+
 # Warnings are errors on the project's own targets (not on generated or third-party code).
 function(ppos_strict_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)

@@ -9,7 +9,11 @@ results="${1:-${PPOS_BUILD_DIR:-$root/build}/test_results}/format"
 mkdir -p "$results"
 cd "$root"
 
-mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.cc')
+if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.cc')
+else  # a source tree without .git
+  mapfile -t files < <(find benchmark include src test -name '*.cpp' -o -name '*.hpp' | sort)
+fi
 log="$results/clang_format.log"
 bad=()
 for f in "${files[@]}"; do

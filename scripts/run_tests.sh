@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds, runs every test (gtest and rostest) and prints
-# `N passed, N failed` from the JUnit results (catkin_make run_tests exits 0 even when tests
-# fail, so the results files are the judge). Exits non-zero when a test fails or none ran.
+# Installs the dependencies, builds, runs every test and prints `N passed, N failed` from the
+# JUnit results (catkin_make run_tests exits 0 even when tests fail, so the results files are the
+# judge), with the failed cases named just before it. Exits non-zero when a test fails or none ran.
+#   - clang-format --dry-run --Werror over the C++ files (scripts/check_format.sh): one case;
+#   - gtest and rostest suites of the Release build ($PPOS_BUILD_DIR, default build/);
+#   - the ROS-free gtests under ASan+UBSan and TSan (scripts/sanitizer_tests.sh, in BUILD-asan
+#     and BUILD-tsan; PPOS_SANITIZERS=0 skips them);
+#   - no socket of a training listens beyond loopback (test/network/check_loopback.py).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PPOS_BUILD_DIR:-$root/build}"
@@ -12,10 +17,21 @@ bash "$root/scripts/build.sh"
 # roscpp resolves the host name; pin it so that nothing depends on DNS.
 export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}"
 rm -rf "$build/test_results"
+bash "$root/scripts/check_format.sh" "$build/test_results"
 cmake --build "$build" --target tests -j"${PPOS_JOBS:-2}"
 # Run the tests one at a time: the machine has two cores and rostests start nodes.
 cmake --build "$build" --target run_tests -j1 || true
+/usr/bin/python3 "$root/test/network/check_loopback.py" "$build"
+
+results=("$build/test_results")
+if [ "${PPOS_SANITIZERS:-1}" != 0 ]; then
+  rm -rf "$build-asan/test_results" "$build-tsan/test_results"
+  bash "$root/scripts/sanitizer_tests.sh"
+  results+=("$build-asan/test_results" "$build-tsan/test_results")
+fi
 
 # catkin_test_results for the familiar per-file view; the count comes from the XML itself.
-catkin_test_results "$build/test_results" --all 2>&1 | grep -v -e '^Skipping' -e '^Summary' || true
-/usr/bin/python3 "$root/scripts/count_test_results.py" "$build/test_results"
+for r in "${results[@]}"; do
+  catkin_test_results "$r" --all 2>&1 | grep -v -e '^Skipping' -e '^Summary' || true
+done
+/usr/bin/python3 "$root/scripts/count_test_results.py" "${results[@]}"
