@@ -32,7 +32,8 @@ if bad:
 else:
     case += "/>"
 with open(out, "w") as f:
-    f.write('<?xml version="1.0"?>\n<testsuites><testsuite name="clang_format" tests="1" '
+    f.write(f'<?xml version="1.0"?>\n<testsuites tests="1" errors="0" failures="{1 if bad else 0}">'
+            '<testsuite name="clang_format" tests="1" '
             f'failures="{1 if bad else 0}">{case}</testsuite></testsuites>\n')
 print(f"check_format: {checked} files, {len(bad)} not formatted" + (f": {' '.join(bad)}" if bad else ""))
 PY

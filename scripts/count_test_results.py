@@ -7,7 +7,7 @@ catkin_test_results adds up the `tests` attributes of nested suites (so gtest fi
 twice) and counts each rostest twice (the launch wrapper and the gtest node's own results).
 Here every <testcase> counts once; a rostest wrapper (rostest-*.xml) counts only when it
 failed, which is how a test node that crashed or never ran shows up. Every failed case is
-printed, with its file, test name and the first line of its message, right before the count,
+printed, with its file, test name and the start of its message, right before the count,
 so that the last lines of a red run say what broke.
 Exit status: 0 when something ran and nothing failed.
 """
@@ -17,12 +17,13 @@ import xml.etree.ElementTree as ET
 
 
 def first_line(case: ET.Element) -> str:
-    """The first line of a failed case's message (gtest puts file:line there)."""
+    """The start of a failed case's message: its location and what failed."""
     for tag in ("failure", "error"):
         node = case.find(tag)
         if node is not None:
-            text = node.get("message") or node.text or ""
-            return text.strip().splitlines()[0][:200] if text.strip() else ""
+            # gtest's message starts with file:line, then what failed: keep both.
+            lines = [l.strip() for l in (node.get("message") or node.text or "").splitlines()]
+            return " ".join(l for l in lines[:2] if l)[:240]
     return ""
 
 

@@ -38,7 +38,7 @@ running = [l.split("]", 1)[1].strip() for l in lines if l.startswith("[ RUN")]
 where = f" in {running[-1]}" if running else ""
 message = x.quoteattr(f"exited with status {status}{where}: {report.strip()} (see {log})")
 with open(xml, "w") as f:
-    f.write(f'<?xml version="1.0"?>\n<testsuites><testsuite name="{name}" tests="1" failures="1">'
+    f.write(f'<?xml version="1.0"?>\n<testsuites tests="1" errors="0" failures="1"><testsuite name="{name}" tests="1" failures="1">'
             f'<testcase classname="{name}" name="ran_to_the_end"><failure message={message}/>'
             f'</testcase></testsuite></testsuites>\n')
 EOF

@@ -49,7 +49,8 @@ class Results:
         path.parent.mkdir(parents=True, exist_ok=True)
         failures = sum(1 for c in self.cases if c[2])
         with open(path, "w") as f:
-            f.write('<?xml version="1.0"?>\n<testsuites><testsuite name="network" '
+            f.write(f'<?xml version="1.0"?>\n<testsuites tests="{len(self.cases)}" errors="0" '
+                    f'failures="{failures}"><testsuite name="network" '
                     f'tests="{len(self.cases)}" failures="{failures}">\n')
             for classname, name, failure in self.cases:
                 f.write(f'<testcase classname="{classname}" name="{name}"')
