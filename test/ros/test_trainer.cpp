@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "ppos/GetAction.h"
@@ -27,11 +29,21 @@ void on_update(const ppos::UpdateStats::ConstPtr& msg) {
   g_updates = static_cast<long>(msg->update);
 }
 
+/// Calls `service` over one persistent connection per service. ros::service::call opens and
+/// closes a TCP connection per call, and the learning test makes thousands of calls: under load,
+/// roscpp's client now and then sees the server close such a connection before it has read the
+/// response, and the call fails although the server answered it.
+std::map<std::string, ros::ServiceClient> g_clients;  // closed in main(), before ROS shuts down
+
 bool query(const std::string& service, const std::vector<double>& obs,
            ppos::GetAction::Response& out) {
+  ros::ServiceClient& client = g_clients[service];
+  if (!client.isValid()) {
+    client = ros::NodeHandle().serviceClient<ppos::GetAction>(service, /*persistent=*/true);
+  }
   ppos::GetAction srv;
   srv.request.observation = obs;
-  if (!ros::service::call(service, srv)) return false;
+  if (!client.call(srv)) return false;
   out = srv.response;
   return true;
 }
@@ -128,5 +140,7 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_trainer");
   ros::NodeHandle keep_alive;
-  return RUN_ALL_TESTS();
+  const int status = RUN_ALL_TESTS();
+  g_clients.clear();
+  return status;
 }
