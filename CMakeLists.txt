@@ -22,6 +22,17 @@ if(PPOS_MARCH)
 endif()
 # No -ffast-math: it would let the compiler reorder sums, and seeds must reproduce bit for bit.
 
+# Sanitizer builds for CI (scripts/sanitizer_tests.sh): a comma-separated list given to
+# -fsanitize, e.g. "address,undefined" or "thread", in a build directory of its own. Every target
+# of the project is instrumented; system libraries (roscpp, MuJoCo) are not. A sanitizer report
+# aborts the test binary instead of going on (-fno-sanitize-recover), so that it fails the test.
+set(PPOS_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (empty: none)")
+if(PPOS_SANITIZE)
+  add_compile_options(-fsanitize=${PPOS_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${PPOS_SANITIZE})
+endif()
+
 # Warnings are errors on the project's own targets (not on generated or third-party code).
 function(ppos_strict_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
@@ -142,6 +153,12 @@ add_library(ppos_nodelets src/ros/nodelets.cpp)
 target_link_libraries(ppos_nodelets ppos_nodes)
 ppos_strict_warnings(ppos_nodelets)
 
+# ppos_loopback_bind: preloaded by the launch files (LD_PRELOAD) so that roscpp's XML-RPC server
+# listens on loopback, like its TCPROS listener, when ROS_HOSTNAME/ROS_IP say loopback (see the file).
+add_library(ppos_loopback_bind SHARED src/net/loopback_bind.cpp)
+target_link_libraries(ppos_loopback_bind PRIVATE ${CMAKE_DL_LIBS})
+ppos_strict_warnings(ppos_loopback_bind)
+
 # ---------------------------------------------------------------------------------------------------
 # ppos_analysis and ppos_analyze: Table 1, curves and figures from training bags. bag_reader and
 # bag_recovery read the bags; the statistics and aggregation work on the message structs.
@@ -261,7 +278,7 @@ endif()
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_nodes ppos_nodelets
+install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_nodes ppos_nodelets ppos_loopback_bind
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

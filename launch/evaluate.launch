@@ -13,7 +13,11 @@
   <arg name="realtime" default="false"/>
   <arg name="ns" default="ppos_evaluate" doc="namespace of the simulator, the policy node and their topics"/>
   <arg name="output" default="screen"/>
-  <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
+  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+       ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
+       server listen on loopback too when that address is a loopback one. -->
+  <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
+  <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
   <group ns="$(arg ns)">
     <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task)"/>

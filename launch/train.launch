@@ -38,8 +38,11 @@
   <arg name="check_num_threads" value="$(eval 1 if str(num_threads).isdigit() and int(num_threads) > 0 else int('train.launch: num_threads:=%s must be a positive integer' % num_threads))"/>
   <arg name="check_total_steps" value="$(eval 1 if total_steps == '' or str(total_steps).isdigit() and int(total_steps) > 0 else int('train.launch: total_steps:=%s must be a positive integer (or empty: the config\'s)' % total_steps))"/>
 
-  <!-- roscpp resolves the host name; loopback keeps the default independent of DNS. -->
-  <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
+  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+       ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
+       server listen on loopback too when that address is a loopback one. -->
+  <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
+  <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
 
   <param name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays) -->
   <group unless="$(arg nodelet)">
