@@ -53,13 +53,18 @@ LossTerms ppo_loss(const GaussianPolicy& policy, const Mlp& critic, const LossSe
     double d_v = 2.0 * error;
     if (settings.value_clip) {
       const double old = batch.old_values(k);
-      const double v_clipped = old + std::clamp(v - old, -clip.eps, clip.eps);
-      const double error_clipped = v_clipped - target;
-      if (error_clipped * error_clipped > error * error) {
-        // Only possible when the clamp is active (v outside old +- eps), where V_clipped does
-        // not depend on V: no gradient.
-        d_v = 0.0;
-        error = error_clipped;
+      const double change = v - old;
+      // The branch is decided by whether the clamp is active, not by the errors alone: in
+      // range, old + (v - old) may round one ulp away from v, and that error must not win (it
+      // would take the sample's gradient away).
+      if (std::abs(change) > clip.eps) {
+        const double v_clipped = old + std::clamp(change, -clip.eps, clip.eps);
+        const double error_clipped = v_clipped - target;
+        if (error_clipped * error_clipped > error * error) {
+          // V_clipped does not depend on V here: no gradient.
+          d_v = 0.0;
+          error = error_clipped;
+        }
       }
     }
     value_sum += error * error;

@@ -120,3 +120,91 @@ TEST(PpoLoss, TermsHaveTheirDefinitions) {
   Minibatch empty;
   EXPECT_THROW(ppo_loss(p.policy, p.critic, s, empty, nullptr, ws), std::invalid_argument);
 }
+
+namespace {
+
+// A one-sample minibatch whose critic is the constant `value` (a linear critic of a zero
+// observation: V = its bias, params(1)), so that d total / d params(1) is d total / dV.
+struct ValueSample {
+  GaussianPolicy policy{Mlp(1, {}, 1, Activation::kTanh), 0.0};
+  Mlp critic{1, {}, 1, Activation::kTanh};
+  Minibatch batch;
+
+  ValueSample(double value, double old_value, double target) {
+    policy.mean_net().params().setZero();
+    critic.params() << 0.0, value;
+    batch.obs = Matrix::Zero(1, 1);
+    batch.actions = Matrix::Zero(1, 1);
+    batch.old_log_prob = Vector::Zero(1);
+    batch.advantages = Vector::Zero(1);
+    batch.returns = Vector::Constant(1, target);
+    batch.old_values = Vector::Constant(1, old_value);
+  }
+};
+
+LossSettings value_clip_settings() {
+  LossSettings s;
+  s.clip = {ClipMethod::kPpo, 0.2, 0.0};
+  s.vf_coef = 0.25;
+  s.value_clip = true;
+  return s;
+}
+
+double value_gradient(ValueSample& sample, const LossSettings& s) {
+  LossWorkspace ws;
+  LossGradients g;
+  ppo_loss(sample.policy, sample.critic, s, sample.batch, &g, ws);
+  return g.critic(1);
+}
+
+}  // namespace
+
+// V_old + (V - V_old) rounds to one ulp above V here, so comparing the "clipped" error with the
+// unclipped one picked the clipped branch (no gradient) although the clamp is inactive.
+TEST(PpoLoss, ValueClipKeepsTheGradientOfAnInRangeSampleThatRoundsAwayFromV) {
+  const double v = 0.02511552264348397, v_old = 0.14772205318885084, r = 0.49869673179092056;
+  ASSERT_NE(v_old + (v - v_old), v);  // the rounding the sample was chosen for
+  ValueSample sample(v, v_old, r);
+  EXPECT_DOUBLE_EQ(value_gradient(sample, value_clip_settings()), -0.2367906045737183);
+}
+
+// Many in-range samples (|V - V_old| < eps) with V in [0, 2], around 1: the value gradient is
+// always vf_coef * 2 (V - R), and it matches a central finite difference of the loss. (Where V
+// and V_old are within a factor 2 of each other V - V_old is exact and nothing rounds; below
+// V = 0.4 or so it may.)
+TEST(PpoLoss, ValueClipGradientOfInRangeSamplesMatchesFiniteDifferences) {
+  const LossSettings s = value_clip_settings();
+  Rng rng(2024);
+  const double h = 1e-7;
+  int checked = 0, rounded = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double v = 2.0 * rng.uniform();
+    const double v_old = v + 0.999 * s.clip.eps * (2.0 * rng.uniform() - 1.0);
+    const double r = v + rng.normal();
+    if (std::abs(v - v_old) + h >= s.clip.eps) continue;  // the difference must stay in range
+    ValueSample sample(v, v_old, r);
+    const double analytic = value_gradient(sample, s);
+    ASSERT_DOUBLE_EQ(analytic, s.vf_coef * 2.0 * (v - r))
+        << "V = " << v << ", V_old = " << v_old << ", R = " << r;
+    LossWorkspace ws;
+    sample.critic.params()(1) = v + h;
+    const double up = ppo_loss(sample.policy, sample.critic, s, sample.batch, nullptr, ws).total;
+    sample.critic.params()(1) = v - h;
+    const double down = ppo_loss(sample.policy, sample.critic, s, sample.batch, nullptr, ws).total;
+    ASSERT_NEAR(analytic, (up - down) / (2.0 * h), 1e-6)
+        << "V = " << v << ", V_old = " << v_old << ", R = " << r;
+    ++checked;
+    if (v_old + (v - v_old) != v) ++rounded;
+  }
+  EXPECT_GT(checked, 19000);
+  EXPECT_GT(rounded, 100);  // the case of the bug is well represented
+}
+
+// Outside the range the clipped error is the larger one on the far side: no gradient there.
+TEST(PpoLoss, ValueClipStopsTheGradientWhereTheClampIsActiveAndTheClippedErrorIsLarger) {
+  const LossSettings s = value_clip_settings();
+  ValueSample moved_towards_target(1.5, 1.0, 2.0);  // clipped error 0.8 > 0.5: clipped branch
+  EXPECT_EQ(value_gradient(moved_towards_target, s), 0.0);
+  ValueSample moved_away(0.5, 1.0, 2.0);  // clipped error 1.2 < 1.5: the unclipped one
+  EXPECT_DOUBLE_EQ(value_gradient(moved_away, s), 0.25 * 2.0 * (0.5 - 2.0));
+}
