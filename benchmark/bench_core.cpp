@@ -4,6 +4,8 @@
 //          units, state-independent log std) on HalfCheetah-sized data (obs 17, act 6):
 //          2048 samples, minibatch 128, 10 epochs = 160 Adam steps. Figure: sample-gradients/s.
 //   W-act  deterministic action for one observation. Figure: actions/s.
+//   W-step one collection step of the learner for 8 HalfCheetah-sized environments
+//          (PpoAgent::act, then observe), the per-step work of training. Figure: env steps/s.
 // PyTorch reference on this machine: about 95,000 sample-gradients/s and 95,000 actions/s.
 //
 //   ppos_bench_core [--benchmark_repetitions=5 ...]   (Google Benchmark flags)
@@ -95,6 +97,34 @@ void BM_W_act_DeterministicAction(benchmark::State& state) {
       static_cast<double>(state.iterations()) / 95000.0, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_W_act_DeterministicAction)->UseRealTime();
+
+void BM_W_step_ActAndObserve(benchmark::State& state) {
+  PpoConfig config = workload_config();
+  config.rollout_steps = 2048;
+  config.repeat = 1;  // the updates between rollouts are not timed: keep them short
+  config.minibatch_size = 4096;
+  PpoAgent agent(config, kObsDim, kActDim, Vector::Constant(kActDim, -1.0),
+                 Vector::Constant(kActDim, 1.0));
+  Rng rng(4);
+  Matrix obs(kObsDim, kEnvs), final_obs(kObsDim, kEnvs);
+  Vector rewards(kEnvs), terminated = Vector::Zero(kEnvs), truncated = Vector::Zero(kEnvs);
+  for (int k = 0; k < obs.size(); ++k) obs(k) = rng.normal();
+  final_obs = obs;
+  for (int i = 0; i < kEnvs; ++i) rewards(i) = rng.normal();
+  agent.reset(obs);
+  for (auto _ : state) {
+    if (agent.ready_to_update()) {
+      state.PauseTiming();
+      agent.update();
+      state.ResumeTiming();
+    }
+    benchmark::DoNotOptimize(agent.act().data());
+    agent.observe(rewards, terminated, truncated, obs, final_obs);
+  }
+  state.counters["env_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kEnvs, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_W_step_ActAndObserve)->UseRealTime();
 
 }  // namespace
 
