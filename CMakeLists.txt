@@ -225,6 +225,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_determinism.cpp
     test/core/test_lqr_learning.cpp
     test/core/test_online_trainer.cpp
+    test/core/test_ppo_config.cpp
   )
   target_link_libraries(test_core ppos_core)
   ppos_strict_warnings(test_core)

@@ -1,5 +1,6 @@
 #include "ppos/core/ppo_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -13,18 +14,6 @@ std::invalid_argument bad_value(const std::string& key, const std::string& value
   return std::invalid_argument("config field '" + key + "': value '" + value + "' " + why);
 }
 
-double to_double(const std::string& key, const std::string& value) {
-  std::size_t used = 0;
-  double x = 0.0;
-  try {
-    x = std::stod(value, &used);
-  } catch (const std::exception&) {
-    throw bad_value(key, value, "is not a number");
-  }
-  if (used != value.size() || !std::isfinite(x)) throw bad_value(key, value, "is not a number");
-  return x;
-}
-
 long to_long(const std::string& key, const std::string& value) {
   std::size_t used = 0;
   long x = 0;
@@ -35,30 +24,6 @@ long to_long(const std::string& key, const std::string& value) {
   }
   if (used != value.size()) throw bad_value(key, value, "is not an integer");
   return x;
-}
-
-bool to_bool(const std::string& key, const std::string& value) {
-  if (value == "true" || value == "1") return true;
-  if (value == "false" || value == "0") return false;
-  throw bad_value(key, value, "is not true or false");
-}
-
-std::vector<int> to_sizes(const std::string& key, const std::string& value) {
-  // "128,128" or "" (no hidden layer).
-  std::vector<int> sizes;
-  std::stringstream in(value);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    if (item.empty()) continue;
-    sizes.push_back(static_cast<int>(to_long(key, item)));
-  }
-  return sizes;
-}
-
-std::string from_sizes(const std::vector<int>& sizes) {
-  std::string out;
-  for (std::size_t i = 0; i < sizes.size(); ++i) out += (i ? "," : "") + std::to_string(sizes[i]);
-  return out;
 }
 
 std::string from_double(double x) {
@@ -75,108 +40,194 @@ std::string trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+// The codecs of the field table: parse(key, text) gives the value (or throws bad_value naming
+// the key), print(value) the text that parse() reads back exactly.
+namespace codec {
+
+struct real {
+  static double parse(const std::string& key, const std::string& value) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(value, &used);
+    } catch (const std::exception&) {
+      throw bad_value(key, value, "is not a number");
+    }
+    if (used != value.size() || !std::isfinite(x)) throw bad_value(key, value, "is not a number");
+    return x;
+  }
+  static std::string print(double x) { return from_double(x); }
+};
+
+struct integer {
+  static int parse(const std::string& key, const std::string& value) {
+    return static_cast<int>(to_long(key, value));
+  }
+  static std::string print(int x) { return std::to_string(x); }
+};
+
+struct long_integer {
+  static long parse(const std::string& key, const std::string& value) {
+    return to_long(key, value);
+  }
+  static std::string print(long x) { return std::to_string(x); }
+};
+
+struct unsigned_integer {
+  // The whole 64-bit range (print() writes seeds above 2^63 too); a negative number wraps
+  // around as it always has ("-1" is 2^64 - 1).
+  static std::uint64_t parse(const std::string& key, const std::string& value) {
+    if (!value.empty() && value[0] == '-') return static_cast<std::uint64_t>(to_long(key, value));
+    std::size_t used = 0;
+    unsigned long long x = 0;
+    try {
+      x = std::stoull(value, &used);
+    } catch (const std::exception&) {
+      throw bad_value(key, value, "is not an integer");
+    }
+    if (used != value.size()) throw bad_value(key, value, "is not an integer");
+    return static_cast<std::uint64_t>(x);
+  }
+  static std::string print(std::uint64_t x) { return std::to_string(x); }
+};
+
+struct boolean {
+  static bool parse(const std::string& key, const std::string& value) {
+    if (value == "true" || value == "1") return true;
+    if (value == "false" || value == "0") return false;
+    throw bad_value(key, value, "is not true or false");
+  }
+  static std::string print(bool x) { return x ? "true" : "false"; }
+};
+
+struct sizes {
+  // "128,128", or "" for no hidden layer.
+  static std::vector<int> parse(const std::string& key, const std::string& value) {
+    std::vector<int> out;
+    std::stringstream in(value);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      if (item.empty()) continue;
+      try {
+        out.push_back(static_cast<int>(to_long(key, item)));
+      } catch (const std::invalid_argument&) {
+        throw bad_value(key, value, "is not a comma-separated list of integers");
+      }
+    }
+    return out;
+  }
+  static std::string print(const std::vector<int>& x) {
+    std::string out;
+    for (std::size_t i = 0; i < x.size(); ++i) out += (i ? "," : "") + std::to_string(x[i]);
+    return out;
+  }
+};
+
+struct clip_method {
+  static ClipMethod parse(const std::string&, const std::string& value) {
+    return parse_clip_method(value);
+  }
+  static std::string print(ClipMethod x) { return to_string(x); }
+};
+
+struct activation {
+  static Activation parse(const std::string&, const std::string& value) {
+    return parse_activation(value);
+  }
+  static std::string print(Activation x) { return to_string(x); }
+};
+
+struct alpha {
+  static std::string parse(const std::string&, const std::string& value) {
+    parse_alpha(value, 1);  // "auto" or a number
+    return value;
+  }
+  static std::string print(const std::string& x) { return x; }
+};
+
+}  // namespace codec
+
+// One row per line of PPOS_CORE_PPO_CONFIG_FIELDS.
+struct Field {
+  const char* name;
+  const char* doc;
+  void (*set)(PpoConfig& config, const std::string& value);
+  std::string (*print)(const PpoConfig& config);
+};
+
+#define PPOS_CORE_PPO_CONFIG_ROW(type, name, default_value, codec_name, doc) \
+  Field{#name, doc,                                                          \
+        [](PpoConfig& config, const std::string& value) {                    \
+          config.name = codec::codec_name::parse(#name, value);              \
+        },                                                                   \
+        [](const PpoConfig& config) { return codec::codec_name::print(config.name); }},
+const Field kFields[] = {PPOS_CORE_PPO_CONFIG_FIELDS(PPOS_CORE_PPO_CONFIG_ROW)};
+#undef PPOS_CORE_PPO_CONFIG_ROW
+
+const Field* find_field(const std::string& key) {
+  for (const Field& f : kFields) {
+    if (key == f.name) return &f;
+  }
+  return nullptr;
+}
+
+// Levenshtein distance, one row of the table at a time.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];  // distance(a[0, i-1), b[0, j-1))
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitution = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
+      diagonal = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitution});
+    }
+  }
+  return row[b.size()];
+}
+
 }  // namespace
 
 std::vector<std::string> PpoConfig::keys() {
-  return {"method",         "eps",           "alpha",         "vf_coef",       "ent_coef",
-          "value_clip",     "actor_hidden",  "critic_hidden", "activation",    "initial_log_std",
-          "action_scaling", "learning_rate", "lr_decay",      "max_grad_norm", "minibatch_size",
-          "repeat",         "norm_adv",      "recompute_adv", "gamma",         "gae_lambda",
-          "num_envs",       "rollout_steps", "total_steps",   "obs_norm",      "obs_clip",
-          "reward_scale",   "seed"};
+  std::vector<std::string> names;
+  for (const Field& f : kFields) names.emplace_back(f.name);
+  return names;
+}
+
+std::vector<PpoConfigField> PpoConfig::fields() {
+  const PpoConfig defaults;
+  std::vector<PpoConfigField> out;
+  for (const Field& f : kFields) out.push_back({f.name, f.print(defaults), f.doc});
+  return out;
+}
+
+std::string PpoConfig::closest_key(const std::string& key) {
+  const Field* best = &kFields[0];
+  std::size_t best_distance = edit_distance(key, best->name);
+  for (const Field& f : kFields) {
+    const std::size_t d = edit_distance(key, f.name);
+    if (d < best_distance) {
+      best = &f;
+      best_distance = d;
+    }
+  }
+  return best->name;
 }
 
 void PpoConfig::set(const std::string& key, const std::string& value) {
-  if (key == "method")
-    method = parse_clip_method(value);
-  else if (key == "eps")
-    eps = to_double(key, value);
-  else if (key == "alpha") {
-    parse_alpha(value, 1);  // validates "auto" or a number
-    alpha = value;
-  } else if (key == "vf_coef")
-    vf_coef = to_double(key, value);
-  else if (key == "ent_coef")
-    ent_coef = to_double(key, value);
-  else if (key == "value_clip")
-    value_clip = to_bool(key, value);
-  else if (key == "actor_hidden")
-    actor_hidden = to_sizes(key, value);
-  else if (key == "critic_hidden")
-    critic_hidden = to_sizes(key, value);
-  else if (key == "activation")
-    activation = parse_activation(value);
-  else if (key == "initial_log_std")
-    initial_log_std = to_double(key, value);
-  else if (key == "action_scaling")
-    action_scaling = to_bool(key, value);
-  else if (key == "learning_rate")
-    learning_rate = to_double(key, value);
-  else if (key == "lr_decay")
-    lr_decay = to_bool(key, value);
-  else if (key == "max_grad_norm")
-    max_grad_norm = to_double(key, value);
-  else if (key == "minibatch_size")
-    minibatch_size = static_cast<int>(to_long(key, value));
-  else if (key == "repeat")
-    repeat = static_cast<int>(to_long(key, value));
-  else if (key == "norm_adv")
-    norm_adv = to_bool(key, value);
-  else if (key == "recompute_adv")
-    recompute_adv = to_bool(key, value);
-  else if (key == "gamma")
-    gamma = to_double(key, value);
-  else if (key == "gae_lambda")
-    gae_lambda = to_double(key, value);
-  else if (key == "num_envs")
-    num_envs = static_cast<int>(to_long(key, value));
-  else if (key == "rollout_steps")
-    rollout_steps = static_cast<int>(to_long(key, value));
-  else if (key == "total_steps")
-    total_steps = to_long(key, value);
-  else if (key == "obs_norm")
-    obs_norm = to_bool(key, value);
-  else if (key == "obs_clip")
-    obs_clip = to_double(key, value);
-  else if (key == "reward_scale")
-    reward_scale = to_bool(key, value);
-  else if (key == "seed")
-    seed = static_cast<std::uint64_t>(to_long(key, value));
-  else
-    throw std::invalid_argument("unknown config field '" + key + "'");
+  const Field* field = find_field(key);
+  if (field == nullptr) {
+    throw std::invalid_argument("unknown config field '" + key + "' (did you mean '" +
+                                closest_key(key) + "'?)");
+  }
+  field->set(*this, value);
 }
 
 std::string PpoConfig::to_text() const {
-  std::ostringstream out;
-  const auto b = [](bool x) { return x ? "true" : "false"; };
-  out << "method = " << to_string(method) << "\n"
-      << "eps = " << from_double(eps) << "\n"
-      << "alpha = " << alpha << "\n"
-      << "vf_coef = " << from_double(vf_coef) << "\n"
-      << "ent_coef = " << from_double(ent_coef) << "\n"
-      << "value_clip = " << b(value_clip) << "\n"
-      << "actor_hidden = " << from_sizes(actor_hidden) << "\n"
-      << "critic_hidden = " << from_sizes(critic_hidden) << "\n"
-      << "activation = " << to_string(activation) << "\n"
-      << "initial_log_std = " << from_double(initial_log_std) << "\n"
-      << "action_scaling = " << b(action_scaling) << "\n"
-      << "learning_rate = " << from_double(learning_rate) << "\n"
-      << "lr_decay = " << b(lr_decay) << "\n"
-      << "max_grad_norm = " << from_double(max_grad_norm) << "\n"
-      << "minibatch_size = " << minibatch_size << "\n"
-      << "repeat = " << repeat << "\n"
-      << "norm_adv = " << b(norm_adv) << "\n"
-      << "recompute_adv = " << b(recompute_adv) << "\n"
-      << "gamma = " << from_double(gamma) << "\n"
-      << "gae_lambda = " << from_double(gae_lambda) << "\n"
-      << "num_envs = " << num_envs << "\n"
-      << "rollout_steps = " << rollout_steps << "\n"
-      << "total_steps = " << total_steps << "\n"
-      << "obs_norm = " << b(obs_norm) << "\n"
-      << "obs_clip = " << from_double(obs_clip) << "\n"
-      << "reward_scale = " << b(reward_scale) << "\n"
-      << "seed = " << seed << "\n";
-  return out.str();
+  std::string out;
+  for (const Field& f : kFields) out += std::string(f.name) + " = " + f.print(*this) + "\n";
+  return out;
 }
 
 PpoConfig PpoConfig::from_text(const std::string& text) {
@@ -198,7 +249,6 @@ PpoConfig PpoConfig::from_text(const std::string& text) {
   config.validate();
   return config;
 }
-
 void PpoConfig::validate() const {
   const auto require = [](bool ok, const std::string& key, const std::string& why) {
     if (!ok) throw std::invalid_argument("config field '" + key + "' " + why);

@@ -2,6 +2,7 @@
 /// @file
 /// Every setting of a PPO/PPORB/PPOS learner, with the paper's values as defaults.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -10,47 +11,73 @@
 
 namespace ppos::core {
 
-/// Settings of a PpoAgent. Defaults follow the paper (Tables 2 and 3) where it gives a value,
-/// and Tianshou's MuJoCo PPO otherwise (noted per field).
+/// The one list of PpoConfig's fields: X(type, name, default, codec, doc) per field, in the
+/// order to_text() writes them. The struct's members, keys(), set(), to_text() and fields()
+/// (the documentation) are all generated from it; a new field is one line here. `codec` names
+/// the text parser and printer of the field (ppo_config.cpp). Defaults follow the paper
+/// (Tables 2 and 3) where it gives a value, and Tianshou's MuJoCo PPO otherwise.
+#define PPOS_CORE_PPO_CONFIG_FIELDS(X)                                                             \
+  /* --- objective */                                                                              \
+  X(ClipMethod, method, ClipMethod::kPpos, clip_method,                                            \
+    "clipping function F of the surrogate: ppo, pporb or ppos")                                    \
+  X(double, eps, 0.2, real, "clip range: F(r) = r for 1 - eps < r < 1 + eps (paper: 0.2)")         \
+  X(std::string, alpha, "auto", alpha,                                                             \
+    "PPORB/PPOS coefficient: auto (0.3333 exp(-0.0048 obs_dim)) or a number; unused by ppo")       \
+  X(double, vf_coef, 0.25, real, "weight of the value loss in the total loss (Tianshou)")          \
+  X(double, ent_coef, 0.0, real, "weight of the entropy bonus (Tianshou)")                         \
+  X(bool, value_clip, false, boolean,                                                              \
+    "clip value predictions to the old value +- eps, take the larger error (Tianshou: off)")       \
+  /* --- networks */                                                                               \
+  X(std::vector<int>, actor_hidden, {128}, sizes,                                                  \
+    "hidden layer widths of the actor (policy mean), comma separated; empty: linear (paper: 128)") \
+  X(std::vector<int>, critic_hidden, {128}, sizes,                                                 \
+    "hidden layer widths of the critic, comma separated; empty: linear (paper: 128)")              \
+  X(Activation, activation, Activation::kRelu, activation,                                         \
+    "nonlinearity of the hidden layers: relu or tanh (paper: relu)")                               \
+  X(double, initial_log_std, -0.5, real,                                                           \
+    "initial log standard deviation of every action component (Tianshou)")                         \
+  X(bool, action_scaling, true, boolean,                                                           \
+    "the policy acts in [-1, 1], mapped onto [low, high]; false: actions clipped to the bounds")   \
+  /* --- optimisation */                                                                           \
+  X(double, learning_rate, 3e-4, real, "Adam's initial learning rate (paper: 3e-4)")               \
+  X(bool, lr_decay, true, boolean, "decay the learning rate linearly to 0 over total_steps")       \
+  X(double, max_grad_norm, 0.5, real,                                                              \
+    "global gradient-norm clip; <= 0 disables it (Tianshou: 0.5)")                                 \
+  X(int, minibatch_size, 128, integer, "samples per gradient step (paper: 128)")                   \
+  X(int, repeat, 2, integer, "passes of minibatches over each rollout (paper: 2)")                 \
+  X(bool, norm_adv, true, boolean, "normalise advantages to mean 0 and std 1 per minibatch")       \
+  X(bool, recompute_adv, true, boolean, "recompute values and advantages before each pass")        \
+  /* --- returns */                                                                                \
+  X(double, gamma, 0.99, real, "discount factor (paper: 0.99)")                                    \
+  X(double, gae_lambda, 0.95, real, "GAE lambda (paper: 0.95)")                                    \
+  /* --- data */                                                                                   \
+  X(int, num_envs, 8, integer, "environments stepped together (paper: 8)")                         \
+  X(int, rollout_steps, 1250, integer,                                                             \
+    "steps per environment per update: 8 x 1250 = 10,000 (the paper's 10 episodes)")               \
+  X(long, total_steps, 250000, long_integer,                                                       \
+    "environment-step budget of all environments together (sets the learning-rate schedule)")      \
+  X(bool, obs_norm, true, boolean,                                                                 \
+    "normalise observations by their running mean and variance (saved in checkpoints)")            \
+  X(double, obs_clip, 10.0, real, "clip normalised observations to [-obs_clip, obs_clip]")         \
+  X(bool, reward_scale, true, boolean,                                                             \
+    "divide rewards by the running std of the discounted return")                                  \
+  X(std::uint64_t, seed, 0, unsigned_integer,                                                      \
+    "seed of the learner's random stream (initialisation, sampling, minibatch order)")
+
+/// One field of PpoConfig as the documentation shows it.
+struct PpoConfigField {
+  std::string name;           ///< key of set() and to_text()
+  std::string default_value;  ///< the default as to_text() writes it
+  std::string doc;            ///< one line: what it is, its unit or choices, its source
+};
+
+/// Settings of a PpoAgent: one member per line of PPOS_CORE_PPO_CONFIG_FIELDS (read it there,
+/// with its default and documentation).
 struct PpoConfig {
-  // --- objective
-  ClipMethod method = ClipMethod::kPpos;
-  double eps = 0.2;            ///< clip range
-  std::string alpha = "auto";  ///< "auto" (alpha_auto(obs_dim)) or a number
-  double vf_coef = 0.25;       ///< value-loss weight (Tianshou)
-  double ent_coef = 0.0;       ///< entropy bonus weight (Tianshou)
-  bool value_clip = false;     ///< clip value predictions to old +- eps (Tianshou default: off)
-
-  // --- networks
-  std::vector<int> actor_hidden{128};
-  std::vector<int> critic_hidden{128};
-  Activation activation = Activation::kRelu;
-  double initial_log_std = -0.5;  ///< Tianshou
-  bool action_scaling = true;     ///< policy acts in [-1, 1], mapped onto [low, high]
-
-  // --- optimisation
-  double learning_rate = 3e-4;
-  bool lr_decay = true;        ///< linear decay to 0 over total_steps (Tianshou)
-  double max_grad_norm = 0.5;  ///< global gradient-norm clip, <= 0 disables (Tianshou)
-  int minibatch_size = 128;
-  int repeat = 2;             ///< passes over each rollout
-  bool norm_adv = true;       ///< normalise advantages per minibatch
-  bool recompute_adv = true;  ///< recompute values and advantages before each pass
-
-  // --- returns
-  double gamma = 0.99;
-  double gae_lambda = 0.95;
-
-  // --- data
-  int num_envs = 8;
-  int rollout_steps =
-      1250;  ///< steps per environment per update: 8 x 1250 = 10,000 (the paper's 10 episodes)
-  long total_steps = 250000;  ///< environment-step budget (sets the learning-rate schedule)
-  bool obs_norm = true;
-  double obs_clip = 10.0;
-  bool reward_scale = true;
-
-  std::uint64_t seed = 0;
+#define PPOS_CORE_PPO_CONFIG_MEMBER(type, name, default_value, codec, doc) \
+  type name = default_value;
+  PPOS_CORE_PPO_CONFIG_FIELDS(PPOS_CORE_PPO_CONFIG_MEMBER)
+#undef PPOS_CORE_PPO_CONFIG_MEMBER
 
   /// Throws std::invalid_argument naming the first field with an invalid value.
   void validate() const;
@@ -59,14 +86,21 @@ struct PpoConfig {
   /// Number of updates the budget allows (the learning-rate schedule's horizon).
   long total_updates() const;
 
-  /// `key = value` lines, one per field, in a fixed order (stored in checkpoints).
+  /// `key = value` lines, one per field, in the table's order (stored in checkpoints and bags).
   std::string to_text() const;
-  /// Sets one field from text; throws std::invalid_argument naming an unknown key or bad value.
+  /// Sets one field from text; throws std::invalid_argument naming a bad value, or an unknown
+  /// key together with the closest known one ("unknown config field 'learnig_rate' (did you
+  /// mean 'learning_rate'?)").
   void set(const std::string& key, const std::string& value);
   /// Parses to_text() output (blank lines and '#' comments allowed).
   static PpoConfig from_text(const std::string& text);
-  /// The names of every field, as set() accepts them.
+  /// The names of every field, as set() accepts them, in the table's order.
   static std::vector<std::string> keys();
+  /// The known key nearest to `key` by edit distance (Levenshtein: insertions, deletions and
+  /// substitutions of one character); the first in the table's order among equally near ones.
+  static std::string closest_key(const std::string& key);
+  /// Every field with its default and one-line documentation, in the table's order.
+  static std::vector<PpoConfigField> fields();
 };
 
 }  // namespace ppos::core
