@@ -228,6 +228,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_ppo_config.cpp
   )
   target_link_libraries(test_core ppos_core)
+  target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")
   ppos_strict_warnings(test_core)
 
   catkin_add_gtest(test_envs

@@ -68,9 +68,10 @@ LoadedCheckpoint load_checkpoint(const std::string& path) {
   const std::string header_bytes = bytes.substr(sizeof(kMagic), kHeaderBytes - sizeof(kMagic));
   BinaryReader header(header_bytes, source);
   const std::uint32_t version = header.u32();
-  if (version != kCheckpointFormatVersion) {
+  if (version < kOldestReadableCheckpointVersion || version > kCheckpointFormatVersion) {
     throw std::runtime_error(source + ": format version " + std::to_string(version) +
-                             " is not supported (this build reads version " +
+                             " is not supported (this build reads versions " +
+                             std::to_string(kOldestReadableCheckpointVersion) + " to " +
                              std::to_string(kCheckpointFormatVersion) + ")");
   }
   const std::uint64_t length = header.u64();
@@ -92,7 +93,7 @@ LoadedCheckpoint load_checkpoint(const std::string& path) {
     std::string key = payload.str();
     metadata[key] = payload.str();
   }
-  PpoAgent agent = PpoAgent::deserialize(payload);
+  PpoAgent agent = PpoAgent::deserialize(payload, version);
   if (!payload.at_end()) {
     throw std::runtime_error(source + ": " +
                              std::to_string(payload_bytes.size() - payload.offset()) +

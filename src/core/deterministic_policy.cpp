@@ -17,7 +17,8 @@ DeterministicPolicy::DeterministicPolicy(const PpoAgent& agent)
       layer_out_(static_cast<std::size_t>(mean_net_.num_layers())),
       x_(agent.obs_dim()) {
   // Same arithmetic as ObservationNormalizer::normalize(), precomputed once.
-  obs_inv_std_ = (agent.obs_normalizer().stats().var().array() + 1e-8).rsqrt();
+  obs_inv_std_ =
+      (agent.obs_normalizer().stats().var().array() + agent.obs_normalizer().epsilon()).rsqrt();
   for (int l = 0; l < mean_net_.num_layers(); ++l) layer_out_[l].resize(mean_net_.sizes()[l + 1]);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -43,16 +44,36 @@ std::vector<double> layer_gains(std::size_t hidden_layers, double output_gain) {
 
 }  // namespace
 
+void LearnerConstants::validate() const {
+  const auto require = [](bool ok, const std::string& what, double value) {
+    if (!ok) {
+      std::ostringstream text;
+      text.precision(17);
+      text << "learner constant " << what << " is " << value;
+      throw std::invalid_argument(text.str());
+    }
+  };
+  require(obs_norm_epsilon > 0.0 && std::isfinite(obs_norm_epsilon), "obs_norm_epsilon",
+          obs_norm_epsilon);
+  require(reward_scale_epsilon > 0.0 && std::isfinite(reward_scale_epsilon), "reward_scale_epsilon",
+          reward_scale_epsilon);
+  require(adam.beta1 >= 0.0 && adam.beta1 < 1.0, "adam beta1 (expected in [0, 1))", adam.beta1);
+  require(adam.beta2 >= 0.0 && adam.beta2 < 1.0, "adam beta2 (expected in [0, 1))", adam.beta2);
+  require(adam.epsilon > 0.0 && std::isfinite(adam.epsilon), "adam epsilon", adam.epsilon);
+}
+
 PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vector& action_low,
-                   const Vector& action_high)
+                   const Vector& action_high, const LearnerConstants& constants)
     : config_(config),
       obs_dim_(obs_dim),
       act_dim_(act_dim),
       action_low_(action_low),
       action_high_(action_high),
+      constants_(constants),
       rng_(config.seed),
       learning_rate_(config.learning_rate) {
   config_.validate();
+  constants_.validate();
   if (obs_dim <= 0 || act_dim <= 0) {
     throw std::invalid_argument("PpoAgent: obs_dim and act_dim must be positive, got " +
                                 std::to_string(obs_dim) + " and " + std::to_string(act_dim));
@@ -76,9 +97,11 @@ PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vect
   policy_ = GaussianPolicy(std::move(actor), config_.initial_log_std);
   critic_ = Mlp(obs_dim, config_.critic_hidden, 1, config_.activation);
   critic_.init_orthogonal(rng_, layer_gains(config_.critic_hidden.size(), 1.0));
-  adam_ = Adam({policy_.mean_net().num_params(), act_dim, critic_.num_params()});
-  obs_norm_ = ObservationNormalizer(obs_dim, config_.obs_norm, config_.obs_clip);
-  reward_scaler_ = RewardScaler(config_.num_envs, config_.gamma, config_.reward_scale);
+  adam_ = Adam({policy_.mean_net().num_params(), act_dim, critic_.num_params()}, constants_.adam);
+  obs_norm_ = ObservationNormalizer(obs_dim, config_.obs_norm, config_.obs_clip,
+                                    constants_.obs_norm_epsilon);
+  reward_scaler_ = RewardScaler(config_.num_envs, config_.gamma, config_.reward_scale,
+                                constants_.reward_scale_epsilon);
   buffer_ = RolloutBuffer(config_.rollout_steps, config_.num_envs, obs_dim, act_dim);
 }
 
@@ -283,19 +306,18 @@ void PpoAgent::deterministic_action(const Matrix& raw_obs, Matrix& env_actions) 
   to_env_actions(mean, env_actions);
 }
 
-// Serialised layout (all little-endian; see BinaryWriter):
-//   str config text | i64 obs_dim | i64 act_dim | vec action_low | vec action_high |
-//   vec actor params | vec log_std | vec critic params |
-//   f64 obs count | vec obs mean | vec obs var |
-//   f64 return count | vec return mean | vec return var | vec discounted returns [num_envs] |
-//   i64 adam t | 3 x (vec m, vec v) | i64 env_steps | i64 updates | f64 learning rate |
-//   4 x u64 rng words | u8 has spare normal | f64 spare normal
+// The layout is the checkpoint payload documented in checkpoint.hpp (format version 2).
 void PpoAgent::serialize(BinaryWriter& out) const {
   out.str(config_.to_text());
   out.i64(obs_dim_);
   out.i64(act_dim_);
   out.vec(action_low_);
   out.vec(action_high_);
+  out.f64(constants_.obs_norm_epsilon);
+  out.f64(constants_.reward_scale_epsilon);
+  out.f64(constants_.adam.beta1);
+  out.f64(constants_.adam.beta2);
+  out.f64(constants_.adam.epsilon);
   out.vec(policy_.mean_net().params());
   out.vec(policy_.log_std());
   out.vec(critic_.params());
@@ -319,7 +341,7 @@ void PpoAgent::serialize(BinaryWriter& out) const {
   out.f64(rng_.state().spare_normal);
 }
 
-PpoAgent PpoAgent::deserialize(BinaryReader& in) {
+PpoAgent PpoAgent::deserialize(BinaryReader& in, std::uint32_t format_version) {
   const auto fail = [&](const std::string& what) {
     return std::runtime_error(in.source() + ": " + what);
   };
@@ -337,9 +359,18 @@ PpoAgent PpoAgent::deserialize(BinaryReader& in) {
   }
   const Vector low = in.vec(act_dim, "action_low");
   const Vector high = in.vec(act_dim, "action_high");
+  LearnerConstants constants;  // version 1 did not store them: its code used these defaults
+  if (format_version >= 2) {
+    constants.obs_norm_epsilon = in.f64();
+    constants.reward_scale_epsilon = in.f64();
+    constants.adam.beta1 = in.f64();
+    constants.adam.beta2 = in.f64();
+    constants.adam.epsilon = in.f64();
+  }
   PpoAgent agent = [&] {
     try {
-      return PpoAgent(config, static_cast<int>(obs_dim), static_cast<int>(act_dim), low, high);
+      return PpoAgent(config, static_cast<int>(obs_dim), static_cast<int>(act_dim), low, high,
+                      constants);
     } catch (const std::invalid_argument& e) {
       throw fail(e.what());
     }

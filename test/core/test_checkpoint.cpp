@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "ppos/core/checkpoint.hpp"
+#include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/linear_quadratic_regulator.hpp"
 
 using namespace ppos::core;
@@ -186,4 +189,115 @@ TEST(PpoConfig, TextRoundTripAndErrorsNameTheField) {
   }
   EXPECT_THROW(PpoConfig::from_text("learning_rate = fast"), std::invalid_argument);
   EXPECT_THROW(PpoConfig::from_text("alpha = nope"), std::invalid_argument);
+}
+
+namespace {
+
+LearnerConstants unusual_constants() {
+  LearnerConstants k;
+  k.obs_norm_epsilon = 0.5;  // large next to the LQR's observation variance: changes actions
+  k.reward_scale_epsilon = 0.25;
+  k.adam.beta1 = 0.8;
+  k.adam.beta2 = 0.99;
+  k.adam.epsilon = 1e-4;
+  return k;
+}
+
+// The mean action by the learner's own parts (normaliser, mean network, map to the bounds).
+std::vector<double> learner_mean_action(const PpoAgent& agent, const Matrix& raw_obs) {
+  Matrix obs, mean, action;
+  MlpCache cache;
+  agent.obs_normalizer().normalize(raw_obs, obs);
+  agent.policy().mean(obs, mean, cache);
+  agent.to_env_actions(mean, action);
+  return std::vector<double>(action.data(), action.data() + action.size());
+}
+
+}  // namespace
+
+TEST_F(Checkpoint, NonDefaultConstantsAreStoredSoThatActionsAndResumedUpdatesMatch) {
+  PpoAgent saved(small_config(), 2, 1, Vector::Constant(1, -5.0), Vector::Constant(1, 5.0),
+                 unusual_constants());
+  train_on_lqr(saved, 256);  // ends right after an update (rollouts of 128 steps)
+  save_checkpoint(path_, saved);
+  PpoAgent loaded = load_checkpoint(path_).agent;
+  EXPECT_EQ(loaded.constants().obs_norm_epsilon, 0.5);
+  EXPECT_EQ(loaded.constants().reward_scale_epsilon, 0.25);
+  EXPECT_EQ(loaded.obs_normalizer().epsilon(), 0.5);
+  EXPECT_EQ(loaded.reward_scaler().epsilon(), 0.25);
+  EXPECT_EQ(loaded.optimizer().options().beta1, 0.8);
+  EXPECT_EQ(loaded.optimizer().options().beta2, 0.99);
+  EXPECT_EQ(loaded.optimizer().options().epsilon, 1e-4);
+  expect_same_state(saved, loaded);
+
+  // Actions: the learner's, and the served copy's, equal the saved learner's ...
+  const std::vector<double> obs{0.3, -0.1};
+  const Matrix obs_column = ConstMatrixMap(obs.data(), 2, 1);
+  EXPECT_EQ(learner_mean_action(loaded, obs_column), learner_mean_action(saved, obs_column));
+  EXPECT_EQ(DeterministicPolicy(loaded).act(obs), learner_mean_action(saved, obs_column));
+  // ... and differ from what the default epsilon would give, so the test can see the constant.
+  PpoAgent default_epsilon(small_config(), 2, 1, Vector::Constant(1, -5.0),
+                           Vector::Constant(1, 5.0));
+  default_epsilon.obs_normalizer().stats() = saved.obs_normalizer().stats();
+  default_epsilon.policy() = saved.policy();
+  EXPECT_NE(learner_mean_action(default_epsilon, obs_column),
+            learner_mean_action(saved, obs_column));
+
+  // Updates: resuming gives the run that did not stop, bit for bit.
+  train_on_lqr(saved, 512);
+  train_on_lqr(loaded, 512);
+  EXPECT_EQ(loaded.updates(), 4);
+  expect_same_state(saved, loaded);
+}
+
+TEST(LearnerConstants, OutOfRangeConstantsAreRefusedNamingThem) {
+  for (const auto& [name, change] :
+       std::vector<std::pair<std::string, std::function<void(LearnerConstants&)>>>{
+           {"obs_norm_epsilon", [](LearnerConstants& k) { k.obs_norm_epsilon = 0.0; }},
+           {"reward_scale_epsilon", [](LearnerConstants& k) { k.reward_scale_epsilon = -1.0; }},
+           {"beta1", [](LearnerConstants& k) { k.adam.beta1 = 1.0; }},
+           {"beta2", [](LearnerConstants& k) { k.adam.beta2 = -0.1; }},
+           {"adam epsilon", [](LearnerConstants& k) { k.adam.epsilon = std::nan(""); }}}) {
+    LearnerConstants k;
+    change(k);
+    try {
+      PpoAgent(small_config(), 2, 1, Vector::Constant(1, -5.0), Vector::Constant(1, 5.0), k);
+      ADD_FAILURE() << name << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+// test/core/data/format_v1.ckpt was written by the code of format version 1 (commit ded9ec9)
+// from this learner, trained for 64 steps with train_on_lqr(), with metadata {task: LQR,
+// written_by: format version 1}.
+TEST(CheckpointFormat, AVersion1FileLoadsWithTheConstantsItsCodeUsed) {
+  const std::string path = std::string(PPOS_TEST_DATA_DIR) + "/format_v1.ckpt";
+  std::ifstream in(path, std::ios::binary);
+  char header[12];
+  ASSERT_TRUE(in.read(header, sizeof(header))) << path;
+  ASSERT_EQ(header[8], 1);  // the fixture really is version 1
+  const LoadedCheckpoint loaded = load_checkpoint(path);
+  EXPECT_EQ(loaded.ppos_version, "0.1.0");
+  EXPECT_EQ(loaded.metadata.at("written_by"), "format version 1");
+  const LearnerConstants defaults;
+  EXPECT_EQ(loaded.agent.constants().obs_norm_epsilon, defaults.obs_norm_epsilon);
+  EXPECT_EQ(loaded.agent.constants().reward_scale_epsilon, defaults.reward_scale_epsilon);
+  EXPECT_EQ(loaded.agent.optimizer().options().beta1, defaults.adam.beta1);
+  EXPECT_EQ(loaded.agent.optimizer().options().beta2, defaults.adam.beta2);
+  EXPECT_EQ(loaded.agent.optimizer().options().epsilon, defaults.adam.epsilon);
+
+  PpoConfig c;
+  c.num_envs = 2;
+  c.rollout_steps = 16;
+  c.repeat = 2;
+  c.minibatch_size = 16;
+  c.actor_hidden = {4};
+  c.critic_hidden = {4};
+  c.total_steps = 256;
+  c.seed = 11;
+  PpoAgent today(c, 2, 1, Vector::Constant(1, -5.0), Vector::Constant(1, 5.0));
+  train_on_lqr(today, 64);
+  expect_same_state(today, loaded.agent);  // the same learner, state and configuration
 }

@@ -2,21 +2,47 @@
 /// @file
 /// Checkpoint files: everything needed to evaluate a learner and to resume its training.
 ///
-/// Format, version 1 (all integers little-endian):
+/// Format, version 2 (version 1 is still read); all integers little-endian:
 ///
 /// | bytes        | content                                                        |
 /// |--------------|----------------------------------------------------------------|
 /// | 0-7          | magic `PPOSCKPT`                                               |
-/// | 8-11         | u32 format version (1)                                         |
+/// | 8-11         | u32 format version (2)                                         |
 /// | 12-19        | u64 payload length in bytes                                    |
 /// | 20-27        | u64 FNV-1a hash of the payload                                 |
 /// | 28-          | payload                                                        |
 ///
-/// Payload: str ppos version | u64 number of metadata entries | (str key, str value) each |
-/// the learner's state as PpoAgent::serialize() writes it (configuration text, dimensions,
-/// action bounds, network parameters, log std, normaliser and reward-scaler statistics, Adam
-/// moments and step, counters, learning rate, RNG state). A `str` is a u64 length and bytes, a
-/// `vec` a u64 count and that many binary64 values.
+/// A `u8`, `u64`, `i64` is that integer, an `f64` an IEEE binary64, a `str` a u64 length and
+/// that many bytes, a `vec` a u64 count and that many f64 (see BinaryWriter). The payload, in
+/// order (sizes in brackets; P_a, P_c: parameter counts of the actor's mean network and of the
+/// critic, Mlp's flat layout; N: num_envs):
+///
+/// | field                              | encoding                                            |
+/// |------------------------------------|-----------------------------------------------------|
+/// | ppos version that wrote the file   | str                                                 |
+/// | metadata                           | u64 count, then (str key, str value) each           |
+/// | configuration                      | str, PpoConfig::to_text()                           |
+/// | obs_dim, act_dim                   | i64, i64                                            |
+/// | action_low, action_high            | vec [act_dim], vec [act_dim]                        |
+/// | observation normaliser's epsilon   | f64 (version 2 only)                                |
+/// | reward scaler's epsilon            | f64 (version 2 only)                                |
+/// | Adam beta1, beta2, epsilon         | f64, f64, f64 (version 2 only)                      |
+/// | actor parameters                   | vec [P_a]                                           |
+/// | log std                            | vec [act_dim]                                       |
+/// | critic parameters                  | vec [P_c]                                           |
+/// | observation statistics             | f64 count, vec mean [obs_dim], vec var [obs_dim]    |
+/// | return statistics (reward scaler)  | f64 count, vec mean [1], vec var [1]                |
+/// | discounted returns in progress     | vec [N]                                             |
+/// | Adam step count                    | i64                                                 |
+/// | Adam moments, actor                | vec m [P_a], vec v [P_a]                            |
+/// | Adam moments, log std              | vec m [act_dim], vec v [act_dim]                    |
+/// | Adam moments, critic               | vec m [P_c], vec v [P_c]                            |
+/// | env_steps, updates                 | i64, i64                                            |
+/// | learning rate                      | f64                                                 |
+/// | RNG state (xoshiro256**)           | 4 x u64, u8 has spare normal, f64 spare normal      |
+///
+/// Version 1 is the same without the five constants; such a file loads with today's defaults
+/// for them (LearnerConstants), which are the values the code of version 1 used.
 ///
 /// The partly collected rollout is not stored: a resumed learner starts a fresh rollout.
 
@@ -28,7 +54,9 @@
 namespace ppos::core {
 
 /// Format version written by save_checkpoint().
-constexpr std::uint32_t kCheckpointFormatVersion = 1;
+constexpr std::uint32_t kCheckpointFormatVersion = 2;
+/// Oldest format version load_checkpoint() reads.
+constexpr std::uint32_t kOldestReadableCheckpointVersion = 1;
 
 /// Free-form key/value facts stored with a checkpoint (task name, run identity, ...).
 using CheckpointMetadata = std::map<std::string, std::string>;

@@ -35,6 +35,20 @@ struct UpdateStats {
   double explained_variance = 0.0;   ///< 1 - Var(returns - V) / Var(returns), before the update
 };
 
+/// Numerical constants of a learner that are not settings of PpoConfig but change what it does:
+/// the normaliser's epsilon changes its actions, the reward scaler's and Adam's its updates.
+/// Checkpoints store them (format version 2), so a reloaded learner acts and resumes exactly as
+/// the saved one.
+struct LearnerConstants {
+  double obs_norm_epsilon = 1e-8;      ///< normalised obs = (obs - mean) / sqrt(var + this)
+  double reward_scale_epsilon = 1e-8;  ///< scaled reward = r / sqrt(var(return) + this)
+  Adam::Options adam;                  ///< beta1, beta2, epsilon
+
+  /// Throws std::invalid_argument naming the first constant out of its range (epsilons > 0,
+  /// betas in [0, 1)).
+  void validate() const;
+};
+
 /// The learner. Use it as a stepping loop:
 ///
 ///     agent.reset(obs);                 // first observation of every env
@@ -50,7 +64,7 @@ class PpoAgent {
  public:
   /// action_low/high: [act_dim] bounds of the environments' action space.
   PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vector& action_low,
-           const Vector& action_high);
+           const Vector& action_high, const LearnerConstants& constants = {});
 
   const PpoConfig& config() const { return config_; }
   int obs_dim() const { return obs_dim_; }
@@ -110,12 +124,15 @@ class PpoAgent {
   const Adam& optimizer() const { return adam_; }
   const Rng& rng() const { return rng_; }
   const LossSettings& loss_settings() const { return loss_settings_; }
+  const LearnerConstants& constants() const { return constants_; }
 
-  /// Writes every part of the learner's state (not the partly collected rollout).
+  /// Writes every part of the learner's state (not the partly collected rollout), in the
+  /// layout of checkpoint format kCheckpointFormatVersion (see checkpoint.hpp).
   void serialize(BinaryWriter& out) const;
-  /// Rebuilds a learner from serialize() output; throws std::runtime_error naming the reader's
-  /// source and the field at fault.
-  static PpoAgent deserialize(BinaryReader& in);
+  /// Rebuilds a learner from the serialize() output of checkpoint format `format_version` (1:
+  /// without the constants, which then take LearnerConstants' defaults, the values that format's
+  /// code used); throws std::runtime_error naming the reader's source and the field at fault.
+  static PpoAgent deserialize(BinaryReader& in, std::uint32_t format_version);
 
  private:
   void compute_advantages(Vector& values, Vector& advantages, Vector& returns);
@@ -126,6 +143,7 @@ class PpoAgent {
   int obs_dim_;
   int act_dim_;
   Vector action_low_, action_high_;
+  LearnerConstants constants_;
   LossSettings loss_settings_;
 
   GaussianPolicy policy_;

@@ -19,6 +19,8 @@ class RewardScaler {
   RewardScaler(int num_envs, double gamma, bool enabled, double epsilon = 1e-8);
 
   bool enabled() const { return enabled_; }
+  /// Added to the variance of the return before the square root.
+  double epsilon() const { return epsilon_; }
   int num_envs() const { return static_cast<int>(returns_.size()); }
 
   /// Scales one step of all environments in place. `done[i]` (terminated or truncated)

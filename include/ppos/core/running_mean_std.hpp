@@ -51,6 +51,8 @@ class ObservationNormalizer {
   bool frozen() const { return frozen_; }
   void set_frozen(bool frozen) { frozen_ = frozen; }
   double clip() const { return clip_; }
+  /// Added to the variance before the square root.
+  double epsilon() const { return epsilon_; }
 
   /// Adds a raw batch [dim x batch] to the statistics (does nothing when disabled or frozen).
   void update(const Matrix& raw);
