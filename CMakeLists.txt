@@ -231,6 +231,11 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")
   ppos_strict_warnings(test_core)
 
+  # The per-step functions allocate nothing: malloc is replaced by a counter in this binary only.
+  catkin_add_gtest(test_hot_path_allocations test/core/test_hot_path_allocations.cpp)
+  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs)
+  ppos_strict_warnings(test_hot_path_allocations)
+
   catkin_add_gtest(test_envs
     test/envs/test_envs_main.cpp
     test/envs/test_tasks.cpp

@@ -27,22 +27,34 @@ void GaussianPolicy::mean(const Matrix& obs, Matrix& mean, MlpCache& cache) cons
   mean_net_.forward(obs, mean, cache);
 }
 
-void GaussianPolicy::sample(const Matrix& mean, Rng& rng, Matrix& actions) const {
-  const Vector std = log_std_.array().exp();
+void GaussianPolicy::sample(const Matrix& mean, Rng& rng, Matrix& actions,
+                            PolicyScratch& scratch) const {
+  scratch.std = log_std_.array().exp();
   actions.resize(mean.rows(), mean.cols());
   for (Eigen::Index j = 0; j < mean.cols(); ++j)
     for (Eigen::Index i = 0; i < mean.rows(); ++i)
-      actions(i, j) = mean(i, j) + std(i) * rng.normal();
+      actions(i, j) = mean(i, j) + scratch.std(i) * rng.normal();
+}
+
+void GaussianPolicy::sample(const Matrix& mean, Rng& rng, Matrix& actions) const {
+  PolicyScratch scratch;
+  sample(mean, rng, actions, scratch);
+}
+
+void GaussianPolicy::log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob,
+                              PolicyScratch& scratch) const {
+  check_shapes("log_prob", mean, actions, act_dim());
+  scratch.inv_std = (-log_std_).array().exp();
+  const double constant = -log_std_.sum() - 0.5 * act_dim() * kLogTwoPi;
+  // z = (a - mu) / std, per column; log_prob = -0.5 |z|^2 + constant.
+  scratch.z = (actions - mean).array().colwise() * scratch.inv_std;
+  log_prob = (-0.5 * scratch.z.square().colwise().sum()).matrix().transpose();
+  log_prob.array() += constant;
 }
 
 void GaussianPolicy::log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob) const {
-  check_shapes("log_prob", mean, actions, act_dim());
-  const Eigen::ArrayXd inv_std = (-log_std_).array().exp();
-  const double constant = -log_std_.sum() - 0.5 * act_dim() * kLogTwoPi;
-  // z = (a - mu) / std, per column; log_prob = -0.5 |z|^2 + constant.
-  const Eigen::ArrayXXd z = (actions - mean).array().colwise() * inv_std;
-  log_prob = (-0.5 * z.square().colwise().sum()).matrix().transpose();
-  log_prob.array() += constant;
+  PolicyScratch scratch;
+  GaussianPolicy::log_prob(mean, actions, log_prob, scratch);
 }
 
 void GaussianPolicy::log_prob_backward(const Matrix& mean, const Matrix& actions,

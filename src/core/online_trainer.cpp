@@ -75,7 +75,7 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
           view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_, num_terms_);
     }
     if (terminated_(i) > 0.5 || truncated_(i) > 0.5) {
-      EpisodeSummary e;
+      EpisodeSummary& e = finished_episode_;  // reused: reward_terms keeps its capacity
       e.env = i;
       e.episode_return = ep_return_(i);
       e.length = ep_length_[static_cast<std::size_t>(i)];

@@ -15,7 +15,10 @@ namespace {
 
 constexpr double kSqrt2 = 1.4142135623730950488;
 
-void require_shape(const char* what, const Matrix& m, Eigen::Index rows, Eigen::Index cols) {
+// Templates, so that a Vector is checked in place (a `const Matrix&` would copy it).
+template <typename Derived>
+void require_shape(const char* what, const Eigen::MatrixBase<Derived>& m, Eigen::Index rows,
+                   Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) {
     throw std::invalid_argument(std::string("PpoAgent: ") + what + " is " +
                                 std::to_string(m.rows()) + "x" + std::to_string(m.cols()) +
@@ -23,7 +26,8 @@ void require_shape(const char* what, const Matrix& m, Eigen::Index rows, Eigen::
   }
 }
 
-void require_finite(const char* what, const Matrix& m) {
+template <typename Derived>
+void require_finite(const char* what, const Eigen::MatrixBase<Derived>& m) {
   if (!m.allFinite()) {
     Eigen::Index row = 0, col = 0;
     for (col = 0; col < m.cols(); ++col)
@@ -103,14 +107,22 @@ PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vect
   reward_scaler_ = RewardScaler(config_.num_envs, config_.gamma, config_.reward_scale,
                                 constants_.reward_scale_epsilon);
   buffer_ = RolloutBuffer(config_.rollout_steps, config_.num_envs, obs_dim, act_dim);
+  half_range_ = 0.5 * (action_high_ - action_low_).array();
+  const int n = config_.num_envs;
+  obs_.resize(obs_dim, n);
+  next_obs_.resize(obs_dim, n);
+  bootstrap_obs_.resize(obs_dim, n);
+  done_.resize(n);
+  scaled_rewards_.resize(n);
+  terminated_.resize(n);
+  truncated_.resize(n);
 }
 
 void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const {
   if (config_.action_scaling) {
     // [-1, 1] -> [low, high], after clipping to [-1, 1].
-    const Eigen::ArrayXd half_range = 0.5 * (action_high_ - action_low_).array();
     env_actions =
-        ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range)
+        ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range_)
             .colwise() +
         action_low_.array();
   } else {
@@ -137,8 +149,8 @@ const Matrix& PpoAgent::act() {
   if (pending_) throw std::logic_error("PpoAgent::act: the previous actions await observe()");
   if (buffer_.full()) throw std::logic_error("PpoAgent::act: the rollout is full; call update()");
   policy_.mean(obs_, mean_, act_cache_);
-  policy_.sample(mean_, rng_, sampled_actions_);
-  policy_.log_prob(mean_, sampled_actions_, sampled_log_prob_);
+  policy_.sample(mean_, rng_, sampled_actions_, policy_scratch_);
+  policy_.log_prob(mean_, sampled_actions_, sampled_log_prob_, policy_scratch_);
   to_env_actions(sampled_actions_, env_actions_);
   pending_ = true;
   return env_actions_;
@@ -155,30 +167,27 @@ void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Ve
   require_shape("final observation", raw_final_obs, obs_dim_, n);
   require_finite("rewards", rewards);
   require_finite("next observation", raw_next_obs);
-  Vector done(n);
   for (int i = 0; i < n; ++i) {
-    done(i) = (terminated(i) > 0.5 || truncated(i) > 0.5) ? 1.0 : 0.0;
-    if (done(i) > 0.5 && !raw_final_obs.col(i).allFinite()) {
+    done_(i) = (terminated(i) > 0.5 || truncated(i) > 0.5) ? 1.0 : 0.0;
+    if (done_(i) > 0.5 && !raw_final_obs.col(i).allFinite()) {
       throw std::invalid_argument("PpoAgent: final observation of env " + std::to_string(i) +
                                   " is not finite");
     }
   }
+  // Nothing above changed the learner; from here on the step is stored.
   obs_norm_.update(raw_next_obs);
-  Matrix next_obs;
-  obs_norm_.normalize(raw_next_obs, next_obs);
-  Matrix bootstrap_obs = next_obs;
+  obs_norm_.normalize(raw_next_obs, next_obs_);
+  bootstrap_obs_ = next_obs_;
   for (int i = 0; i < n; ++i) {
-    if (done(i) > 0.5) {
-      Matrix column;
-      obs_norm_.normalize(raw_final_obs.col(i), column);
-      bootstrap_obs.col(i) = column;
-    }
+    if (done_(i) > 0.5) obs_norm_.normalize(raw_final_obs.col(i), bootstrap_obs_.col(i));
   }
-  Vector scaled = rewards;
-  reward_scaler_.scale(scaled, done);
-  buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled, terminated.cwiseMin(1.0),
-              truncated.cwiseMin(1.0), bootstrap_obs);
-  obs_ = std::move(next_obs);
+  scaled_rewards_ = rewards;
+  reward_scaler_.scale(scaled_rewards_, done_);
+  terminated_ = terminated.cwiseMin(1.0);
+  truncated_ = truncated.cwiseMin(1.0);
+  buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled_rewards_, terminated_, truncated_,
+              bootstrap_obs_);
+  obs_.swap(next_obs_);
   pending_ = false;
   env_steps_ += n;
 }

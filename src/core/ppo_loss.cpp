@@ -22,7 +22,7 @@ LossTerms ppo_loss(const GaussianPolicy& policy, const Mlp& critic, const LossSe
 
   // Policy term.
   policy.mean(batch.obs, ws.mean, ws.actor_cache);
-  policy.log_prob(ws.mean, batch.actions, ws.log_prob);
+  policy.log_prob(ws.mean, batch.actions, ws.log_prob, ws.policy);
   ws.ratio = (ws.log_prob - batch.old_log_prob).array().exp();
   ws.d_log_prob.resize(n);
   double surrogate_sum = 0.0;

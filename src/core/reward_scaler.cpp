@@ -17,7 +17,7 @@ void RewardScaler::scale(Eigen::Ref<Vector> rewards, const Eigen::Ref<const Vect
   }
   if (!enabled_) return;
   returns_ = returns_ * gamma_ + rewards;
-  stats_.update(returns_.transpose());
+  stats_.update(ConstMatrixMap(returns_.data(), 1, returns_.size()));  // one sample per env
   rewards /= scale_factor();
   returns_ = (done.array() > 0.5).select(0.0, returns_);
 }

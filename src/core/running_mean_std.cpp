@@ -1,5 +1,7 @@
 #include "ppos/core/running_mean_std.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -7,7 +9,7 @@ namespace ppos::core {
 
 RunningMeanStd::RunningMeanStd(int dim) : mean_(Vector::Zero(dim)), var_(Vector::Ones(dim)) {}
 
-void RunningMeanStd::update(const Matrix& batch) {
+void RunningMeanStd::update(const Eigen::Ref<const Matrix>& batch) {
   if (batch.rows() != dim()) {
     throw std::invalid_argument("RunningMeanStd::update: batch has " +
                                 std::to_string(batch.rows()) + " rows, expected " +
@@ -15,9 +17,9 @@ void RunningMeanStd::update(const Matrix& batch) {
   }
   if (batch.cols() == 0) return;
   const double n = static_cast<double>(batch.cols());
-  const Vector mean = batch.rowwise().mean();
-  const Vector var = (batch.colwise() - mean).array().square().rowwise().mean();
-  merge_moments(n, mean, var);
+  batch_mean_ = batch.rowwise().mean();
+  batch_var_ = (batch.colwise() - batch_mean_).array().square().rowwise().mean();
+  merge_moments(n, batch_mean_, batch_var_);
 }
 
 void RunningMeanStd::merge(const RunningMeanStd& other) {
@@ -36,10 +38,10 @@ void RunningMeanStd::merge_moments(double n, const Vector& mean, const Vector& v
     return;
   }
   const double total = count_ + n;
-  const Vector delta = mean - mean_;
-  const Vector m2 = var_ * count_ + var * n + delta.cwiseProduct(delta) * (count_ * n / total);
-  mean_ += delta * (n / total);
-  var_ = m2 / total;
+  delta_ = mean - mean_;
+  m2_ = var_ * count_ + var * n + delta_.cwiseProduct(delta_) * (count_ * n / total);
+  mean_ += delta_ * (n / total);
+  var_ = m2_ / total;
   count_ = total;
 }
 
@@ -60,12 +62,18 @@ void RunningMeanStd::set(double count, const Vector& mean, const Vector& var) {
 ObservationNormalizer::ObservationNormalizer(int dim, bool enabled, double clip, double epsilon)
     : stats_(dim), enabled_(enabled), clip_(clip), epsilon_(epsilon) {}
 
-void ObservationNormalizer::update(const Matrix& raw) {
+void ObservationNormalizer::update(const Eigen::Ref<const Matrix>& raw) {
   if (enabled_ && !frozen_) stats_.update(raw);
 }
 
 void ObservationNormalizer::normalize(const Matrix& raw, Matrix& out) const {
-  if (raw.rows() != stats_.dim()) {
+  out.resize(raw.rows(), raw.cols());
+  normalize(raw, Eigen::Ref<Matrix>(out));
+}
+
+void ObservationNormalizer::normalize(const Eigen::Ref<const Matrix>& raw,
+                                      Eigen::Ref<Matrix> out) const {
+  if (raw.rows() != stats_.dim() || out.rows() != raw.rows() || out.cols() != raw.cols()) {
     throw std::invalid_argument("ObservationNormalizer: observation has " +
                                 std::to_string(raw.rows()) + " values, expected " +
                                 std::to_string(stats_.dim()));
@@ -74,11 +82,17 @@ void ObservationNormalizer::normalize(const Matrix& raw, Matrix& out) const {
     out = raw;
     return;
   }
-  const Eigen::ArrayXd inv_std = (stats_.var().array() + epsilon_).rsqrt();
-  out = ((raw.colwise() - stats_.mean()).array().colwise() * inv_std)
-            .cwiseMax(-clip_)
-            .cwiseMin(clip_)
-            .matrix();
+  // Row by row, so that 1 / sqrt(var + epsilon) needs no buffer; the same IEEE operations as
+  // Eigen's rsqrt() of doubles (a division by a square root) and DeterministicPolicy.
+  const Vector& mean = stats_.mean();
+  const Vector& var = stats_.var();
+  for (Eigen::Index r = 0; r < raw.rows(); ++r) {
+    const double inv_std = 1.0 / std::sqrt(var(r) + epsilon_);
+    for (Eigen::Index c = 0; c < raw.cols(); ++c) {
+      const double x = (raw(r, c) - mean(r)) * inv_std;
+      out(r, c) = std::min(std::max(x, -clip_), clip_);
+    }
+  }
 }
 
 }  // namespace ppos::core

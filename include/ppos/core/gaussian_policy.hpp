@@ -9,6 +9,14 @@
 
 namespace ppos::core {
 
+/// Scratch space of GaussianPolicy::sample() and log_prob(), kept by the caller so that a
+/// steady batch size allocates nothing.
+struct PolicyScratch {
+  Vector std;              ///< exp(log_std) [act_dim]
+  Eigen::ArrayXd inv_std;  ///< exp(-log_std) [act_dim]
+  Eigen::ArrayXXd z;       ///< (a - mu) / std [act_dim x batch]
+};
+
 /// pi(a|s) = N(a; mu(s), diag(exp(log_std))^2).
 class GaussianPolicy {
  public:
@@ -28,9 +36,12 @@ class GaussianPolicy {
   void mean(const Matrix& obs, Matrix& mean, MlpCache& cache) const;
 
   /// actions = mean + exp(log_std) .* noise, noise ~ N(0, I) drawn column by column.
+  void sample(const Matrix& mean, Rng& rng, Matrix& actions, PolicyScratch& scratch) const;
   void sample(const Matrix& mean, Rng& rng, Matrix& actions) const;
 
   /// log pi(a|s) per sample: mean and actions [act_dim x batch] -> log_prob [batch].
+  void log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob,
+                PolicyScratch& scratch) const;
   void log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob) const;
 
   /// Given dLoss/dlog_prob per sample [batch], the gradients with respect to the means

@@ -93,6 +93,7 @@ class OnlineTrainer {
   Matrix ep_terms_;  ///< [num_terms x N]
 
   // Scratch, reused every step.
+  EpisodeSummary finished_episode_;
   Matrix obs_, final_obs_;
   Vector rewards_, terminated_, truncated_;
 

@@ -161,7 +161,13 @@ class PpoAgent {
   Vector sampled_log_prob_;
   Matrix env_actions_;
   MlpCache act_cache_;
+  PolicyScratch policy_scratch_;
   Matrix mean_;
+  Eigen::ArrayXd half_range_;  ///< (high - low) / 2 [act_dim], for action scaling
+
+  // observe() scratch, [N] or [obs_dim x N]: a step allocates nothing.
+  Matrix next_obs_, bootstrap_obs_;
+  Vector done_, scaled_rewards_, terminated_, truncated_;
 
   long env_steps_ = 0;
   long updates_ = 0;

@@ -48,6 +48,7 @@ struct LossGradients {
 /// Reusable intermediate buffers (so that steady minibatch sizes allocate nothing).
 struct LossWorkspace {
   MlpCache actor_cache, critic_cache;
+  PolicyScratch policy;
   Matrix mean, values, d_mean, d_values;
   Vector log_prob, ratio, d_log_prob;
 };

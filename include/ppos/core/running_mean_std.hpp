@@ -24,8 +24,9 @@ class RunningMeanStd {
   const Vector& mean() const { return mean_; }
   const Vector& var() const { return var_; }
 
-  /// Adds a batch, one sample per column: [dim x batch].
-  void update(const Matrix& batch);
+  /// Adds a batch, one sample per column: [dim x batch]. Allocates nothing once a batch of
+  /// the same dimension has been added.
+  void update(const Eigen::Ref<const Matrix>& batch);
   /// Combines another instance's statistics into this one.
   void merge(const RunningMeanStd& other);
   /// Replaces the statistics (checkpoint loading). Throws on size mismatch or negative values.
@@ -37,6 +38,8 @@ class RunningMeanStd {
   double count_ = 0.0;
   Vector mean_;
   Vector var_;
+  // Scratch of update() and merge_moments(), [dim] each.
+  Vector batch_mean_, batch_var_, delta_, m2_;
 };
 
 /// Normalises observations to zero mean and unit variance with running statistics, then
@@ -55,9 +58,12 @@ class ObservationNormalizer {
   double epsilon() const { return epsilon_; }
 
   /// Adds a raw batch [dim x batch] to the statistics (does nothing when disabled or frozen).
-  void update(const Matrix& raw);
-  /// (raw - mean) / sqrt(var + epsilon), clipped; column by column. Writes into `out`.
+  void update(const Eigen::Ref<const Matrix>& raw);
+  /// (raw - mean) / sqrt(var + epsilon), clipped; column by column. Writes into `out`
+  /// (resized to raw's shape; no allocation when it has that shape already).
   void normalize(const Matrix& raw, Matrix& out) const;
+  /// The same into `out`, which has raw's shape already (a column of a matrix, for example).
+  void normalize(const Eigen::Ref<const Matrix>& raw, Eigen::Ref<Matrix> out) const;
 
   RunningMeanStd& stats() { return stats_; }
   const RunningMeanStd& stats() const { return stats_; }
