@@ -6,27 +6,30 @@
 
 namespace ppos::core {
 
-void compute_gae(const Matrix& rewards, const Matrix& values, const Matrix& next_values,
-                 const Matrix& terminated, const Matrix& truncated, double gamma, double lambda,
-                 Matrix& advantages, Matrix& returns) {
-  const auto same = [&](const Matrix& m) {
-    return m.rows() == rewards.rows() && m.cols() == rewards.cols();
-  };
-  if (!same(values) || !same(next_values) || !same(terminated) || !same(truncated)) {
-    throw std::invalid_argument("compute_gae: inputs must all be " +
-                                std::to_string(rewards.rows()) + "x" +
-                                std::to_string(rewards.cols()));
+void compute_gae(const Eigen::Ref<const Vector>& rewards, const Eigen::Ref<const Vector>& values,
+                 const Eigen::Ref<const Vector>& next_values,
+                 const Eigen::Ref<const Vector>& terminated,
+                 const Eigen::Ref<const Vector>& truncated, int num_envs, double gamma,
+                 double lambda, Vector& advantages, Vector& returns) {
+  const Eigen::Index size = rewards.size();
+  if (values.size() != size || next_values.size() != size || terminated.size() != size ||
+      truncated.size() != size || num_envs <= 0 || size % num_envs != 0) {
+    throw std::invalid_argument("compute_gae: inputs must all have the same size, a multiple of " +
+                                std::to_string(num_envs) + " environments (rewards have " +
+                                std::to_string(size) + ")");
   }
-  const Eigen::Index steps = rewards.rows();
-  advantages.resize(steps, rewards.cols());
-  for (Eigen::Index i = 0; i < rewards.cols(); ++i) {
+  const Eigen::Index n = num_envs;
+  const Eigen::Index steps = size / n;
+  advantages.resize(size);
+  for (Eigen::Index i = 0; i < n; ++i) {
     double next_advantage = 0.0;
     for (Eigen::Index t = steps - 1; t >= 0; --t) {
-      const double not_terminal = 1.0 - terminated(t, i);
-      const double continues = not_terminal * (1.0 - truncated(t, i));
-      const double delta = rewards(t, i) + gamma * not_terminal * next_values(t, i) - values(t, i);
+      const Eigen::Index k = t * n + i;
+      const double not_terminal = 1.0 - terminated(k);
+      const double continues = not_terminal * (1.0 - truncated(k));
+      const double delta = rewards(k) + gamma * not_terminal * next_values(k) - values(k);
       next_advantage = delta + gamma * lambda * continues * next_advantage;
-      advantages(t, i) = next_advantage;
+      advantages(k) = next_advantage;
     }
   }
   returns = advantages + values;

@@ -194,22 +194,14 @@ void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Ve
 
 void PpoAgent::compute_advantages(Vector& values, Vector& advantages, Vector& returns) {
   const Eigen::Index samples = buffer_.num_samples();
-  Matrix v, next_v;
+  Matrix v, next_v;  // [1 x samples]: the same order as the buffer's samples
   MlpCache cache;
   critic_.forward(buffer_.obs().leftCols(samples), v, cache);
   critic_.forward(buffer_.next_obs().leftCols(samples), next_v, cache);
   values = v.transpose();
-  const Vector next_values = next_v.transpose();
-  Matrix adv, ret;
-  compute_gae(buffer_.rewards(), buffer_.as_steps_by_envs(values),
-              buffer_.as_steps_by_envs(next_values), buffer_.terminated(), buffer_.truncated(),
-              config_.gamma, config_.gae_lambda, adv, ret);
-  // Back to sample order t * N + i (row-major [steps x N]).
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const RowMajor adv_rows = adv;
-  const RowMajor ret_rows = ret;
-  advantages = Eigen::Map<const Vector>(adv_rows.data(), samples);
-  returns = Eigen::Map<const Vector>(ret_rows.data(), samples);
+  compute_gae(buffer_.rewards().head(samples), values, ConstVectorMap(next_v.data(), samples),
+              buffer_.terminated().head(samples), buffer_.truncated().head(samples),
+              config_.num_envs, config_.gamma, config_.gae_lambda, advantages, returns);
 }
 
 void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,

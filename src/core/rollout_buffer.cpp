@@ -47,10 +47,4 @@ void RolloutBuffer::truncate_last() {
   truncated_.segment(start, num_envs_).setOnes();
 }
 
-Matrix RolloutBuffer::as_steps_by_envs(const Vector& per_sample) const {
-  // per_sample is t-major (t * N + i), i.e. row-major [steps x N].
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  return Eigen::Map<const RowMajor>(per_sample.data(), filled_, num_envs_);
-}
-
 }  // namespace ppos::core

@@ -34,13 +34,12 @@ class RolloutBuffer {
   const Matrix& obs() const { return obs_; }
   const Matrix& next_obs() const { return next_obs_; }
   const Matrix& actions() const { return actions_; }
+  /// Per-sample scalars [steps*N] in sample order t * N + i (only the first num_samples()
+  /// entries are valid), the layout compute_gae() works on.
   const Vector& log_prob() const { return log_prob_; }
-  /// [steps x N] views of the per-sample scalars, as compute_gae() takes them.
-  Matrix rewards() const { return as_steps_by_envs(rewards_); }
-  Matrix terminated() const { return as_steps_by_envs(terminated_); }
-  Matrix truncated() const { return as_steps_by_envs(truncated_); }
-  /// Turns a per-sample vector (index t * N + i) into [filled steps x N].
-  Matrix as_steps_by_envs(const Vector& per_sample) const;
+  const Vector& rewards() const { return rewards_; }
+  const Vector& terminated() const { return terminated_; }
+  const Vector& truncated() const { return truncated_; }
 
  private:
   int steps_ = 0;
