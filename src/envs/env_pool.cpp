@@ -153,8 +153,9 @@ void EnvPool::step_env(int i) {
   Task& t = *tasks_[u];
   StepBatch& out = *job_out_;
   double* obs = out.obs.data() + u * od;
+  // step() validated every action before the job started.
   const StepOutcome r =
-      t.step(job_actions_ + u * static_cast<std::size_t>(act_dim_), act_dim_, obs);
+      t.step_validated(job_actions_ + u * static_cast<std::size_t>(act_dim_), obs);
   out.reward[u] = r.reward;
   out.terminated[u] = r.terminated ? 1 : 0;
   out.truncated[u] = r.truncated ? 1 : 0;

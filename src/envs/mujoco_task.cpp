@@ -107,6 +107,10 @@ void Task::set_state(const double* qpos, const double* qvel) {
 
 StepOutcome Task::step(const double* action, int action_size, double* obs_out) {
   validate_action(action, action_size);  // throws before anything is touched
+  return step_validated(action, obs_out);
+}
+
+StepOutcome Task::step_validated(const double* action, double* obs_out) {
   const mjModel* m = model();
   mjData* d = data_.get();
   for (int i = 0; i < spec_.nu; ++i) {

@@ -150,6 +150,12 @@ class Task {
   }
 
  private:
+  // EnvPool validates every environment's action before it steps any, then steps them here.
+  friend class EnvPool;
+
+  /// step() for an action that validate_action() has accepted: act_dim() finite values.
+  StepOutcome step_validated(const double* action, double* obs_out);
+
   struct DataDeleter {
     void operator()(mjData* d) const { mj_deleteData(d); }
   };
