@@ -73,10 +73,15 @@ void ObservationNormalizer::normalize(const Matrix& raw, Matrix& out) const {
 
 void ObservationNormalizer::normalize(const Eigen::Ref<const Matrix>& raw,
                                       Eigen::Ref<Matrix> out) const {
-  if (raw.rows() != stats_.dim() || out.rows() != raw.rows() || out.cols() != raw.cols()) {
+  if (raw.rows() != stats_.dim()) {
     throw std::invalid_argument("ObservationNormalizer: observation has " +
                                 std::to_string(raw.rows()) + " values, expected " +
                                 std::to_string(stats_.dim()));
+  }
+  if (out.rows() != raw.rows() || out.cols() != raw.cols()) {
+    throw std::invalid_argument("ObservationNormalizer: output is " + std::to_string(out.rows()) +
+                                "x" + std::to_string(out.cols()) + ", expected " +
+                                std::to_string(raw.rows()) + "x" + std::to_string(raw.cols()));
   }
   if (!enabled_) {
     out = raw;
