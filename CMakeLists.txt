@@ -243,9 +243,16 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_lqr_learning.cpp
     test/core/test_online_trainer.cpp
     test/core/test_episode_tracker.cpp
+    test/core/test_ppo_config.cpp
   )
   target_link_libraries(test_core ppos_core)
+  target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")
   ppos_strict_warnings(test_core)
+
+  # The per-step functions allocate nothing: malloc is replaced by a counter in this binary only.
+  catkin_add_gtest(test_hot_path_allocations test/core/test_hot_path_allocations.cpp)
+  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs)
+  ppos_strict_warnings(test_hot_path_allocations)
 
   catkin_add_gtest(test_envs
     test/envs/test_envs_main.cpp

@@ -66,8 +66,8 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
         i, rewards_(i),
         terms ? view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_ : nullptr, entropy);
     if (terminated_(i) > 0.5 || truncated_(i) > 0.5) {
-      EpisodeSummary e;
-      static_cast<EpisodeTotals&>(e) = in_progress_.end(i);
+      EpisodeSummary& e = finished_episode_;  // reused: reward_terms keeps its capacity
+      in_progress_.end(i, e);
       e.env = i;
       e.terminated = terminated_(i) > 0.5;
       e.env_steps = agent_.env_steps();

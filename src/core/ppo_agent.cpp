@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -14,7 +15,10 @@ namespace {
 
 constexpr double kSqrt2 = 1.4142135623730950488;
 
-void require_shape(const char* what, const Matrix& m, Eigen::Index rows, Eigen::Index cols) {
+// Templates, so that a Vector is checked in place (a `const Matrix&` would copy it).
+template <typename Derived>
+void require_shape(const char* what, const Eigen::MatrixBase<Derived>& m, Eigen::Index rows,
+                   Eigen::Index cols) {
   if (m.rows() != rows || m.cols() != cols) {
     throw std::invalid_argument(std::string("PpoAgent: ") + what + " is " +
                                 std::to_string(m.rows()) + "x" + std::to_string(m.cols()) +
@@ -22,7 +26,8 @@ void require_shape(const char* what, const Matrix& m, Eigen::Index rows, Eigen::
   }
 }
 
-void require_finite(const char* what, const Matrix& m) {
+template <typename Derived>
+void require_finite(const char* what, const Eigen::MatrixBase<Derived>& m) {
   if (!m.allFinite()) {
     Eigen::Index row = 0, col = 0;
     for (col = 0; col < m.cols(); ++col)
@@ -43,16 +48,36 @@ std::vector<double> layer_gains(std::size_t hidden_layers, double output_gain) {
 
 }  // namespace
 
+void LearnerConstants::validate() const {
+  const auto require = [](bool ok, const std::string& what, double value) {
+    if (!ok) {
+      std::ostringstream text;
+      text.precision(17);
+      text << "learner constant " << what << " is " << value;
+      throw std::invalid_argument(text.str());
+    }
+  };
+  require(obs_norm_epsilon > 0.0 && std::isfinite(obs_norm_epsilon), "obs_norm_epsilon",
+          obs_norm_epsilon);
+  require(reward_scale_epsilon > 0.0 && std::isfinite(reward_scale_epsilon), "reward_scale_epsilon",
+          reward_scale_epsilon);
+  require(adam.beta1 >= 0.0 && adam.beta1 < 1.0, "adam beta1 (expected in [0, 1))", adam.beta1);
+  require(adam.beta2 >= 0.0 && adam.beta2 < 1.0, "adam beta2 (expected in [0, 1))", adam.beta2);
+  require(adam.epsilon > 0.0 && std::isfinite(adam.epsilon), "adam epsilon", adam.epsilon);
+}
+
 PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vector& action_low,
-                   const Vector& action_high)
+                   const Vector& action_high, const LearnerConstants& constants)
     : config_(config),
       obs_dim_(obs_dim),
       act_dim_(act_dim),
       action_low_(action_low),
       action_high_(action_high),
+      constants_(constants),
       rng_(config.seed),
       learning_rate_(config.learning_rate) {
   config_.validate();
+  constants_.validate();
   if (obs_dim <= 0 || act_dim <= 0) {
     throw std::invalid_argument("PpoAgent: obs_dim and act_dim must be positive, got " +
                                 std::to_string(obs_dim) + " and " + std::to_string(act_dim));
@@ -76,18 +101,28 @@ PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vect
   policy_ = GaussianPolicy(std::move(actor), config_.initial_log_std);
   critic_ = Mlp(obs_dim, config_.critic_hidden, 1, config_.activation);
   critic_.init_orthogonal(rng_, layer_gains(config_.critic_hidden.size(), 1.0));
-  adam_ = Adam({policy_.mean_net().num_params(), act_dim, critic_.num_params()});
-  obs_norm_ = ObservationNormalizer(obs_dim, config_.obs_norm, config_.obs_clip);
-  reward_scaler_ = RewardScaler(config_.num_envs, config_.gamma, config_.reward_scale);
+  adam_ = Adam({policy_.mean_net().num_params(), act_dim, critic_.num_params()}, constants_.adam);
+  obs_norm_ = ObservationNormalizer(obs_dim, config_.obs_norm, config_.obs_clip,
+                                    constants_.obs_norm_epsilon);
+  reward_scaler_ = RewardScaler(config_.num_envs, config_.gamma, config_.reward_scale,
+                                constants_.reward_scale_epsilon);
   buffer_ = RolloutBuffer(config_.rollout_steps, config_.num_envs, obs_dim, act_dim);
+  half_range_ = 0.5 * (action_high_ - action_low_).array();
+  const int n = config_.num_envs;
+  obs_.resize(obs_dim, n);
+  next_obs_.resize(obs_dim, n);
+  bootstrap_obs_.resize(obs_dim, n);
+  done_.resize(n);
+  scaled_rewards_.resize(n);
+  terminated_.resize(n);
+  truncated_.resize(n);
 }
 
 void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const {
   if (config_.action_scaling) {
     // [-1, 1] -> [low, high], after clipping to [-1, 1].
-    const Eigen::ArrayXd half_range = 0.5 * (action_high_ - action_low_).array();
     env_actions =
-        ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range)
+        ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range_)
             .colwise() +
         action_low_.array();
   } else {
@@ -114,8 +149,8 @@ const Matrix& PpoAgent::act() {
   if (pending_) throw std::logic_error("PpoAgent::act: the previous actions await observe()");
   if (buffer_.full()) throw std::logic_error("PpoAgent::act: the rollout is full; call update()");
   policy_.mean(obs_, mean_, act_cache_);
-  policy_.sample(mean_, rng_, sampled_actions_);
-  policy_.log_prob(mean_, sampled_actions_, sampled_log_prob_);
+  policy_.sample(mean_, rng_, sampled_actions_, policy_scratch_);
+  policy_.log_prob(mean_, sampled_actions_, sampled_log_prob_, policy_scratch_);
   to_env_actions(sampled_actions_, env_actions_);
   pending_ = true;
   return env_actions_;
@@ -132,52 +167,41 @@ void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Ve
   require_shape("final observation", raw_final_obs, obs_dim_, n);
   require_finite("rewards", rewards);
   require_finite("next observation", raw_next_obs);
-  Vector done(n);
   for (int i = 0; i < n; ++i) {
-    done(i) = (terminated(i) > 0.5 || truncated(i) > 0.5) ? 1.0 : 0.0;
-    if (done(i) > 0.5 && !raw_final_obs.col(i).allFinite()) {
+    done_(i) = (terminated(i) > 0.5 || truncated(i) > 0.5) ? 1.0 : 0.0;
+    if (done_(i) > 0.5 && !raw_final_obs.col(i).allFinite()) {
       throw std::invalid_argument("PpoAgent: final observation of env " + std::to_string(i) +
                                   " is not finite");
     }
   }
+  // Nothing above changed the learner; from here on the step is stored.
   obs_norm_.update(raw_next_obs);
-  Matrix next_obs;
-  obs_norm_.normalize(raw_next_obs, next_obs);
-  Matrix bootstrap_obs = next_obs;
+  obs_norm_.normalize(raw_next_obs, next_obs_);
+  bootstrap_obs_ = next_obs_;
   for (int i = 0; i < n; ++i) {
-    if (done(i) > 0.5) {
-      Matrix column;
-      obs_norm_.normalize(raw_final_obs.col(i), column);
-      bootstrap_obs.col(i) = column;
-    }
+    if (done_(i) > 0.5) obs_norm_.normalize(raw_final_obs.col(i), bootstrap_obs_.col(i));
   }
-  Vector scaled = rewards;
-  reward_scaler_.scale(scaled, done);
-  buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled, terminated.cwiseMin(1.0),
-              truncated.cwiseMin(1.0), bootstrap_obs);
-  obs_ = std::move(next_obs);
+  scaled_rewards_ = rewards;
+  reward_scaler_.scale(scaled_rewards_, done_);
+  terminated_ = terminated.cwiseMin(1.0);
+  truncated_ = truncated.cwiseMin(1.0);
+  buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled_rewards_, terminated_, truncated_,
+              bootstrap_obs_);
+  obs_.swap(next_obs_);
   pending_ = false;
   env_steps_ += n;
 }
 
 void PpoAgent::compute_advantages(Vector& values, Vector& advantages, Vector& returns) {
   const Eigen::Index samples = buffer_.num_samples();
-  Matrix v, next_v;
+  Matrix v, next_v;  // [1 x samples]: the same order as the buffer's samples
   MlpCache cache;
   critic_.forward(buffer_.obs().leftCols(samples), v, cache);
   critic_.forward(buffer_.next_obs().leftCols(samples), next_v, cache);
   values = v.transpose();
-  const Vector next_values = next_v.transpose();
-  Matrix adv, ret;
-  compute_gae(buffer_.rewards(), buffer_.as_steps_by_envs(values),
-              buffer_.as_steps_by_envs(next_values), buffer_.terminated(), buffer_.truncated(),
-              config_.gamma, config_.gae_lambda, adv, ret);
-  // Back to sample order t * N + i (row-major [steps x N]).
-  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const RowMajor adv_rows = adv;
-  const RowMajor ret_rows = ret;
-  advantages = Eigen::Map<const Vector>(adv_rows.data(), samples);
-  returns = Eigen::Map<const Vector>(ret_rows.data(), samples);
+  compute_gae(buffer_.rewards().head(samples), values, ConstVectorMap(next_v.data(), samples),
+              buffer_.terminated().head(samples), buffer_.truncated().head(samples),
+              config_.num_envs, config_.gamma, config_.gae_lambda, advantages, returns);
 }
 
 void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,
@@ -270,19 +294,18 @@ void PpoAgent::set_total_steps(long total_steps) {
   config_ = changed;
 }
 
-// Serialised layout (all little-endian; see BinaryWriter):
-//   str config text | i64 obs_dim | i64 act_dim | vec action_low | vec action_high |
-//   vec actor params | vec log_std | vec critic params |
-//   f64 obs count | vec obs mean | vec obs var |
-//   f64 return count | vec return mean | vec return var | vec discounted returns [num_envs] |
-//   i64 adam t | 3 x (vec m, vec v) | i64 env_steps | i64 updates | f64 learning rate |
-//   4 x u64 rng words | u8 has spare normal | f64 spare normal
+// The layout is the checkpoint payload documented in checkpoint.hpp (format version 2).
 void PpoAgent::serialize(BinaryWriter& out) const {
   out.str(config_.to_text());
   out.i64(obs_dim_);
   out.i64(act_dim_);
   out.vec(action_low_);
   out.vec(action_high_);
+  out.f64(constants_.obs_norm_epsilon);
+  out.f64(constants_.reward_scale_epsilon);
+  out.f64(constants_.adam.beta1);
+  out.f64(constants_.adam.beta2);
+  out.f64(constants_.adam.epsilon);
   out.vec(policy_.mean_net().params());
   out.vec(policy_.log_std());
   out.vec(critic_.params());
@@ -306,7 +329,7 @@ void PpoAgent::serialize(BinaryWriter& out) const {
   out.f64(rng_.state().spare_normal);
 }
 
-PpoAgent PpoAgent::deserialize(BinaryReader& in) {
+PpoAgent PpoAgent::deserialize(BinaryReader& in, std::uint32_t format_version) {
   const auto fail = [&](const std::string& what) {
     return std::runtime_error(in.source() + ": " + what);
   };
@@ -324,9 +347,18 @@ PpoAgent PpoAgent::deserialize(BinaryReader& in) {
   }
   const Vector low = in.vec(act_dim, "action_low");
   const Vector high = in.vec(act_dim, "action_high");
+  LearnerConstants constants;  // version 1 did not store them: its code used these defaults
+  if (format_version >= 2) {
+    constants.obs_norm_epsilon = in.f64();
+    constants.reward_scale_epsilon = in.f64();
+    constants.adam.beta1 = in.f64();
+    constants.adam.beta2 = in.f64();
+    constants.adam.epsilon = in.f64();
+  }
   PpoAgent agent = [&] {
     try {
-      return PpoAgent(config, static_cast<int>(obs_dim), static_cast<int>(act_dim), low, high);
+      return PpoAgent(config, static_cast<int>(obs_dim), static_cast<int>(act_dim), low, high,
+                      constants);
     } catch (const std::invalid_argument& e) {
       throw fail(e.what());
     }

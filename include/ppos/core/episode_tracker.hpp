@@ -60,19 +60,25 @@ class EpisodeTracker {
     }
   }
 
-  /// Ends env `i`'s episode: returns its totals and starts a new, empty one.
-  EpisodeTotals end(int i) {
+  /// Ends env `i`'s episode: writes its totals into `out` and starts a new, empty one. `out`
+  /// may be reused from episode to episode: its reward_terms keep their capacity, so a hot
+  /// loop allocates nothing here.
+  void end(int i, EpisodeTotals& out) {
     const auto k = static_cast<std::size_t>(i);
-    EpisodeTotals e;
-    e.episode_return = returns_[k];
-    e.length = lengths_[k];
+    out.episode_return = returns_[k];
+    out.length = lengths_[k];
     const auto first = terms_.begin() + static_cast<std::ptrdiff_t>(k * num_terms_);
-    e.reward_terms.assign(first, first + num_terms_);
-    e.mean_entropy = e.length > 0 ? entropies_[k] / static_cast<double>(e.length) : 0.0;
+    out.reward_terms.assign(first, first + num_terms_);
+    out.mean_entropy = out.length > 0 ? entropies_[k] / static_cast<double>(out.length) : 0.0;
     returns_[k] = 0.0;
     entropies_[k] = 0.0;
     lengths_[k] = 0;
     std::fill(first, first + num_terms_, 0.0);
+  }
+  /// As end(i, out), returning a new EpisodeTotals.
+  EpisodeTotals end(int i) {
+    EpisodeTotals e;
+    end(i, e);
     return e;
   }
 

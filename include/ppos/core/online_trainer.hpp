@@ -88,6 +88,7 @@ class OnlineTrainer {
   EpisodeTracker in_progress_;  ///< per environment, the episode in progress
 
   // Scratch, reused every step.
+  EpisodeSummary finished_episode_;
   Matrix obs_, final_obs_;
   Vector rewards_, terminated_, truncated_;
 
