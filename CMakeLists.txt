@@ -70,6 +70,7 @@ set(PPOS_SOURCE_MODEL_DIR "${PROJECT_SOURCE_DIR}/models")
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_core
   src/core/clip.cpp
+  src/core/closest_name.cpp
   src/core/rng.cpp
   src/core/mlp.cpp
   src/core/gaussian_policy.cpp
@@ -244,6 +245,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_online_trainer.cpp
     test/core/test_episode_tracker.cpp
     test/core/test_ppo_config.cpp
+    test/core/test_closest_name.cpp
   )
   target_link_libraries(test_core ppos_core)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ppos/core/closest_name.hpp"
+
 namespace ppos::core {
 
 namespace {
@@ -171,22 +173,6 @@ const Field* find_field(const std::string& key) {
   return nullptr;
 }
 
-// Levenshtein distance, one row of the table at a time.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];  // distance(a[0, i-1), b[0, j-1))
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t substitution = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
-      diagonal = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitution});
-    }
-  }
-  return row[b.size()];
-}
-
 }  // namespace
 
 std::vector<std::string> PpoConfig::keys() {
@@ -203,16 +189,7 @@ std::vector<PpoConfigField> PpoConfig::fields() {
 }
 
 std::string PpoConfig::closest_key(const std::string& key) {
-  const Field* best = &kFields[0];
-  std::size_t best_distance = edit_distance(key, best->name);
-  for (const Field& f : kFields) {
-    const std::size_t d = edit_distance(key, f.name);
-    if (d < best_distance) {
-      best = &f;
-      best_distance = d;
-    }
-  }
-  return best->name;
+  return closest_name(key, keys());
 }
 
 void PpoConfig::set(const std::string& key, const std::string& value) {

@@ -24,7 +24,10 @@ class NodeletOf : public nodelet::Nodelet {
       try {
         node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle(), NodeArgs...);
       } catch (const std::exception& e) {
-        NODELET_FATAL("%s", e.what());
+        // As the executables exit: a node that cannot start ends the manager, and with it a
+        // launch that requires the manager, instead of leaving the others waiting for it.
+        NODELET_FATAL("%s; shutting the manager down", e.what());
+        ros::requestShutdown();
       }
     });
   }

@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "ppos/core/closest_name.hpp"
+
 namespace ppos::nodes {
 
 std::string param_to_text(const XmlRpc::XmlRpcValue& value) {
@@ -53,35 +55,6 @@ core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
   return base;
 }
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  // One row of the Wagner-Fischer table at a time: row[j] = distance(a[0..i), b[0..j)).
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];  // distance(a[0..i-1), b[0..j-1))
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t substitute = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
-      diagonal = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitute});
-    }
-  }
-  return row[b.size()];
-}
-
-std::string closest_key(const std::string& key, const std::set<std::string>& known) {
-  std::string best;
-  std::size_t best_distance = 0;
-  for (const std::string& candidate : known) {
-    const std::size_t d = edit_distance(key, candidate);
-    if (best.empty() || d < best_distance) {
-      best = candidate;
-      best_distance = d;
-    }
-  }
-  return best;
-}
-
 void check_known_parameters(const std::string& ns, const std::vector<std::string>& names,
                             const std::set<std::string>& known) {
   const std::string prefix = ns.empty() || ns.back() != '/' ? ns + "/" : ns;
@@ -95,7 +68,9 @@ void check_known_parameters(const std::string& ns, const std::vector<std::string
   std::string message;
   for (const std::string& key : unknown) {
     message += (message.empty() ? "unknown parameter '" : "; unknown parameter '") + prefix + key +
-               "' (did you mean '" + closest_key(key, known) + "'?)";
+               "' (did you mean '" +
+               core::closest_name(key, std::vector<std::string>(known.begin(), known.end())) +
+               "'?)";
   }
   throw std::invalid_argument(message +
                               ". Known: every field of ppos::core::PpoConfig and the node's own "

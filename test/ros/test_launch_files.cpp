@@ -210,6 +210,16 @@ TEST(TrainLaunch, BadTrainerParametersStopTheLaunchAtStart) {
   fs::remove_all(dir);
 }
 
+// In one nodelet manager a node that fails at start ends the manager, and so the launch, as
+// its executable would: a nodelet's exception alone only logs, and the others wait for it.
+TEST(TrainLaunch, ANodeletThatFailsAtStartEndsTheLaunch) {
+  const LaunchResult r = roslaunch(
+      kShortRun + "nodelet:=true alpha:=-0.5 checkpoint:=" + temp_path("nodelet.ckpt"), 90);
+  EXPECT_FALSE(r.timed_out) << "the launch did not end:\n" << r.output;
+  EXPECT_TRUE(contains(r.output, "alpha must be a finite number >= 0, got -0.5")) << r.output;
+  EXPECT_TRUE(contains(r.output, "REQUIRED process [ppos_manager")) << r.output;
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_launch_files");

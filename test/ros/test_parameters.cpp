@@ -29,25 +29,6 @@ std::set<std::string> config_keys() {
   return {keys.begin(), keys.end()};
 }
 
-TEST(EditDistance, CountsInsertionsDeletionsAndSubstitutions) {
-  EXPECT_EQ(edit_distance("", ""), 0u);
-  EXPECT_EQ(edit_distance("abc", ""), 3u);
-  EXPECT_EQ(edit_distance("", "ab"), 2u);
-  EXPECT_EQ(edit_distance("learnig_rate", "learning_rate"), 1u);  // one insertion
-  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);  // two substitutions, one insertion
-  EXPECT_EQ(edit_distance("eps", "spe"), 2u);
-  EXPECT_EQ(edit_distance("gamma", "gamma"), 0u);
-}
-
-TEST(ClosestKey, FindsTheIntendedField) {
-  const std::set<std::string> known = config_keys();
-  EXPECT_EQ(closest_key("learnig_rate", known), "learning_rate");
-  EXPECT_EQ(closest_key("rollout_step", known), "rollout_steps");
-  EXPECT_EQ(closest_key("gae_lamda", known), "gae_lambda");
-  EXPECT_EQ(closest_key("minibatchsize", known), "minibatch_size");
-  EXPECT_EQ(closest_key("anything", {}), "");
-}
-
 TEST(CheckKnownParameters, AcceptsKnownKeysAndOtherNamespaces) {
   const std::vector<std::string> names = {"/ppos_trainer/learning_rate", "/ppos_trainer/seed",
                                           "/ppos_sim/learnig_rate", "/ppos_trainer_b/x",

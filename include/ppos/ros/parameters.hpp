@@ -24,14 +24,6 @@ std::string param_to_text(const XmlRpc::XmlRpcValue& value);
 core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
                                 const std::set<std::string>& skip = {});
 
-/// Number of single-character insertions, deletions and substitutions that turn `a` into `b`.
-std::size_t edit_distance(const std::string& a, const std::string& b);
-
-/// The entry of `known` nearest to `key` by edit_distance (the first of equals); empty if
-/// `known` is empty.
-/// (PpoConfig::closest_key() is coming to the core; this one is to be folded into it.)
-std::string closest_key(const std::string& key, const std::set<std::string>& known);
-
 /// Checks the parameter names under the namespace `ns` (e.g. "/ppos_trainer") among `names`
 /// (full names, as ros::param::getParamNames() gives them) against `known` (names relative to
 /// `ns`; a nested name "a/b" counts as its first part "a"). Throws std::invalid_argument
