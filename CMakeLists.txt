@@ -31,7 +31,8 @@ endfunction()
 # Dependencies
 # ---------------------------------------------------------------------------------------------------
 set(PPOS_CATKIN_COMPONENTS
-  roscpp std_msgs geometry_msgs rosgraph_msgs tf2_msgs tf2_ros nodelet pluginlib rosbag)
+  roscpp std_msgs geometry_msgs rosgraph_msgs tf2_msgs tf2_ros nodelet pluginlib rosbag
+  visualization_msgs)
 find_package(catkin REQUIRED COMPONENTS ${PPOS_CATKIN_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
@@ -39,7 +40,8 @@ find_package(Threads REQUIRED)
 find_package(benchmark QUIET)
 
 add_message_files(FILES
-  EnvObservation.msg EnvAction.msg Episode.msg UpdateStats.msg Evaluation.msg RunInfo.msg)
+  EnvObservation.msg EnvAction.msg Episode.msg UpdateStats.msg Evaluation.msg RunInfo.msg
+  EnvState.msg)
 add_service_files(FILES GetAction.srv EnvInfo.srv Reset.srv SaveCheckpoint.srv)
 generate_messages(DEPENDENCIES std_msgs)
 
@@ -123,6 +125,7 @@ add_library(ppos_nodes
   src/ros/trainer_node.cpp
   src/ros/policy_node.cpp
   src/ros/immediate_callback_queue.cpp
+  src/ros/robot_markers.cpp
 )
 target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -263,3 +266,56 @@ install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train_lqr
 install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_render: videos of episodes drawn by MuJoCo offscreen (EGL on Mesa's surfaceless platform,
+# no display) and encoded by FFmpeg run as a subprocess. The renderer is ROS-free; only the
+# episode bag reader knows rosbag.
+# ---------------------------------------------------------------------------------------------------
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+add_library(ppos_render_core
+  src/render/egl_context.cpp
+  src/render/offscreen_renderer.cpp
+  src/render/video_encoder.cpp
+  src/render/episode_video.cpp
+  src/render/checkpoint_rollout.cpp
+)
+target_include_directories(ppos_render_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_render_core PUBLIC ppos_envs ppos_evaluation mujoco::mujoco OpenGL::EGL)
+ppos_strict_warnings(ppos_render_core)
+
+add_library(ppos_render_bag src/ros/episode_bag.cpp)
+target_include_directories(ppos_render_bag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ppos_render_bag PUBLIC ppos_render_core ${catkin_LIBRARIES})
+add_dependencies(ppos_render_bag ${PROJECT_NAME}_generate_messages_cpp)
+ppos_strict_warnings(ppos_render_bag)
+
+add_executable(ppos_render src/apps/render_main.cpp)
+target_link_libraries(ppos_render ppos_render_bag)
+ppos_strict_warnings(ppos_render)
+install(TARGETS ppos_render_core ppos_render_bag
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS ppos_render RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # The markers of every task through real simulators and their tf.
+  add_rostest_gtest(test_robot_markers test/ros/robot_markers.test test/ros/test_robot_markers.cpp)
+  target_link_libraries(test_robot_markers ppos_nodes)
+  ppos_strict_warnings(test_robot_markers)
+  # A real RViz under Xvfb (Debian's rviz, xvfb, imagemagick) on rviz/ppos.rviz.
+  add_rostest_gtest(test_rviz_view test/ros/rviz_view.test test/ros/test_rviz_view.cpp)
+  target_link_libraries(test_rviz_view ${catkin_LIBRARIES})
+  target_include_directories(test_rviz_view SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  ppos_strict_warnings(test_rviz_view)
+  add_dependencies(test_rviz_view ppos_sim)
+  # An episode of a real training rendered offscreen, encoded and probed; bad inputs.
+  add_rostest_gtest(test_render_episode test/render/render_episode.test
+    test/render/test_render_episode.cpp)
+  target_link_libraries(test_render_episode ppos_render_bag)
+  ppos_strict_warnings(test_render_episode)
+  add_dependencies(test_render_episode ppos_render ppos_sim ppos_trainer)
+endif()

@@ -22,6 +22,7 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
+  <depend>visualization_msgs</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
   <exec_depend>message_runtime</exec_depend>

@@ -9,6 +9,7 @@
 
 #include "ppos/ros/body_transforms.hpp"
 #include "ppos/ros/parameters.hpp"
+#include "ppos/ros/robot_markers.hpp"
 
 namespace ppos::nodes {
 
@@ -57,6 +58,31 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
         body_frame_names(pool_->task(0).model(), "env" + std::to_string(e) + "/"));
   }
   if (tf_every_ > 0 && tf_envs_ > 0) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+
+  // RViz: the geometry of the environments in ~visual_envs [[0]] as one latched MarkerArray,
+  // in the body frames broadcast on tf (namespace env<k>).
+  std::vector<int> visual_envs{0};
+  pnh_.getParam("visual_envs", visual_envs);
+  visualization_msgs::MarkerArray markers;
+  for (const int e : visual_envs) {
+    if (e < 0 || e >= num_envs) {
+      throw std::invalid_argument("parameter '" + pnh_.resolveName("visual_envs") + "': env " +
+                                  std::to_string(e) + " is not in 0.." +
+                                  std::to_string(num_envs - 1));
+    }
+    if (!tf_ || e >= tf_envs_) {
+      ROS_WARN("ppos_sim: visual env %d has no tf frames (tf_rate %.1f, tf_envs %d)", e, tf_rate,
+               tf_envs_);
+    }
+    const mjModel* model = pool_->task(e).model();
+    const std::string prefix = "env" + std::to_string(e);
+    const auto env_markers =
+        robot_markers(model, body_frame_names(model, prefix + "/"), world_frame_, prefix);
+    markers.markers.insert(markers.markers.end(), env_markers.markers.begin(),
+                           env_markers.markers.end());
+  }
+  markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("robot_markers", 1, true);
+  markers_pub_.publish(markers);
 
   obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
   if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "ppos/EnvState.h"
 #include "ppos/Episode.h"
 #include "ppos/Reset.h"
 #include "ppos/RunInfo.h"
@@ -18,6 +19,7 @@
 #include "ppos/ros/evaluation_message.hpp"
 #include "ppos/ros/get_action_service.hpp"
 #include "ppos/ros/parameters.hpp"
+#include "ppos/ros/robot_markers.hpp"
 
 namespace ppos::nodes {
 
@@ -137,6 +139,11 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
         std::make_unique<rosbag::Bag>(episode_bag, rosbag::bagmode::Write);  // throws naming it
     bag_time_ = ros::Time(1.0);
     eval_frames_ = body_frame_names(evaluator_->pool().task(0).model(), "eval/");
+    // The test environment's geometry once per bag, latched on replay (rosbag play), for RViz.
+    auto latched = boost::make_shared<ros::M_string>(ros::M_string{{"latching", "1"}});
+    episode_bag_->write(
+        "/ppos_eval/robot_markers", bag_time_,
+        robot_markers(evaluator_->pool().task(0).model(), eval_frames_, "world", "eval"), latched);
     ROS_INFO("ppos_trainer: recording test episodes to %s", episode_bag.c_str());
   }
 
@@ -440,6 +447,14 @@ void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
     tf2_msgs::TFMessage tf;
     append_body_transforms(task.model(), task.data(), eval_frames_, "world", stamp, tf.transforms);
     episode_bag_->write("/tf", stamp, tf);
+    // The full state reached, for an exact replay (ppos_render).
+    EnvState state;
+    state.header.stamp = stamp;
+    state.step = static_cast<std::uint64_t>(t);
+    state.task = task.name();
+    state.qpos.assign(task.data()->qpos, task.data()->qpos + task.model()->nq);
+    state.qvel.assign(task.data()->qvel, task.data()->qvel + task.model()->nv);
+    episode_bag_->write("/ppos_eval/state", stamp, state);
   } else {
     bag_time_ = stamp + ros::Duration(1.0);  // a pause between recorded episodes
   }

@@ -5,6 +5,7 @@
 
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <cstdint>
 #include <memory>
@@ -42,6 +43,8 @@ namespace ppos::nodes {
 ///   TCPROS roscpp's network thread; put the trainer's on the same CPU). -1: not pinned.
 ///   Leave it unset in a nodelet manager, where the delivering thread is the publisher's.
 /// - `worker_cpus` [[]]: CPUs of the pool's worker threads, cycled (empty: not pinned).
+/// - `visual_envs` [[0]]: environments whose geometry is published on `~robot_markers`
+///   (visualization_msgs/MarkerArray, latched; one marker per geom in the frames `envK/<body>`).
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
@@ -91,6 +94,7 @@ class SimNode {
   ros::ServiceServer info_srv_, reset_srv_;
   ros::SteadyTimer realtime_timer_, republish_timer_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  ros::Publisher markers_pub_;  ///< ~robot_markers, latched
 
   std::uint64_t session_ = 0;
   std::uint64_t step_ = 0;  ///< index of the last published observation
