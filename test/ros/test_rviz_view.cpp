@@ -1,6 +1,7 @@
 // A real RViz under Xvfb, on the shipped configuration, with ppos_sim running: the screenshot
 // shows the robot's colour where the robot is (the centre of the view, where the camera that
-// follows env0/torso puts it), and not elsewhere.
+// follows env0/torso puts it), and not elsewhere. The view is found in the screenshot by its
+// background colour, so that the docks RViz shows around it do not matter.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -9,6 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -97,27 +100,58 @@ TEST(RvizView, TheScreenshotShowsTheRobotWhereItIs) {
   Screenshot s;
   std::size_t centre = 0, outside = 0;
   double cx = 0, cy = 0;
+  std::array<int, 4> view{};  ///< x0, y0, x1, y1 of the 3D view in the screenshot
   // RViz on a software renderer takes some seconds to come up and receive the markers and tf.
   const bool seen = ppos::test::spin_until(
       [&] {
         ros::WallDuration(1.0).sleep();
         if (!rviz.running()) return true;  // reported below
         const std::string command =
-            "import -display " + name + " -window root " + shot + " 2>/dev/null";
+            "import -display " + name + " -window root -depth 8 " + shot + " 2>/dev/null";
         if (std::system(command.c_str()) != 0 || !read_ppm(shot, s)) return false;
+        auto pixel = [&](int x, int y) {
+          const unsigned char* p = &s.rgb[(static_cast<std::size_t>(y) * s.width + x) * 3];
+          return std::array<unsigned char, 3>{p[0], p[1], p[2]};
+        };
+        const std::array<unsigned char, 3> background{48, 48, 48};  // rviz/ppos.rviz
+        // The 3D view: its sky is the longest run of RViz's background colour in a row (icons
+        // hold that grey too, in short runs); it extends up while the background lasts and down
+        // (over the floor) until the window's own grey, that of the strip right of the view.
+        int x0 = 0, x1 = -1, row = 0;
+        for (int y = 0; y < s.height; ++y) {
+          for (int x = 0, start = 0; x < s.width; ++x) {
+            if (pixel(x, y) != background) {
+              start = x + 1;
+            } else if (x - start > x1 - x0) {
+              x0 = start;
+              x1 = x;
+              row = y;
+            }
+          }
+        }
+        if (x1 - x0 < 100 || x1 + 4 >= s.width) return false;  // no 3D view yet
+        int y0 = row;
+        while (y0 > 0 && pixel((x0 + x1) / 2, y0 - 1) == background) --y0;
+        const auto window_grey = pixel(x1 + 4, row);
+        int y1 = row;
+        while (y1 + 1 < s.height && pixel(x0 + 3, y1 + 1) != window_grey) ++y1;
+        if (y1 - y0 < 100) return false;
+        view = {x0, y0, x1, y1};
         centre = outside = 0;
         cx = cy = 0;
+        const int w = x1 - x0, h = y1 - y0;
         for (int y = 0; y < s.height; ++y) {
           for (int x = 0; x < s.width; ++x) {
             if (!robot_colour(s, static_cast<std::size_t>(y) * s.width + x)) continue;
+            // The view but a margin of 15% on each side.
             const bool in_centre =
-                x > s.width / 4 && x < 3 * s.width / 4 && y > s.height / 4 && y < 3 * s.height / 4;
+                x > x0 + 0.15 * w && x < x1 - 0.15 * w && y > y0 + 0.15 * h && y < y1 - 0.15 * h;
             (in_centre ? centre : outside) += 1;
             cx += x;
             cy += y;
           }
         }
-        return centre > 500;
+        return centre > 1500;  // the whole robot: about 3000 px at 800 x 600
       },
       90.0);
   ASSERT_TRUE(rviz.running()) << "rviz exited";
@@ -127,10 +161,13 @@ TEST(RvizView, TheScreenshotShowsTheRobotWhereItIs) {
   cy /= n;
   // The camera follows env0/torso: the robot is around the centre of the 3D view, and its
   // colour is (nearly) nowhere else.
-  EXPECT_NEAR(cx, s.width / 2.0, s.width / 6.0);
-  EXPECT_NEAR(cy, s.height / 2.0, s.height / 4.0);
-  EXPECT_LT(outside, centre / 4) << "robot colour outside the centre";
-  fs::remove(shot);
+  const double w = view[2] - view[0], h = view[3] - view[1];
+  EXPECT_NEAR(cx, view[0] + w / 2, w / 6)
+      << "robot's centre of colour, in a view of " << w << " px";
+  EXPECT_NEAR(cy, view[1] + h / 2, h / 4)
+      << "robot's centre of colour, in a view of " << h << " px";
+  EXPECT_LT(outside, centre / 20) << "robot colour in the margins of the view";
+  if (!HasFailure()) fs::remove(shot);
 }
 
 }  // namespace
