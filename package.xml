@@ -26,6 +26,7 @@
   <depend>eigen</depend>
   <depend>mujoco</depend>
   <exec_depend>message_runtime</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <build_export_depend>message_runtime</build_export_depend>
 
   <test_depend>gtest</test_depend>

@@ -15,6 +15,12 @@ packages=(
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
   # Maths, tests, benchmarks, figures
   libeigen3-dev libgtest-dev libbenchmark-dev gnuplot-nox libbz2-dev
+  # Watching the robot: RViz markers and RViz itself (watch.launch), MuJoCo rendering headless
+  # on Mesa's EGL (ppos_render), FFmpeg with libx264 for its MP4 and GIF, and Xvfb and
+  # ImageMagick's import for the RViz screenshot test
+  libvisualization-msgs-dev rviz
+  libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri ffmpeg
+  xvfb imagemagick
 )
 
 missing=()

@@ -56,15 +56,20 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   }
   for (int g = 0; g < model_->ngeom; ++g) {
     if (model_->geom_bodyid[g] == 0 && model_->geom_type[g] == mjGEOM_PLANE) {
-      floor_z_ = model_->geom_pos[3 * g + 2];
+      if (!has_floor_) floor_z_ = model_->geom_pos[3 * g + 2];
       has_floor_ = true;
-      break;
+      // Drawn to the horizon (size 0: an infinite plane for MuJoCo's renderer): a runner goes
+      // past the floor's 40 m within an episode. Only this copy, used for drawing, changes.
+      model_->geom_size[3 * g] = model_->geom_size[3 * g + 1] = 0;
     }
   }
 
   mjv_defaultCamera(&camera_);
-  camera_.type = mjCAMERA_TRACKING;
-  camera_.trackbodyid = model_->nbody > 1 ? 1 : 0;
+  // A free camera whose point of interest is set to the root body's centre of mass at every
+  // frame: MuJoCo's own tracking camera low-pass filters the motion, and a running cheetah
+  // leaves the picture.
+  camera_.type = mjCAMERA_FREE;
+  root_body_ = model_->nbody > 1 ? 1 : 0;
   camera_.distance = camera.distance > 0 ? camera.distance : default_distance(model_);
   camera_.azimuth = camera.azimuth;
   camera_.elevation = camera.elevation;
@@ -129,6 +134,7 @@ void OffscreenRenderer::render(const mjData* data, const std::string& label, Ima
   // mjv_updateScene only reads the data (the pointer is not const in MuJoCo's API).
   mjData* d = const_cast<mjData*>(data);
   egl_.make_current();  // another renderer's context may be current on this thread
+  for (int i = 0; i < 3; ++i) camera_.lookat[i] = data->subtree_com[3 * root_body_ + i];
   mjv_updateScene(model_, d, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
   add_floor_grid();
   const mjrRect viewport = {0, 0, width_, height_};

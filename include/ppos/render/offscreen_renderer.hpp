@@ -28,8 +28,10 @@ struct CameraOptions {
 
 /// Renders states of one model into images of a fixed size, on an EGL context of its own.
 ///
-/// The camera is MuJoCo's tracking camera on the task's root body (body 1, the first child of
-/// the world: `torso` in the locomotion tasks), so the robot stays in the picture as it runs. A
+/// The camera looks at the centre of mass of the task's root body and its subtree (body 1, the
+/// first child of the world: `torso` in the locomotion tasks) at every frame, from a fixed
+/// distance and angle, so the robot stays in the middle of the picture as it runs. The floor is
+/// drawn to the horizon. A
 /// grid of 1 m lines is drawn on the floor around the robot, so that the motion shows under a
 /// tracking camera on an otherwise uniform floor. One renderer per thread (the context is current
 /// on the constructing thread).
@@ -46,7 +48,7 @@ class OffscreenRenderer {
   int width() const { return width_; }
   int height() const { return height_; }
   /// Id of the body the camera follows.
-  int tracked_body() const { return camera_.trackbodyid; }
+  int tracked_body() const { return root_body_; }
 
   /// Renders `data` (its kinematics must be current: mj_forward, or Task::set_state) with `label`
   /// drawn in the top-left corner (MuJoCo's font; "" for none) into `out` (resized).
@@ -60,6 +62,7 @@ class OffscreenRenderer {
   int width_ = 0, height_ = 0;
   double floor_z_ = 0;  ///< height of the floor plane (the world's first plane geom), metres
   bool has_floor_ = false;
+  int root_body_ = 0;  ///< the body whose centre of mass (subtree) the camera looks at
   mjvCamera camera_;
   mjvOption option_;
   mjvScene scene_;
