@@ -30,7 +30,8 @@ const char* kUsage =
     "  --width W --height H   size of one panel in pixels (640 x 480; even)\n"
     "  --fps F                frames per second (default: 1 / the task's dt, real time)\n"
     "  --max-seconds S        stop after S seconds of episode time\n"
-    "  --gif-width W          width of the GIF in pixels per panel (320); --gif-fps F (10)\n"
+    "  --gif-width W          width of the GIF in pixels per panel (320); --gif-fps F (10);\n"
+    "                         --gif-colours N (32); --gif-seconds S (10; 0: all)\n"
     "  --no-gif               MP4 only\n"
     "  --model-dir DIR        MJCF directory (the package's models/)\n"
     "  --distance M --azimuth DEG --elevation DEG   tracking camera\n";
@@ -111,6 +112,10 @@ Arguments parse(int argc, char** argv) {
       a.video.gif_options.width = to_int(s, value());
     } else if (s == "--gif-fps") {
       a.video.gif_options.fps = to_number(s, value());
+    } else if (s == "--gif-colours") {
+      a.video.gif_options.colours = to_int(s, value());
+    } else if (s == "--gif-seconds") {
+      a.video.gif_options.max_seconds = to_number(s, value());
     } else if (s == "--no-gif") {
       a.video.gif = false;
     } else if (s == "--model-dir") {

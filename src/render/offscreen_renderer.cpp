@@ -77,10 +77,12 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   mjv_defaultScene(&scene_);
   mjv_makeScene(model_, &scene_, kMaxSceneGeoms);
   mjr_defaultContext(&context_);
-  // Labels of a similar share of the picture at every size.
-  mjr_makeContext(
-      model_, &context_,
-      height <= 300 ? mjFONTSCALE_50 : (height <= 600 ? mjFONTSCALE_100 : mjFONTSCALE_150));
+  // Labels about 6% of the picture's height at every size, so that they stay legible in a
+  // GIF scaled down to half (MuJoCo's big font is ~30 px at scale 100, the normal one ~15).
+  font_ = height >= 240 ? mjFONT_BIG : mjFONT_NORMAL;
+  const int scale =
+      height >= 600 ? mjFONTSCALE_150 : (height >= 400 ? mjFONTSCALE_100 : mjFONTSCALE_50);
+  mjr_makeContext(model_, &context_, scale);
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) {
     throw std::runtime_error("OffscreenRenderer: MuJoCo's offscreen framebuffer is not available");
@@ -140,7 +142,7 @@ void OffscreenRenderer::render(const mjData* data, const std::string& label, Ima
   const mjrRect viewport = {0, 0, width_, height_};
   mjr_render(viewport, &scene_, &context_);
   if (!label.empty()) {
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, label.c_str(), nullptr, &context_);
+    mjr_overlay(font_, mjGRID_TOPLEFT, viewport, label.c_str(), nullptr, &context_);
   }
   mjr_readPixels(flipped_.data(), nullptr, viewport, &context_);
   out.width = width_;

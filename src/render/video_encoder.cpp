@@ -168,8 +168,13 @@ void make_gif(const std::string& mp4_path, const std::string& gif_path, const Gi
       ":-2:flags=lanczos,split[a][b];[a]palettegen=max_colors=" + std::to_string(options.colours) +
       ":stats_mode=diff[p];[b][p]paletteuse=dither=bayer:bayer_scale=4:"
       "diff_mode=rectangle";
-  const int status = run_program({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-i", mp4_path,
-                                  "-filter_complex", filter, "-loop", "0", gif_path});
+  std::vector<std::string> argv = {"ffmpeg", "-nostdin", "-y", "-loglevel", "error"};
+  if (options.max_seconds > 0) {
+    argv.push_back("-t");
+    argv.push_back(number(options.max_seconds));
+  }
+  argv.insert(argv.end(), {"-i", mp4_path, "-filter_complex", filter, "-loop", "0", gif_path});
+  const int status = run_program(argv);
   if (status != 0) {
     throw std::runtime_error("make_gif: ffmpeg failed converting " + mp4_path + " to " + gif_path +
                              " (exit status " + std::to_string(status) + ")");

@@ -62,7 +62,8 @@ class OffscreenRenderer {
   int width_ = 0, height_ = 0;
   double floor_z_ = 0;  ///< height of the floor plane (the world's first plane geom), metres
   bool has_floor_ = false;
-  int root_body_ = 0;  ///< the body whose centre of mass (subtree) the camera looks at
+  int font_ = mjFONT_NORMAL;  ///< of the label (mjtFont)
+  int root_body_ = 0;         ///< the body whose centre of mass (subtree) the camera looks at
   mjvCamera camera_;
   mjvOption option_;
   mjvScene scene_;

@@ -45,11 +45,12 @@ class Mp4Encoder {
   int frames_ = 0;
 };
 
-/// GIF settings: a few hundred KB for some seconds of a robot.
+/// GIF settings: the defaults give a few hundred KB for 10 s of one robot.
 struct GifOptions {
-  int width = 320;   ///< pixels (height keeps the aspect ratio)
-  double fps = 10;   ///< frames per second (the playback speed stays real time)
-  int colours = 64;  ///< palette size (2..256)
+  int width = 320;          ///< pixels (height keeps the aspect ratio)
+  double fps = 10;          ///< frames per second (the playback speed stays real time)
+  int colours = 32;         ///< palette size (2..256)
+  double max_seconds = 10;  ///< length of the clip, from the start (0: the whole video)
 };
 
 /// Converts the video at `mp4_path` into a GIF at `gif_path` with one palette computed over the
