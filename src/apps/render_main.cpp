@@ -30,8 +30,8 @@ const char* kUsage =
     "  --width W --height H   size of one panel in pixels (640 x 480; even)\n"
     "  --fps F                frames per second (default: 1 / the task's dt, real time)\n"
     "  --max-seconds S        stop after S seconds of episode time\n"
-    "  --gif-width W          width of the GIF in pixels per panel (320); --gif-fps F (10);\n"
-    "                         --gif-colours N (32); --gif-seconds S (10; 0: all)\n"
+    "  --gif-width W          width of the GIF in pixels per panel (320); --gif-fps F (8);\n"
+    "                         --gif-colours N (32); --gif-seconds S (6; 0: all)\n"
     "  --no-gif               MP4 only\n"
     "  --model-dir DIR        MJCF directory (the package's models/)\n"
     "  --distance M --azimuth DEG --elevation DEG   tracking camera\n";

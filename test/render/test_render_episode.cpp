@@ -7,6 +7,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <unistd.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <array>
 #include <cstdio>
@@ -92,6 +93,16 @@ TEST(RenderEpisode, FramesShowTheRobotMovingAndTheVideoHasEveryFrame) {
       ++t;
     }
     EXPECT_EQ(t, episode.steps());
+    // The robot's markers, once, latched on replay, in the recorded frames eval/<body>.
+    rosbag::View markers(bag, rosbag::TopicQuery("/ppos_eval/robot_markers"));
+    ASSERT_EQ(markers.size(), 1u);
+    for (const rosbag::MessageInstance& m : markers) {
+      const auto array = m.instantiate<visualization_msgs::MarkerArray>();
+      ASSERT_TRUE(array);
+      EXPECT_EQ(array->markers.size(), static_cast<std::size_t>(task->model()->ngeom));
+      EXPECT_EQ(array->markers.at(1).header.frame_id, "eval/torso");
+      EXPECT_EQ(m.getConnectionHeader()->at("latching"), "1");
+    }
   }
 
   ppos::render::VideoOptions options;

@@ -45,12 +45,13 @@ class Mp4Encoder {
   int frames_ = 0;
 };
 
-/// GIF settings: the defaults give a few hundred KB for 10 s of one robot.
+/// GIF settings: the defaults give ~600 KB for 6 s of one HalfCheetah (a floor grid that scrolls
+/// under the tracking camera is most of it).
 struct GifOptions {
-  int width = 320;          ///< pixels (height keeps the aspect ratio)
-  double fps = 10;          ///< frames per second (the playback speed stays real time)
-  int colours = 32;         ///< palette size (2..256)
-  double max_seconds = 10;  ///< length of the clip, from the start (0: the whole video)
+  int width = 320;         ///< pixels (height keeps the aspect ratio)
+  double fps = 8;          ///< frames per second (the playback speed stays real time)
+  int colours = 32;        ///< palette size (2..256)
+  double max_seconds = 6;  ///< length of the clip, from the start (0: the whole video)
 };
 
 /// Converts the video at `mp4_path` into a GIF at `gif_path` with one palette computed over the
