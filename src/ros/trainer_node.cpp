@@ -140,7 +140,15 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     bag_time_ = ros::Time(1.0);
     eval_frames_ = body_frame_names(evaluator_->pool().task(0).model(), "eval/");
     // The test environment's geometry once per bag, latched on replay (rosbag play), for RViz.
-    auto latched = boost::make_shared<ros::M_string>(ros::M_string{{"latching", "1"}});
+    // A given connection header replaces rosbag's own, so it carries the type fields too.
+    using Markers = visualization_msgs::MarkerArray;
+    const auto latched = boost::make_shared<ros::M_string>(
+        ros::M_string{{"latching", "1"},
+                      {"callerid", ros::this_node::getName()},
+                      {"topic", "/ppos_eval/robot_markers"},
+                      {"type", ros::message_traits::datatype<Markers>()},
+                      {"md5sum", ros::message_traits::md5sum<Markers>()},
+                      {"message_definition", ros::message_traits::definition<Markers>()}});
     episode_bag_->write(
         "/ppos_eval/robot_markers", bag_time_,
         robot_markers(evaluator_->pool().task(0).model(), eval_frames_, "world", "eval"), latched);

@@ -102,6 +102,9 @@ TEST(RenderEpisode, FramesShowTheRobotMovingAndTheVideoHasEveryFrame) {
       EXPECT_EQ(array->markers.size(), static_cast<std::size_t>(task->model()->ngeom));
       EXPECT_EQ(array->markers.at(1).header.frame_id, "eval/torso");
       EXPECT_EQ(m.getConnectionHeader()->at("latching"), "1");
+      // rosbag play advertises with these (it refuses an empty md5sum).
+      EXPECT_EQ(m.getMD5Sum(), ros::message_traits::md5sum<visualization_msgs::MarkerArray>());
+      EXPECT_EQ(m.getDataType(), "visualization_msgs/MarkerArray");
     }
   }
 
