@@ -22,9 +22,11 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
+  <depend>visualization_msgs</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
   <exec_depend>message_runtime</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <build_export_depend>message_runtime</build_export_depend>
 
   <test_depend>gtest</test_depend>

@@ -5,6 +5,7 @@
 
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <cstdint>
 #include <memory>
@@ -47,6 +48,8 @@ namespace ppos::nodes {
 ///   manager, so give the manager's name. Empty: in lockstep, each session belongs to the
 ///   first node whose action it applies (logged); realtime takes anyone's.
 ///   Actions of any other node are refused, counted (`refused_foreign`) and logged.
+/// - `visual_envs` [[0]]: environments whose geometry is published on `~robot_markers`
+///   (visualization_msgs/MarkerArray, latched; one marker per geom in the frames `envK/<body>`).
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
@@ -96,6 +99,7 @@ class SimNode {
   ros::ServiceServer info_srv_, reset_srv_;
   ros::SteadyTimer realtime_timer_, republish_timer_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
+  ros::Publisher markers_pub_;  ///< ~robot_markers, latched
 
   std::uint64_t session_ = 0;
   std::uint64_t step_ = 0;  ///< index of the last published observation
