@@ -285,6 +285,13 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_${suite} ppos_nodes)
     ppos_strict_warnings(test_${suite})
   endforeach()
+  # sim_node.test's "other node": a process of its own, with a caller id of its own.
+  add_executable(rogue_action_publisher test/ros/rogue_action_publisher.cpp)
+  target_link_libraries(rogue_action_publisher ppos_nodes)
+  ppos_strict_warnings(rogue_action_publisher)
+  add_dependencies(test_sim_node rogue_action_publisher)
+  target_compile_definitions(test_sim_node PRIVATE
+    PPOS_ROGUE_ACTION_PUBLISHER="$<TARGET_FILE:rogue_action_publisher>")
 endif()
 
 # ---------------------------------------------------------------------------------------------------

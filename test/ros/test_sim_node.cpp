@@ -157,13 +157,13 @@ TEST_F(SimNodeTest, TheFirstNodeToAnswerASessionOwnsIt) {
   const ppos::EnvObservation next = step(action_for(first, pattern(0)));
   const ppos::EnvInfo::Response owned = info();
   EXPECT_EQ(owned.peer, ros::this_node::getName());
-  // Another node (rostopic) sends a valid action for the step the simulator waits for.
+  // Another node (a process of its own) sends a valid action for the step the simulator waits
+  // for.
   std::ostringstream values;
-  for (double v : pattern(1)) values << (values.tellp() > 0 ? ", " : "") << v;
-  const std::string rogue =
-      "rostopic pub -1 /actions ppos/EnvAction \"{session: " + std::to_string(next.session) +
-      ", step: " + std::to_string(next.step) + ", num_envs: 2, act_dim: 6, actions: [" +
-      values.str() + "]}\" > /dev/null 2>&1";
+  for (double v : pattern(1)) values << ' ' << v;
+  const std::string rogue = std::string(PPOS_ROGUE_ACTION_PUBLISHER) + " " +
+                            std::to_string(next.session) + " " + std::to_string(next.step) +
+                            " 2 6" + values.str();
   ASSERT_EQ(std::system(rogue.c_str()), 0) << rogue;
   ASSERT_TRUE(
       spin_until([&] { return info().refused_foreign >= owned.refused_foreign + 1; }, 20.0));
