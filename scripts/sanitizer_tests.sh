@@ -71,8 +71,9 @@ configure_and_build "$asan" address,undefined test_core test_envs
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # Not the LQR learning runs: 200,000 steps each, the update code that Determinism already runs,
-# about 16 times slower here (minutes each) than in the Release build.
-run_suite "$asan" test_core '-*LqrLearning*'
+# about 16 times slower here (minutes each) than in the Release build. Nor the bit-for-bit match
+# with the fixture that the Release build wrote (see the test: other code generation, other last bits).
+run_suite "$asan" test_core '-*LqrLearning*:CheckpointFormat.AVersion1FileHoldsTheLearnerTrainedTodayBitForBit'
 run_suite "$asan" test_envs
 
 configure_and_build "$tsan" thread test_envs test_immediate_callback_queue

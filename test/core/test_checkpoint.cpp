@@ -289,7 +289,15 @@ TEST(CheckpointFormat, AVersion1FileLoadsWithTheConstantsItsCodeUsed) {
   EXPECT_EQ(loaded.agent.optimizer().options().beta1, defaults.adam.beta1);
   EXPECT_EQ(loaded.agent.optimizer().options().beta2, defaults.adam.beta2);
   EXPECT_EQ(loaded.agent.optimizer().options().epsilon, defaults.adam.epsilon);
+}
 
+// The same learner trained today is the one the file holds, bit for bit. Bit-identical numbers
+// hold within one build configuration: the fixture was written by the Release build (-O3, the
+// project's -march); a build with other code generation (the sanitizer builds) differs in the
+// last bits, so scripts/sanitizer_tests.sh leaves this case out.
+TEST(CheckpointFormat, AVersion1FileHoldsTheLearnerTrainedTodayBitForBit) {
+  const LoadedCheckpoint loaded =
+      load_checkpoint(std::string(PPOS_TEST_DATA_DIR) + "/format_v1.ckpt");
   PpoConfig c;
   c.num_envs = 2;
   c.rollout_steps = 16;

@@ -177,11 +177,16 @@ TEST(PpoLoss, ValueClipGradientOfInRangeSamplesMatchesFiniteDifferences) {
   Rng rng(2024);
   const double h = 1e-7;
   int checked = 0, rounded = 0;
-  for (int k = 0; k < 20000; ++k) {
-    const double v = 2.0 * rng.uniform();
-    const double v_old = v + 0.999 * s.clip.eps * (2.0 * rng.uniform() - 1.0);
-    const double r = v + rng.normal();
+  // V and V_old are drawn independently and kept when in range. No sum of products, which a
+  // compiler may or may not contract into an FMA, so the same samples in every build; and off
+  // the uniform's grid of multiples of 2^-53 (on it V - V_old would always be exact): u * u is
+  // one rounded product, and puts half the samples below 0.4, where V - V_old may round.
+  for (int k = 0; k < 400000 && checked < 20000; ++k) {
+    const double u = rng.uniform(), w = rng.uniform();
+    const double v = 2.0 * (u * u);
+    const double v_old = 2.0 * (w * w);
     if (std::abs(v - v_old) + h >= s.clip.eps) continue;  // the difference must stay in range
+    const double r = v + rng.normal();
     ValueSample sample(v, v_old, r);
     const double analytic = value_gradient(sample, s);
     ASSERT_DOUBLE_EQ(analytic, s.vf_coef * 2.0 * (v - r))
@@ -197,7 +202,7 @@ TEST(PpoLoss, ValueClipGradientOfInRangeSamplesMatchesFiniteDifferences) {
     if (v_old + (v - v_old) != v) ++rounded;
   }
   EXPECT_GT(checked, 19000);
-  EXPECT_GT(rounded, 100);  // the case of the bug is well represented
+  EXPECT_GT(rounded, 100) << "of " << checked;  // the case of the bug is well represented
 }
 
 // Outside the range the clipped error is the larger one on the far side: no gradient there.
