@@ -11,8 +11,14 @@
   <arg name="rviz" default="true" doc="start RViz"/>
   <arg name="rviz_config" default="$(find ppos)/rviz/ppos.rviz"/>
   <arg name="output" default="screen"/>
-  <env name="ROS_HOSTNAME" value="$(optenv ROS_HOSTNAME localhost)"/>
-  <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)">
+  <arg name="ns" default="ppos_watch" doc="namespace of the simulator, the policy node and RViz (names never collide with a training's)"/>
+  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+       ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
+       server listen on loopback too when that address is a loopback one. -->
+  <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
+  <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
+  <group ns="$(arg ns)">
+  <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" clear_params="true">
     <param name="task" value="$(arg task)"/>
     <param name="num_envs" value="1"/>
     <param name="num_threads" value="1"/>
@@ -23,10 +29,14 @@
     <param name="tf_rate" value="1000.0"/>
     <rosparam param="visual_envs">[0]</rosparam>
   </node>
-  <node pkg="ppos" type="ppos_policy" name="ppos_policy" output="$(arg output)" required="true">
+  <node pkg="ppos" type="ppos_policy" name="ppos_policy" output="$(arg output)" required="true" clear_params="true">
     <param name="checkpoint" value="$(arg checkpoint)"/>
     <param name="evaluate" value="true"/>
     <param name="episodes" value="$(arg episodes)"/>
   </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
+  <!-- rviz/ppos.rviz names the training's /ppos_sim/robot_markers. -->
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)">
+    <remap from="/ppos_sim/robot_markers" to="ppos_sim/robot_markers"/>
+  </node>
+  </group>
 </launch>

@@ -68,6 +68,7 @@ TEST(LaunchFiles, NodeNamesNeverCollide) {
       {"train (nodelet)", "ppos train.launch nodelet:=true"},
       {"evaluate", "ppos evaluate.launch checkpoint:=/tmp/x.ckpt"},
       {"serve", "ppos serve.launch checkpoint:=/tmp/x.ckpt"},
+      {"watch", "ppos watch.launch checkpoint:=/tmp/x.ckpt"},
       {"bench_collection", "ppos bench_collection.launch"},
       {"bench_collection (nodelet)", "ppos bench_collection.launch nodelet:=true"}};
   std::map<std::string, std::set<std::string>> nodes;
