@@ -173,6 +173,7 @@ add_library(ppos_analysis
   src/analysis/seed_statistics.cpp
   src/analysis/output_files.cpp
   src/analysis/table1.cpp
+  src/analysis/method_comparison.cpp
   src/analysis/curves.cpp
   src/analysis/bag_recovery.cpp
   src/analysis/bag_reader.cpp
@@ -197,6 +198,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_analysis
     test/analysis/test_main.cpp
     test/analysis/test_seed_statistics.cpp
+    test/analysis/test_method_comparison.cpp
     test/analysis/test_table1.cpp
     test/analysis/test_curves.cpp
     test/analysis/test_bag_reader.cpp

@@ -6,6 +6,7 @@
 #include "ppos/analysis/bag_reader.hpp"
 #include "ppos/analysis/curves.hpp"
 #include "ppos/analysis/gnuplot_figures.hpp"
+#include "ppos/analysis/method_comparison.hpp"
 #include "ppos/analysis/output_files.hpp"
 #include "ppos/analysis/run_grouping.hpp"
 #include "ppos/analysis/table1.hpp"
@@ -51,8 +52,11 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
     write_text_file((root / "table1.md").string(), markdown);
     write_text_file((root / "table1.csv").string(), table1_csv(table));
     write_text_file((root / "run_scores.csv").string(), run_scores_csv(table));
+    write_text_file((root / "comparison.md").string(), method_comparison_markdown(table));
+    write_text_file((root / "comparison.csv").string(), method_comparison_csv(table));
     const CurveFiles curves = write_curves(groups, options.out_dir, options.bins);
-    out << "\nWrote " << options.out_dir << "/: table1.md, table1.csv, run_scores.csv, "
+    out << "\nWrote " << options.out_dir
+        << "/: table1.md, table1.csv, run_scores.csv, comparison.md, comparison.csv, "
         << curves.run_files.size() << " per-run CSV files (runs/), "
         << curves.aggregate_files.size() << " aggregated curves (aggregate/)";
 

@@ -59,10 +59,14 @@ double regularized_incomplete_beta(double a, double b, double x) {
 
 /// P(T <= t) for Student's t with `dof` degrees of freedom, t >= 0.
 double student_t_cdf_upper_half(double t, double dof) {
-  return 1.0 - 0.5 * regularized_incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
+  return 1.0 - student_t_upper_tail(t, dof);
 }
 
 }  // namespace
+
+double student_t_upper_tail(double t, double dof) {
+  return 0.5 * regularized_incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
+}
 
 double mean(const std::vector<double>& values) {
   if (values.empty()) throw std::invalid_argument("mean of an empty sample");

@@ -16,6 +16,10 @@ double mean(const std::vector<double>& values);
 /// understate the spread noticeably (by 5% at ten seeds, 18% at three). NaN when n < 2.
 double sample_std(const std::vector<double>& values);
 
+/// P(T >= t) for Student's t with `dof` > 0 degrees of freedom and t >= 0 (the upper tail,
+/// computed directly rather than as 1 - CDF so that small p values keep their precision).
+double student_t_upper_tail(double t, double dof);
+
 /// Quantile `p` (0 < p < 1) of Student's t distribution with `dof` > 0 degrees of freedom.
 double student_t_quantile(double p, double dof);
 
