@@ -18,7 +18,7 @@ OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms)
   truncated_.resize(n);
   last_update_time_ = std::chrono::steady_clock::now();
   last_update_steps_ = agent_.env_steps();
-  finished_ = agent_.env_steps() >= agent_.config().total_steps;
+  finished_ = agent_.budget_spent();
   refresh_snapshot();
 }
 
@@ -76,8 +76,9 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
     }
   }
 
-  const bool budget_spent = agent_.env_steps() >= agent_.config().total_steps;
-  if (agent_.ready_to_update() || (budget_spent && agent_.rollout_size() > 0)) {
+  // An environment-step budget is spent by this step (the rollout so far is learned from); a
+  // gradient-step budget by the update that reaches it.
+  if (agent_.ready_to_update() || (agent_.budget_spent() && agent_.rollout_size() > 0)) {
     const auto start = std::chrono::steady_clock::now();
     const double collect_seconds = std::chrono::duration<double>(start - last_update_time_).count();
     const long collected = agent_.env_steps() - last_update_steps_;
@@ -91,7 +92,7 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
     last_update_time_ = end;
     last_update_steps_ = agent_.env_steps();
   }
-  if (budget_spent) {
+  if (agent_.budget_spent()) {
     finished_ = true;
     return nullptr;
   }
@@ -102,8 +103,10 @@ bool OnlineTrainer::next_step_updates() const {
   if (finished_) return false;
   // step() stores one transition per env and updates when the buffer is full or the budget
   // is spent (with anything stored; the next step stores something).
+  // A gradient-step budget is spent only by an update, which the first clause predicts.
+  const bool env_budget = agent_.config().budget_unit == BudgetUnit::kEnvSteps;
   return agent_.rollout_size() + 1 >= agent_.config().rollout_steps ||
-         agent_.env_steps() + agent_.num_envs() >= agent_.config().total_steps;
+         (env_budget && agent_.env_steps() + agent_.num_envs() >= agent_.config().total_steps);
 }
 
 }  // namespace ppos::core

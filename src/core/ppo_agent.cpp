@@ -281,10 +281,15 @@ UpdateStats PpoAgent::update() {
   buffer_.clear();
   ++updates_;
   stats.env_steps = env_steps_;
+  stats.gradient_steps = gradient_steps();
   if (config_.lr_decay) {
     learning_rate_ = linear_decay(config_.learning_rate, updates_, config_.total_updates());
   }
   return stats;
+}
+
+long PpoAgent::budget_used() const {
+  return config_.budget_unit == BudgetUnit::kGradientSteps ? gradient_steps() : env_steps_;
 }
 
 void PpoAgent::set_total_steps(long total_steps) {

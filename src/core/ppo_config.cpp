@@ -139,6 +139,17 @@ struct activation {
   static std::string print(Activation x) { return to_string(x); }
 };
 
+struct budget_unit {
+  static BudgetUnit parse(const std::string& key, const std::string& value) {
+    try {
+      return parse_budget_unit(value);
+    } catch (const std::invalid_argument&) {
+      throw bad_value(key, value, "is not env_steps or gradient_steps");
+    }
+  }
+  static std::string print(BudgetUnit x) { return to_string(x); }
+};
+
 struct alpha {
   static std::string parse(const std::string&, const std::string& value) {
     parse_alpha(value, 1);  // "auto" or a number
@@ -174,6 +185,16 @@ const Field* find_field(const std::string& key) {
 }
 
 }  // namespace
+
+std::string to_string(BudgetUnit unit) {
+  return unit == BudgetUnit::kGradientSteps ? "gradient_steps" : "env_steps";
+}
+
+BudgetUnit parse_budget_unit(const std::string& text) {
+  if (text == "env_steps") return BudgetUnit::kEnvSteps;
+  if (text == "gradient_steps") return BudgetUnit::kGradientSteps;
+  throw std::invalid_argument("budget unit '" + text + "' is not env_steps or gradient_steps");
+}
 
 std::vector<std::string> PpoConfig::keys() {
   std::vector<std::string> names;
@@ -252,7 +273,11 @@ double PpoConfig::resolved_alpha(int obs_dim) const {
 }
 
 long PpoConfig::total_updates() const {
-  const long per_update = static_cast<long>(num_envs) * rollout_steps;
+  const long samples = static_cast<long>(num_envs) * rollout_steps;
+  // What one update of a full rollout adds to the budget, in budget_unit.
+  const long per_update = budget_unit == BudgetUnit::kGradientSteps
+                              ? repeat * ((samples + minibatch_size - 1) / minibatch_size)
+                              : samples;
   return (total_steps + per_update - 1) / per_update;
 }
 

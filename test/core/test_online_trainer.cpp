@@ -147,3 +147,56 @@ TEST(OnlineTrainer, RefusesAStepWithoutRewardsAndStoresNothing) {
   EXPECT_NE(trainer.step(stream.next()), nullptr);
   EXPECT_EQ(trainer.agent().rollout_size(), 1);
 }
+
+// The counters of item "budget_unit": gradient steps are the minibatch updates of every update so
+// far; with budget_unit gradient_steps the run ends at the update that reaches the budget.
+TEST(OnlineTrainer, CountsGradientStepsAndEndsAtTheUpdateThatReachesAGradientBudget) {
+  PpoConfig c = small_config();
+  c.minibatch_size = 5;  // 21 samples per rollout: 5 minibatches (5, 5, 5, 5, 1) per pass
+  c.repeat = 2;          // 10 gradient steps per update
+  c.budget_unit = BudgetUnit::kGradientSteps;
+  c.total_steps = 35;  // reached in the 4th update (40 gradient steps): the whole update runs
+  EXPECT_EQ(c.total_updates(), 4);
+  OnlineTrainer trainer(
+      PpoAgent(c, kObs, kAct, Vector::Constant(1, -1.0), Vector::Constant(1, 1.0)), 1);
+  std::vector<UpdateStats> updates;
+  trainer.on_update([&](const UpdateStats& s, double, double) { updates.push_back(s); });
+  Stream stream;
+  trainer.step(stream.reset_view());
+  int steps = 0, predicted = 0;
+  while (!trainer.finished()) {
+    ASSERT_FALSE(trainer.agent().budget_spent());
+    const bool predict = trainer.next_step_updates();
+    const std::size_t before = updates.size();
+    const Matrix* actions = trainer.step(stream.next());
+    ++steps;
+    EXPECT_EQ(predict, updates.size() != before || actions == nullptr) << "at step " << steps;
+    predicted += predict ? 1 : 0;
+  }
+  ASSERT_EQ(updates.size(), 4u);
+  EXPECT_EQ(steps, 28);  // 4 whole rollouts of 7 steps: no short last rollout
+  EXPECT_EQ(predicted, 4);
+  for (std::size_t k = 0; k < updates.size(); ++k) {
+    EXPECT_EQ(updates[k].minibatches, 10);
+    EXPECT_EQ(updates[k].gradient_steps, 10 * static_cast<long>(k + 1));
+    EXPECT_EQ(updates[k].env_steps, 21 * static_cast<long>(k + 1));
+  }
+  EXPECT_EQ(trainer.agent().gradient_steps(), 40);
+  EXPECT_EQ(trainer.agent().budget_used(), 40);
+  EXPECT_TRUE(trainer.agent().budget_spent());
+  EXPECT_EQ(trainer.agent().env_steps(), 84);
+  // The learning rate decays over the 4 updates the budget allows: 0 after the last.
+  EXPECT_DOUBLE_EQ(updates[1].learning_rate, c.learning_rate * 0.75);
+  EXPECT_DOUBLE_EQ(trainer.agent().learning_rate(), 0.0);
+}
+
+TEST(OnlineTrainer, AnEnvironmentStepBudgetIsCountedInEnvironmentSteps) {
+  OnlineTrainer trainer = make_trainer();  // 100 environment steps
+  Stream stream;
+  trainer.step(stream.reset_view());
+  while (!trainer.finished()) trainer.step(stream.next());
+  EXPECT_EQ(trainer.agent().budget_used(), trainer.agent().env_steps());
+  EXPECT_EQ(trainer.agent().env_steps(), 102);
+  // 4 full rollouts of 21 samples and the last of 18, one pass of minibatches of 7: 3 each.
+  EXPECT_EQ(trainer.agent().gradient_steps(), 5 * 3);
+}

@@ -40,7 +40,8 @@ const char* const kDefaultText =
     "obs_norm = true\n"
     "obs_clip = 10\n"
     "reward_scale = true\n"
-    "seed = 0\n";
+    "seed = 0\n"
+    "budget_unit = env_steps\n";
 
 // A value other than the default for every field (valid together).
 const std::vector<std::pair<std::string, std::string>> kOtherValues = {
@@ -71,6 +72,7 @@ const std::vector<std::pair<std::string, std::string>> kOtherValues = {
     {"obs_clip", "5"},
     {"reward_scale", "false"},
     {"seed", "18446744073709551615"},
+    {"budget_unit", "gradient_steps"},
 };
 
 std::string value_in(const std::string& text, const std::string& key) {
@@ -91,7 +93,7 @@ TEST(PpoConfig, ToTextOfTheDefaultsIsTheStoredFormat) {
 TEST(PpoConfig, EveryFieldHasAKeyADefaultAndADocumentationLine) {
   const std::vector<std::string> keys = PpoConfig::keys();
   const std::vector<PpoConfigField> fields = PpoConfig::fields();
-  ASSERT_EQ(keys.size(), 27u);
+  ASSERT_EQ(keys.size(), 28u);
   ASSERT_EQ(fields.size(), keys.size());
   EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size());
   const std::string text = PpoConfig().to_text();
@@ -132,7 +134,8 @@ TEST(PpoConfig, BadValuesNameTheFieldAndTheValue) {
                                                         {"method", "trpo"},
                                                         {"activation", "gelu"},
                                                         {"seed", "x"},
-                                                        {"actor_hidden", "64,a"}}) {
+                                                        {"actor_hidden", "64,a"},
+                                                        {"budget_unit", "episodes"}}) {
     try {
       c.set(key, value);
       ADD_FAILURE() << key << " = " << value << " accepted";
@@ -141,6 +144,28 @@ TEST(PpoConfig, BadValuesNameTheFieldAndTheValue) {
     }
   }
   EXPECT_EQ(c.to_text(), kDefaultText);
+}
+
+TEST(PpoConfig, TotalUpdatesCountsTheBudgetInItsUnit) {
+  PpoConfig c;
+  c.num_envs = 8;
+  c.rollout_steps = 1250;  // 10,000 samples: 79 minibatches of 128, x 2 passes = 158 per update
+  c.minibatch_size = 128;
+  c.repeat = 2;
+  c.total_steps = 250000;
+  EXPECT_EQ(c.total_updates(), 25);  // 250,000 / 10,000 environment steps
+  c.budget_unit = BudgetUnit::kGradientSteps;
+  EXPECT_EQ(c.total_updates(), 1583);  // ceil(250,000 / 158)
+  c.total_steps = 158 * 3;
+  EXPECT_EQ(c.total_updates(), 3);
+}
+
+// A text without budget_unit (every checkpoint and bag written before the field existed) means
+// environment steps.
+TEST(PpoConfig, AnOlderTextWithoutBudgetUnitCountsEnvironmentSteps) {
+  std::string old_text = kDefaultText;
+  old_text.erase(old_text.find("budget_unit"));
+  EXPECT_EQ(PpoConfig::from_text(old_text).budget_unit, BudgetUnit::kEnvSteps);
 }
 
 TEST(PpoConfig, ClosestKeyFindsTheIntendedField) {

@@ -58,7 +58,8 @@ class OnlineTrainer {
   /// on bad data, in which case nothing is stored and the trainer can take the next step.
   const Matrix* step(const EnvStepView& view);
 
-  /// True once config().total_steps environment steps have been collected and learned from.
+  /// True once the budget (config().total_steps in config().budget_unit) is spent and learned
+  /// from: PpoAgent::budget_spent().
   bool finished() const { return finished_; }
 
   /// True if the next step of a continuing stream (not a reset) runs an update or spends the

@@ -20,10 +20,11 @@ namespace ppos::core {
 
 /// Statistics of one update (means over its minibatches unless said otherwise).
 struct UpdateStats {
-  long update_index = 0;  ///< 1 for the first update
-  long env_steps = 0;     ///< environment steps collected so far (all envs)
-  long samples = 0;       ///< transitions in the rollout
-  int minibatches = 0;    ///< gradient steps taken
+  long update_index = 0;    ///< 1 for the first update
+  long env_steps = 0;       ///< environment steps collected so far (all envs)
+  long gradient_steps = 0;  ///< minibatch updates so far, this update's included
+  long samples = 0;         ///< transitions in the rollout
+  int minibatches = 0;      ///< gradient steps taken
   double policy_loss = 0.0;
   double value_loss = 0.0;
   double entropy = 0.0;  ///< policy entropy after the update (nats)
@@ -105,6 +106,14 @@ class PpoAgent {
   void set_total_steps(long total_steps);
 
   long env_steps() const { return env_steps_; }
+  /// Minibatch updates (gradient steps) taken so far, over all updates. One Adam step each, so
+  /// this is Adam's step count, which every checkpoint format stores.
+  long gradient_steps() const { return adam_.step_count(); }
+  /// The budget spent so far in config().budget_unit: env_steps() or gradient_steps().
+  long budget_used() const;
+  /// True once budget_used() >= config().total_steps. With gradient_steps it becomes true in
+  /// the update that reaches the budget (the whole update runs).
+  bool budget_spent() const { return budget_used() >= config_.total_steps; }
   long updates() const { return updates_; }
   double learning_rate() const { return learning_rate_; }
   /// Steps stored in the current rollout (per environment).

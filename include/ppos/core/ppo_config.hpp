@@ -11,6 +11,16 @@
 
 namespace ppos::core {
 
+/// What PpoConfig::total_steps counts.
+enum class BudgetUnit {
+  kEnvSteps,       ///< environment steps, all environments together (the usual meaning)
+  kGradientSteps,  ///< minibatch updates (Tianshou 0.2/0.3's step_per_epoch: the paper's)
+};
+/// "env_steps" or "gradient_steps".
+std::string to_string(BudgetUnit unit);
+/// Parses to_string()'s output; throws std::invalid_argument naming the value otherwise.
+BudgetUnit parse_budget_unit(const std::string& text);
+
 /// The one list of PpoConfig's fields: X(type, name, default, codec, doc) per field, in the
 /// order to_text() writes them. The struct's members, keys(), set(), to_text() and fields()
 /// (the documentation) are all generated from it; a new field is one line here. `codec` names
@@ -55,14 +65,18 @@ namespace ppos::core {
   X(int, rollout_steps, 1250, integer,                                                             \
     "steps per environment per update: 8 x 1250 = 10,000 (the paper's 10 episodes)")               \
   X(long, total_steps, 250000, long_integer,                                                       \
-    "environment-step budget of all environments together (sets the learning-rate schedule)")      \
+    "the budget, in budget_unit (sets the learning-rate schedule and the end of the run)")         \
   X(bool, obs_norm, true, boolean,                                                                 \
     "normalise observations by their running mean and variance (saved in checkpoints)")            \
   X(double, obs_clip, 10.0, real, "clip normalised observations to [-obs_clip, obs_clip]")         \
   X(bool, reward_scale, true, boolean,                                                             \
     "divide rewards by the running std of the discounted return")                                  \
   X(std::uint64_t, seed, 0, unsigned_integer,                                                      \
-    "seed of the learner's random stream (initialisation, sampling, minibatch order)")
+    "seed of the learner's random stream (initialisation, sampling, minibatch order)")             \
+  /* --- added after format 1: at the end, so that older texts keep their order */                 \
+  X(BudgetUnit, budget_unit, BudgetUnit::kEnvSteps, budget_unit,                                   \
+    "unit of total_steps: env_steps (of all environments together) or gradient_steps "             \
+    "(minibatch updates, as the paper's Tianshou 0.2/0.3 trainer counted step_per_epoch)")
 
 /// One field of PpoConfig as the documentation shows it.
 struct PpoConfigField {
