@@ -177,7 +177,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
         env_.task, episodes, test_threads, trainer_->agent().config().seed + 1000003ULL,
         pnh_.param<std::string>("model_dir", ""));
-    last_epoch_ = epoch_at(trainer_->agent().env_steps());
+    last_epoch_ = epoch_at(trainer_->agent().budget_used());
   }
   const std::string episode_bag = pnh_.param<std::string>("episode_bag", "");
   if (!episode_bag.empty() && evaluator_) {
@@ -240,6 +240,12 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     const long total = trainer_->agent().config().total_steps;
     const double elapsed = (ros::SteadyTime::now() - start_time_).toSec();
     const double rate = elapsed > 0 ? (s.env_steps - start_steps_) / elapsed : 0.0;
+    const bool gradient_unit =
+        trainer_->agent().config().budget_unit == core::BudgetUnit::kGradientSteps;
+    if (gradient_unit) {  // the budget counts gradient steps: say where the run is in them
+      ROS_INFO("ppos_trainer: %ld/%ld gradient steps (%.1f%%), %ld environment steps",
+               s.gradient_steps, total, 100.0 * s.gradient_steps / total, s.env_steps);
+    }
     const double mean_return =
         recent_returns_.empty()
             ? std::nan("")
@@ -461,11 +467,13 @@ bool TrainerNode::next_step_is_long() const {
   if (trainer_->next_step_updates()) return true;
   if (!evaluator_ || trainer_->finished()) return false;
   const core::PpoAgent& agent = trainer_->agent();
-  return epoch_at(agent.env_steps() + agent.num_envs()) > last_epoch_;  // maybe_evaluate's test
+  // maybe_evaluate's test; a gradient-step budget moves only in updates, predicted above.
+  const bool env_unit = agent.config().budget_unit == core::BudgetUnit::kEnvSteps;
+  return epoch_at(agent.budget_used() + (env_unit ? agent.num_envs() : 0)) > last_epoch_;
 }
 
-long TrainerNode::epoch_at(long env_steps) const {
-  return env_steps * epochs_ / trainer_->agent().config().total_steps;
+long TrainerNode::epoch_at(long budget_used) const {
+  return budget_used * epochs_ / trainer_->agent().config().total_steps;
 }
 
 void TrainerNode::request_sim_reset() {
@@ -483,7 +491,7 @@ void TrainerNode::request_sim_reset() {
 void TrainerNode::maybe_evaluate() {
   if (!evaluator_) return;
   const core::PpoAgent& agent = trainer_->agent();
-  const long epoch = epoch_at(agent.env_steps());
+  const long epoch = epoch_at(agent.budget_used());
   if (epoch <= last_epoch_) return;
   last_epoch_ = epoch;
   core::DeterministicPolicy policy(agent);  // normaliser statistics frozen as they are now

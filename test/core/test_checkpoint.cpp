@@ -289,6 +289,9 @@ TEST(CheckpointFormat, AVersion1FileLoadsWithTheConstantsItsCodeUsed) {
   EXPECT_EQ(loaded.agent.optimizer().options().beta1, defaults.adam.beta1);
   EXPECT_EQ(loaded.agent.optimizer().options().beta2, defaults.adam.beta2);
   EXPECT_EQ(loaded.agent.optimizer().options().epsilon, defaults.adam.epsilon);
+  // 64 steps of 2 environments: 2 updates of 2 passes of 2 minibatches of 16.
+  EXPECT_EQ(loaded.agent.gradient_steps(), 8);
+  EXPECT_EQ(loaded.agent.config().budget_unit, BudgetUnit::kEnvSteps);  // written before the field
 }
 
 // The same learner trained today is the one the file holds, bit for bit. Bit-identical numbers

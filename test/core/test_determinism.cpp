@@ -83,6 +83,34 @@ TEST(Determinism, ResumingFromACheckpointContinuesTheSameRun) {
   EXPECT_EQ(resumed.learning_rate(), uninterrupted.learning_rate());
 }
 
+// A gradient-step budget: the counter and the learning-rate schedule survive the checkpoint
+// (the counter is Adam's step count, stored by every format version).
+TEST(Determinism, ResumingAGradientStepBudgetKeepsItsCounterAndSchedule) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("ppos_resume_gradient_test_" + std::to_string(::getpid()) + ".ckpt"))
+                               .string();
+  PpoConfig c = config_with_seed(9, ClipMethod::kPpos);
+  c.budget_unit = BudgetUnit::kGradientSteps;  // 4096 gradient steps; 12 per update
+  ASSERT_EQ(c.total_updates(), 342);
+  PpoAgent uninterrupted(c, 2, 1, Vector::Constant(1, -5.0), Vector::Constant(1, 5.0));
+  train_on_lqr(uninterrupted, 1024);  // 4 updates of 256 samples, 3 passes of 4 minibatches
+  EXPECT_EQ(uninterrupted.gradient_steps(), 48);
+  EXPECT_EQ(uninterrupted.budget_used(), 48);
+  EXPECT_EQ(uninterrupted.learning_rate(), linear_decay(c.learning_rate, 4, 342));
+  save_checkpoint(path, uninterrupted);
+  PpoAgent resumed = load_checkpoint(path).agent;
+  std::filesystem::remove(path);
+  EXPECT_EQ(resumed.config().budget_unit, BudgetUnit::kGradientSteps);
+  EXPECT_EQ(resumed.gradient_steps(), 48);
+  EXPECT_EQ(resumed.budget_used(), 48);
+  EXPECT_FALSE(resumed.budget_spent());
+  train_on_lqr(uninterrupted, 2048);
+  train_on_lqr(resumed, 2048);
+  EXPECT_EQ(resumed.gradient_steps(), 96);
+  EXPECT_EQ(resumed.policy().mean_net().params(), uninterrupted.policy().mean_net().params());
+  EXPECT_EQ(resumed.learning_rate(), uninterrupted.learning_rate());
+}
+
 TEST(PpoAgent, RefusesBadInputWithoutStoringIt) {
   PpoAgent agent = make(1);
   EXPECT_THROW(agent.act(), std::logic_error);  // no reset yet

@@ -94,9 +94,9 @@ class TrainerNode {
   void finish();
   /// True if the next step will update, evaluate or end the run. Needs agent_mutex_.
   bool next_step_is_long() const;
-  /// Index of the evaluation epoch that `env_steps` steps fall in (one every
-  /// total_steps / epochs steps).
-  long epoch_at(long env_steps) const;
+  /// Index of the evaluation epoch that `budget_used` (in the config's budget_unit) falls in
+  /// (one every total_steps / epochs).
+  long epoch_at(long budget_used) const;
   /// Asks the simulator for fresh episodes, from the node handle's queue (a service call
   /// must not be made in roscpp's network thread).
   void request_sim_reset();
