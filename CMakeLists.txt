@@ -81,6 +81,7 @@ add_library(ppos_core
   src/core/reward_scaler.cpp
   src/core/adam.cpp
   src/core/rollout_buffer.cpp
+  src/core/episode_rollout_buffer.cpp
   src/core/ppo_loss.cpp
   src/core/ppo_config.cpp
   src/core/ppo_agent.cpp
@@ -249,6 +250,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_episode_tracker.cpp
     test/core/test_ppo_config.cpp
     test/core/test_closest_name.cpp
+    test/core/test_episode_rollouts.cpp
   )
   target_link_libraries(test_core ppos_core)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")

@@ -78,7 +78,7 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
 
   // An environment-step budget is spent by this step (the rollout so far is learned from); a
   // gradient-step budget by the update that reaches it.
-  if (agent_.ready_to_update() || (agent_.budget_spent() && agent_.rollout_size() > 0)) {
+  if (agent_.ready_to_update() || (agent_.budget_spent() && agent_.learnable_samples() > 0)) {
     const auto start = std::chrono::steady_clock::now();
     const double collect_seconds = std::chrono::duration<double>(start - last_update_time_).count();
     const long collected = agent_.env_steps() - last_update_steps_;
@@ -103,10 +103,15 @@ bool OnlineTrainer::next_step_updates() const {
   if (finished_) return false;
   // step() stores one transition per env and updates when the buffer is full or the budget
   // is spent (with anything stored; the next step stores something).
-  // A gradient-step budget is spent only by an update, which the first clause predicts.
-  const bool env_budget = agent_.config().budget_unit == BudgetUnit::kEnvSteps;
-  return agent_.rollout_size() + 1 >= agent_.config().rollout_steps ||
-         (env_budget && agent_.env_steps() + agent_.num_envs() >= agent_.config().total_steps);
+  // A gradient-step budget is spent only by an update, which the rollout clause predicts.
+  const PpoConfig& c = agent_.config();
+  const bool env_budget = c.budget_unit == BudgetUnit::kEnvSteps;
+  const bool budget = env_budget && agent_.env_steps() + agent_.num_envs() >= c.total_steps;
+  if (c.rollout_episodes > 0) {
+    // Conservative: every environment might end an episode in the next step.
+    return agent_.rollout_episodes_ended() + agent_.num_envs() >= c.rollout_episodes || budget;
+  }
+  return agent_.rollout_size() + 1 >= c.rollout_steps || budget;
 }
 
 }  // namespace ppos::core

@@ -106,7 +106,13 @@ PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vect
                                     constants_.obs_norm_epsilon);
   reward_scaler_ = RewardScaler(config_.num_envs, config_.gamma, config_.reward_scale,
                                 constants_.reward_scale_epsilon);
-  buffer_ = RolloutBuffer(config_.rollout_steps, config_.num_envs, obs_dim, act_dim);
+  if (by_episodes()) {
+    // rollout_steps per environment is the caches' starting capacity; they grow as needed.
+    episodes_ = EpisodeRolloutBuffer(config_.num_envs, obs_dim, act_dim, config_.rollout_steps);
+    episode_batch_ = RolloutBuffer(config_.rollout_steps * config_.num_envs, 1, obs_dim, act_dim);
+  } else {
+    buffer_ = RolloutBuffer(config_.rollout_steps, config_.num_envs, obs_dim, act_dim);
+  }
   half_range_ = 0.5 * (action_high_ - action_low_).array();
   const int n = config_.num_envs;
   obs_.resize(obs_dim, n);
@@ -138,7 +144,11 @@ void PpoAgent::reset(const Matrix& raw_obs) {
   obs_norm_.update(raw_obs);
   obs_norm_.normalize(raw_obs, obs_);
   // Episodes in progress end here as far as the learner is concerned.
-  buffer_.truncate_last();
+  if (by_episodes()) {
+    episodes_.truncate_last();
+  } else {
+    buffer_.truncate_last();
+  }
   reward_scaler_.discounted_returns().setZero();
   has_obs_ = true;
   pending_ = false;
@@ -147,7 +157,9 @@ void PpoAgent::reset(const Matrix& raw_obs) {
 const Matrix& PpoAgent::act() {
   if (!has_obs_) throw std::logic_error("PpoAgent::act: call reset() with the first observations");
   if (pending_) throw std::logic_error("PpoAgent::act: the previous actions await observe()");
-  if (buffer_.full()) throw std::logic_error("PpoAgent::act: the rollout is full; call update()");
+  if (ready_to_update()) {
+    throw std::logic_error("PpoAgent::act: the rollout is complete; call update()");
+  }
   policy_.mean(obs_, mean_, act_cache_);
   policy_.sample(mean_, rng_, sampled_actions_, policy_scratch_);
   policy_.log_prob(mean_, sampled_actions_, sampled_log_prob_, policy_scratch_);
@@ -185,23 +197,31 @@ void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Ve
   reward_scaler_.scale(scaled_rewards_, done_);
   terminated_ = terminated.cwiseMin(1.0);
   truncated_ = truncated.cwiseMin(1.0);
-  buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled_rewards_, terminated_, truncated_,
-              bootstrap_obs_);
+  if (by_episodes()) {
+    episodes_.add(obs_, sampled_actions_, sampled_log_prob_, scaled_rewards_, terminated_,
+                  truncated_, bootstrap_obs_);
+  } else {
+    buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled_rewards_, terminated_, truncated_,
+                bootstrap_obs_);
+  }
   obs_.swap(next_obs_);
   pending_ = false;
   env_steps_ += n;
 }
 
 void PpoAgent::compute_advantages(Vector& values, Vector& advantages, Vector& returns) {
-  const Eigen::Index samples = buffer_.num_samples();
+  // A batch of whole episodes is one environment's stream: every episode ends in a terminated or
+  // truncated step, so GAE over it is GAE per episode.
+  const RolloutBuffer& batch = learner_batch();
+  const Eigen::Index samples = batch.num_samples();
   Matrix v, next_v;  // [1 x samples]: the same order as the buffer's samples
   MlpCache cache;
-  critic_.forward(buffer_.obs().leftCols(samples), v, cache);
-  critic_.forward(buffer_.next_obs().leftCols(samples), next_v, cache);
+  critic_.forward(batch.obs().leftCols(samples), v, cache);
+  critic_.forward(batch.next_obs().leftCols(samples), next_v, cache);
   values = v.transpose();
-  compute_gae(buffer_.rewards().head(samples), values, ConstVectorMap(next_v.data(), samples),
-              buffer_.terminated().head(samples), buffer_.truncated().head(samples),
-              config_.num_envs, config_.gamma, config_.gae_lambda, advantages, returns);
+  compute_gae(batch.rewards().head(samples), values, ConstVectorMap(next_v.data(), samples),
+              batch.terminated().head(samples), batch.truncated().head(samples), batch.num_envs(),
+              config_.gamma, config_.gae_lambda, advantages, returns);
 }
 
 void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,
@@ -213,11 +233,12 @@ void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin,
   minibatch_.advantages.resize(b);
   minibatch_.returns.resize(b);
   minibatch_.old_values.resize(b);
+  const RolloutBuffer& batch = learner_batch();
   for (Eigen::Index k = 0; k < b; ++k) {
     const Eigen::Index j = index[begin + static_cast<std::size_t>(k)];
-    minibatch_.obs.col(k) = buffer_.obs().col(j);
-    minibatch_.actions.col(k) = buffer_.actions().col(j);
-    minibatch_.old_log_prob(k) = buffer_.log_prob()(j);
+    minibatch_.obs.col(k) = batch.obs().col(j);
+    minibatch_.actions.col(k) = batch.actions().col(j);
+    minibatch_.old_log_prob(k) = batch.log_prob()(j);
     minibatch_.advantages(k) = advantages(j);
     minibatch_.returns(k) = returns(j);
     minibatch_.old_values(k) = values(j);
@@ -226,9 +247,10 @@ void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin,
 }
 
 UpdateStats PpoAgent::update() {
-  if (buffer_.size() == 0) throw std::logic_error("PpoAgent::update: the rollout is empty");
+  if (learnable_samples() == 0) throw std::logic_error("PpoAgent::update: the rollout is empty");
   if (pending_) throw std::logic_error("PpoAgent::update: actions await observe()");
-  const std::size_t samples = static_cast<std::size_t>(buffer_.num_samples());
+  if (by_episodes()) episodes_.take_finished(episode_batch_);
+  const std::size_t samples = static_cast<std::size_t>(learner_batch().num_samples());
   UpdateStats stats;
   stats.update_index = updates_ + 1;
   stats.samples = static_cast<long>(samples);
@@ -279,10 +301,16 @@ UpdateStats PpoAgent::update() {
   stats.entropy = policy_.entropy();
 
   buffer_.clear();
+  episode_batch_.clear();
   ++updates_;
   stats.env_steps = env_steps_;
   stats.gradient_steps = gradient_steps();
-  if (config_.lr_decay) {
+  if (config_.lr_decay && by_episodes()) {
+    // Updates of whole episodes differ in size: the schedule follows the budget itself.
+    const double left =
+        1.0 - static_cast<double>(budget_used()) / static_cast<double>(config_.total_steps);
+    learning_rate_ = config_.learning_rate * std::max(0.0, left);
+  } else if (config_.lr_decay) {
     learning_rate_ = linear_decay(config_.learning_rate, updates_, config_.total_updates());
   }
   return stats;

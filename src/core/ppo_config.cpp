@@ -264,6 +264,8 @@ void PpoConfig::validate() const {
   require(gae_lambda >= 0.0 && gae_lambda <= 1.0, "gae_lambda", "must lie in [0, 1]");
   require(num_envs > 0, "num_envs", "must be > 0, got " + std::to_string(num_envs));
   require(rollout_steps > 0, "rollout_steps", "must be > 0");
+  require(rollout_episodes >= 0, "rollout_episodes",
+          "must be >= 0 (0: fixed-length rollouts), got " + std::to_string(rollout_episodes));
   require(total_steps > 0, "total_steps", "must be > 0");
   require(obs_clip > 0.0, "obs_clip", "must be > 0");
 }
@@ -273,6 +275,7 @@ double PpoConfig::resolved_alpha(int obs_dim) const {
 }
 
 long PpoConfig::total_updates() const {
+  if (rollout_episodes > 0) return 0;
   const long samples = static_cast<long>(num_envs) * rollout_steps;
   // What one update of a full rollout adds to the budget, in budget_unit.
   const long per_update = budget_unit == BudgetUnit::kGradientSteps

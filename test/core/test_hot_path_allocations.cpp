@@ -181,6 +181,42 @@ TEST(HotPathAllocations, OnlineTrainerStepAllocatesNothingBetweenUpdates) {
   EXPECT_EQ(trainer.agent().updates(), 0);
 }
 
+// Rollouts of whole episodes: the per-environment caches and the learner batch grow while the
+// run warms up, then keep their size; the steps that do not update allocate nothing.
+TEST(HotPathAllocations, OnlineTrainerStepOfEpisodeRolloutsAllocatesNothingBetweenUpdates) {
+  PpoConfig c = hot_path_config();
+  c.rollout_episodes = 12;  // an update about every 19 steps
+  c.rollout_steps = 2;      // caches start small: they must grow during the warm-up
+  c.total_steps = 1000000;
+  OnlineTrainer trainer(
+      PpoAgent(c, kObs, kAct, Vector::Constant(kAct, -1.0), Vector::Constant(kAct, 1.0)),
+      /*num_reward_terms=*/2);
+  Stream s;
+  EnvStepView reset = s.view();
+  reset.is_reset = true;
+  ASSERT_NE(trainer.step(reset), nullptr);
+  for (int k = 0; k < 2000; ++k) {  // warm-up: over twice the episode ends' period (840 steps)
+    s.next();
+    trainer.step(s.view());
+  }
+  const long updates_before = trainer.agent().updates();
+  long counted = 0, allocations = 0;
+  for (int k = 0; k < 400; ++k) {
+    s.next();
+    if (trainer.next_step_updates()) {  // may update: not counted
+      trainer.step(s.view());
+      continue;
+    }
+    AllocationCounter counter;
+    trainer.step(s.view());
+    allocations += counter.stop();
+    ++counted;
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(counted, 200);
+  EXPECT_GT(trainer.agent().updates(), updates_before + 10);  // the updates ran in between
+}
+
 TEST(HotPathAllocations, EnvPoolStepAllocatesNothingAlsoWhenEpisodesReset) {
   ppos::envs::TaskOptions options;
   options.max_episode_steps = 7;  // automatic resets among the counted steps

@@ -41,7 +41,8 @@ const char* const kDefaultText =
     "obs_clip = 10\n"
     "reward_scale = true\n"
     "seed = 0\n"
-    "budget_unit = env_steps\n";
+    "budget_unit = env_steps\n"
+    "rollout_episodes = 0\n";
 
 // A value other than the default for every field (valid together).
 const std::vector<std::pair<std::string, std::string>> kOtherValues = {
@@ -73,6 +74,7 @@ const std::vector<std::pair<std::string, std::string>> kOtherValues = {
     {"reward_scale", "false"},
     {"seed", "18446744073709551615"},
     {"budget_unit", "gradient_steps"},
+    {"rollout_episodes", "10"},
 };
 
 std::string value_in(const std::string& text, const std::string& key) {
@@ -93,7 +95,7 @@ TEST(PpoConfig, ToTextOfTheDefaultsIsTheStoredFormat) {
 TEST(PpoConfig, EveryFieldHasAKeyADefaultAndADocumentationLine) {
   const std::vector<std::string> keys = PpoConfig::keys();
   const std::vector<PpoConfigField> fields = PpoConfig::fields();
-  ASSERT_EQ(keys.size(), 28u);
+  ASSERT_EQ(keys.size(), 29u);
   ASSERT_EQ(fields.size(), keys.size());
   EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size());
   const std::string text = PpoConfig().to_text();
@@ -135,7 +137,8 @@ TEST(PpoConfig, BadValuesNameTheFieldAndTheValue) {
                                                         {"activation", "gelu"},
                                                         {"seed", "x"},
                                                         {"actor_hidden", "64,a"},
-                                                        {"budget_unit", "episodes"}}) {
+                                                        {"budget_unit", "episodes"},
+                                                        {"rollout_episodes", "ten"}}) {
     try {
       c.set(key, value);
       ADD_FAILURE() << key << " = " << value << " accepted";
@@ -158,6 +161,10 @@ TEST(PpoConfig, TotalUpdatesCountsTheBudgetInItsUnit) {
   EXPECT_EQ(c.total_updates(), 1583);  // ceil(250,000 / 158)
   c.total_steps = 158 * 3;
   EXPECT_EQ(c.total_updates(), 3);
+  c.rollout_episodes = 10;  // updates of whole episodes differ in size: not known in advance
+  EXPECT_EQ(c.total_updates(), 0);
+  c.rollout_episodes = -1;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
 }
 
 // A text without budget_unit (every checkpoint and bag written before the field existed) means
@@ -165,7 +172,9 @@ TEST(PpoConfig, TotalUpdatesCountsTheBudgetInItsUnit) {
 TEST(PpoConfig, AnOlderTextWithoutBudgetUnitCountsEnvironmentSteps) {
   std::string old_text = kDefaultText;
   old_text.erase(old_text.find("budget_unit"));
-  EXPECT_EQ(PpoConfig::from_text(old_text).budget_unit, BudgetUnit::kEnvSteps);
+  const PpoConfig old = PpoConfig::from_text(old_text);
+  EXPECT_EQ(old.budget_unit, BudgetUnit::kEnvSteps);
+  EXPECT_EQ(old.rollout_episodes, 0);  // and fixed-length rollouts
 }
 
 TEST(PpoConfig, ClosestKeyFindsTheIntendedField) {

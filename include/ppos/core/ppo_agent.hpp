@@ -6,6 +6,7 @@
 
 #include "ppos/core/adam.hpp"
 #include "ppos/core/binary_io.hpp"
+#include "ppos/core/episode_rollout_buffer.hpp"
 #include "ppos/core/gaussian_policy.hpp"
 #include "ppos/core/mlp.hpp"
 #include "ppos/core/ppo_config.hpp"
@@ -93,9 +94,16 @@ class PpoAgent {
   void observe(const Vector& rewards, const Vector& terminated, const Vector& truncated,
                const Matrix& raw_next_obs, const Matrix& raw_final_obs);
 
-  /// True when the rollout holds config().rollout_steps steps.
-  bool ready_to_update() const { return buffer_.full(); }
+  /// True when the rollout holds config().rollout_steps steps; with config().rollout_episodes
+  /// > 0, when at least that many episodes have ended since the last update.
+  bool ready_to_update() const {
+    return by_episodes() ? episodes_.finished_episodes() >= config_.rollout_episodes
+                         : buffer_.full();
+  }
   /// Runs config().repeat passes of minibatch updates over the stored rollout and clears it.
+  /// With rollout_episodes > 0 the rollout is every step of the episodes that have ended (or
+  /// were cut by reset()) since the last update, each whole; the steps of episodes still running
+  /// stay for a later update. Throws std::logic_error when there is nothing to learn from.
   UpdateStats update();
 
   /// Maps policy outputs [act_dim x B] to environment actions (clip, then scale).
@@ -116,8 +124,17 @@ class PpoAgent {
   bool budget_spent() const { return budget_used() >= config_.total_steps; }
   long updates() const { return updates_; }
   double learning_rate() const { return learning_rate_; }
-  /// Steps stored in the current rollout (per environment).
+  /// Steps stored in the current fixed-length rollout (per environment); 0 with
+  /// rollout_episodes > 0 (see learnable_samples() and rollout_episodes_ended()).
   int rollout_size() const { return buffer_.size(); }
+  /// Samples the next update() would learn from now (all environments together).
+  long learnable_samples() const {
+    return by_episodes() ? episodes_.finished_steps() : buffer_.num_samples();
+  }
+  /// With rollout_episodes > 0: episodes ended since the last update (0 otherwise).
+  int rollout_episodes_ended() const { return episodes_.finished_episodes(); }
+  /// With rollout_episodes > 0: the per-environment caches of the rollout (for tests).
+  const EpisodeRolloutBuffer& episode_caches() const { return episodes_; }
 
   GaussianPolicy& policy() { return policy_; }
   const GaussianPolicy& policy() const { return policy_; }
@@ -131,7 +148,8 @@ class PpoAgent {
   const LossSettings& loss_settings() const { return loss_settings_; }
   const LearnerConstants& constants() const { return constants_; }
 
-  /// Writes every part of the learner's state (not the partly collected rollout), in the
+  /// Writes every part of the learner's state (not the partly collected rollout, nor, with
+  /// rollout_episodes, the caches of the episodes in progress), in the
   /// layout of checkpoint format kCheckpointFormatVersion (see checkpoint.hpp).
   void serialize(BinaryWriter& out) const;
   /// Rebuilds a learner from the serialize() output of checkpoint format `format_version` (1:
@@ -140,6 +158,9 @@ class PpoAgent {
   static PpoAgent deserialize(BinaryReader& in, std::uint32_t format_version);
 
  private:
+  bool by_episodes() const { return config_.rollout_episodes > 0; }
+  /// What update() learns from: the fixed-length rollout, or the batch of whole episodes.
+  const RolloutBuffer& learner_batch() const { return by_episodes() ? episode_batch_ : buffer_; }
   void compute_advantages(Vector& values, Vector& advantages, Vector& returns);
   void gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,
               const Vector& advantages, const Vector& returns, const Vector& values);
@@ -157,7 +178,9 @@ class PpoAgent {
   ObservationNormalizer obs_norm_;
   RewardScaler reward_scaler_;
   Rng rng_;
-  RolloutBuffer buffer_;
+  RolloutBuffer buffer_;           ///< the fixed-length rollout (empty with rollout_episodes)
+  EpisodeRolloutBuffer episodes_;  ///< with rollout_episodes: per-env episode caches
+  RolloutBuffer episode_batch_;    ///< with rollout_episodes: one env, the finished episodes
 
   Matrix obs_;  ///< current normalised observations [obs_dim x N]
   bool has_obs_ = false;

@@ -76,7 +76,11 @@ BudgetUnit parse_budget_unit(const std::string& text);
   /* --- added after format 1: at the end, so that older texts keep their order */                 \
   X(BudgetUnit, budget_unit, BudgetUnit::kEnvSteps, budget_unit,                                   \
     "unit of total_steps: env_steps (of all environments together) or gradient_steps "             \
-    "(minibatch updates, as the paper's Tianshou 0.2/0.3 trainer counted step_per_epoch)")
+    "(minibatch updates, as the paper's Tianshou 0.2/0.3 trainer counted step_per_epoch)")         \
+  X(int, rollout_episodes, 0, integer,                                                             \
+    "0: rollouts of rollout_steps per environment; N > 0: update once N episodes have ended, "     \
+    "learning from whole episodes (running ones carry over; rollout_steps is then the initial "    \
+    "capacity per environment)")
 
 /// One field of PpoConfig as the documentation shows it.
 struct PpoConfigField {
@@ -97,7 +101,9 @@ struct PpoConfig {
   void validate() const;
   /// alpha as a number for observations of `obs_dim` values.
   double resolved_alpha(int obs_dim) const;
-  /// Number of updates the budget allows (the learning-rate schedule's horizon).
+  /// Number of updates the budget allows (the learning-rate schedule's horizon), for
+  /// fixed-length rollouts; 0 with rollout_episodes > 0, where it is not known in advance (the
+  /// learning rate then decays with the budget used: initial * (1 - used / total_steps)).
   long total_updates() const;
 
   /// `key = value` lines, one per field, in the table's order (stored in checkpoints and bags).

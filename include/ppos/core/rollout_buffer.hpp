@@ -30,6 +30,23 @@ class RolloutBuffer {
   void truncate_last();
   void clear() { filled_ = 0; }
 
+  // Growing use, for buffers of one environment (EpisodeRolloutBuffer's per-environment caches
+  // and its learner batch): the capacity at least doubles when it must grow, so a steady run
+  // stops allocating once the buffers have taken their size.
+
+  /// Appends column `env` of one step of N environments (the arguments of add()) to this
+  /// one-environment buffer, growing it when full.
+  void append_env_step(const Matrix& obs, const Matrix& actions, const Vector& log_prob,
+                       const Vector& rewards, const Vector& terminated, const Vector& truncated,
+                       const Matrix& next_obs, int env);
+  /// Appends steps [begin, begin + count) of the one-environment buffer `src` to this one,
+  /// growing it when needed.
+  void append_steps(const RolloutBuffer& src, int begin, int count);
+  /// Removes the first `count` steps of a one-environment buffer; the others move to the front.
+  void drop_front(int count);
+  /// Sets the truncated flag of stored step t of environment i.
+  void set_truncated(int t, int i) { truncated_(static_cast<Eigen::Index>(t) * num_envs_ + i) = 1; }
+
   /// [obs_dim x steps*N] (only the first num_samples() columns are valid).
   const Matrix& obs() const { return obs_; }
   const Matrix& next_obs() const { return next_obs_; }
@@ -42,6 +59,9 @@ class RolloutBuffer {
   const Vector& truncated() const { return truncated_; }
 
  private:
+  /// Capacity of at least `steps` steps, keeping the stored ones (at least doubling).
+  void reserve(int steps);
+
   int steps_ = 0;
   int num_envs_ = 0;
   int filled_ = 0;
