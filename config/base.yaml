@@ -6,9 +6,10 @@
 # The paper's objective, alpha and optimiser, with the rollout, passes, minibatch and networks of
 # Tianshou's MuJoCo PPO: 2,048-step rollouts (8 environments x 256 steps), 10 passes in
 # minibatches of 64, two hidden layers of 64 tanh units. With these, HalfCheetah runs within
-# the paper's 250,000 environment steps. The paper's literal settings (10-episode rollouts,
-# 2 passes, 1 x 128 ReLU) are in config/paper/ (preset:=paper); they take few gradient steps
-# and learn little within 250,000 environment steps.
+# the paper's 250,000 environment steps. The budget is counted in environment steps
+# (budget_unit: env_steps) over fixed-length rollouts (rollout_episodes: 0). The paper's protocol
+# (10-episode rollouts, 2 passes, 1 x 128 ReLU, 250,000 *gradient* steps as its Tianshou trainer
+# counted them: about 16M environment steps for HalfCheetah) is config/paper/ (preset:=paper).
 alpha_pporb: 0.3
 eps: 0.2
 learning_rate: 3.0e-4
@@ -30,4 +31,6 @@ recompute_adv: true
 obs_norm: true
 reward_scale: true
 action_scaling: true
-total_steps: 250000
+total_steps: 250000        # environment steps
+budget_unit: env_steps
+rollout_episodes: 0        # fixed-length rollouts of rollout_steps

@@ -28,6 +28,10 @@
       <arg name="output" value="log"/>
     </include>
     <param name="ppos_trainer/rollout_steps" value="$(arg rollout_steps)"/>
+    <!-- Fixed-length rollouts counted in environment steps (the paper preset counts gradient
+         steps over rollouts of whole episodes). -->
+    <param name="ppos_trainer/rollout_episodes" value="0"/>
+    <param name="ppos_trainer/budget_unit" value="env_steps"/>
     <node pkg="ppos" type="ppos_bench_nodes" name="ppos_bench_nodes" output="screen" required="true" clear_params="true">
       <!-- ppos_bench_nodes names the trainer's topics and services absolutely. -->
       <remap from="/ppos_trainer/updates" to="/ppos_bench/ppos_trainer/updates"/>

@@ -9,11 +9,11 @@
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
   <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
   <arg name="seed" default="0"/>
-  <arg name="total_steps" default="" doc="environment-step budget; empty: the config's (250000; 1000000 for Humanoid, Hopper, Walker2d), or on resume:=true the checkpoint's"/>
+  <arg name="total_steps" default="" doc="the budget, in the config's budget_unit (default preset: environment steps; paper: gradient steps); empty: the config's (250000; 1000000 for Humanoid, and with the default preset Hopper, Walker2d), or on resume:=true the checkpoint's"/>
   <arg name="alpha" default="default" doc="default (alpha_ppos / alpha_pporb of the config; on resume the checkpoint's), auto (alpha(|O|) rule) or a number"/>
   <arg name="num_envs" default="8"/>
   <arg name="num_threads" default="2" doc="threads stepping the environments"/>
-  <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's literal settings)"/>
+  <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's protocol: gradient-step budget, 10-episode rollouts)"/>
   <arg name="config" default="" doc="a YAML file of your own, loaded after the preset's two (its keys win); not read on resume"/>
   <arg name="checkpoint" default="$(env HOME)/.ros/ppos_$(arg task)_$(arg method)_$(arg seed).ckpt"/>
   <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>

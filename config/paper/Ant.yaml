@@ -1,2 +1,2 @@
-# Ant, the paper's settings: what differs from config/paper/base.yaml.
+# Ant, the paper's protocol: what differs from config/paper/base.yaml.
 alpha_ppos: 0.2            # Table 2
