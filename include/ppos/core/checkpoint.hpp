@@ -44,7 +44,10 @@
 /// Version 1 is the same without the five constants; such a file loads with today's defaults
 /// for them (LearnerConstants), which are the values the code of version 1 used.
 ///
-/// The partly collected rollout is not stored: a resumed learner starts a fresh rollout.
+/// The partly collected rollout is not stored: a resumed learner starts a fresh rollout. With
+/// rollout_episodes, neither are the per-environment caches: the episodes in progress and the
+/// ended ones not yet learned from are dropped, and the resumed stream counts episodes from 0.
+/// The gradient-step counter (PpoAgent::gradient_steps()) is the Adam step count.
 
 #include <map>
 #include <string>

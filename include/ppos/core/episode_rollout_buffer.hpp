@@ -18,7 +18,8 @@ namespace ppos::core {
 ///
 /// Memory: each cache and the batch grow by doubling and then keep their size, so a steady run
 /// allocates nothing per step; they hold at most the steps since the last batch plus the
-/// carried-over ones (the paper's HalfCheetah: 16 episodes of 1000 steps, twice: ~11 MB).
+/// carried-over ones. The paper's HalfCheetah: 16 episodes of 1000 steps per update, held
+/// in the caches and copied into the batch: 11 MB of steps, 14 MB of capacity after doubling.
 class EpisodeRolloutBuffer {
  public:
   EpisodeRolloutBuffer() = default;
