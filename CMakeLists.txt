@@ -58,7 +58,7 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ppos_core ppos_envs ppos_evaluation ppos_nodes
+  LIBRARIES ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes
   CATKIN_DEPENDS ${PPOS_CATKIN_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -128,10 +128,25 @@ target_link_libraries(ppos_evaluation PUBLIC ppos_core ppos_envs)
 ppos_strict_warnings(ppos_evaluation)
 
 # ---------------------------------------------------------------------------------------------------
+# ppos_training: one training run, whoever brings its steps (the trainer node, ppos_train): the
+# schedules, checkpoints, progress log and time breakdown (core + evaluation; ROS-free)
+# ---------------------------------------------------------------------------------------------------
+add_library(ppos_training
+  src/training/training_run.cpp
+  src/training/resume.cpp
+  src/training/checkpoint_path.cpp
+  src/training/alpha_setting.cpp
+  src/training/env_pool_stream.cpp
+)
+target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation)
+ppos_strict_warnings(ppos_training)
+
+# ---------------------------------------------------------------------------------------------------
 # ppos_nodes: the ROS wrappers (one class per node), their executables and nodelets
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_nodes
   src/ros/parameters.cpp
+  src/ros/message_conversion.cpp
   src/ros/body_transforms.cpp
   src/ros/sim_node.cpp
   src/ros/trainer_node.cpp
@@ -143,7 +158,7 @@ target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # catkin's include directories are system ones: their headers are not ours to warn about.
 target_include_directories(ppos_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_evaluation ${catkin_LIBRARIES})
+target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_evaluation ppos_training ${catkin_LIBRARIES})
 add_dependencies(ppos_nodes ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_nodes)
 
@@ -259,6 +274,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_hot_path_allocations ppos_core ppos_envs)
   ppos_strict_warnings(test_hot_path_allocations)
 
+  catkin_add_gtest(test_training test/training/test_training_main.cpp
+    test/training/test_training_run.cpp)
+  target_link_libraries(test_training ppos_training)
+  ppos_strict_warnings(test_training)
+
   catkin_add_gtest(test_envs
     test/envs/test_envs_main.cpp
     test/envs/test_tasks.cpp
@@ -297,7 +317,7 @@ endif()
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_nodes ppos_nodelets ppos_loopback_bind
+install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes ppos_nodelets ppos_loopback_bind
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})

@@ -51,7 +51,7 @@ double in_process_rate(int rollout_steps, int batches, int num_threads, bool cpu
   ppos::core::EnvStepView view;
   view.is_reset = true;
   view.observations = obs.data();
-  const ppos::core::Matrix* actions = trainer.step(view);
+  const ppos::core::Matrix* actions = trainer.step(view).actions;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < batches; ++k) {
     pool.step(actions->data(), batch);
@@ -62,7 +62,7 @@ double in_process_rate(int rollout_steps, int batches, int num_threads, bool cpu
     view.truncated = batch.truncated.data();
     view.final_observations = batch.final_obs.data();
     view.reward_terms = batch.reward_terms.data();
-    actions = trainer.step(view);
+    actions = trainer.step(view).actions;
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -6,6 +6,7 @@ float64 episode_return       # undiscounted sum of rewards
 uint32 length                # steps
 bool terminated              # ended in a terminal state (false: time limit or interrupted)
 uint64 env_steps             # trainer's environment-step count when the episode ended
+uint64 gradient_steps        # trainer's gradient-step (minibatch update) count when the episode ended
 string[] reward_term_names
 float64[] reward_terms       # per-term sums over the episode, same order as the names
 float64 mean_entropy         # mean policy entropy (nats) over the episode's steps

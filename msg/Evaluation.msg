@@ -4,6 +4,7 @@
 Header header
 uint32 epoch                 # 1 for the first epoch
 uint64 env_steps             # training environment steps when the evaluation ran
+uint64 gradient_steps        # training gradient steps (minibatch updates) when the evaluation ran
 uint32 episodes
 float64 mean_return
 float64 std_return

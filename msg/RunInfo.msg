@@ -7,7 +7,10 @@ float64 alpha                # resolved coefficient
 string alpha_setting         # as given: a number or "auto"
 float64 eps
 uint64 seed
-uint64 total_steps           # environment-step budget
+uint64 total_steps           # budget, in budget_unit
+string budget_unit           # env_steps or gradient_steps
+uint64 env_steps             # environment steps already collected when the run started (resumed runs)
+uint64 gradient_steps        # gradient steps already taken when the run started (resumed runs)
 uint32 obs_dim
 uint32 act_dim
 uint32 num_envs

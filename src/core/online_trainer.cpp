@@ -5,12 +5,17 @@
 
 namespace ppos::core {
 
-OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms)
-    : agent_(std::move(agent)), num_terms_(num_reward_terms) {
+OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms, EpochSchedule schedule)
+    : agent_(std::move(agent)), num_terms_(num_reward_terms), schedule_(schedule) {
   if (num_reward_terms < 0)
     throw std::invalid_argument("OnlineTrainer: negative number of reward terms");
+  if (schedule_.epochs < 0 || schedule_.steps_per_epoch < 0)
+    throw std::invalid_argument("OnlineTrainer: negative epochs or steps per epoch");
   const int n = agent_.num_envs();
   in_progress_ = EpisodeTracker(n, num_terms_);
+  finished_episodes_.resize(static_cast<std::size_t>(n));
+  for (EpisodeSummary& e : finished_episodes_)
+    e.reward_terms.reserve(static_cast<std::size_t>(num_terms_));
   obs_.resize(agent_.obs_dim(), n);
   final_obs_.resize(agent_.obs_dim(), n);
   rewards_.resize(n);
@@ -18,8 +23,14 @@ OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms)
   truncated_.resize(n);
   last_update_time_ = std::chrono::steady_clock::now();
   last_update_steps_ = agent_.env_steps();
-  finished_ = agent_.env_steps() >= agent_.config().total_steps;
+  finished_ = agent_.budget_spent();
+  last_epoch_ = epoch_now();
   refresh_snapshot();
+}
+
+long OnlineTrainer::epoch_now() const {
+  return schedule_.enabled() ? schedule_.epoch_at(agent_.budget_used(), agent_.config().total_steps)
+                             : 0;
 }
 
 std::shared_ptr<const DeterministicPolicy> OnlineTrainer::policy_snapshot() const {
@@ -33,8 +44,14 @@ void OnlineTrainer::refresh_snapshot() {
   snapshot_ = std::move(fresh);
 }
 
-const Matrix* OnlineTrainer::step(const EnvStepView& view) {
-  if (finished_) return nullptr;
+const StepOutcome& OnlineTrainer::step(const EnvStepView& view) {
+  StepOutcome& out = outcome_;
+  out = StepOutcome{};
+  out.episodes = finished_episodes_.data();
+  if (finished_) {
+    out.finished = true;
+    return out;
+  }
   const int n = agent_.num_envs();
   const int d = agent_.obs_dim();
   if (view.observations == nullptr) throw std::invalid_argument("OnlineTrainer: no observations");
@@ -44,7 +61,8 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
     in_progress_.clear();
     last_update_time_ = std::chrono::steady_clock::now();
     last_update_steps_ = agent_.env_steps();
-    return &agent_.act();
+    out.actions = &agent_.act();
+    return out;
   }
   if (view.rewards == nullptr || view.terminated == nullptr || view.truncated == nullptr ||
       view.final_observations == nullptr) {
@@ -66,36 +84,45 @@ const Matrix* OnlineTrainer::step(const EnvStepView& view) {
         i, rewards_(i),
         terms ? view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_ : nullptr, entropy);
     if (terminated_(i) > 0.5 || truncated_(i) > 0.5) {
-      EpisodeSummary& e = finished_episode_;  // reused: reward_terms keeps its capacity
+      EpisodeSummary& e = finished_episodes_[static_cast<std::size_t>(out.num_episodes++)];
       in_progress_.end(i, e);
       e.env = i;
       e.terminated = terminated_(i) > 0.5;
       e.env_steps = agent_.env_steps();
+      e.gradient_steps = agent_.gradient_steps();
       ++episodes_;
-      if (on_episode_) on_episode_(e);
     }
   }
 
-  const bool budget_spent = agent_.env_steps() >= agent_.config().total_steps;
+  const bool budget_spent = agent_.budget_spent();
   if (agent_.ready_to_update() || (budget_spent && agent_.rollout_size() > 0)) {
     const auto start = std::chrono::steady_clock::now();
     const double collect_seconds = std::chrono::duration<double>(start - last_update_time_).count();
     const long collected = agent_.env_steps() - last_update_steps_;
-    const UpdateStats stats = agent_.update();
+    last_update_ = agent_.update();
     const auto end = std::chrono::steady_clock::now();
-    const double update_seconds = std::chrono::duration<double>(end - start).count();
     refresh_snapshot();
-    if (on_update_) {
-      on_update_(stats, collect_seconds > 0.0 ? collected / collect_seconds : 0.0, update_seconds);
-    }
+    out.update = &last_update_;
+    out.steps_per_second = collect_seconds > 0.0 ? collected / collect_seconds : 0.0;
+    out.update_seconds = std::chrono::duration<double>(end - start).count();
     last_update_time_ = end;
     last_update_steps_ = agent_.env_steps();
   }
-  if (budget_spent) {
-    finished_ = true;
-    return nullptr;
+  // An epoch ends when the budget used passes its end (with a gradient-step budget, only at
+  // an update); the last one may end with the budget.
+  const long epoch = epoch_now();
+  if (schedule_.enabled() && epoch > last_epoch_) {
+    last_epoch_ = epoch;
+    out.evaluation_due = true;
+    out.epoch = epoch;
   }
-  return &agent_.act();
+  if (agent_.budget_spent()) {
+    finished_ = true;
+    out.finished = true;
+    return out;
+  }
+  out.actions = &agent_.act();
+  return out;
 }
 
 bool OnlineTrainer::next_step_updates() const {
@@ -104,6 +131,15 @@ bool OnlineTrainer::next_step_updates() const {
   // is spent (with anything stored; the next step stores something).
   return agent_.rollout_size() + 1 >= agent_.config().rollout_steps ||
          agent_.env_steps() + agent_.num_envs() >= agent_.config().total_steps;
+}
+
+bool OnlineTrainer::next_step_ends_epoch() const {
+  if (finished_ || !schedule_.enabled()) return false;
+  // The budget used grows by at most num_envs environment steps (an env-step budget) or by one
+  // update's minibatches (a gradient-step budget, only at steps that update).
+  if (next_step_updates()) return true;
+  const long next = agent_.budget_used() + agent_.num_envs();
+  return schedule_.epoch_at(next, agent_.config().total_steps) > last_epoch_;
 }
 
 }  // namespace ppos::core

@@ -280,6 +280,8 @@ UpdateStats PpoAgent::update() {
 
   buffer_.clear();
   ++updates_;
+  gradient_steps_ += stats.minibatches;
+  stats.gradient_steps = gradient_steps_;
   stats.env_steps = env_steps_;
   if (config_.lr_decay) {
     learning_rate_ = linear_decay(config_.learning_rate, updates_, config_.total_updates());

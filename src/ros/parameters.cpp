@@ -77,59 +77,6 @@ void check_known_parameters(const std::string& ns, const std::vector<std::string
                               "parameters");
 }
 
-void check_writable_file(const std::string& path, const std::string& what) {
-  namespace fs = std::filesystem;
-  const auto fail = [&](const std::string& why) {
-    throw std::invalid_argument(what + ": '" + path + "' " + why);
-  };
-  if (path.empty()) fail("is empty");
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (fs::is_directory(status)) fail("is a directory, not a file");
-  if (fs::exists(status) && !fs::is_regular_file(status)) fail("is not a regular file");
-  const fs::path dir = fs::path(path).parent_path();
-  if (!dir.empty()) {
-    fs::create_directories(dir, ec);
-    if (!fs::is_directory(dir)) {
-      fail("cannot be written: its directory cannot be created (" + ec.message() + ")");
-    }
-  }
-  // The checkpoint is written to a temporary file next to it and renamed: try exactly that.
-  const std::string probe = path + ".write_test." + std::to_string(::getpid());
-  if (!std::ofstream(probe, std::ios::binary | std::ios::trunc).good()) {
-    fail("cannot be written: no file can be created in its directory");
-  }
-  fs::remove(probe, ec);
-}
-
-std::vector<std::string> resume_conflicts(const core::PpoConfig& saved,
-                                          const std::map<std::string, std::string>& given,
-                                          int obs_dim) {
-  // The `key = value` line of to_text() is the field's canonical text.
-  const auto field = [](const core::PpoConfig& c, const std::string& key) {
-    std::istringstream lines(c.to_text());
-    for (std::string line; std::getline(lines, line);) {
-      if (line.compare(0, key.size() + 3, key + " = ") == 0) return line.substr(key.size() + 3);
-    }
-    return std::string();
-  };
-  std::vector<std::string> conflicts;
-  for (const auto& [key, value] : given) {
-    if (key == "total_steps" || key == "num_envs") continue;
-    if (key == "alpha" && value == "default") continue;
-    core::PpoConfig asked = saved;
-    asked.set(key, value);
-    const bool same = key == "alpha"
-                          ? asked.resolved_alpha(obs_dim) == saved.resolved_alpha(obs_dim)
-                          : field(asked, key) == field(saved, key);
-    if (!same) {
-      conflicts.push_back(key + ": checkpoint " + field(saved, key) + ", parameter " +
-                          field(asked, key));
-    }
-  }
-  return conflicts;
-}
-
 void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue) {
   const int cpu = pnh.param("lockstep_cpu", -1);
   if (cpu < 0) return;

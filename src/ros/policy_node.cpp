@@ -6,8 +6,8 @@
 
 #include "ppos/EnvAction.h"
 #include "ppos/core/checkpoint.hpp"
-#include "ppos/ros/evaluation_message.hpp"
 #include "ppos/ros/get_action_service.hpp"
+#include "ppos/ros/message_conversion.hpp"
 
 namespace ppos::nodes {
 
@@ -116,7 +116,8 @@ void PolicyNode::on_observation(const ros::MessageEvent<const EnvObservation>& e
   }
   stream_.answered(msg.session, msg.step);
   if (done_) {
-    const Evaluation ev = to_evaluation_message(evaluation::summarize_episodes(returns_, lengths_));
+    const Evaluation ev =
+        to_message(evaluation::summarize_episodes(returns_, lengths_), 0, 0, 0, ros::Time::now());
     evaluation_pub_.publish(ev);
     ROS_INFO(
         "ppos_policy: %s: mean return %.3f +- %.3f over %zu deterministic episodes (mean length "

@@ -14,37 +14,32 @@
 #include "ppos/Reset.h"
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
-#include "ppos/core/checkpoint.hpp"
 #include "ppos/ros/body_transforms.hpp"
-#include "ppos/ros/evaluation_message.hpp"
 #include "ppos/ros/get_action_service.hpp"
+#include "ppos/ros/message_conversion.hpp"
 #include "ppos/ros/parameters.hpp"
 #include "ppos/ros/robot_markers.hpp"
+#include "ppos/training/alpha_setting.hpp"
+#include "ppos/training/checkpoint_path.hpp"
+#include "ppos/training/resume.hpp"
 
 namespace ppos::nodes {
 
 namespace {
 
-std::string default_checkpoint_path(const std::string& task, const std::string& method,
-                                    std::uint64_t seed) {
-  const char* ros_home = std::getenv("ROS_HOME");
-  const char* home = std::getenv("HOME");
-  const std::string dir = ros_home ? ros_home : std::string(home ? home : ".") + "/.ros";
-  return dir + "/ppos_" + task + "_" + method + "_" + std::to_string(seed) + ".ckpt";
-}
-
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = std::lround(seconds);
-  char out[32];
-  if (s >= 3600) {
-    std::snprintf(out, sizeof(out), "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  } else if (s >= 60) {
-    std::snprintf(out, sizeof(out), "%ldm%02lds", s / 60, s % 60);
-  } else {
-    std::snprintf(out, sizeof(out), "%lds", s);
+/// The run's log lines as ROS log messages.
+void ros_log(training::LogLevel level, const std::string& line) {
+  switch (level) {
+    case training::LogLevel::kInfo:
+      ROS_INFO("%s", line.c_str());
+      break;
+    case training::LogLevel::kWarn:
+      ROS_WARN("%s", line.c_str());
+      break;
+    case training::LogLevel::kError:
+      ROS_ERROR("%s", line.c_str());
+      break;
   }
-  return out;
 }
 
 }  // namespace
@@ -60,10 +55,13 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   std::vector<std::string> names;
   ros::param::getParamNames(names);
   check_known_parameters(pnh_.getNamespace(), names, known_parameters());
-  checkpoint_every_ = read_at_least("checkpoint_every", 10, 0);
-  epochs_ = read_at_least("epochs", 100, 0);
-  const int test_episodes = read_at_least("test_episodes", 0, 0);
-  const int test_threads = read_at_least("test_threads", 2, 1);
+  training::RunSettings settings;
+  settings.checkpoint_every = read_at_least("checkpoint_every", 10, 0);
+  settings.schedule.epochs = read_at_least("epochs", 100, 0);
+  settings.schedule.steps_per_epoch = read_at_least("steps_per_epoch", 0, 0);
+  settings.test_episodes = read_at_least("test_episodes", 0, 0);
+  settings.test_threads = read_at_least("test_threads", 2, 1);
+  settings.model_dir = pnh_.param<std::string>("model_dir", "");
   record_every_ = read_at_least("record_every", 10, 1);
   shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
   stall_warning_ = pnh_.param("stall_warning", 5.0);
@@ -99,66 +97,36 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   const core::PpoConfig config = load_config(env_);
   if (!pnh_.hasParam("checkpoint")) {
     checkpoint_path_ =
-        default_checkpoint_path(env_.task, core::to_string(config.method), config.seed);
+        training::default_checkpoint_path(env_.task, core::to_string(config.method), config.seed);
     check_writable_file(checkpoint_path_, "the default checkpoint");
   }
-  const Eigen::Map<const core::Vector> low(env_.action_low.data(), env_.act_dim);
-  const Eigen::Map<const core::Vector> high(env_.action_high.data(), env_.act_dim);
-
+  settings.task = env_.task;
+  settings.reward_term_names = env_.reward_term_names;
+  settings.checkpoint_path = checkpoint_path_;
+  const training::LogSink log = ros_log;
   if (resume) {
-    core::LoadedCheckpoint loaded = core::load_checkpoint(checkpoint_path_);  // throws, naming it
-    const auto task = loaded.metadata.find("task");
-    if (task == loaded.metadata.end() || task->second != env_.task) {
-      throw std::runtime_error("checkpoint '" + checkpoint_path_ + "' is for task '" +
-                               (task == loaded.metadata.end() ? "?" : task->second) +
-                               "', the simulator runs '" + env_.task + "'");
-    }
-    if (loaded.agent.obs_dim() != static_cast<int>(env_.obs_dim) ||
-        loaded.agent.act_dim() != static_cast<int>(env_.act_dim) ||
-        loaded.agent.num_envs() != static_cast<int>(env_.num_envs)) {
-      throw std::runtime_error("checkpoint '" + checkpoint_path_ +
-                               "' was trained with other dimensions or number of environments");
-    }
-    // The checkpoint's configuration is the run's: a parameter that asks for another value
-    // (method, seed, alpha, any other field) is refused rather than silently dropped or applied.
+    // The PpoConfig fields given as parameters: on resume, each must match the checkpoint.
     std::map<std::string, std::string> given;
     for (const std::string& key : core::PpoConfig::keys()) {
       XmlRpc::XmlRpcValue value;
       if (pnh_.getParam(key, value)) given[key] = param_to_text(value);
     }
-    const std::vector<std::string> conflicts =
-        resume_conflicts(loaded.agent.config(), given, static_cast<int>(env_.obs_dim));
-    if (!conflicts.empty()) {
-      std::string list;
-      for (const std::string& c : conflicts) list += (list.empty() ? "" : "; ") + c;
-      throw std::runtime_error("checkpoint '" + checkpoint_path_ +
-                               "' cannot be resumed with other settings (" + list +
-                               "): give the checkpoint's values (alpha:=default keeps its alpha), "
-                               "or start a new run with resume:=false");
-    }
-    // The budget is the checkpoint's unless total_steps is given (train.launch sets it only
-    // when total_steps:= is on its command line).
-    const long saved_budget = loaded.agent.config().total_steps;
-    if (pnh_.hasParam("total_steps") && config.total_steps != saved_budget) {
-      ROS_WARN(
-          "ppos_trainer: resuming with a new budget: %ld steps (total_steps given), the "
-          "checkpoint's was %ld",
-          config.total_steps, saved_budget);
-      loaded.agent.set_total_steps(config.total_steps);
-    } else {
-      ROS_INFO("ppos_trainer: resuming with the checkpoint's budget of %ld steps", saved_budget);
-    }
-    alpha_setting_ = loaded.metadata.count("alpha_setting") ? loaded.metadata["alpha_setting"]
-                                                            : loaded.agent.config().alpha;
-    ROS_INFO("ppos_trainer: resuming '%s' at %ld steps, %ld updates", checkpoint_path_.c_str(),
-             loaded.agent.env_steps(), loaded.agent.updates());
-    trainer_ = std::make_unique<core::OnlineTrainer>(
-        std::move(loaded.agent), static_cast<int>(env_.reward_term_names.size()));
+    training::ResumedAgent resumed = training::resume_agent(
+        checkpoint_path_, env_.task, static_cast<int>(env_.obs_dim), static_cast<int>(env_.act_dim),
+        static_cast<int>(env_.num_envs), given, log,
+        "ppos_trainer");  // throws, naming the checkpoint
+    alpha_setting_ = resumed.alpha_setting;
+    settings.alpha_setting = alpha_setting_;
+    run_ = std::make_unique<training::TrainingRun>(settings, std::move(resumed.agent), log);
   } else {
-    trainer_ = std::make_unique<core::OnlineTrainer>(
+    const Eigen::Map<const core::Vector> low(env_.action_low.data(), env_.act_dim);
+    const Eigen::Map<const core::Vector> high(env_.action_high.data(), env_.act_dim);
+    settings.alpha_setting = alpha_setting_;
+    run_ = std::make_unique<training::TrainingRun>(
+        settings,
         core::PpoAgent(config, static_cast<int>(env_.obs_dim), static_cast<int>(env_.act_dim), low,
                        high),
-        static_cast<int>(env_.reward_term_names.size()));
+        log);
   }
 
   action_pub_ = nh_.advertise<EnvAction>("actions", 4);
@@ -166,25 +134,15 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   update_pub_ = pnh_.advertise<UpdateStats>("updates", 100);
   run_info_pub_ = pnh_.advertise<RunInfo>("run_info", 1, /*latch=*/true);
   evaluation_pub_ = pnh_.advertise<Evaluation>("evaluations", 100);
-  publish_run_info();
+  run_info_pub_.publish(run_info_message(*run_, ros::Time::now()));
 
-  if (epochs_ > 0) {
-    // Default sized to the budget: 10 episodes for the paper's 250k steps, up to the paper's
-    // 100 for 2.5M, at least 5.
-    const long budget = trainer_->agent().config().total_steps;
-    const int sized = static_cast<int>(std::clamp(budget / 25000, 5L, 100L));
-    const int episodes = test_episodes > 0 ? test_episodes : sized;
-    evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
-        env_.task, episodes, test_threads, trainer_->agent().config().seed + 1000003ULL,
-        pnh_.param<std::string>("model_dir", ""));
-    last_epoch_ = epoch_at(trainer_->agent().env_steps());
-  }
   const std::string episode_bag = pnh_.param<std::string>("episode_bag", "");
-  if (!episode_bag.empty() && evaluator_) {
+  const evaluation::PolicyEvaluator* evaluator = run_->evaluator();
+  if (!episode_bag.empty() && evaluator) {
     episode_bag_ =
         std::make_unique<rosbag::Bag>(episode_bag, rosbag::bagmode::Write);  // throws naming it
     bag_time_ = ros::Time(1.0);
-    eval_frames_ = body_frame_names(evaluator_->pool().task(0).model(), "eval/");
+    eval_frames_ = body_frame_names(evaluator->pool().task(0).model(), "eval/");
     // The test environment's geometry once per bag, latched on replay (rosbag play), for RViz.
     // A given connection header replaces rosbag's own, so it carries the type fields too.
     using Markers = visualization_msgs::MarkerArray;
@@ -197,63 +155,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
                       {"message_definition", ros::message_traits::definition<Markers>()}});
     episode_bag_->write(
         "/ppos_eval/robot_markers", bag_time_,
-        robot_markers(evaluator_->pool().task(0).model(), eval_frames_, "world", "eval"), latched);
+        robot_markers(evaluator->pool().task(0).model(), eval_frames_, "world", "eval"), latched);
     ROS_INFO("ppos_trainer: recording test episodes to %s", episode_bag.c_str());
   }
-
-  trainer_->on_episode([this](const core::EpisodeSummary& e) {
-    Episode msg;
-    msg.header.stamp = ros::Time::now();
-    msg.env = static_cast<std::uint32_t>(e.env);
-    msg.episode_return = e.episode_return;
-    msg.length = static_cast<std::uint32_t>(e.length);
-    msg.terminated = e.terminated;
-    msg.env_steps = static_cast<std::uint64_t>(e.env_steps);
-    msg.reward_term_names = env_.reward_term_names;
-    msg.reward_terms = e.reward_terms;
-    msg.mean_entropy = e.mean_entropy;
-    episode_pub_.publish(msg);
-    recent_returns_.push_back(e.episode_return);
-    if (recent_returns_.size() > 20) recent_returns_.pop_front();
-  });
-  trainer_->on_update([this](const core::UpdateStats& s, double steps_per_second,
-                             double update_seconds) {
-    UpdateStats msg;
-    msg.header.stamp = ros::Time::now();
-    msg.update = static_cast<std::uint64_t>(s.update_index);
-    msg.env_steps = static_cast<std::uint64_t>(s.env_steps);
-    msg.samples = static_cast<std::uint32_t>(s.samples);
-    msg.minibatches = static_cast<std::uint32_t>(s.minibatches);
-    msg.policy_loss = s.policy_loss;
-    msg.value_loss = s.value_loss;
-    msg.entropy = s.entropy;
-    msg.approx_kl = s.approx_kl;
-    msg.clip_fraction = s.clip_fraction;
-    msg.max_ratio_deviation = s.max_ratio_deviation;
-    msg.learning_rate = s.learning_rate;
-    msg.grad_norm = s.grad_norm;
-    msg.explained_variance = s.explained_variance;
-    msg.steps_per_second = steps_per_second;
-    msg.update_seconds = update_seconds;
-    update_pub_.publish(msg);
-
-    const long total = trainer_->agent().config().total_steps;
-    const double elapsed = (ros::SteadyTime::now() - start_time_).toSec();
-    const double rate = elapsed > 0 ? (s.env_steps - start_steps_) / elapsed : 0.0;
-    const double mean_return =
-        recent_returns_.empty()
-            ? std::nan("")
-            : std::accumulate(recent_returns_.begin(), recent_returns_.end(), 0.0) /
-                  recent_returns_.size();
-    ROS_INFO(
-        "ppos_trainer: %ld/%ld steps (%.1f%%) | %.0f steps/s | %s left | return %.2f (last %zu) | "
-        "entropy %.3f | clip %.3f | max|r-1| %.3f",
-        s.env_steps, total, 100.0 * s.env_steps / total, rate,
-        format_duration(rate > 0 ? (total - s.env_steps) / rate : NAN).c_str(), mean_return,
-        recent_returns_.size(), s.entropy, s.clip_fraction, s.max_ratio_deviation);
-    if (checkpoint_every_ > 0 && s.update_index % checkpoint_every_ == 0)
-      save(checkpoint_path_, nullptr);
-  });
 
   get_action_srv_ = service_nh_.advertiseService("get_action", &TrainerNode::on_get_action, this);
   save_srv_ =
@@ -262,10 +166,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
   service_spinner_->start();
 
-  start_time_ = ros::SteadyTime::now();
-  start_steps_ = trainer_->agent().env_steps();
-  last_obs_ns_ = static_cast<std::int64_t>(start_time_.toNSec());
-  long_step_next_ = next_step_is_long();
+  last_obs_ns_ = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
+  long_step_next_ = run_->next_step_is_long();
   ros::SubscribeOptions observations;
   // The whole event: its publisher's caller id is checked against the simulator's.
   observations.initByFullCallbackType<const ros::MessageEvent<const EnvObservation>&>(
@@ -281,15 +183,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   apply_lockstep_cpu(pnh_, obs_queue_.get());
 
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
-  const core::PpoAgent& agent = trainer_->agent();
-  ROS_INFO(
-      "ppos_trainer: %s on %s (obs %u, act %u, %u envs), alpha %.4f (%s), eps %.2f, seed %llu, "
-      "budget %ld steps; checkpoint %s",
-      core::to_string(agent.config().method).c_str(), env_.task.c_str(), env_.obs_dim, env_.act_dim,
-      env_.num_envs, agent.alpha(), alpha_setting_.c_str(), agent.config().eps,
-      static_cast<unsigned long long>(agent.config().seed), agent.config().total_steps,
-      checkpoint_path_.c_str());
-  if (trainer_->finished()) finish();
+  ROS_INFO("%s", run_->describe().c_str());
+  if (run_->finished()) finish();
 }
 
 TrainerNode::~TrainerNode() {
@@ -298,8 +193,7 @@ TrainerNode::~TrainerNode() {
   nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
   if (service_spinner_) service_spinner_->stop();
   // Shutdown checkpoint (a finished run has written its final one already).
-  if (trainer_ && !trainer_->finished() && !checkpoint_path_.empty())
-    save(checkpoint_path_, nullptr);
+  if (run_ && !run_->finished() && !checkpoint_path_.empty()) run_->save(checkpoint_path_);
 }
 
 std::set<std::string> TrainerNode::known_parameters() {
@@ -309,7 +203,7 @@ std::set<std::string> TrainerNode::known_parameters() {
   for (const char* key :
        {"sim", "alpha_ppos", "alpha_pporb", "checkpoint", "checkpoint_every", "resume",
         "shutdown_when_done", "stall_warning", "lockstep_cpu", "epochs", "test_episodes",
-        "test_threads", "model_dir", "episode_bag", "record_every"}) {
+        "test_threads", "model_dir", "episode_bag", "record_every", "steps_per_epoch"}) {
     known.insert(key);
   }
   return known;
@@ -326,45 +220,18 @@ int TrainerNode::read_at_least(const std::string& key, int fallback, int minimum
 
 core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
   core::PpoConfig config = read_ppo_config(pnh_, core::PpoConfig{}, {"alpha"});
-  // "default": the task's Table 2 value for PPOS, the PPORB authors' 0.3 for PPORB.
   XmlRpc::XmlRpcValue alpha_value;  // a string ("auto", "default") or a number
   alpha_setting_ = pnh_.getParam("alpha", alpha_value) ? param_to_text(alpha_value) : "default";
-  std::string alpha = alpha_setting_;
-  if (alpha == "default") {
-    const std::string key =
-        config.method == core::ClipMethod::kPporb ? "alpha_pporb" : "alpha_ppos";
+  const auto task_alpha = [&](const std::string& key) {
     XmlRpc::XmlRpcValue v;
-    alpha = pnh_.getParam(key, v) ? param_to_text(v)
-                                  : (config.method == core::ClipMethod::kPporb ? "0.3" : "auto");
-  }
-  config.set("alpha", alpha);
-  const double resolved = config.resolved_alpha(static_cast<int>(info.obs_dim));
-  if (!std::isfinite(resolved) || resolved < 0.0) {
-    throw std::invalid_argument("parameter '" + pnh_.resolveName("alpha") + "' (" + alpha_setting_ +
-                                "): alpha must be a finite number >= 0, got " + alpha);
-  }
+    return pnh_.getParam(key, v) ? param_to_text(v) : std::string();
+  };
+  training::apply_alpha_setting(config, alpha_setting_, task_alpha("alpha_ppos"),
+                                task_alpha("alpha_pporb"), static_cast<int>(info.obs_dim),
+                                "parameter '" + pnh_.resolveName("alpha") + "'");
   config.num_envs = static_cast<int>(info.num_envs);
   config.validate();
   return config;
-}
-
-void TrainerNode::publish_run_info() {
-  const core::PpoAgent& agent = trainer_->agent();
-  RunInfo msg;
-  msg.header.stamp = ros::Time::now();
-  msg.task = env_.task;
-  msg.method = core::to_string(agent.config().method);
-  msg.alpha = agent.alpha();
-  msg.alpha_setting = alpha_setting_;
-  msg.eps = agent.config().eps;
-  msg.seed = agent.config().seed;
-  msg.total_steps = static_cast<std::uint64_t>(agent.config().total_steps);
-  msg.obs_dim = env_.obs_dim;
-  msg.act_dim = env_.act_dim;
-  msg.num_envs = env_.num_envs;
-  msg.ppos_version = PPOS_VERSION;
-  msg.config = agent.config().to_text();
-  run_info_pub_.publish(msg);
 }
 
 void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& event) {
@@ -386,7 +253,7 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   last_obs_ns_.store(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()),
                      std::memory_order_relaxed);
   if (stalled_.exchange(false)) ROS_INFO("ppos_trainer: the simulator answers again");
-  if (trainer_->finished()) return;
+  if (run_->finished()) return;
   const std::size_t n = env_.num_envs, d = env_.obs_dim;
   if (msg.task != env_.task || msg.num_envs != env_.num_envs || msg.obs_dim != env_.obs_dim ||
       msg.observations.size() != n * d) {
@@ -427,8 +294,9 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   }
   const core::Matrix* actions = nullptr;
   std::unique_lock<std::mutex> lock(agent_mutex_);
+  const core::StepOutcome* outcome = nullptr;
   try {
-    actions = trainer_->step(view);
+    outcome = &run_->step(view);
   } catch (const std::exception& e) {
     // Nothing was stored. The stream cannot go on from a bad state: ask for fresh episodes.
     ROS_ERROR("ppos_trainer: step %llu refused: %s; resetting the simulator",
@@ -438,8 +306,16 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
     request_sim_reset();
     return;
   }
-  maybe_evaluate();
-  long_step_next_.store(next_step_is_long(), std::memory_order_release);
+  const ros::Time now = ros::Time::now();
+  for (const core::EpisodeSummary& e : *outcome)
+    episode_pub_.publish(to_message(e, env_.reward_term_names, now));
+  if (outcome->update) {
+    update_pub_.publish(to_message(*outcome->update, outcome->steps_per_second,
+                                   outcome->update_seconds, run_->times(), now));
+  }
+  if (outcome->evaluation_due) evaluate(outcome->epoch);
+  actions = outcome->actions;  // the learner's, unchanged until its next step
+  long_step_next_.store(run_->next_step_is_long(), std::memory_order_release);
   lock.unlock();
   stream_.answered(msg.session, msg.step);
   if (actions == nullptr) {
@@ -457,17 +333,6 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   action_pub_.publish(EnvAction::ConstPtr(out));
 }
 
-bool TrainerNode::next_step_is_long() const {
-  if (trainer_->next_step_updates()) return true;
-  if (!evaluator_ || trainer_->finished()) return false;
-  const core::PpoAgent& agent = trainer_->agent();
-  return epoch_at(agent.env_steps() + agent.num_envs()) > last_epoch_;  // maybe_evaluate's test
-}
-
-long TrainerNode::epoch_at(long env_steps) const {
-  return env_steps * epochs_ / trainer_->agent().config().total_steps;
-}
-
 void TrainerNode::request_sim_reset() {
   nh_.getCallbackQueue()->addCallback(
       boost::make_shared<DeferredCall>([this] {
@@ -480,19 +345,12 @@ void TrainerNode::request_sim_reset() {
       reinterpret_cast<std::uint64_t>(this));
 }
 
-void TrainerNode::maybe_evaluate() {
-  if (!evaluator_) return;
-  const core::PpoAgent& agent = trainer_->agent();
-  const long epoch = epoch_at(agent.env_steps());
-  if (epoch <= last_epoch_) return;
-  last_epoch_ = epoch;
-  core::DeterministicPolicy policy(agent);  // normaliser statistics frozen as they are now
+void TrainerNode::evaluate(long epoch) {
   const bool record = episode_bag_ && epoch % record_every_ == 0;
-  const auto start = ros::SteadyTime::now();
   evaluation::EvaluationResult r;
   try {
-    r = evaluator_->evaluate(
-        policy,
+    r = run_->evaluate(
+        epoch,
         record ? evaluation::StepObserver([this](int t, const envs::Task& task, const double* obs,
                                                  const double* action, double reward,
                                                  bool terminated, bool truncated) {
@@ -503,15 +361,9 @@ void TrainerNode::maybe_evaluate() {
     ROS_ERROR("ppos_trainer: evaluation of epoch %ld failed: %s", epoch, e.what());
     return;
   }
-  Evaluation msg = to_evaluation_message(r);
-  msg.epoch = static_cast<std::uint32_t>(epoch);
-  msg.env_steps = static_cast<std::uint64_t>(agent.env_steps());
-  evaluation_pub_.publish(msg);
-  ROS_INFO(
-      "ppos_trainer: epoch %ld/%d at %ld steps: test return %.2f +- %.2f over %zu episodes (%.2f "
-      "s)",
-      epoch, epochs_, agent.env_steps(), r.mean_return, r.std_return, r.returns.size(),
-      (ros::SteadyTime::now() - start).toSec());
+  const core::PpoAgent& agent = run_->agent();
+  evaluation_pub_.publish(
+      to_message(r, epoch, agent.env_steps(), agent.gradient_steps(), ros::Time::now()));
 }
 
 void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
@@ -560,12 +412,7 @@ void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
 }
 
 void TrainerNode::finish() {
-  const core::PpoAgent& agent = trainer_->agent();
-  const double elapsed = (ros::SteadyTime::now() - start_time_).toSec();
-  ROS_INFO("ppos_trainer: done: %ld steps, %ld updates, %ld episodes in %.1f s", agent.env_steps(),
-           agent.updates(), trainer_->episodes(), elapsed);
-  std::string message;
-  if (save(checkpoint_path_, &message)) ROS_INFO("ppos_trainer: %s", message.c_str());
+  run_->finish();  // logs the totals and writes the final checkpoint
   if (episode_bag_) {
     ROS_INFO("ppos_trainer: test episodes recorded in %s", episode_bag_->getFileName().c_str());
     episode_bag_->close();  // complete and indexed: rosbag play can read it now
@@ -578,32 +425,8 @@ void TrainerNode::finish() {
         "ppos_trainer: the budget of %ld steps is spent: the trainer ends, and the launch with it, "
         "on purpose (roslaunch reports that as \"REQUIRED process [...] has died!\": this is "
         "the normal end)",
-        agent.config().total_steps);
+        run_->agent().config().total_steps);
     ros::requestShutdown();
-  }
-}
-
-bool TrainerNode::save(const std::string& path, std::string* message) {
-  const core::PpoAgent& agent = trainer_->agent();
-  try {
-    core::save_checkpoint(path, agent,
-                          {{"task", env_.task},
-                           {"method", core::to_string(agent.config().method)},
-                           {"alpha_setting", alpha_setting_},
-                           {"reward_term_names", [&] {
-                              std::string s;
-                              for (const auto& t : env_.reward_term_names)
-                                s += (s.empty() ? "" : ",") + t;
-                              return s;
-                            }()}});
-    if (message)
-      *message =
-          "checkpoint written to " + path + " at " + std::to_string(agent.env_steps()) + " steps";
-    return true;
-  } catch (const std::exception& e) {
-    ROS_ERROR("ppos_trainer: %s", e.what());
-    if (message) *message = e.what();
-    return false;
   }
 }
 
@@ -611,12 +434,12 @@ bool TrainerNode::on_save_checkpoint(SaveCheckpoint::Request& req, SaveCheckpoin
   // This runs on the service thread: wait until the learner is between steps.
   std::lock_guard<std::mutex> lock(agent_mutex_);
   res.path = req.path.empty() ? checkpoint_path_ : req.path;
-  res.success = save(res.path, &res.message);
+  res.success = run_->save(res.path, &res.message);
   return true;
 }
 
 bool TrainerNode::on_get_action(GetAction::Request& req, GetAction::Response& res) {
-  const auto snapshot = trainer_->policy_snapshot();
+  const auto snapshot = run_->trainer().policy_snapshot();
   if (snapshot != served_source_) {
     served_ = *snapshot;
     served_source_ = snapshot;
@@ -639,7 +462,7 @@ bool TrainerNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
 void TrainerNode::on_watchdog(const ros::SteadyTimerEvent&) {
   {
     std::lock_guard<std::mutex> lock(agent_mutex_);
-    if (trainer_->finished()) return;
+    if (run_->finished()) return;
   }
   if (stalled_) return;
   const std::int64_t now = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());

@@ -159,14 +159,10 @@ TEST(HotPathAllocations, OnlineTrainerStepAllocatesNothingBetweenUpdates) {
                         /*num_reward_terms=*/2);
   long episodes = 0;
   double returns = 0.0;
-  trainer.on_episode([&](const EpisodeSummary& e) {
-    ++episodes;
-    returns += e.episode_return;
-  });
   Stream s;
   EnvStepView reset = s.view();
   reset.is_reset = true;
-  ASSERT_NE(trainer.step(reset), nullptr);
+  ASSERT_NE(trainer.step(reset).actions, nullptr);
   for (int k = 0; k < 10; ++k) {
     s.next();
     trainer.step(s.view());
@@ -174,7 +170,11 @@ TEST(HotPathAllocations, OnlineTrainerStepAllocatesNothingBetweenUpdates) {
   AllocationCounter counter;
   for (int k = 0; k < kSteps; ++k) {
     s.next();
-    trainer.step(s.view());
+    const StepOutcome& out = trainer.step(s.view());
+    for (const EpisodeSummary& e : out) {
+      ++episodes;
+      returns += e.episode_return;
+    }
   }
   EXPECT_EQ(counter.stop(), 0);
   EXPECT_GT(episodes, 20);  // episode ends were among the counted steps

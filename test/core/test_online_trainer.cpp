@@ -25,10 +25,10 @@ PpoConfig small_config() {
   return c;
 }
 
-OnlineTrainer make_trainer() {
+OnlineTrainer make_trainer(EpochSchedule schedule = {}) {
   return OnlineTrainer(
       PpoAgent(small_config(), kObs, kAct, Vector::Constant(1, -1.0), Vector::Constant(1, 1.0)),
-      /*num_reward_terms=*/1);
+      /*num_reward_terms=*/1, schedule);
 }
 
 /// A synthetic stream: env i ends an episode every 4 + i steps; rewards are known.
@@ -76,16 +76,23 @@ struct Stream {
 TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
   OnlineTrainer trainer = make_trainer();
   int updates = 0;
-  trainer.on_update([&](const UpdateStats&, double, double) { ++updates; });
   Stream stream;
-  ASSERT_NE(trainer.step(stream.reset_view()), nullptr);
+  ASSERT_NE(trainer.step(stream.reset_view()).actions, nullptr);
   int predicted = 0, steps = 0;
+  long gradient_steps = 0;
   while (!trainer.finished()) {
     const bool predict = trainer.next_step_updates();
     const int before = updates;
-    const Matrix* actions = trainer.step(stream.next());
+    const StepOutcome& out = trainer.step(stream.next());
+    if (out.update) {
+      ++updates;
+      gradient_steps += out.update->minibatches;
+      EXPECT_EQ(out.update->gradient_steps, gradient_steps);
+      EXPECT_EQ(trainer.agent().gradient_steps(), gradient_steps);
+    }
+    EXPECT_EQ(out.finished, out.actions == nullptr);
     ++steps;
-    const bool long_step = updates != before || actions == nullptr;
+    const bool long_step = updates != before || out.actions == nullptr;
     EXPECT_EQ(predict, long_step) << "at step " << steps;
     predicted += predict ? 1 : 0;
   }
@@ -99,10 +106,12 @@ TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
 TEST(OnlineTrainer, ReportsEpisodesWithTheirReturnsAndLengths) {
   OnlineTrainer trainer = make_trainer();
   std::vector<EpisodeSummary> episodes;
-  trainer.on_episode([&](const EpisodeSummary& e) { episodes.push_back(e); });
   Stream stream;
   trainer.step(stream.reset_view());
-  for (int k = 0; k < 12; ++k) trainer.step(stream.next());
+  for (int k = 0; k < 12; ++k) {
+    const StepOutcome& out = trainer.step(stream.next());
+    episodes.insert(episodes.end(), out.begin(), out.end());
+  }
   // Env 0 ends at steps 4, 8, 12; env 1 at 5, 10; env 2 at 6, 12.
   ASSERT_EQ(episodes.size(), 7u);
   EXPECT_EQ(trainer.episodes(), 7);
@@ -144,6 +153,37 @@ TEST(OnlineTrainer, RefusesAStepWithoutRewardsAndStoresNothing) {
   EXPECT_THROW(trainer.step(bad), std::invalid_argument);
   EXPECT_EQ(trainer.agent().rollout_size(), 0);
   EXPECT_EQ(trainer.agent().env_steps(), 0);
-  EXPECT_NE(trainer.step(stream.next()), nullptr);
+  EXPECT_NE(trainer.step(stream.next()).actions, nullptr);
   EXPECT_EQ(trainer.agent().rollout_size(), 1);
+}
+
+TEST(OnlineTrainer, SaysWhenEachEpochEndsAndPredictsIt) {
+  // 100 steps of 3 envs in 4 epochs: they end at 25, 50, 75 and 100 steps, i.e. at the steps
+  // whose count passes them: 27, 51, 75 and 102 (the budget's end).
+  OnlineTrainer trainer = make_trainer(EpochSchedule{4, 0});
+  Stream stream;
+  trainer.step(stream.reset_view());
+  std::vector<long> due_at, epochs;
+  while (!trainer.finished()) {
+    const bool predicted = trainer.next_step_ends_epoch();
+    const StepOutcome& out = trainer.step(stream.next());
+    if (out.evaluation_due) {
+      EXPECT_TRUE(predicted) << "at " << trainer.agent().env_steps() << " steps";
+      due_at.push_back(trainer.agent().env_steps());
+      epochs.push_back(out.epoch);
+    }
+  }
+  EXPECT_EQ(due_at, (std::vector<long>{27, 51, 75, 102}));
+  EXPECT_EQ(epochs, (std::vector<long>{1, 2, 3, 4}));
+  EXPECT_EQ(trainer.last_epoch(), 4);
+
+  // Epochs of a fixed length in the budget's unit: 40 steps, so two of them in 100.
+  OnlineTrainer fixed = make_trainer(EpochSchedule{0, 40});
+  Stream again;
+  fixed.step(again.reset_view());
+  due_at.clear();
+  while (!fixed.finished()) {
+    if (fixed.step(again.next()).evaluation_due) due_at.push_back(fixed.agent().env_steps());
+  }
+  EXPECT_EQ(due_at, (std::vector<long>{42, 81}));
 }

@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -34,37 +33,78 @@ struct EnvStepView {
 struct EpisodeSummary : EpisodeTotals {
   int env = 0;
   bool terminated = false;
-  long env_steps = 0;  ///< trainer's step count when it ended
+  long env_steps = 0;       ///< trainer's environment-step count when it ended
+  long gradient_steps = 0;  ///< trainer's gradient-step (minibatch update) count when it ended
+};
+
+/// When evaluations fall due: after each epoch of the budget, in the budget's unit
+/// (PpoAgent::budget_used()). Either `epochs` epochs over the whole budget, or, when
+/// `steps_per_epoch` > 0, epochs of that many units (the paper's protocol: 2,500 gradient steps).
+struct EpochSchedule {
+  int epochs = 0;            ///< evaluations over the budget (0 and steps_per_epoch 0: none)
+  long steps_per_epoch = 0;  ///< > 0: epoch length in the budget's unit; overrides `epochs`
+  bool enabled() const { return epochs > 0 || steps_per_epoch > 0; }
+  /// Index of the epoch that `used` units of a budget of `budget` fall in (0 before the end of
+  /// the first one).
+  long epoch_at(long used, long budget) const {
+    if (steps_per_epoch > 0) return used / steps_per_epoch;
+    return budget > 0 ? used * epochs / budget : 0;
+  }
+  /// Epochs in a budget of `budget` units.
+  long epochs_in(long budget) const {
+    return steps_per_epoch > 0 ? budget / steps_per_epoch : epochs;
+  }
+};
+
+/// What one OnlineTrainer::step() did. Points into the trainer's storage, valid until the next
+/// step() (reused, so that a step allocates nothing).
+struct StepOutcome {
+  /// Actions for the step, [act_dim x N] (column i is env i's, so the data are the row-major
+  /// [N x act_dim] array to send); nullptr once the budget is spent.
+  const Matrix* actions = nullptr;
+  const EpisodeSummary* episodes = nullptr;  ///< the episodes that ended at this step
+  int num_episodes = 0;                      ///< how many: episodes[0 .. num_episodes - 1]
+  const UpdateStats* update = nullptr;       ///< the update that ran at this step, or nullptr
+  double steps_per_second = 0.0;  ///< with `update`: collection rate since the previous update
+  double update_seconds = 0.0;    ///< with `update`: wall-clock time of the update itself
+  bool evaluation_due = false;    ///< this step ended an epoch of the EpochSchedule
+  long epoch = 0;                 ///< with evaluation_due: the epoch that ended (1 for the first)
+  bool finished = false;          ///< the budget is spent (actions is nullptr)
+
+  const EpisodeSummary* begin() const { return episodes; }
+  const EpisodeSummary* end() const { return episodes + num_episodes; }
 };
 
 /// Drives a PpoAgent from batched steps: tracks episodes, updates when a rollout is full,
-/// stops at the step budget and keeps a snapshot of the deterministic policy that other
-/// threads may read at any time.
+/// says when an epoch ends, stops at the budget and keeps a snapshot of the deterministic
+/// policy that other threads may read at any time. It does nothing else: what to do with an
+/// episode, an update or an epoch's end is the caller's (training::TrainingRun), told by the
+/// StepOutcome that step() returns.
 class OnlineTrainer {
  public:
-  using EpisodeCallback = std::function<void(const EpisodeSummary&)>;
-  using UpdateCallback =
-      std::function<void(const UpdateStats&, double steps_per_second, double update_seconds)>;
-
   /// Takes ownership of `agent`. `num_reward_terms` is the width of EnvStepView::reward_terms.
-  OnlineTrainer(PpoAgent agent, int num_reward_terms);
+  /// `schedule`: when StepOutcome::evaluation_due is set (default: never).
+  OnlineTrainer(PpoAgent agent, int num_reward_terms, EpochSchedule schedule = {});
 
-  void on_episode(EpisodeCallback cb) { on_episode_ = std::move(cb); }
-  void on_update(UpdateCallback cb) { on_update_ = std::move(cb); }
+  /// Consumes one step and says what happened: the actions for it (nullptr once the budget is
+  /// spent; the last data are still learned from), the episodes that ended, the update that
+  /// ran. Throws std::invalid_argument on bad data, in which case nothing is stored and the
+  /// trainer can take the next step. The outcome is valid until the next call.
+  const StepOutcome& step(const EnvStepView& view);
 
-  /// Consumes one step and returns the actions for it, [act_dim x N] (column i is env i's, so
-  /// the data are the row-major [N x act_dim] array to send). Returns nullptr once the step
-  /// budget is reached (the last data are still learned from). Throws std::invalid_argument
-  /// on bad data, in which case nothing is stored and the trainer can take the next step.
-  const Matrix* step(const EnvStepView& view);
-
-  /// True once config().total_steps environment steps have been collected and learned from.
+  /// True once the budget has been collected and learned from (PpoAgent::budget_spent()).
   bool finished() const { return finished_; }
 
   /// True if the next step of a continuing stream (not a reset) runs an update or spends the
   /// budget: the one step of a rollout that takes long. A caller that must stay responsive
   /// runs that step on a thread where blocking is harmless.
   bool next_step_updates() const;
+  /// True if the next step of a continuing stream may end an epoch (evaluation_due).
+  bool next_step_ends_epoch() const;
+
+  const EpochSchedule& schedule() const { return schedule_; }
+  /// Index of the last epoch that ended (0 before the first).
+  long last_epoch() const { return last_epoch_; }
 
   /// The current deterministic policy; safe to call from any thread.
   std::shared_ptr<const DeterministicPolicy> policy_snapshot() const;
@@ -78,17 +118,22 @@ class OnlineTrainer {
  private:
   void refresh_snapshot();
 
+  long epoch_now() const;
+
   PpoAgent agent_;
   int num_terms_;
-  EpisodeCallback on_episode_;
-  UpdateCallback on_update_;
+  EpochSchedule schedule_;
+  long last_epoch_ = 0;
   bool finished_ = false;
   long episodes_ = 0;
 
   EpisodeTracker in_progress_;  ///< per environment, the episode in progress
 
-  // Scratch, reused every step.
-  EpisodeSummary finished_episode_;
+  // Reused every step: the outcome, its episodes (one slot per environment, each keeping its
+  // reward_terms capacity) and its update statistics.
+  StepOutcome outcome_;
+  std::vector<EpisodeSummary> finished_episodes_;
+  UpdateStats last_update_;
   Matrix obs_, final_obs_;
   Vector rewards_, terminated_, truncated_;
 

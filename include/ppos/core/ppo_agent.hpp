@@ -20,10 +20,11 @@ namespace ppos::core {
 
 /// Statistics of one update (means over its minibatches unless said otherwise).
 struct UpdateStats {
-  long update_index = 0;  ///< 1 for the first update
-  long env_steps = 0;     ///< environment steps collected so far (all envs)
-  long samples = 0;       ///< transitions in the rollout
-  int minibatches = 0;    ///< gradient steps taken
+  long update_index = 0;    ///< 1 for the first update
+  long env_steps = 0;       ///< environment steps collected so far (all envs)
+  long samples = 0;         ///< transitions in the rollout
+  int minibatches = 0;      ///< gradient steps taken
+  long gradient_steps = 0;  ///< gradient steps (minibatch updates) so far, this update's included
   double policy_loss = 0.0;
   double value_loss = 0.0;
   double entropy = 0.0;  ///< policy entropy after the update (nats)
@@ -106,6 +107,12 @@ class PpoAgent {
 
   long env_steps() const { return env_steps_; }
   long updates() const { return updates_; }
+  /// Minibatch updates so far (interim until the rollout helper's version: not checkpointed).
+  long gradient_steps() const { return gradient_steps_; }
+  /// The budget spent so far, in its unit (interim: environment steps).
+  long budget_used() const { return env_steps_; }
+  /// True once budget_used() has reached config().total_steps.
+  bool budget_spent() const { return budget_used() >= config_.total_steps; }
   double learning_rate() const { return learning_rate_; }
   /// Steps stored in the current rollout (per environment).
   int rollout_size() const { return buffer_.size(); }
@@ -167,6 +174,7 @@ class PpoAgent {
 
   long env_steps_ = 0;
   long updates_ = 0;
+  long gradient_steps_ = 0;
   double learning_rate_;
 
   // Update scratch space.

@@ -11,6 +11,8 @@
 
 #include "ppos/core/ppo_config.hpp"
 #include "ppos/ros/immediate_callback_queue.hpp"
+#include "ppos/training/checkpoint_path.hpp"
+#include "ppos/training/resume.hpp"
 
 namespace ppos::nodes {
 
@@ -32,21 +34,10 @@ core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
 void check_known_parameters(const std::string& ns, const std::vector<std::string>& names,
                             const std::set<std::string>& known);
 
-/// Checks, before a run relies on it, that a file can be written at `path`: it is not a
-/// directory or another non-regular file, its directory exists (it is created if missing), and a
-/// temporary file next to it can be created and removed. Throws std::invalid_argument starting
-/// with `what` (e.g. "parameter '/ppos_trainer/checkpoint'") and naming the path.
-void check_writable_file(const std::string& path, const std::string& what);
-
-/// On resume, the PpoConfig fields given as parameters (`given`: key -> value as text, as
-/// param_to_text() gives it) that differ from the checkpoint's configuration `saved`, one
-/// "key: checkpoint V1, parameter V2" entry each. `alpha` is compared as the number it stands
-/// for with `obs_dim` observations, and "default" means the checkpoint's; `total_steps` (a new
-/// budget may be given) and `num_envs` (the simulator's) are not compared. Throws
-/// std::invalid_argument for a value that does not parse.
-std::vector<std::string> resume_conflicts(const core::PpoConfig& saved,
-                                          const std::map<std::string, std::string>& given,
-                                          int obs_dim);
+// check_writable_file() and resume_conflicts() are ROS-free: ppos/training/checkpoint_path.hpp
+// and ppos/training/resume.hpp.
+using training::check_writable_file;
+using training::resume_conflicts;
 
 /// Applies the private parameter `lockstep_cpu` (default -1: not pinned): pins the thread
 /// that runs `queue`'s callbacks. `queue` is null when the node does not run its lockstep

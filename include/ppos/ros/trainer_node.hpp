@@ -8,7 +8,6 @@
 #include <rosbag/bag.h>
 
 #include <atomic>
-#include <deque>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -19,14 +18,15 @@
 #include "ppos/EnvObservation.h"
 #include "ppos/GetAction.h"
 #include "ppos/SaveCheckpoint.h"
-#include "ppos/core/online_trainer.hpp"
-#include "ppos/evaluation/policy_evaluator.hpp"
 #include "ppos/ros/immediate_callback_queue.hpp"
 #include "ppos/ros/lockstep_stream.hpp"
+#include "ppos/training/training_run.hpp"
 
 namespace ppos::nodes {
 
-/// The trainer node. Parameters (private namespace, default in brackets): every field of
+/// The trainer node: the stream protocol (LockstepStream), publishing, parameters, services and
+/// threads around one training::TrainingRun, which does the rest (schedules, checkpoints,
+/// progress log). Parameters (private namespace, default in brackets): every field of
 /// core::PpoConfig (see config/base.yaml: `method`, `eps`, `seed`, `total_steps`, ...), and
 /// - `sim` [ppos_sim]: namespace of the simulator's services. Observations are learned from
 ///   that simulator's node only (the caller id its env_info names); those of any other
@@ -43,7 +43,9 @@ namespace ppos::nodes {
 /// - `lockstep_cpu` [-1]: CPU to pin the thread that answers observations to (over TCPROS
 ///   roscpp's network thread), the simulator's `lockstep_cpu`. -1: not pinned; leave it
 ///   unset in a nodelet manager.
-/// - `epochs` [100]: evaluations over the budget (0: none); `test_episodes` [0: sized to the
+/// - `epochs` [100]: evaluations over the budget (0: none); `steps_per_epoch` [0]: when > 0,
+///   an evaluation every that many units of the budget (its budget_unit) instead;
+///   `test_episodes` [0: sized to the
 ///   budget, total_steps / 25,000 within 5..100]: deterministic test episodes per evaluation;
 ///   `test_threads` [2]: threads stepping them; `model_dir` [the package's models/]: their MJCF
 ///   directory.
@@ -70,7 +72,7 @@ class TrainerNode {
   ~TrainerNode();
 
   /// True once the step budget has been spent.
-  bool finished() const { return trainer_ && trainer_->finished(); }
+  bool finished() const { return run_ && run_->finished(); }
 
  private:
   void on_observation(const ros::MessageEvent<const EnvObservation>& event);
@@ -84,19 +86,11 @@ class TrainerNode {
   /// The private int parameter `key` (`fallback` when unset); throws naming it below `minimum`.
   int read_at_least(const std::string& key, int fallback, int minimum) const;
   core::PpoConfig load_config(const EnvInfo::Response& info);
-  /// Writes the checkpoint; returns false (and logs) on failure.
-  bool save(const std::string& path, std::string* message);
-  void publish_run_info();
-  /// Evaluates when the step count has passed the end of an epoch.
-  void maybe_evaluate();
+  /// Runs the evaluation of `epoch` and publishes it (an error is logged, the run goes on).
+  void evaluate(long epoch);
   void record_step(int t, const envs::Task& task, const double* obs, const double* action,
                    double reward, bool terminated, bool truncated);
   void finish();
-  /// True if the next step will update, evaluate or end the run. Needs agent_mutex_.
-  bool next_step_is_long() const;
-  /// Index of the evaluation epoch that `env_steps` steps fall in (one every
-  /// total_steps / epochs steps).
-  long epoch_at(long env_steps) const;
   /// Asks the simulator for fresh episodes, from the node handle's queue (a service call
   /// must not be made in roscpp's network thread).
   void request_sim_reset();
@@ -108,10 +102,9 @@ class TrainerNode {
 
   EnvInfo::Response env_;          ///< what the simulator runs
   std::string sim_reset_service_;  ///< called when the stream cannot go on
-  std::unique_ptr<core::OnlineTrainer> trainer_;
+  std::unique_ptr<training::TrainingRun> run_;
   std::mutex agent_mutex_;  ///< held while the learner steps or is saved
   std::string checkpoint_path_;
-  int checkpoint_every_ = 10;
   bool shutdown_when_done_ = true;
   std::string alpha_setting_;
 
@@ -120,10 +113,7 @@ class TrainerNode {
   std::atomic<bool> long_step_next_{false};            ///< divert the next observation
   ros::Publisher action_pub_, episode_pub_, update_pub_, run_info_pub_, evaluation_pub_;
 
-  // Evaluation.
-  std::unique_ptr<evaluation::PolicyEvaluator> evaluator_;
-  int epochs_ = 100;
-  long last_epoch_ = 0;
+  // Recording of test episodes.
   std::unique_ptr<rosbag::Bag> episode_bag_;
   int record_every_ = 10;
   ros::Time bag_time_;                    ///< simulated timeline of the episode bag
@@ -135,9 +125,6 @@ class TrainerNode {
   std::atomic<std::int64_t> last_obs_ns_{0};  ///< steady time of the last observation
   double stall_warning_ = 5.0;
   std::atomic<bool> stalled_{false};
-  ros::SteadyTime start_time_;
-  long start_steps_ = 0;
-  std::deque<double> recent_returns_;  ///< last episodes, for the progress log
 
   // get_action answers from its own copy of the latest snapshot (service thread only).
   std::shared_ptr<const core::DeterministicPolicy> served_source_;

@@ -1,0 +1,136 @@
+#pragma once
+/// @file
+/// One training run, whoever brings its steps: the trainer node (from a simulator node over
+/// ROS) and ppos_train (from an in-process EnvPool) both drive a TrainingRun. It owns the
+/// OnlineTrainer, the evaluation schedule and evaluator, the checkpoint schedule, the episode
+/// bookkeeping of the progress log, the budget and the time breakdown; it knows no ROS
+/// (Eigen, MuJoCo and the standard library). The caller keeps the stream and the publishing:
+///
+///     TrainingRun run(settings, agent, log);
+///     for (view = first observations; ; view = next step) {
+///       const core::StepOutcome& out = run.step(view);   // publish out's episodes, update
+///       if (out.evaluation_due) run.evaluate(out.epoch);  // publish the result
+///       if (out.finished) { run.finish(); break; }        // final checkpoint
+///       send(*out.actions);
+///     }
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ppos/core/online_trainer.hpp"
+#include "ppos/evaluation/policy_evaluator.hpp"
+#include "ppos/training/log_sink.hpp"
+
+namespace ppos::training {
+
+/// The budget's unit of `config` as RunInfo and the progress log name it: "env_steps" or
+/// "gradient_steps".
+std::string budget_unit_name(const core::PpoConfig& config);
+
+/// What a run does besides learning. Defaults are the trainer node's and train.launch's.
+struct RunSettings {
+  std::string task;                            ///< the task trained (checkpoint metadata)
+  std::vector<std::string> reward_term_names;  ///< the simulator's (checkpoint metadata)
+  std::string alpha_setting = "default";       ///< alpha as given (checkpoint metadata, log)
+  std::string checkpoint_path;                 ///< "" : no checkpoint is written
+  int checkpoint_every = 10;                   ///< updates between periodic checkpoints (0: none)
+  /// Evaluations: `epochs` over the budget, or epochs of `steps_per_epoch` in its unit.
+  core::EpochSchedule schedule{100, 0};
+  int test_episodes = 0;  ///< per evaluation; 0: total_steps / 25,000 within 5..100
+  int test_threads = 2;   ///< threads stepping the test episodes
+  std::string model_dir;  ///< MJCF directory of the test environments ("" : the default)
+  std::string log_name = "ppos_trainer";  ///< prefix of the log lines
+};
+
+/// Wall-clock seconds of a run by where they went, since its first step.
+struct RunTimes {
+  double simulator = 0.0;   ///< outside step(): simulating (ppos_train) or waiting on the
+                            ///< simulator node and the transport (trainer node)
+  double acting = 0.0;      ///< in step() but not updating: choosing actions, storing steps
+  double updating = 0.0;    ///< PPO updates
+  double evaluating = 0.0;  ///< test episodes
+  double total() const { return simulator + acting + updating + evaluating; }
+  /// "simulator 12.3 s (45.1%), acting ..., updates ..., evaluations ...".
+  std::string breakdown() const;
+};
+
+/// Drives one run: see the file comment.
+class TrainingRun {
+ public:
+  /// A run of `agent` (new, or from resume_agent()), with `num_envs` of the agent's
+  /// environments giving `settings.reward_term_names.size()` reward terms per step. Builds
+  /// the evaluator (test environments seeded with the learner's seed + 1000003) when the
+  /// schedule has epochs. Throws std::invalid_argument for negative settings.
+  TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log);
+
+  /// Takes one step (see core::OnlineTrainer::step()) and does the run's part: remembers the
+  /// returns of the episodes that ended for the progress log, logs an update's line and
+  /// writes the periodic checkpoint after it. The outcome is valid until the next call.
+  const core::StepOutcome& step(const core::EnvStepView& view);
+
+  /// Runs the evaluation of `epoch` (StepOutcome::epoch, when evaluation_due) with the
+  /// current policy, its normaliser statistics frozen, and logs its line. `observer` sees the
+  /// steps of test episode 0 (see evaluation::StepObserver). Throws what the evaluator throws.
+  evaluation::EvaluationResult evaluate(long epoch, const evaluation::StepObserver& observer = {});
+
+  /// Ends the run: logs its totals and time breakdown and writes the final checkpoint.
+  /// Returns false if the checkpoint could not be written (the error is logged).
+  bool finish();
+
+  /// Writes the checkpoint (the learner and the run's metadata) to `path`. Returns false and
+  /// logs on failure; `message` (optional) says what happened.
+  bool save(const std::string& path, std::string* message = nullptr) const;
+
+  /// True if the next step will update, end an epoch or end the run: the caller that must stay
+  /// responsive runs it where blocking is harmless.
+  bool next_step_is_long() const {
+    return trainer_.next_step_updates() || (evaluator_ && trainer_.next_step_ends_epoch());
+  }
+  bool finished() const { return trainer_.finished(); }
+
+  /// "ppo on HalfCheetah (obs 17, act 6, 8 envs), alpha ..., budget ...; checkpoint ...".
+  std::string describe() const;
+
+  core::OnlineTrainer& trainer() { return trainer_; }
+  const core::OnlineTrainer& trainer() const { return trainer_; }
+  const core::PpoAgent& agent() const { return trainer_.agent(); }
+  const RunSettings& settings() const { return settings_; }
+  /// Null when the schedule has no epochs.
+  const evaluation::PolicyEvaluator* evaluator() const { return evaluator_.get(); }
+  /// Epochs in the current budget.
+  long epochs() const;
+  const RunTimes& times() const { return times_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void log_update(const core::UpdateStats& s);
+  double mean_recent_return() const;
+  /// Seconds since `since`.
+  static double seconds_since(Clock::time_point since) {
+    return std::chrono::duration<double>(Clock::now() - since).count();
+  }
+
+  RunSettings settings_;
+  LogSink log_;
+  core::OnlineTrainer trainer_;
+  std::unique_ptr<evaluation::PolicyEvaluator> evaluator_;
+
+  // Returns of the last kRecent episodes (a ring), for the progress log.
+  static constexpr std::size_t kRecent = 20;
+  std::array<double, kRecent> recent_{};
+  std::size_t recent_count_ = 0, recent_next_ = 0;
+
+  // Time breakdown: `outside_since_` is when the caller last got control back (a step or an
+  // evaluation returned); the time from then to the next step() is the simulator's.
+  bool started_ = false;
+  Clock::time_point start_time_, outside_since_;
+  long start_used_ = 0;       ///< budget used when the run (or its resumption) took its first step
+  long start_env_steps_ = 0;  ///< environment steps then
+  RunTimes times_;
+};
+
+}  // namespace ppos::training

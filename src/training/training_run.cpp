@@ -1,0 +1,228 @@
+#include "ppos/training/training_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "ppos/core/checkpoint.hpp"
+#include "ppos/core/deterministic_policy.hpp"
+
+namespace ppos::training {
+
+namespace {
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  char out[32];
+  if (s >= 3600) {
+    std::snprintf(out, sizeof(out), "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  } else if (s >= 60) {
+    std::snprintf(out, sizeof(out), "%ldm%02lds", s / 60, s % 60);
+  } else {
+    std::snprintf(out, sizeof(out), "%lds", s);
+  }
+  return out;
+}
+
+/// printf into a std::string (the log lines are short).
+template <typename... Args>
+std::string format(const char* fmt, Args... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof(buffer), fmt, args...);
+  return buffer;
+}
+
+/// How the progress log names an amount of the budget's unit.
+const char* unit_words(const core::PpoConfig& config) {
+  return budget_unit_name(config) == "gradient_steps" ? "gradient steps" : "steps";
+}
+
+}  // namespace
+
+std::string budget_unit_name(const core::PpoConfig&) {
+  return "env_steps";
+}
+
+std::string RunTimes::breakdown() const {
+  const double all = total();
+  const auto part = [&](const char* name, double s) {
+    return format("%s %.1f s (%.1f%%)", name, s, all > 0.0 ? 100.0 * s / all : 0.0);
+  };
+  return part("simulator", simulator) + ", " + part("acting", acting) + ", " +
+         part("updates", updating) + ", " + part("evaluations", evaluating);
+}
+
+TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log)
+    : settings_(std::move(settings)),
+      log_(std::move(log)),
+      trainer_(std::move(agent), static_cast<int>(settings_.reward_term_names.size()),
+               settings_.schedule) {
+  if (settings_.checkpoint_every < 0 || settings_.test_episodes < 0 || settings_.test_threads < 1) {
+    throw std::invalid_argument(
+        "TrainingRun: checkpoint_every and test_episodes must be >= 0, test_threads >= 1");
+  }
+  if (!log_) log_ = [](LogLevel, const std::string&) {};
+  if (settings_.schedule.enabled()) {
+    // Default sized to the budget: 10 episodes for the paper's 250k steps, up to the paper's
+    // 100 for 2.5M, at least 5.
+    const long budget = trainer_.agent().config().total_steps;
+    const int sized = static_cast<int>(std::clamp(budget / 25000, 5L, 100L));
+    const int episodes = settings_.test_episodes > 0 ? settings_.test_episodes : sized;
+    evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
+        settings_.task, episodes, settings_.test_threads,
+        trainer_.agent().config().seed + 1000003ULL, settings_.model_dir);
+  }
+}
+
+long TrainingRun::epochs() const {
+  return settings_.schedule.epochs_in(trainer_.agent().config().total_steps);
+}
+
+const core::StepOutcome& TrainingRun::step(const core::EnvStepView& view) {
+  const Clock::time_point begin = Clock::now();
+  if (!started_) {
+    started_ = true;
+    start_time_ = begin;
+    start_used_ = trainer_.agent().budget_used();
+    start_env_steps_ = trainer_.agent().env_steps();
+  } else {
+    times_.simulator += std::chrono::duration<double>(begin - outside_since_).count();
+  }
+  // A refused step (it throws) counts as acting: the time is the learner's either way.
+  struct Account {
+    TrainingRun& run;
+    Clock::time_point begin;
+    double update_seconds = 0.0;
+    ~Account() {
+      run.outside_since_ = Clock::now();
+      run.times_.updating += update_seconds;
+      run.times_.acting +=
+          std::chrono::duration<double>(run.outside_since_ - begin).count() - update_seconds;
+    }
+  } account{*this, begin};
+
+  const core::StepOutcome& out = trainer_.step(view);
+  for (const core::EpisodeSummary& e : out) {
+    recent_[recent_next_] = e.episode_return;
+    recent_next_ = (recent_next_ + 1) % kRecent;
+    recent_count_ = std::min(recent_count_ + 1, kRecent);
+  }
+  if (out.update) {
+    account.update_seconds = out.update_seconds;
+    log_update(*out.update);
+    if (settings_.checkpoint_every > 0 &&
+        out.update->update_index % settings_.checkpoint_every == 0)
+      save(settings_.checkpoint_path);
+  }
+  return out;
+}
+
+double TrainingRun::mean_recent_return() const {
+  if (recent_count_ == 0) return std::nan("");
+  double sum = 0.0;
+  for (std::size_t k = 0; k < recent_count_; ++k) sum += recent_[k];
+  return sum / static_cast<double>(recent_count_);
+}
+
+void TrainingRun::log_update(const core::UpdateStats& s) {
+  const core::PpoConfig& config = trainer_.agent().config();
+  const long total = config.total_steps;
+  const long used = trainer_.agent().budget_used();
+  const bool env_unit = budget_unit_name(config) == "env_steps";
+  const double elapsed = seconds_since(start_time_);
+  // Environment steps per second over the run; the time left from the budget's pace.
+  const double rate = elapsed > 0 ? (s.env_steps - start_env_steps_) / elapsed : 0.0;
+  const double pace = elapsed > 0 ? (used - start_used_) / elapsed : 0.0;
+  const double all = times_.total();  // up to the previous step
+  const auto share = [&](double x) { return all > 0.0 ? 100.0 * x / all : 0.0; };
+  const std::string other_counter = env_unit ? format("%ld gradient steps", s.gradient_steps)
+                                             : format("%ld env steps", s.env_steps);
+  log_(LogLevel::kInfo,
+       format("%s: %ld/%ld %s (%.1f%%) | %s | %.0f steps/s | %s left | return %.2f (last %zu) | "
+              "entropy %.3f | clip %.3f | max|r-1| %.3f | time sim %.0f%% act %.0f%% update %.0f%% "
+              "eval %.0f%%",
+              settings_.log_name.c_str(), used, total, unit_words(config), 100.0 * used / total,
+              other_counter.c_str(), rate,
+              format_duration(pace > 0 ? (total - used) / pace : NAN).c_str(), mean_recent_return(),
+              recent_count_, s.entropy, s.clip_fraction, s.max_ratio_deviation,
+              share(times_.simulator), share(times_.acting), share(times_.updating),
+              share(times_.evaluating)));
+}
+
+evaluation::EvaluationResult TrainingRun::evaluate(long epoch,
+                                                   const evaluation::StepObserver& observer) {
+  if (!evaluator_) throw std::logic_error("TrainingRun::evaluate: the schedule has no epochs");
+  const Clock::time_point begin = Clock::now();
+  struct Account {
+    TrainingRun& run;
+    Clock::time_point begin;
+    ~Account() {
+      run.outside_since_ = Clock::now();
+      run.times_.evaluating += std::chrono::duration<double>(run.outside_since_ - begin).count();
+    }
+  } account{*this, begin};
+  if (started_) times_.simulator += std::chrono::duration<double>(begin - outside_since_).count();
+  const core::PpoAgent& agent = trainer_.agent();
+  core::DeterministicPolicy policy(agent);  // normaliser statistics frozen as they are now
+  evaluation::EvaluationResult r = evaluator_->evaluate(policy, observer);
+  log_(
+      LogLevel::kInfo,
+      format("%s: epoch %ld/%ld at %ld steps, %ld gradient steps: test return %.2f +- %.2f over "
+             "%zu episodes (%.2f s)",
+             settings_.log_name.c_str(), epoch, epochs(), agent.env_steps(), agent.gradient_steps(),
+             r.mean_return, r.std_return, r.returns.size(), seconds_since(begin)));
+  return r;
+}
+
+bool TrainingRun::finish() {
+  const core::PpoAgent& agent = trainer_.agent();
+  log_(LogLevel::kInfo,
+       format("%s: done: %ld steps, %ld gradient steps, %ld updates, %ld episodes in %.1f s",
+              settings_.log_name.c_str(), agent.env_steps(), agent.gradient_steps(),
+              agent.updates(), trainer_.episodes(), started_ ? seconds_since(start_time_) : 0.0));
+  log_(LogLevel::kInfo, settings_.log_name + ": time: " + times_.breakdown());
+  if (settings_.checkpoint_path.empty()) return true;
+  std::string message;
+  const bool ok = save(settings_.checkpoint_path, &message);
+  if (ok) log_(LogLevel::kInfo, settings_.log_name + ": " + message);
+  return ok;
+}
+
+bool TrainingRun::save(const std::string& path, std::string* message) const {
+  if (path.empty()) return false;
+  const core::PpoAgent& agent = trainer_.agent();
+  try {
+    std::string names;
+    for (const auto& t : settings_.reward_term_names) names += (names.empty() ? "" : ",") + t;
+    core::save_checkpoint(path, agent,
+                          {{"task", settings_.task},
+                           {"method", core::to_string(agent.config().method)},
+                           {"alpha_setting", settings_.alpha_setting},
+                           {"reward_term_names", names}});
+    if (message)
+      *message =
+          "checkpoint written to " + path + " at " + std::to_string(agent.env_steps()) + " steps";
+    return true;
+  } catch (const std::exception& e) {
+    log_(LogLevel::kError, settings_.log_name + ": " + e.what());
+    if (message) *message = e.what();
+    return false;
+  }
+}
+
+std::string TrainingRun::describe() const {
+  const core::PpoAgent& agent = trainer_.agent();
+  const core::PpoConfig& config = agent.config();
+  return format(
+      "%s: %s on %s (obs %d, act %d, %d envs), alpha %.4f (%s), eps %.2f, seed %llu, budget %ld "
+      "%s; checkpoint %s",
+      settings_.log_name.c_str(), core::to_string(config.method).c_str(), settings_.task.c_str(),
+      agent.obs_dim(), agent.act_dim(), agent.num_envs(), agent.alpha(),
+      settings_.alpha_setting.c_str(), config.eps, static_cast<unsigned long long>(config.seed),
+      config.total_steps, unit_words(config),
+      settings_.checkpoint_path.empty() ? "none" : settings_.checkpoint_path.c_str());
+}
+
+}  // namespace ppos::training

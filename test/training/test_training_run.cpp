@@ -1,0 +1,156 @@
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ppos/core/checkpoint.hpp"
+#include "ppos/training/env_pool_stream.hpp"
+#include "ppos/training/resume.hpp"
+#include "ppos/training/training_run.hpp"
+
+using namespace ppos;
+
+namespace {
+
+core::PpoConfig small_config(long total_steps) {
+  core::PpoConfig c;
+  c.num_envs = 2;
+  c.rollout_steps = 50;
+  c.repeat = 1;
+  c.minibatch_size = 50;
+  c.actor_hidden = {8};
+  c.critic_hidden = {8};
+  c.total_steps = total_steps;
+  c.seed = 5;
+  return c;
+}
+
+struct PoolRun {
+  envs::EnvPool pool{"InvertedPendulum", 2, 1, 5};
+  std::vector<std::string> lines;
+  std::unique_ptr<training::TrainingRun> run;
+  long evaluations = 0, updates = 0, episodes = 0;
+
+  PoolRun(training::RunSettings s, core::PpoAgent agent) {
+    s.task = "InvertedPendulum";
+    s.reward_term_names = pool.task(0).reward_term_names();
+    run = std::make_unique<training::TrainingRun>(
+        s, std::move(agent),
+        [this](training::LogLevel, const std::string& l) { lines.push_back(l); });
+  }
+  static core::PpoAgent agent(const envs::EnvPool& pool, long total_steps) {
+    const envs::Task& t = pool.task(0);
+    return core::PpoAgent(small_config(total_steps), t.obs_dim(), t.act_dim(),
+                          Eigen::Map<const core::Vector>(t.action_low().data(), t.act_dim()),
+                          Eigen::Map<const core::Vector>(t.action_high().data(), t.act_dim()));
+  }
+  void train() {
+    training::EnvPoolStream stream(pool);
+    const core::EnvStepView* view = &stream.reset();
+    for (;;) {
+      const core::StepOutcome& out = run->step(*view);
+      episodes += out.num_episodes;
+      updates += out.update ? 1 : 0;
+      if (out.evaluation_due) {
+        run->evaluate(out.epoch);
+        ++evaluations;
+      }
+      if (out.finished) break;
+      view = &stream.step(*out.actions);
+    }
+    run->finish();
+  }
+  bool logged(const std::string& text) const {
+    for (const std::string& l : lines)
+      if (l.find(text) != std::string::npos) return true;
+    return false;
+  }
+};
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          (name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed())))
+      .string();
+}
+
+}  // namespace
+
+TEST(TrainingRun, EvaluatesEachEpochCheckpointsAndAccountsForItsTime) {
+  training::RunSettings s;
+  s.schedule = core::EpochSchedule{4, 0};
+  s.test_episodes = 2;
+  s.test_threads = 1;
+  s.checkpoint_every = 2;
+  s.checkpoint_path = temp_path("training_run.ckpt");
+  s.alpha_setting = "auto";
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  PoolRun r(s, PoolRun::agent(probe, 400));
+  ASSERT_NE(r.run->evaluator(), nullptr);
+  EXPECT_EQ(r.run->evaluator()->episodes(), 2);
+  r.train();
+  EXPECT_EQ(r.evaluations, 4);
+  EXPECT_EQ(r.updates, 4);  // 400 steps in rollouts of 2 x 50
+  EXPECT_GT(r.episodes, 0);
+  EXPECT_EQ(r.run->agent().gradient_steps(), 8);  // 2 minibatches of 50 each
+  // One progress line per update, with both counters and the time shares; the totals at the end.
+  EXPECT_TRUE(r.logged("ppos_trainer: 400/400 steps (100.0%) | 8 gradient steps |"));
+  EXPECT_TRUE(r.logged("| time sim "));
+  EXPECT_TRUE(r.logged("ppos_trainer: epoch 4/4 at 400 steps, 8 gradient steps: test return"));
+  EXPECT_TRUE(r.logged("ppos_trainer: time: simulator "));
+  const training::RunTimes& t = r.run->times();
+  EXPECT_GT(t.simulator, 0.0);
+  EXPECT_GT(t.acting, 0.0);
+  EXPECT_GT(t.updating, 0.0);
+  EXPECT_GT(t.evaluating, 0.0);
+  // The final checkpoint holds the whole run and the node's metadata.
+  core::LoadedCheckpoint saved = core::load_checkpoint(s.checkpoint_path);
+  EXPECT_EQ(saved.agent.env_steps(), 400);
+  EXPECT_EQ(saved.agent.updates(), 4);
+  EXPECT_EQ(saved.metadata["task"], "InvertedPendulum");
+  EXPECT_EQ(saved.metadata["alpha_setting"], "auto");
+  EXPECT_EQ(saved.metadata["method"], "ppos");
+  std::remove(s.checkpoint_path.c_str());
+}
+
+TEST(TrainingRun, EpochsOfAFixedLengthAndSizedTestEpisodes) {
+  training::RunSettings s;
+  s.schedule = core::EpochSchedule{100, 150};  // steps_per_epoch wins: 2 epochs in 400 steps
+  s.test_threads = 1;
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  PoolRun r(s, PoolRun::agent(probe, 400));
+  EXPECT_EQ(r.run->evaluator()->episodes(), 5);  // 400 / 25,000 clamped to 5..100
+  EXPECT_EQ(r.run->epochs(), 2);
+  r.train();
+  EXPECT_EQ(r.evaluations, 2);
+}
+
+TEST(TrainingRun, ResumeRefusesAnotherTaskOtherSettingsAndTakesANewBudget) {
+  const std::string path = temp_path("resume.ckpt");
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  const int obs = probe.obs_dim(), act = probe.act_dim();
+  core::save_checkpoint(path, PoolRun::agent(probe, 400),
+                        {{"task", "InvertedPendulum"}, {"alpha_setting", "0.25"}});
+  std::vector<std::string> lines;
+  const training::LogSink log = [&](training::LogLevel, const std::string& l) {
+    lines.push_back(l);
+  };
+  EXPECT_THROW(training::resume_agent(path, "Hopper", obs, act, 2, {}, log, "t"),
+               std::runtime_error);
+  EXPECT_THROW(training::resume_agent(path, "InvertedPendulum", obs + 1, act, 2, {}, log, "t"),
+               std::runtime_error);
+  EXPECT_THROW(
+      training::resume_agent(path, "InvertedPendulum", obs, act, 2, {{"seed", "6"}}, log, "t"),
+      std::runtime_error);
+  training::ResumedAgent same =
+      training::resume_agent(path, "InvertedPendulum", obs, act, 2, {{"seed", "5"}}, log, "t");
+  EXPECT_EQ(same.agent.config().total_steps, 400);
+  EXPECT_EQ(same.alpha_setting, "0.25");
+  training::ResumedAgent longer = training::resume_agent(path, "InvertedPendulum", obs, act, 2,
+                                                         {{"total_steps", "800"}}, log, "t");
+  EXPECT_EQ(longer.agent.config().total_steps, 800);
+  EXPECT_NE(lines.front().find("t: resuming with the checkpoint's budget of 400 steps"),
+            std::string::npos);
+  std::remove(path.c_str());
+}
