@@ -169,6 +169,13 @@ foreach(node sim trainer policy)
   ppos_strict_warnings(ppos_${node})
 endforeach()
 
+# One training in one process: an in-process EnvPool, the node's TrainingRun, the same bag.
+add_executable(ppos_train src/apps/train_main.cpp)
+target_link_libraries(ppos_train ppos_nodes)
+target_compile_definitions(ppos_train PRIVATE PPOS_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  PPOS_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/config")
+ppos_strict_warnings(ppos_train)
+
 add_library(ppos_nodelets src/ros/nodelets.cpp)
 target_link_libraries(ppos_nodelets ppos_nodes)
 ppos_strict_warnings(ppos_nodelets)
@@ -323,7 +330,7 @@ install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes ppo
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train_lqr
+install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train ppos_train_lqr
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

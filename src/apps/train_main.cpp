@@ -1,0 +1,364 @@
+/// @file
+/// `ppos_train`: one training run in one process, without a roscore: an in-process EnvPool seeded
+/// as ppos_sim seeds its pool, the trainer node's training::TrainingRun, its checkpoints and
+/// progress log, and the bag that train.launch records (same topics, types and contents).
+///     ppos_train --task HalfCheetah --method ppos --seed 0 --bag /tmp/run.bag
+/// Settings as train.launch: the preset's base.yaml and <task>.yaml, then --config FILE, then
+/// the flags. Exit status 0 at the end of the budget, 1 on bad input, 130 / 143 after SIGINT /
+/// SIGTERM (the checkpoint and the bag are written first).
+
+#include <ros/time.h>
+#include <rosbag/bag.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ppos/core/closest_name.hpp"
+#include "ppos/envs/env_pool.hpp"
+#include "ppos/ros/message_conversion.hpp"
+#include "ppos/training/alpha_setting.hpp"
+#include "ppos/training/checkpoint_path.hpp"
+#include "ppos/training/env_pool_stream.hpp"
+#include "ppos/training/resume.hpp"
+#include "ppos/training/training_run.hpp"
+
+namespace {
+
+using namespace ppos;
+
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+const char* kUsage =
+    R"(Usage: ppos_train [--flag value ...]   one training run in one process (no roscore)
+  --task NAME            HalfCheetah (default), Ant, Humanoid, Swimmer, Reacher, Hopper,
+                         Walker2d, InvertedPendulum
+  --method M             ppo, pporb or ppos (default)
+  --seed N               0 (default); the environments are seeded as ppos_sim seeds them
+  --preset P             default (config/base.yaml + config/TASK.yaml) or paper (config/paper/)
+  --config FILE          a YAML file of your own (flat `key: value`, keys as config/base.yaml),
+                         loaded after the preset's two; not read with --resume
+  --alpha A              default (alpha_ppos / alpha_pporb of the config), auto or a number
+  --total-steps N        the budget (default: the config's; on --resume the checkpoint's)
+  --epochs N             evaluations over the budget (100)
+  --steps-per-epoch N    an evaluation every N units of the budget instead (0: use --epochs)
+  --test-episodes N      per evaluation; 0 (default): total_steps / 25000 within 5..100
+  --test-threads N       threads stepping the test episodes (2)
+  --num-envs N           training environments (8)
+  --threads N            threads stepping them (2)
+  --bag FILE             record the run (run_info, episodes, updates, evaluations) as
+                         train.launch's bag:=FILE does (empty: no bag)
+  --checkpoint FILE      ~/.ros/ppos_TASK_METHOD_SEED.ckpt (default)
+  --checkpoint-every N   updates between checkpoints (10; 0: only the final one)
+  --resume               continue from the checkpoint (its settings; method, seed, alpha must match)
+  --model-dir DIR        MJCF directory (default: the package's models/)
+  --help                 this text
+)";
+
+struct Options {
+  std::string task = "HalfCheetah", method = "ppos", preset = "default", config_file, alpha = "default";
+  std::uint64_t seed = 0;
+  std::optional<long> total_steps;
+  int epochs = 100, test_episodes = 0, test_threads = 2, num_envs = 8, threads = 2;
+  int checkpoint_every = 10;
+  long steps_per_epoch = 0;
+  std::string bag, checkpoint, model_dir;
+  bool resume = false;
+};
+
+long parse_integer(const std::string& flag, const std::string& text, long minimum) {
+  std::size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || value < minimum) {
+    throw std::invalid_argument(flag + " " + text + ": expected an integer >= " +
+                                std::to_string(minimum));
+  }
+  return value;
+}
+
+/// Returns nullopt for --help.
+std::optional<Options> parse_flags(int argc, char** argv) {
+  const std::vector<std::string> flags = {
+      "--task",         "--method",        "--seed",          "--preset",        "--config",
+      "--alpha",        "--total-steps",   "--epochs",        "--steps-per-epoch", "--test-episodes",
+      "--test-threads", "--num-envs",      "--threads",       "--bag",           "--checkpoint",
+      "--checkpoint-every", "--resume",    "--model-dir",     "--help"};
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    std::string flag = argv[i], value;
+    const std::size_t eq = flag.find('=');
+    bool inline_value = false;
+    if (flag.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = flag.substr(eq + 1);
+      flag = flag.substr(0, eq);
+      inline_value = true;
+    }
+    if (flag == "--help" || flag == "-h") return std::nullopt;
+    if (flag == "--resume") {
+      o.resume = true;
+      continue;
+    }
+    if (std::find(flags.begin(), flags.end(), flag) == flags.end()) {
+      throw std::invalid_argument("unknown flag '" + flag + "' (did you mean " +
+                                  core::closest_name(flag, flags) + "?)");
+    }
+    if (!inline_value) {
+      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
+      value = argv[++i];
+    }
+    if (flag == "--task") o.task = value;
+    else if (flag == "--method") o.method = value;
+    else if (flag == "--seed") o.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0));
+    else if (flag == "--preset") o.preset = value;
+    else if (flag == "--config") o.config_file = value;
+    else if (flag == "--alpha") o.alpha = value;
+    else if (flag == "--total-steps") o.total_steps = parse_integer(flag, value, 1);
+    else if (flag == "--epochs") o.epochs = static_cast<int>(parse_integer(flag, value, 0));
+    else if (flag == "--steps-per-epoch") o.steps_per_epoch = parse_integer(flag, value, 0);
+    else if (flag == "--test-episodes") o.test_episodes = static_cast<int>(parse_integer(flag, value, 0));
+    else if (flag == "--test-threads") o.test_threads = static_cast<int>(parse_integer(flag, value, 1));
+    else if (flag == "--num-envs") o.num_envs = static_cast<int>(parse_integer(flag, value, 1));
+    else if (flag == "--threads") o.threads = static_cast<int>(parse_integer(flag, value, 1));
+    else if (flag == "--bag") o.bag = value;
+    else if (flag == "--checkpoint") o.checkpoint = value;
+    else if (flag == "--checkpoint-every") o.checkpoint_every = static_cast<int>(parse_integer(flag, value, 0));
+    else if (flag == "--model-dir") o.model_dir = value;
+  }
+  if (o.preset != "default" && o.preset != "paper")
+    throw std::invalid_argument("--preset " + o.preset + ": expected default or paper");
+  return o;
+}
+
+/// The package's config directory: the source tree's, else the installed one.
+std::string config_dir() {
+  std::error_code ec;
+  if (std::filesystem::is_directory(PPOS_SOURCE_CONFIG_DIR, ec)) return PPOS_SOURCE_CONFIG_DIR;
+  return PPOS_INSTALL_CONFIG_DIR;
+}
+
+/// The flat YAML of config/*.yaml: `key: value` lines (a value may be a list `[a, b]`), '#'
+/// comments. Values as PpoConfig::set() takes them (lists as "a,b"). yaml-cpp is not a
+/// dependency of the package; these files use no other YAML.
+std::map<std::string, std::string> read_flat_yaml(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("cannot read the config file '" + path + "'");
+  std::map<std::string, std::string> out;
+  const auto trim = [](std::string s) {
+    const std::size_t b = s.find_first_not_of(" \t\r");
+    const std::size_t e = s.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    line = trim(line);
+    if (line.empty() || line == "---") continue;
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos || colon == 0) {
+      throw std::invalid_argument(path + ":" + std::to_string(number) +
+                                  ": expected `key: value`, got '" + line + "'");
+    }
+    const std::string key = trim(line.substr(0, colon));
+    std::string value = trim(line.substr(colon + 1));
+    if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
+      std::string items;
+      std::stringstream list(value.substr(1, value.size() - 2));
+      for (std::string item; std::getline(list, item, ',');)
+        items += (items.empty() ? "" : ",") + trim(item);
+      value = items;
+    } else if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
+               value.back() == value.front()) {
+      value = value.substr(1, value.size() - 2);
+    }
+    out[key] = value;
+  }
+  return out;
+}
+
+/// Bag topics and connection headers as `rosbag record` writes them for train.launch.
+class RunBag {
+ public:
+  explicit RunBag(const std::string& path) : path_(path) {
+    // Like the recorder: BAG.active while it is written, renamed when closed, uncompressed
+    // chunks of 4 KB (train.launch's --chunksize=4), so that a killed run keeps its messages.
+    bag_.setCompression(rosbag::compression::Uncompressed);
+    bag_.setChunkThreshold(4 * 1024);
+    bag_.open(path_ + ".active", rosbag::bagmode::Write);  // throws naming it
+  }
+  ~RunBag() { close(); }
+  template <typename M>
+  void write(const std::string& topic, const M& msg, bool latched = false) {
+    const auto header = boost::make_shared<ros::M_string>(
+        ros::M_string{{"callerid", "/ppos_trainer"},
+                      {"topic", topic},
+                      {"type", ros::message_traits::datatype<M>()},
+                      {"md5sum", ros::message_traits::md5sum<M>()},
+                      {"message_definition", ros::message_traits::definition<M>()}});
+    if (latched) (*header)["latching"] = "1";
+    bag_.write(topic, ros::Time::now(), msg, header);
+  }
+  void close() {
+    if (!bag_.isOpen()) return;
+    bag_.close();
+    std::error_code ec;
+    std::filesystem::rename(path_ + ".active", path_, ec);
+  }
+
+ private:
+  std::string path_;
+  rosbag::Bag bag_;
+};
+
+int run(const Options& o) {
+  const training::LogSink log = [](training::LogLevel level, const std::string& line) {
+    (level == training::LogLevel::kInfo ? std::cout : std::cerr) << line << std::endl;
+  };
+  envs::EnvPool pool(o.task, o.num_envs, o.threads, o.seed, o.model_dir);  // as ppos_sim's
+  const envs::Task& task = pool.task(0);
+
+  training::RunSettings settings;
+  settings.task = o.task;
+  settings.reward_term_names = task.reward_term_names();
+  settings.checkpoint_every = o.checkpoint_every;
+  settings.schedule = core::EpochSchedule{o.epochs, o.steps_per_epoch};
+  settings.test_episodes = o.test_episodes;
+  settings.test_threads = o.test_threads;
+  settings.model_dir = o.model_dir;
+  settings.log_name = "ppos_train";
+  settings.checkpoint_path = o.checkpoint.empty()
+                                 ? training::default_checkpoint_path(o.task, o.method, o.seed)
+                                 : o.checkpoint;
+  training::check_writable_file(settings.checkpoint_path, "--checkpoint");
+
+  std::unique_ptr<training::TrainingRun> run;
+  if (o.resume) {
+    std::map<std::string, std::string> given{
+        {"method", o.method}, {"seed", std::to_string(o.seed)}, {"alpha", o.alpha}};
+    if (o.total_steps) given["total_steps"] = std::to_string(*o.total_steps);
+    training::ResumedAgent resumed =
+        training::resume_agent(settings.checkpoint_path, o.task, pool.obs_dim(), pool.act_dim(),
+                               pool.num_envs(), given, log, "ppos_train");
+    settings.alpha_setting = resumed.alpha_setting;
+    run = std::make_unique<training::TrainingRun>(settings, std::move(resumed.agent), log);
+  } else {
+    std::map<std::string, std::string> values;
+    const std::string dir = config_dir() + (o.preset == "default" ? "" : "/" + o.preset);
+    for (const std::string& file : {dir + "/base.yaml", dir + "/" + o.task + ".yaml", o.config_file}) {
+      if (file.empty()) continue;
+      for (const auto& [k, v] : read_flat_yaml(file)) values[k] = v;
+    }
+    std::vector<std::string> known = core::PpoConfig::keys();
+    known.push_back("alpha_ppos");
+    known.push_back("alpha_pporb");
+    core::PpoConfig config;
+    for (const auto& [key, value] : values) {
+      if (key == "alpha_ppos" || key == "alpha_pporb" || key == "alpha") continue;
+      if (std::find(known.begin(), known.end(), key) == known.end()) {
+        throw std::invalid_argument("unknown config key '" + key + "' (did you mean " +
+                                    core::closest_name(key, known) + "?)");
+      }
+      config.set(key, value);  // throws naming the key
+    }
+    config.set("method", o.method);
+    config.set("seed", std::to_string(o.seed));
+    if (o.total_steps) config.total_steps = *o.total_steps;
+    const auto value_of = [&](const char* key) {
+      const auto it = values.find(key);
+      return it == values.end() ? std::string() : it->second;
+    };
+    // --alpha wins over a config's `alpha`, as train.launch's alpha:= over the YAML's.
+    training::apply_alpha_setting(config, o.alpha, value_of("alpha_ppos"), value_of("alpha_pporb"),
+                                  pool.obs_dim(), "--alpha");
+    config.num_envs = pool.num_envs();
+    config.validate();
+    settings.alpha_setting = o.alpha;
+    const Eigen::Map<const core::Vector> low(task.action_low().data(), task.act_dim());
+    const Eigen::Map<const core::Vector> high(task.action_high().data(), task.act_dim());
+    run = std::make_unique<training::TrainingRun>(
+        settings, core::PpoAgent(config, pool.obs_dim(), pool.act_dim(), low, high), log);
+  }
+
+  std::unique_ptr<RunBag> bag;
+  if (!o.bag.empty()) bag = std::make_unique<RunBag>(o.bag);
+  if (bag) bag->write("/ppos_trainer/run_info", nodes::run_info_message(*run, ros::Time::now()), true);
+  log(training::LogLevel::kInfo, run->describe());
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  training::EnvPoolStream stream(pool);
+  const core::EnvStepView* view = run->finished() ? nullptr : &stream.reset();
+  while (view != nullptr && g_signal.load() == 0) {
+    const core::StepOutcome& out = run->step(*view);
+    const ros::Time now = ros::Time::now();
+    if (bag) {
+      for (const core::EpisodeSummary& e : out)
+        bag->write("/ppos_trainer/episodes", nodes::to_message(e, settings.reward_term_names, now));
+      if (out.update) {
+        bag->write("/ppos_trainer/updates",
+                   nodes::to_message(*out.update, out.steps_per_second, out.update_seconds,
+                                     run->times(), now));
+      }
+    }
+    if (out.evaluation_due) {
+      const evaluation::EvaluationResult r = run->evaluate(out.epoch);
+      if (bag) {
+        bag->write("/ppos_trainer/evaluations",
+                   nodes::to_message(r, out.epoch, run->agent().env_steps(),
+                                     run->agent().gradient_steps(), ros::Time::now()));
+      }
+    }
+    if (out.finished) break;
+    view = &stream.step(*out.actions);
+  }
+  int status = 0;
+  if (run->finished()) {
+    if (!run->finish()) status = 1;
+  } else {
+    const int sig = g_signal.load();
+    std::string message;
+    log(training::LogLevel::kWarn, std::string("ppos_train: interrupted (") +
+                                       (sig == SIGINT ? "SIGINT" : "SIGTERM") + ") at " +
+                                       std::to_string(run->agent().env_steps()) + " steps");
+    if (run->save(settings.checkpoint_path, &message)) log(training::LogLevel::kInfo, "ppos_train: " + message);
+    status = 128 + sig;
+  }
+  if (bag) {
+    bag->close();
+    log(training::LogLevel::kInfo, "ppos_train: run recorded in " + o.bag);
+  }
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::optional<Options> options = parse_flags(argc, argv);
+    if (!options) {
+      std::cout << kUsage;
+      return 0;
+    }
+    ros::Time::init();  // wall-clock stamps, no master
+    return run(*options);
+  } catch (const std::exception& e) {
+    std::cerr << "ppos_train: " << e.what() << "\n";
+    return 1;
+  }
+}
