@@ -37,7 +37,9 @@ namespace {
 using namespace ppos;
 
 std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+}
 
 const char* kUsage =
     R"(Usage: ppos_train [--flag value ...]   one training run in one process (no roscore)
@@ -66,7 +68,8 @@ const char* kUsage =
 )";
 
 struct Options {
-  std::string task = "HalfCheetah", method = "ppos", preset = "default", config_file, alpha = "default";
+  std::string task = "HalfCheetah", method = "ppos", preset = "default", config_file,
+              alpha = "default";
   std::uint64_t seed = 0;
   std::optional<long> total_steps;
   int epochs = 100, test_episodes = 0, test_threads = 2, num_envs = 8, threads = 2;
@@ -85,19 +88,33 @@ long parse_integer(const std::string& flag, const std::string& text, long minimu
     used = 0;
   }
   if (used != text.size() || text.empty() || value < minimum) {
-    throw std::invalid_argument(flag + " " + text + ": expected an integer >= " +
-                                std::to_string(minimum));
+    throw std::invalid_argument(flag + " " + text +
+                                ": expected an integer >= " + std::to_string(minimum));
   }
   return value;
 }
 
 /// Returns nullopt for --help.
 std::optional<Options> parse_flags(int argc, char** argv) {
-  const std::vector<std::string> flags = {
-      "--task",         "--method",        "--seed",          "--preset",        "--config",
-      "--alpha",        "--total-steps",   "--epochs",        "--steps-per-epoch", "--test-episodes",
-      "--test-threads", "--num-envs",      "--threads",       "--bag",           "--checkpoint",
-      "--checkpoint-every", "--resume",    "--model-dir",     "--help"};
+  const std::vector<std::string> flags = {"--task",
+                                          "--method",
+                                          "--seed",
+                                          "--preset",
+                                          "--config",
+                                          "--alpha",
+                                          "--total-steps",
+                                          "--epochs",
+                                          "--steps-per-epoch",
+                                          "--test-episodes",
+                                          "--test-threads",
+                                          "--num-envs",
+                                          "--threads",
+                                          "--bag",
+                                          "--checkpoint",
+                                          "--checkpoint-every",
+                                          "--resume",
+                                          "--model-dir",
+                                          "--help"};
   Options o;
   for (int i = 1; i < argc; ++i) {
     std::string flag = argv[i], value;
@@ -121,23 +138,40 @@ std::optional<Options> parse_flags(int argc, char** argv) {
       if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
       value = argv[++i];
     }
-    if (flag == "--task") o.task = value;
-    else if (flag == "--method") o.method = value;
-    else if (flag == "--seed") o.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0));
-    else if (flag == "--preset") o.preset = value;
-    else if (flag == "--config") o.config_file = value;
-    else if (flag == "--alpha") o.alpha = value;
-    else if (flag == "--total-steps") o.total_steps = parse_integer(flag, value, 1);
-    else if (flag == "--epochs") o.epochs = static_cast<int>(parse_integer(flag, value, 0));
-    else if (flag == "--steps-per-epoch") o.steps_per_epoch = parse_integer(flag, value, 0);
-    else if (flag == "--test-episodes") o.test_episodes = static_cast<int>(parse_integer(flag, value, 0));
-    else if (flag == "--test-threads") o.test_threads = static_cast<int>(parse_integer(flag, value, 1));
-    else if (flag == "--num-envs") o.num_envs = static_cast<int>(parse_integer(flag, value, 1));
-    else if (flag == "--threads") o.threads = static_cast<int>(parse_integer(flag, value, 1));
-    else if (flag == "--bag") o.bag = value;
-    else if (flag == "--checkpoint") o.checkpoint = value;
-    else if (flag == "--checkpoint-every") o.checkpoint_every = static_cast<int>(parse_integer(flag, value, 0));
-    else if (flag == "--model-dir") o.model_dir = value;
+    if (flag == "--task")
+      o.task = value;
+    else if (flag == "--method")
+      o.method = value;
+    else if (flag == "--seed")
+      o.seed = static_cast<std::uint64_t>(parse_integer(flag, value, 0));
+    else if (flag == "--preset")
+      o.preset = value;
+    else if (flag == "--config")
+      o.config_file = value;
+    else if (flag == "--alpha")
+      o.alpha = value;
+    else if (flag == "--total-steps")
+      o.total_steps = parse_integer(flag, value, 1);
+    else if (flag == "--epochs")
+      o.epochs = static_cast<int>(parse_integer(flag, value, 0));
+    else if (flag == "--steps-per-epoch")
+      o.steps_per_epoch = parse_integer(flag, value, 0);
+    else if (flag == "--test-episodes")
+      o.test_episodes = static_cast<int>(parse_integer(flag, value, 0));
+    else if (flag == "--test-threads")
+      o.test_threads = static_cast<int>(parse_integer(flag, value, 1));
+    else if (flag == "--num-envs")
+      o.num_envs = static_cast<int>(parse_integer(flag, value, 1));
+    else if (flag == "--threads")
+      o.threads = static_cast<int>(parse_integer(flag, value, 1));
+    else if (flag == "--bag")
+      o.bag = value;
+    else if (flag == "--checkpoint")
+      o.checkpoint = value;
+    else if (flag == "--checkpoint-every")
+      o.checkpoint_every = static_cast<int>(parse_integer(flag, value, 0));
+    else if (flag == "--model-dir")
+      o.model_dir = value;
   }
   if (o.preset != "default" && o.preset != "paper")
     throw std::invalid_argument("--preset " + o.preset + ": expected default or paper");
@@ -203,8 +237,10 @@ class RunBag {
     bag_.open(path_ + ".active", rosbag::bagmode::Write);  // throws naming it
   }
   ~RunBag() { close(); }
+  /// Writes `msg` (its header.seq numbered per topic from 0, as a roscpp publisher does).
   template <typename M>
-  void write(const std::string& topic, const M& msg, bool latched = false) {
+  void write(const std::string& topic, M msg, bool latched = false) {
+    msg.header.seq = seq_[topic]++;
     const auto header = boost::make_shared<ros::M_string>(
         ros::M_string{{"callerid", "/ppos_trainer"},
                       {"topic", topic},
@@ -224,6 +260,7 @@ class RunBag {
  private:
   std::string path_;
   rosbag::Bag bag_;
+  std::map<std::string, std::uint32_t> seq_;
 };
 
 int run(const Options& o) {
@@ -260,7 +297,8 @@ int run(const Options& o) {
   } else {
     std::map<std::string, std::string> values;
     const std::string dir = config_dir() + (o.preset == "default" ? "" : "/" + o.preset);
-    for (const std::string& file : {dir + "/base.yaml", dir + "/" + o.task + ".yaml", o.config_file}) {
+    for (const std::string& file :
+         {dir + "/base.yaml", dir + "/" + o.task + ".yaml", o.config_file}) {
       if (file.empty()) continue;
       for (const auto& [k, v] : read_flat_yaml(file)) values[k] = v;
     }
@@ -297,7 +335,8 @@ int run(const Options& o) {
 
   std::unique_ptr<RunBag> bag;
   if (!o.bag.empty()) bag = std::make_unique<RunBag>(o.bag);
-  if (bag) bag->write("/ppos_trainer/run_info", nodes::run_info_message(*run, ros::Time::now()), true);
+  if (bag)
+    bag->write("/ppos_trainer/run_info", nodes::run_info_message(*run, ros::Time::now()), true);
   log(training::LogLevel::kInfo, run->describe());
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -336,7 +375,8 @@ int run(const Options& o) {
     log(training::LogLevel::kWarn, std::string("ppos_train: interrupted (") +
                                        (sig == SIGINT ? "SIGINT" : "SIGTERM") + ") at " +
                                        std::to_string(run->agent().env_steps()) + " steps");
-    if (run->save(settings.checkpoint_path, &message)) log(training::LogLevel::kInfo, "ppos_train: " + message);
+    if (run->save(settings.checkpoint_path, &message))
+      log(training::LogLevel::kInfo, "ppos_train: " + message);
     status = 128 + sig;
   }
   if (bag) {

@@ -1,14 +1,19 @@
 #pragma once
 // Helpers shared by the rostest suites: waiting on conditions while callbacks are served.
 
+#include <fcntl.h>
 #include <ros/callback_queue.h>
 #include <ros/master.h>
 #include <ros/network.h>
 #include <ros/ros.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace ppos::test {
 
@@ -45,5 +50,70 @@ inline int node_pid(const std::string& node) {
     return -1;
   return static_cast<int>(reply[2]);
 }
+
+/// `roslaunch ppos train.launch ARGS` on this test's master, its output in `log`.
+class TrainLaunch {
+ public:
+  TrainLaunch(const std::vector<std::string>& args, const std::string& log) {
+    std::vector<std::string> argv = {"roslaunch", "ppos", "train.launch"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    pid_ = fork();
+    if (pid_ == 0) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      std::vector<char*> c_argv;
+      for (std::string& a : argv) c_argv.push_back(a.data());
+      c_argv.push_back(nullptr);
+      execvp(c_argv[0], c_argv.data());
+      _exit(127);
+    }
+  }
+  ~TrainLaunch() {
+    if (!ended()) {
+      ::kill(pid_, SIGINT);  // roslaunch stops its nodes
+      if (!spin_until([&] { return ended(); }, 30.0)) kill_all();
+    }
+  }
+
+  /// Waits until the launch's three nodes are registered and remembers their processes.
+  bool wait_for_nodes(double timeout) {
+    return spin_until(
+               [&] {
+                 nodes_.clear();
+                 for (const char* node : {"/ppos_record", "/ppos_trainer", "/ppos_sim"}) {
+                   const int pid = ppos::test::node_pid(node);
+                   if (pid > 0) nodes_.push_back(pid);
+                 }
+                 return nodes_.size() == 3 || ended();
+               },
+               timeout) &&
+           !ended();
+  }
+  /// The recorder's process id (after wait_for_nodes()).
+  int recorder_pid() const { return nodes_.at(0); }
+
+  /// SIGKILL to the recorder, the trainer, the simulator and roslaunch, in that order.
+  void kill_all() {
+    for (int pid : nodes_) ::kill(pid, SIGKILL);
+    ::kill(pid_, SIGKILL);
+    for (int pid : nodes_) {
+      spin_until([pid] { return ::kill(pid, 0) != 0; }, 10.0);
+    }
+    spin_until([&] { return ended(); }, 10.0);
+  }
+
+  bool ended() {
+    if (exited_) return true;
+    int status = 0;
+    exited_ = waitpid(pid_, &status, WNOHANG) == pid_;
+    return exited_;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  std::vector<int> nodes_;
+};
 
 }  // namespace ppos::test
