@@ -32,6 +32,8 @@ std::string usage_text() {
          "                   Table 1 (default 50, the paper's)\n"
          "  --bins N         environment-step bins of the aggregated curves, per task\n"
          "                   (default 100)\n"
+         "  --x AXIS         env_steps (default) or gradient_steps: the counter the aggregated\n"
+         "                   curves and figures are drawn against\n"
          "  --no-figures     write the table and CSV files only\n"
          "  --gnuplot PATH   gnuplot executable (default: gnuplot from PATH)\n"
          "  -h, --help       this text\n"
@@ -78,6 +80,13 @@ AnalysisOptions parse_command_line(int argc, const char* const* argv) {
       options.window = positive_integer(name, take_value());
     } else if (name == "--bins") {
       options.bins = positive_integer(name, take_value());
+    } else if (name == "--x") {
+      const std::string axis = take_value();
+      try {
+        options.x_axis = parse_axis(axis);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError("--x " + axis + ": expected env_steps or gradient_steps");
+      }
     } else if (name == "--gnuplot") {
       options.gnuplot = take_value();
       if (options.gnuplot.empty()) throw UsageError("--gnuplot needs a program");

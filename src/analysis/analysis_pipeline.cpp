@@ -51,7 +51,7 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
     write_text_file((root / "table1.md").string(), markdown);
     write_text_file((root / "table1.csv").string(), table1_csv(table));
     write_text_file((root / "run_scores.csv").string(), run_scores_csv(table));
-    const CurveFiles curves = write_curves(groups, options.out_dir, options.bins);
+    const CurveFiles curves = write_curves(groups, options.out_dir, options.bins, options.x_axis);
     out << "\nWrote " << options.out_dir << "/: table1.md, table1.csv, run_scores.csv, "
         << curves.run_files.size() << " per-run CSV files (runs/), "
         << curves.aggregate_files.size() << " aggregated curves (aggregate/)";
@@ -66,6 +66,7 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
       }
       GnuplotOptions gnuplot;
       gnuplot.executable = options.gnuplot;
+      gnuplot.x_label = axis_label(options.x_axis);
       const std::vector<std::string> pngs =
           draw_figures(groups, table, options.out_dir, *terminal, gnuplot);
       out << ", " << pngs.size() << " figures (figures/, gnuplot " << *terminal << ")";

@@ -51,27 +51,42 @@ std::string metric_label(CurveMetric metric) {
   throw std::logic_error("unknown curve metric");
 }
 
-Series extract_series(const RunRecord& run, CurveMetric metric) {
+std::string axis_name(XAxis x) {
+  return x == XAxis::kGradientSteps ? "gradient_steps" : "env_steps";
+}
+
+XAxis parse_axis(const std::string& text) {
+  if (text == "env_steps") return XAxis::kEnvSteps;
+  if (text == "gradient_steps") return XAxis::kGradientSteps;
+  throw std::invalid_argument("'" + text + "' is no axis: expected env_steps or gradient_steps");
+}
+
+std::string axis_label(XAxis x) {
+  return x == XAxis::kGradientSteps ? "gradient steps" : "environment steps";
+}
+
+Series extract_series(const RunRecord& run, CurveMetric metric, XAxis x) {
   Series series;
-  const auto add = [&series](std::uint64_t env_steps, double value) {
+  const auto add = [&series, x](const auto& msg, double value) {
     // A NaN (failed evaluation, empty update) would poison every mean it enters.
-    if (!std::isnan(value)) series.push_back({static_cast<double>(env_steps), value});
+    const std::uint64_t at = x == XAxis::kGradientSteps ? msg.gradient_steps : msg.env_steps;
+    if (!std::isnan(value)) series.push_back({static_cast<double>(at), value});
   };
   switch (metric) {
     case CurveMetric::kEvaluationReturn:
-      for (const ppos::Evaluation& e : run.evaluations) add(e.env_steps, e.mean_return);
+      for (const ppos::Evaluation& e : run.evaluations) add(e, e.mean_return);
       break;
     case CurveMetric::kTrainingReturn:
-      for (const ppos::Episode& e : run.episodes) add(e.env_steps, e.episode_return);
+      for (const ppos::Episode& e : run.episodes) add(e, e.episode_return);
       break;
     case CurveMetric::kEntropy:
-      for (const ppos::UpdateStats& u : run.updates) add(u.env_steps, u.entropy);
+      for (const ppos::UpdateStats& u : run.updates) add(u, u.entropy);
       break;
     case CurveMetric::kClipFraction:
-      for (const ppos::UpdateStats& u : run.updates) add(u.env_steps, u.clip_fraction);
+      for (const ppos::UpdateStats& u : run.updates) add(u, u.clip_fraction);
       break;
     case CurveMetric::kMaxRatioDeviation:
-      for (const ppos::UpdateStats& u : run.updates) add(u.env_steps, u.max_ratio_deviation);
+      for (const ppos::UpdateStats& u : run.updates) add(u, u.max_ratio_deviation);
       break;
   }
   std::stable_sort(series.begin(), series.end(), [](const CurvePoint& a, const CurvePoint& b) {
@@ -94,11 +109,11 @@ std::size_t EnvStepGrid::bin_of(double env_steps) const {
   return std::min(bin, bins - 1);
 }
 
-EnvStepGrid grid_for_runs(const std::vector<const RunRecord*>& runs, std::size_t bins) {
+EnvStepGrid grid_for_runs(const std::vector<const RunRecord*>& runs, std::size_t bins, XAxis x) {
   double max_env_steps = 0.0;
   for (const RunRecord* run : runs) {
     for (CurveMetric metric : all_curve_metrics()) {
-      const Series series = extract_series(*run, metric);
+      const Series series = extract_series(*run, metric, x);
       if (!series.empty()) max_env_steps = std::max(max_env_steps, series.back().env_steps);
     }
   }
@@ -153,9 +168,9 @@ std::vector<AggregatePoint> aggregate(const std::vector<Series>& runs, const Env
   return points;
 }
 
-std::string aggregate_csv(const std::vector<AggregatePoint>& points) {
+std::string aggregate_csv(const std::vector<AggregatePoint>& points, XAxis x) {
   std::ostringstream csv;
-  csv << "env_steps,mean,std,ci60_low,ci60_high,runs\n";
+  csv << axis_name(x) << ",mean,std,ci60_low,ci60_high,runs\n";
   for (const AggregatePoint& p : points) {
     csv << csv_number(p.env_steps) << "," << csv_number(p.summary.mean) << ","
         << csv_number(p.summary.std) << "," << csv_number(p.summary.low) << ","
@@ -208,7 +223,7 @@ RunCsv run_csv(const RunRecord& run) {
 }
 
 CurveFiles write_curves(const std::vector<RunGroup>& groups, const std::string& out_dir,
-                        std::size_t bins) {
+                        std::size_t bins, XAxis x) {
   CurveFiles written;
   const std::filesystem::path root(out_dir);
 
@@ -240,14 +255,14 @@ CurveFiles write_curves(const std::vector<RunGroup>& groups, const std::string& 
     runs.insert(runs.end(), group.runs.begin(), group.runs.end());
   }
   std::map<std::string, EnvStepGrid> task_grid;
-  for (const auto& [task, runs] : task_runs) task_grid[task] = grid_for_runs(runs, bins);
+  for (const auto& [task, runs] : task_runs) task_grid[task] = grid_for_runs(runs, bins, x);
 
   for (const RunGroup& group : groups) {
     for (CurveMetric metric : all_curve_metrics()) {
       std::vector<Series> series;
-      for (const RunRecord* run : group.runs) series.push_back(extract_series(*run, metric));
+      for (const RunRecord* run : group.runs) series.push_back(extract_series(*run, metric, x));
       const std::string path = aggregate_csv_path(out_dir, group.key, metric);
-      write_text_file(path, aggregate_csv(aggregate(series, task_grid.at(group.key.task))));
+      write_text_file(path, aggregate_csv(aggregate(series, task_grid.at(group.key.task)), x));
       written.aggregate_files.push_back(aggregate_csv_relative_path(group.key, metric));
     }
   }

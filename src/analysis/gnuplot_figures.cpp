@@ -143,7 +143,7 @@ std::string band_plot(const std::string& name, const std::string& title, const s
   std::ostringstream gp;
   gp << preamble(name, terminal, options);
   gp << "set title " << quoted_lines({title, kBandNote}) << "\n";
-  gp << "set xlabel 'environment steps'\nset ylabel " << quoted(ylabel) << "\n";
+  gp << "set xlabel " << quoted(options.x_label) << "\nset ylabel " << quoted(ylabel) << "\n";
   gp << "set format x '%.0s%c'\n";  // 250k, 1M
   gp << "plot ";
   bool first = true;

@@ -157,5 +157,31 @@ TEST(Curves, SameRunTwiceGetsDistinctFiles) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("runs/Ant_ppo_seed0_2_evaluations.csv")));
 }
 
+TEST(Curves, EitherCounterIsTheXAxis) {
+  RunRecord run;
+  for (int k = 1; k <= 3; ++k) {
+    ppos::Evaluation e;
+    e.epoch = k;
+    e.env_steps = 1000u * k;
+    e.gradient_steps = 10u * k * k;  // not proportional: the two axes are told apart
+    e.mean_return = k;
+    run.evaluations.push_back(e);
+  }
+  const Series by_env = extract_series(run, CurveMetric::kEvaluationReturn);
+  const Series by_grad = extract_series(run, CurveMetric::kEvaluationReturn, XAxis::kGradientSteps);
+  ASSERT_EQ(by_env.size(), 3u);
+  ASSERT_EQ(by_grad.size(), 3u);
+  EXPECT_EQ(by_env[2].env_steps, 3000.0);
+  EXPECT_EQ(by_grad[1].env_steps, 40.0);
+  EXPECT_EQ(by_grad[2].value, 3.0);
+  EXPECT_EQ(grid_for_runs({&run}, 10, XAxis::kGradientSteps).width, 9.0);
+  std::string header;
+  csv_rows(aggregate_csv(aggregate({by_grad}, EnvStepGrid::covering(90, 3)), XAxis::kGradientSteps),
+           &header);
+  EXPECT_EQ(header, "gradient_steps,mean,std,ci60_low,ci60_high,runs");
+  EXPECT_EQ(parse_axis(axis_name(XAxis::kGradientSteps)), XAxis::kGradientSteps);
+  EXPECT_THROW(parse_axis("steps"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ppos::analysis

@@ -37,6 +37,10 @@ TEST(CommandLine, OptionsAndDefaults) {
   EXPECT_THROW(parse({"--frobnicate", "a.bag"}), UsageError);
   EXPECT_THROW(parse({}), UsageError);
   EXPECT_THROW(parse({"--help"}), HelpRequested);
+  EXPECT_EQ(defaults.x_axis, XAxis::kEnvSteps);
+  EXPECT_EQ(parse({"--x", "gradient_steps", "a.bag"}).x_axis, XAxis::kGradientSteps);
+  EXPECT_EQ(parse({"--x=env_steps", "a.bag"}).x_axis, XAxis::kEnvSteps);
+  EXPECT_THROW(parse({"--x", "updates", "a.bag"}), UsageError);
   EXPECT_EQ(parse({"--", "--odd-name.bag"}).bags, (std::vector<std::string>{"--odd-name.bag"}));
 }
 

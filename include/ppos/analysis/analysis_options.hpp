@@ -18,6 +18,7 @@ struct AnalysisOptions {
   std::string out_dir = "ppos_analysis";  ///< CSV files, scripts and figures go below it
   std::size_t window = kDefaultWindow;    ///< evaluations averaged around the best (Table 1)
   std::size_t bins = kDefaultBins;        ///< grid bins per task for the aggregated curves
+  XAxis x_axis = XAxis::kEnvSteps;        ///< what the curves are drawn against (--x)
   bool figures = true;                    ///< draw PNGs with gnuplot
   std::string gnuplot = "gnuplot";        ///< gnuplot executable
 };

@@ -46,15 +46,26 @@ std::string metric_name(CurveMetric metric);
 /// Axis label of a metric, e.g. "evaluation return".
 std::string metric_label(CurveMetric metric);
 
-/// One sample of a series.
+/// The counter the curves are drawn against (ppos_analyze --x): the environment steps of
+/// every message, or its gradient steps (minibatch updates; the paper's trainer counted those).
+enum class XAxis { kEnvSteps, kGradientSteps };
+/// "env_steps" or "gradient_steps": the --x value and the CSV column name.
+std::string axis_name(XAxis x);
+/// Parses axis_name()'s output; throws std::invalid_argument naming the value otherwise.
+XAxis parse_axis(const std::string& text);
+/// Axis label of a figure, e.g. "environment steps".
+std::string axis_label(XAxis x);
+
+/// One sample of a series. `env_steps` holds the x value: environment steps, or gradient steps
+/// when the series was extracted against XAxis::kGradientSteps.
 struct CurvePoint {
   double env_steps = 0.0;
   double value = 0.0;
 };
 using Series = std::vector<CurvePoint>;
 
-/// One run's series of `metric`, sorted by environment steps.
-Series extract_series(const RunRecord& run, CurveMetric metric);
+/// One run's series of `metric` against `x`, sorted by it.
+Series extract_series(const RunRecord& run, CurveMetric metric, XAxis x = XAxis::kEnvSteps);
 
 /// Equal-width bins of environment steps [0, max_env_steps]; bin i is
 /// [i * width, (i + 1) * width), the last one closed on the right.
@@ -72,7 +83,8 @@ struct EnvStepGrid {
 
 /// A grid for every run of `runs` and every metric: covers the largest environment-step count
 /// any of them recorded.
-EnvStepGrid grid_for_runs(const std::vector<const RunRecord*>& runs, std::size_t bins);
+EnvStepGrid grid_for_runs(const std::vector<const RunRecord*>& runs, std::size_t bins,
+                          XAxis x = XAxis::kEnvSteps);
 
 /// `series` resampled onto `grid` by the rule in this file's comment: one entry per bin,
 /// empty where the run has no value.
@@ -89,7 +101,8 @@ std::vector<AggregatePoint> aggregate(const std::vector<Series>& runs, const Env
 
 /// Aggregated curve as CSV: env_steps,mean,std,ci60_low,ci60_high,runs (NaN written as "nan":
 /// gnuplot leaves such points out).
-std::string aggregate_csv(const std::vector<AggregatePoint>& points);
+/// The first column is named axis_name(x).
+std::string aggregate_csv(const std::vector<AggregatePoint>& points, XAxis x = XAxis::kEnvSteps);
 
 /// Where the aggregated curve of `metric` for `key` is written, below the output directory:
 /// `aggregate/<group stem>_<metric>.csv`.
@@ -115,7 +128,8 @@ struct CurveFiles {
 /// group's aggregated curves (aggregate_csv_path()), on one grid per task so that the methods
 /// of a task share their x values. Creates the directories. Throws std::runtime_error naming
 /// the file that cannot be written.
+/// The aggregated curves are drawn against `x`.
 CurveFiles write_curves(const std::vector<RunGroup>& groups, const std::string& out_dir,
-                        std::size_t bins);
+                        std::size_t bins, XAxis x = XAxis::kEnvSteps);
 
 }  // namespace ppos::analysis

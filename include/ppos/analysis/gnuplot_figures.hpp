@@ -24,6 +24,8 @@ struct GnuplotOptions {
   std::string executable = "gnuplot";  ///< name looked up in PATH, or a path
   int width = 900;                     ///< pixels
   int height = 600;                    ///< pixels
+  std::string x_label =
+      "environment steps";  ///< of the curves (the counter they are drawn against)
 };
 
 /// The PNG terminal this gnuplot supports: "pngcairo" (antialiased) if it has it, else "png";
