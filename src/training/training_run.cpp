@@ -41,8 +41,8 @@ const char* unit_words(const core::PpoConfig& config) {
 
 }  // namespace
 
-std::string budget_unit_name(const core::PpoConfig&) {
-  return "env_steps";
+std::string budget_unit_name(const core::PpoConfig& config) {
+  return core::to_string(config.budget_unit);  // "env_steps" or "gradient_steps"
 }
 
 std::string RunTimes::breakdown() const {

@@ -154,3 +154,26 @@ TEST(TrainingRun, ResumeRefusesAnotherTaskOtherSettingsAndTakesANewBudget) {
             std::string::npos);
   std::remove(path.c_str());
 }
+
+TEST(TrainingRun, AGradientStepBudgetIsLoggedAndScheduledInGradientSteps) {
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  core::PpoAgent agent = PoolRun::agent(probe, 400);
+  core::PpoConfig c = agent.config();
+  c.set("budget_unit", "gradient_steps");
+  c.total_steps = 4;  // 2 minibatches per update: the run ends at the 2nd update, 200 env steps
+  const envs::Task& t = probe.task(0);
+  training::RunSettings s;
+  s.schedule = core::EpochSchedule{2, 0};
+  s.test_episodes = 2;
+  s.test_threads = 1;
+  PoolRun r(s, core::PpoAgent(c, t.obs_dim(), t.act_dim(),
+                              Eigen::Map<const core::Vector>(t.action_low().data(), t.act_dim()),
+                              Eigen::Map<const core::Vector>(t.action_high().data(), t.act_dim())));
+  r.train();
+  EXPECT_EQ(r.updates, 2);
+  EXPECT_EQ(r.evaluations, 2);
+  EXPECT_EQ(r.run->agent().env_steps(), 200);
+  EXPECT_TRUE(r.logged("ppos_trainer: 4/4 gradient steps (100.0%) | 200 env steps |"));
+  EXPECT_TRUE(r.logged("budget 4 gradient steps") ||
+              r.run->describe().find("budget 4 gradient steps") != std::string::npos);
+}
