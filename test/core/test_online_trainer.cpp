@@ -188,6 +188,13 @@ TEST(OnlineTrainer, SaysWhenEachEpochEndsAndPredictsIt) {
   EXPECT_EQ(due_at, (std::vector<long>{42, 81}));
 }
 
+TEST(OnlineTrainer, AnOvershotBudgetEndsTheLastEpochNotOneBeyond) {
+  const EpochSchedule four{4, 0};
+  EXPECT_EQ(four.epoch_at(102, 100), 4);  // the short last rollout passes the budget
+  EXPECT_EQ(four.epoch_at(250, 40), 4);   // one update of 250 gradient steps spends 40
+  EXPECT_EQ((EpochSchedule{0, 30}.epoch_at(250, 100)), 3);
+}
+
 // The counters of item "budget_unit": gradient steps are the minibatch updates of every update so
 // far; with budget_unit gradient_steps the run ends at the update that reaches the budget.
 TEST(OnlineTrainer, CountsGradientStepsAndEndsAtTheUpdateThatReachesAGradientBudget) {

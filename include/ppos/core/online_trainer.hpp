@@ -46,7 +46,10 @@ struct EpochSchedule {
   bool enabled() const { return epochs > 0 || steps_per_epoch > 0; }
   /// Index of the epoch that `used` units of a budget of `budget` fall in (0 before the end of
   /// the first one).
+  /// A budget overshot (the last rollout of an env-step budget, a whole update of a
+  /// gradient-step one) counts as spent: no epoch beyond the last.
   long epoch_at(long used, long budget) const {
+    used = used < budget ? used : budget;
     if (steps_per_epoch > 0) return used / steps_per_epoch;
     return budget > 0 ? used * epochs / budget : 0;
   }
