@@ -54,7 +54,7 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
     write_text_file((root / "run_scores.csv").string(), run_scores_csv(table));
     write_text_file((root / "comparison.md").string(), method_comparison_markdown(table));
     write_text_file((root / "comparison.csv").string(), method_comparison_csv(table));
-    const CurveFiles curves = write_curves(groups, options.out_dir, options.bins);
+    const CurveFiles curves = write_curves(groups, options.out_dir, options.bins, options.x_axis);
     out << "\nWrote " << options.out_dir
         << "/: table1.md, table1.csv, run_scores.csv, comparison.md, comparison.csv, "
         << curves.run_files.size() << " per-run CSV files (runs/), "
@@ -70,6 +70,7 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
       }
       GnuplotOptions gnuplot;
       gnuplot.executable = options.gnuplot;
+      gnuplot.x_label = axis_label(options.x_axis);
       const std::vector<std::string> pngs =
           draw_figures(groups, table, options.out_dir, *terminal, gnuplot);
       out << ", " << pngs.size() << " figures (figures/, gnuplot " << *terminal << ")";

@@ -245,13 +245,12 @@ TEST(EpisodeRollouts, OnlineTrainerPredictsEveryUpdateAndEndsAtAGradientBudget) 
   c.total_steps = 10;  // 3 gradient steps per update (11 samples): the 4th update reaches it
   OnlineTrainer trainer(make_agent(c), 0);
   std::vector<UpdateStats> updates;
-  trainer.on_update([&](const UpdateStats& s, double, double) { updates.push_back(s); });
   std::vector<double> obs(2 * kObs, 0.0), final_obs(2 * kObs, 0.0), rewards(2, 1.0);
   std::vector<std::uint8_t> terminated(2, 0), truncated(2, 0);
   EnvStepView view;
   view.is_reset = true;
   view.observations = obs.data();
-  ASSERT_NE(trainer.step(view), nullptr);
+  ASSERT_NE(trainer.step(view).actions, nullptr);
   view.is_reset = false;
   view.rewards = rewards.data();
   view.terminated = terminated.data();
@@ -265,7 +264,9 @@ TEST(EpisodeRollouts, OnlineTrainerPredictsEveryUpdateAndEndsAtAGradientBudget) 
     obs[0] = t;
     const bool predicted = trainer.next_step_updates();
     const std::size_t before = updates.size();
-    const Matrix* actions = trainer.step(view);
+    const StepOutcome& out = trainer.step(view);
+    if (out.update) updates.push_back(*out.update);
+    const Matrix* actions = out.actions;
     if (updates.size() != before || actions == nullptr) {
       EXPECT_TRUE(predicted) << "step " << t;
     }
