@@ -1,0 +1,14 @@
+# Table 1 on the recommended settings (config/base.yaml + config/<task>.yaml, preset default)
+# at the paper's budget read as environment steps: 250,000 (Humanoid 1,000,000). Five tasks x
+# three methods x ten seeds: 150 cells. Evaluations as train.launch's defaults (100 epochs,
+# test episodes sized to the budget).
+name: recommended
+tasks: [Humanoid, Ant, HalfCheetah, Swimmer, Reacher]
+methods: [ppo, pporb, ppos]
+seeds: 0-9
+alphas: [default]
+presets: [default]
+budget:
+  default: 250000
+  Humanoid: 1000000
+threads: 1
