@@ -359,3 +359,27 @@ if(CATKIN_ENABLE_TESTING)
   ppos_strict_warnings(test_render_episode)
   add_dependencies(test_render_episode ppos_render ppos_sim ppos_trainer)
 endif()
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_sweep: a grid of ppos_train runs, here K at a time or as a Slurm job array (Python 3 with
+# python3-yaml). `rosrun ppos ppos_sweep` runs it from devel or install space, and
+# scripts/ppos_sweep from the source tree.
+# ---------------------------------------------------------------------------------------------------
+catkin_install_python(PROGRAMS scripts/ppos_sweep DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # Python unittest modules, each run by test/sweep/junit_runner.py, which writes its JUnit
+  # file (catkin_add_nosetests would need python3-nose, unmaintained and gone after Debian 12).
+  #   unit: grid expansion, skip/resume decisions, sbatch scripts (no training);
+  #   local: the smoke grid with the real ppos_train, SIGKILLed mid-way and finished by a rerun;
+  #   slurm: the smoke grid through a private single-node Slurm cluster (root; slurm-wlm, munge).
+  set(ppos_sweep_test_deps ppos_analyze)
+  if(TARGET ppos_train)
+    list(APPEND ppos_sweep_test_deps ppos_train)
+  endif()
+  foreach(suite unit local slurm)
+    catkin_run_tests_target(python sweep_${suite} python-sweep_${suite}.xml
+      COMMAND "PPOS_BIN_DIR=${CATKIN_DEVEL_PREFIX}/lib/ppos /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-sweep_${suite}.xml ${PROJECT_SOURCE_DIR}/test/sweep/test_sweep_${suite}.py"
+      DEPENDENCIES ${ppos_sweep_test_deps})
+  endforeach()
+endif()

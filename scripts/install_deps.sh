@@ -23,6 +23,10 @@ packages=(
   libvisualization-msgs-dev rviz
   libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri ffmpeg
   xvfb imagemagick
+  # Sweeps (scripts/ppos_sweep): its grid files, and Slurm with munge for the cluster test
+  python3-yaml slurm-wlm munge
+  # rosrun (rosrun ppos ppos_sweep)
+  rosbash
 )
 
 missing=()
