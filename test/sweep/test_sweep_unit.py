@@ -250,6 +250,40 @@ class CellDecisions(unittest.TestCase):
         self.assertIn("30s", line)
 
 
+class Interruption(unittest.TestCase):
+    def test_sigterm_stops_the_trainings_and_leaves_the_cells_to_resume(self):
+        with tempfile.TemporaryDirectory() as d:
+            trainer = os.path.join(d, "slow.sh")
+            with open(trainer, "w") as f:
+                # A checkpoint, then a long training that records its SIGTERM.
+                f.write("#!/bin/sh\ntouch run.ckpt\ntrap 'echo term > got_term; exit 0' TERM\n"
+                        "sleep 60 & wait\n")
+            os.chmod(trainer, 0o755)
+            grid_from_text(d, "name: slow\ntasks: [Ant]\nmethods: [ppo]\nseeds: 2\n")
+            out = os.path.join(d, "out")
+            env = dict(os.environ, PYTHONUNBUFFERED="1")
+            sweep_run = subprocess.Popen(
+                ["/usr/bin/python3", sweep.__file__, os.path.join(d, "g.yaml"), "--out", out,
+                 "--jobs", "2", "--train-binary", trainer, "--no-analyze"],
+                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=env,
+                universal_newlines=True)
+            grid = sweep.load_grid(os.path.join(d, "g.yaml"))
+            files = [sweep.CellFiles(out, c) for c in grid.cells]
+            deadline = time.time() + 20
+            while time.time() < deadline and not all(
+                    os.path.isfile(f.running) and os.path.isfile(f.checkpoint) for f in files):
+                time.sleep(0.05)
+            sweep_run.terminate()
+            output = sweep_run.communicate(timeout=40)[0]
+            self.assertEqual(sweep_run.returncode, 130, output)
+            self.assertIn("SIGTERM", output)
+            for f in files:
+                self.assertTrue(os.path.isfile(os.path.join(f.dir, "got_term")), output)
+                self.assertFalse(os.path.exists(f.running))
+                self.assertFalse(os.path.exists(f.failed))
+            self.assertEqual({sweep.cell_state(out, c) for c in grid.cells}, {"interrupted"})
+
+
 class SbatchScripts(unittest.TestCase):
     def test_one_array_task_per_cell_and_an_analysis_after_the_array(self):
         with tempfile.TemporaryDirectory() as d:
