@@ -139,6 +139,17 @@ struct activation {
   static std::string print(Activation x) { return to_string(x); }
 };
 
+struct budget_unit {
+  static BudgetUnit parse(const std::string& key, const std::string& value) {
+    try {
+      return parse_budget_unit(value);
+    } catch (const std::invalid_argument&) {
+      throw bad_value(key, value, "is not env_steps or gradient_steps");
+    }
+  }
+  static std::string print(BudgetUnit x) { return to_string(x); }
+};
+
 struct alpha {
   static std::string parse(const std::string&, const std::string& value) {
     parse_alpha(value, 1);  // "auto" or a number
@@ -174,6 +185,16 @@ const Field* find_field(const std::string& key) {
 }
 
 }  // namespace
+
+std::string to_string(BudgetUnit unit) {
+  return unit == BudgetUnit::kGradientSteps ? "gradient_steps" : "env_steps";
+}
+
+BudgetUnit parse_budget_unit(const std::string& text) {
+  if (text == "env_steps") return BudgetUnit::kEnvSteps;
+  if (text == "gradient_steps") return BudgetUnit::kGradientSteps;
+  throw std::invalid_argument("budget unit '" + text + "' is not env_steps or gradient_steps");
+}
 
 std::vector<std::string> PpoConfig::keys() {
   std::vector<std::string> names;
@@ -243,6 +264,8 @@ void PpoConfig::validate() const {
   require(gae_lambda >= 0.0 && gae_lambda <= 1.0, "gae_lambda", "must lie in [0, 1]");
   require(num_envs > 0, "num_envs", "must be > 0, got " + std::to_string(num_envs));
   require(rollout_steps > 0, "rollout_steps", "must be > 0");
+  require(rollout_episodes >= 0, "rollout_episodes",
+          "must be >= 0 (0: fixed-length rollouts), got " + std::to_string(rollout_episodes));
   require(total_steps > 0, "total_steps", "must be > 0");
   require(obs_clip > 0.0, "obs_clip", "must be > 0");
 }
@@ -252,7 +275,12 @@ double PpoConfig::resolved_alpha(int obs_dim) const {
 }
 
 long PpoConfig::total_updates() const {
-  const long per_update = static_cast<long>(num_envs) * rollout_steps;
+  if (rollout_episodes > 0) return 0;
+  const long samples = static_cast<long>(num_envs) * rollout_steps;
+  // What one update of a full rollout adds to the budget, in budget_unit.
+  const long per_update = budget_unit == BudgetUnit::kGradientSteps
+                              ? repeat * ((samples + minibatch_size - 1) / minibatch_size)
+                              : samples;
   return (total_steps + per_update - 1) / per_update;
 }
 

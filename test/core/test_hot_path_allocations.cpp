@@ -159,14 +159,10 @@ TEST(HotPathAllocations, OnlineTrainerStepAllocatesNothingBetweenUpdates) {
                         /*num_reward_terms=*/2);
   long episodes = 0;
   double returns = 0.0;
-  trainer.on_episode([&](const EpisodeSummary& e) {
-    ++episodes;
-    returns += e.episode_return;
-  });
   Stream s;
   EnvStepView reset = s.view();
   reset.is_reset = true;
-  ASSERT_NE(trainer.step(reset), nullptr);
+  ASSERT_NE(trainer.step(reset).actions, nullptr);
   for (int k = 0; k < 10; ++k) {
     s.next();
     trainer.step(s.view());
@@ -174,11 +170,51 @@ TEST(HotPathAllocations, OnlineTrainerStepAllocatesNothingBetweenUpdates) {
   AllocationCounter counter;
   for (int k = 0; k < kSteps; ++k) {
     s.next();
-    trainer.step(s.view());
+    const StepOutcome& out = trainer.step(s.view());
+    for (const EpisodeSummary& e : out) {
+      ++episodes;
+      returns += e.episode_return;
+    }
   }
   EXPECT_EQ(counter.stop(), 0);
   EXPECT_GT(episodes, 20);  // episode ends were among the counted steps
   EXPECT_EQ(trainer.agent().updates(), 0);
+}
+
+// Rollouts of whole episodes: the per-environment caches and the learner batch grow while the
+// run warms up, then keep their size; the steps that do not update allocate nothing.
+TEST(HotPathAllocations, OnlineTrainerStepOfEpisodeRolloutsAllocatesNothingBetweenUpdates) {
+  PpoConfig c = hot_path_config();
+  c.rollout_episodes = 12;  // an update about every 19 steps
+  c.rollout_steps = 2;      // caches start small: they must grow during the warm-up
+  c.total_steps = 1000000;
+  OnlineTrainer trainer(
+      PpoAgent(c, kObs, kAct, Vector::Constant(kAct, -1.0), Vector::Constant(kAct, 1.0)),
+      /*num_reward_terms=*/2);
+  Stream s;
+  EnvStepView reset = s.view();
+  reset.is_reset = true;
+  ASSERT_NE(trainer.step(reset).actions, nullptr);
+  for (int k = 0; k < 2000; ++k) {  // warm-up: over twice the episode ends' period (840 steps)
+    s.next();
+    trainer.step(s.view());
+  }
+  const long updates_before = trainer.agent().updates();
+  long counted = 0, allocations = 0;
+  for (int k = 0; k < 400; ++k) {
+    s.next();
+    if (trainer.next_step_updates()) {  // may update: not counted
+      trainer.step(s.view());
+      continue;
+    }
+    AllocationCounter counter;
+    trainer.step(s.view());
+    allocations += counter.stop();
+    ++counted;
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(counted, 200);
+  EXPECT_GT(trainer.agent().updates(), updates_before + 10);  // the updates ran in between
 }
 
 TEST(HotPathAllocations, EnvPoolStepAllocatesNothingAlsoWhenEpisodesReset) {

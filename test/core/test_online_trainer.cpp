@@ -25,10 +25,10 @@ PpoConfig small_config() {
   return c;
 }
 
-OnlineTrainer make_trainer() {
+OnlineTrainer make_trainer(EpochSchedule schedule = {}) {
   return OnlineTrainer(
       PpoAgent(small_config(), kObs, kAct, Vector::Constant(1, -1.0), Vector::Constant(1, 1.0)),
-      /*num_reward_terms=*/1);
+      /*num_reward_terms=*/1, schedule);
 }
 
 /// A synthetic stream: env i ends an episode every 4 + i steps; rewards are known.
@@ -76,16 +76,23 @@ struct Stream {
 TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
   OnlineTrainer trainer = make_trainer();
   int updates = 0;
-  trainer.on_update([&](const UpdateStats&, double, double) { ++updates; });
   Stream stream;
-  ASSERT_NE(trainer.step(stream.reset_view()), nullptr);
+  ASSERT_NE(trainer.step(stream.reset_view()).actions, nullptr);
   int predicted = 0, steps = 0;
+  long gradient_steps = 0;
   while (!trainer.finished()) {
     const bool predict = trainer.next_step_updates();
     const int before = updates;
-    const Matrix* actions = trainer.step(stream.next());
+    const StepOutcome& out = trainer.step(stream.next());
+    if (out.update) {
+      ++updates;
+      gradient_steps += out.update->minibatches;
+      EXPECT_EQ(out.update->gradient_steps, gradient_steps);
+      EXPECT_EQ(trainer.agent().gradient_steps(), gradient_steps);
+    }
+    EXPECT_EQ(out.finished, out.actions == nullptr);
     ++steps;
-    const bool long_step = updates != before || actions == nullptr;
+    const bool long_step = updates != before || out.actions == nullptr;
     EXPECT_EQ(predict, long_step) << "at step " << steps;
     predicted += predict ? 1 : 0;
   }
@@ -99,10 +106,12 @@ TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
 TEST(OnlineTrainer, ReportsEpisodesWithTheirReturnsAndLengths) {
   OnlineTrainer trainer = make_trainer();
   std::vector<EpisodeSummary> episodes;
-  trainer.on_episode([&](const EpisodeSummary& e) { episodes.push_back(e); });
   Stream stream;
   trainer.step(stream.reset_view());
-  for (int k = 0; k < 12; ++k) trainer.step(stream.next());
+  for (int k = 0; k < 12; ++k) {
+    const StepOutcome& out = trainer.step(stream.next());
+    episodes.insert(episodes.end(), out.begin(), out.end());
+  }
   // Env 0 ends at steps 4, 8, 12; env 1 at 5, 10; env 2 at 6, 12.
   ASSERT_EQ(episodes.size(), 7u);
   EXPECT_EQ(trainer.episodes(), 7);
@@ -144,6 +153,91 @@ TEST(OnlineTrainer, RefusesAStepWithoutRewardsAndStoresNothing) {
   EXPECT_THROW(trainer.step(bad), std::invalid_argument);
   EXPECT_EQ(trainer.agent().rollout_size(), 0);
   EXPECT_EQ(trainer.agent().env_steps(), 0);
-  EXPECT_NE(trainer.step(stream.next()), nullptr);
+  EXPECT_NE(trainer.step(stream.next()).actions, nullptr);
   EXPECT_EQ(trainer.agent().rollout_size(), 1);
+}
+
+TEST(OnlineTrainer, SaysWhenEachEpochEndsAndPredictsIt) {
+  // 100 steps of 3 envs in 4 epochs: they end at 25, 50, 75 and 100 steps, i.e. at the steps
+  // whose count passes them: 27, 51, 75 and 102 (the budget's end).
+  OnlineTrainer trainer = make_trainer(EpochSchedule{4, 0});
+  Stream stream;
+  trainer.step(stream.reset_view());
+  std::vector<long> due_at, epochs;
+  while (!trainer.finished()) {
+    const bool predicted = trainer.next_step_ends_epoch();
+    const StepOutcome& out = trainer.step(stream.next());
+    if (out.evaluation_due) {
+      EXPECT_TRUE(predicted) << "at " << trainer.agent().env_steps() << " steps";
+      due_at.push_back(trainer.agent().env_steps());
+      epochs.push_back(out.epoch);
+    }
+  }
+  EXPECT_EQ(due_at, (std::vector<long>{27, 51, 75, 102}));
+  EXPECT_EQ(epochs, (std::vector<long>{1, 2, 3, 4}));
+  EXPECT_EQ(trainer.last_epoch(), 4);
+
+  // Epochs of a fixed length in the budget's unit: 40 steps, so two of them in 100.
+  OnlineTrainer fixed = make_trainer(EpochSchedule{0, 40});
+  Stream again;
+  fixed.step(again.reset_view());
+  due_at.clear();
+  while (!fixed.finished()) {
+    if (fixed.step(again.next()).evaluation_due) due_at.push_back(fixed.agent().env_steps());
+  }
+  EXPECT_EQ(due_at, (std::vector<long>{42, 81}));
+}
+
+// The counters of item "budget_unit": gradient steps are the minibatch updates of every update so
+// far; with budget_unit gradient_steps the run ends at the update that reaches the budget.
+TEST(OnlineTrainer, CountsGradientStepsAndEndsAtTheUpdateThatReachesAGradientBudget) {
+  PpoConfig c = small_config();
+  c.minibatch_size = 5;  // 21 samples per rollout: 5 minibatches (5, 5, 5, 5, 1) per pass
+  c.repeat = 2;          // 10 gradient steps per update
+  c.budget_unit = BudgetUnit::kGradientSteps;
+  c.total_steps = 35;  // reached in the 4th update (40 gradient steps): the whole update runs
+  EXPECT_EQ(c.total_updates(), 4);
+  OnlineTrainer trainer(
+      PpoAgent(c, kObs, kAct, Vector::Constant(1, -1.0), Vector::Constant(1, 1.0)), 1);
+  std::vector<UpdateStats> updates;
+  Stream stream;
+  trainer.step(stream.reset_view());
+  int steps = 0, predicted = 0;
+  while (!trainer.finished()) {
+    ASSERT_FALSE(trainer.agent().budget_spent());
+    const bool predict = trainer.next_step_updates();
+    const std::size_t before = updates.size();
+    const StepOutcome& out = trainer.step(stream.next());
+    if (out.update) updates.push_back(*out.update);
+    const Matrix* actions = out.actions;
+    ++steps;
+    EXPECT_EQ(predict, updates.size() != before || actions == nullptr) << "at step " << steps;
+    predicted += predict ? 1 : 0;
+  }
+  ASSERT_EQ(updates.size(), 4u);
+  EXPECT_EQ(steps, 28);  // 4 whole rollouts of 7 steps: no short last rollout
+  EXPECT_EQ(predicted, 4);
+  for (std::size_t k = 0; k < updates.size(); ++k) {
+    EXPECT_EQ(updates[k].minibatches, 10);
+    EXPECT_EQ(updates[k].gradient_steps, 10 * static_cast<long>(k + 1));
+    EXPECT_EQ(updates[k].env_steps, 21 * static_cast<long>(k + 1));
+  }
+  EXPECT_EQ(trainer.agent().gradient_steps(), 40);
+  EXPECT_EQ(trainer.agent().budget_used(), 40);
+  EXPECT_TRUE(trainer.agent().budget_spent());
+  EXPECT_EQ(trainer.agent().env_steps(), 84);
+  // The learning rate decays over the 4 updates the budget allows: 0 after the last.
+  EXPECT_DOUBLE_EQ(updates[1].learning_rate, c.learning_rate * 0.75);
+  EXPECT_DOUBLE_EQ(trainer.agent().learning_rate(), 0.0);
+}
+
+TEST(OnlineTrainer, AnEnvironmentStepBudgetIsCountedInEnvironmentSteps) {
+  OnlineTrainer trainer = make_trainer();  // 100 environment steps
+  Stream stream;
+  trainer.step(stream.reset_view());
+  while (!trainer.finished()) trainer.step(stream.next());
+  EXPECT_EQ(trainer.agent().budget_used(), trainer.agent().env_steps());
+  EXPECT_EQ(trainer.agent().env_steps(), 102);
+  // 4 full rollouts of 21 samples and the last of 18, one pass of minibatches of 7: 3 each.
+  EXPECT_EQ(trainer.agent().gradient_steps(), 5 * 3);
 }
