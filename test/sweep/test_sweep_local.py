@@ -29,6 +29,28 @@ def pid_gone(pid, timeout):
 
 
 class LocalSmokeSweep(unittest.TestCase):
+    def check_joined_bag(self, path, grid):
+        """A resumed cell's bag holds its run once, in order: what followed the checkpoint was
+        trained again, so the interrupted attempt's messages after it are left out (what a
+        SIGKILL kept of that attempt's bag is its messages but the last unwritten chunk)."""
+        import rosbag
+        updates, epochs, infos = [], [], 0
+        with rosbag.Bag(path) as bag:
+            for topic, msg, _ in bag.read_messages():
+                if topic == "/ppos_trainer/updates":
+                    updates.append((msg.update, msg.env_steps))
+                elif topic == "/ppos_trainer/evaluations":
+                    epochs.append(msg.epoch)
+                elif topic == "/ppos_trainer/run_info":
+                    infos += 1
+        self.assertEqual(infos, 1, path)
+        numbers = [u for u, _ in updates]
+        self.assertEqual(numbers, sorted(set(numbers)), path)        # none twice, in order
+        self.assertEqual([s for _, s in updates], sorted(s for _, s in updates), path)
+        self.assertEqual(updates[-1][1], grid.cells[0].budget, path)
+        self.assertEqual(epochs, sorted(set(epochs)), path)
+        self.assertEqual(epochs[-1], grid.settings["epochs"], path)
+
     def test_killed_sweep_is_finished_by_a_rerun_that_resumes_the_cut_cells(self):
         why = missing_binaries()
         if why:
@@ -79,6 +101,7 @@ class LocalSmokeSweep(unittest.TestCase):
                 attempts = json.load(open(files[name].spec))["attempts"]
                 self.assertTrue(attempts[-1]["resume"], name)
                 self.assertIn("--resume", open(files[name].log).read())
+                self.check_joined_bag(files[name].bag, grid)
             for name, mtime in done_before.items():
                 # Finished in the first run: not run again.
                 self.assertEqual(os.path.getmtime(files[name].done), mtime, name)

@@ -226,7 +226,7 @@ class CellDecisions(unittest.TestCase):
         self.assertFalse(os.path.exists(stale.bag + ".active"))
         self.assertNotIn("--resume", open(os.path.join(stale.dir, "args.txt")).read())
         self.assertIn("--resume", open(os.path.join(cut.dir, "args.txt")).read())
-        self.assertEqual(open(os.path.join(cut.dir, "attempt0", "run.bag.active")).read(),
+        self.assertEqual(open(os.path.join(cut.dir, "parts", "attempt0.bag.active")).read(),
                          "first part")
         spec = json.load(open(cut.spec))
         self.assertTrue(spec["attempts"][-1]["resume"])
