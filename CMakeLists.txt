@@ -74,6 +74,9 @@ add_library(ppos_core
   src/core/clip.cpp
   src/core/closest_name.cpp
   src/core/rng.cpp
+  src/core/vector_math.cpp
+  src/core/small_gemm.cpp
+  src/core/thread_team.cpp
   src/core/mlp.cpp
   src/core/gaussian_policy.cpp
   src/core/gae.cpp
@@ -90,9 +93,12 @@ add_library(ppos_core
   src/core/binary_io.cpp
   src/core/linear_quadratic_regulator.cpp
 )
+# Adam's loop takes square roots: without errno to set, GCC vectorises them (the results are the
+# same IEEE square roots).
+set_source_files_properties(src/core/adam.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(ppos_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ppos_core PUBLIC Eigen3::Eigen)
+target_link_libraries(ppos_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_definitions(ppos_core PUBLIC PPOS_VERSION="${PROJECT_VERSION}")
 ppos_strict_warnings(ppos_core)
 
@@ -249,6 +255,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_episode_tracker.cpp
     test/core/test_ppo_config.cpp
     test/core/test_closest_name.cpp
+    test/core/test_update_threads.cpp
   )
   target_link_libraries(test_core ppos_core)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")

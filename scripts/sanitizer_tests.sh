@@ -71,12 +71,12 @@ configure_and_build "$asan" address,undefined test_core test_envs
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # Not the LQR learning runs: 200,000 steps each, the update code that Determinism already runs,
-# about 16 times slower here (minutes each) than in the Release build. Nor the bit-for-bit match
-# with the fixture that the Release build wrote (see the test: other code generation, other last bits).
-run_suite "$asan" test_core '-*LqrLearning*:CheckpointFormat.AVersion1FileHoldsTheLearnerTrainedTodayBitForBit'
+# about 16 times slower here (minutes each) than in the Release build.
+run_suite "$asan" test_core '-*LqrLearning*'
 run_suite "$asan" test_envs
 
-configure_and_build "$tsan" thread test_envs test_immediate_callback_queue
+configure_and_build "$tsan" thread test_core test_envs test_immediate_callback_queue
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 run_suite "$tsan" test_envs 'EnvPool*:ThreadAffinity*'
+run_suite "$tsan" test_core 'ThreadTeam*:UpdateThreads*'
 run_suite "$tsan" test_immediate_callback_queue

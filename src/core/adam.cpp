@@ -37,11 +37,20 @@ void Adam::step(const std::vector<Vector*>& params, const std::vector<const Vect
                                   std::to_string(g.size()) + " gradients, expected " +
                                   std::to_string(m_[k].size()));
     }
-    m_[k] = b1 * m_[k] + (1.0 - b1) * g;
-    v_[k] = b2 * v_[k] + (1.0 - b2) * g.cwiseProduct(g);
-    // Same arithmetic as PyTorch: denom = sqrt(v) / sqrt(1 - b2^t) + eps.
-    p.array() -=
-        step_size * m_[k].array() / (v_[k].array().sqrt() / sqrt_correction2 + options_.epsilon);
+    // One pass over the block (three Eigen expressions read and wrote it three times).
+    double* pm = m_[k].data();
+    double* pv = v_[k].data();
+    double* pp = p.data();
+    const double* pg = g.data();
+    const double one_minus_b1 = 1.0 - b1, one_minus_b2 = 1.0 - b2, eps = options_.epsilon;
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      const double m = b1 * pm[i] + one_minus_b1 * pg[i];
+      const double v = b2 * pv[i] + one_minus_b2 * (pg[i] * pg[i]);
+      pm[i] = m;
+      pv[i] = v;
+      // Same arithmetic as PyTorch: denom = sqrt(v) / sqrt(1 - b2^t) + eps.
+      pp[i] -= step_size * m / (std::sqrt(v) / sqrt_correction2 + eps);
+    }
   }
 }
 

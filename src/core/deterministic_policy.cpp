@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ppos/core/vector_math.hpp"
+
 namespace ppos::core {
 
 DeterministicPolicy::DeterministicPolicy(const PpoAgent& agent)
@@ -49,7 +51,7 @@ void DeterministicPolicy::act(const double* obs, int obs_size, double* action_ou
       if (mean_net_.activation() == Activation::kRelu) {
         out = out.cwiseMax(0.0);
       } else {
-        out = out.array().tanh();
+        tanh_inplace(out.data(), out.size());
       }
     }
     in = &out;

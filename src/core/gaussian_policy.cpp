@@ -9,7 +9,8 @@ namespace ppos::core {
 namespace {
 constexpr double kLogTwoPi = 1.8378770664093454835606594728112;
 
-void check_shapes(const char* where, const Matrix& mean, const Matrix& actions, int act_dim) {
+void check_shapes(const char* where, const ConstMatrixRef& mean, const ConstMatrixRef& actions,
+                  int act_dim) {
   if (mean.rows() != act_dim || actions.rows() != act_dim || mean.cols() != actions.cols()) {
     throw std::invalid_argument(
         std::string("GaussianPolicy::") + where + ": mean is " + std::to_string(mean.rows()) + "x" +
@@ -41,8 +42,8 @@ void GaussianPolicy::sample(const Matrix& mean, Rng& rng, Matrix& actions) const
   sample(mean, rng, actions, scratch);
 }
 
-void GaussianPolicy::log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob,
-                              PolicyScratch& scratch) const {
+void GaussianPolicy::log_prob(const ConstMatrixRef& mean, const ConstMatrixRef& actions,
+                              Vector& log_prob, PolicyScratch& scratch) const {
   check_shapes("log_prob", mean, actions, act_dim());
   scratch.inv_std = (-log_std_).array().exp();
   const double constant = -log_std_.sum() - 0.5 * act_dim() * kLogTwoPi;
@@ -52,13 +53,14 @@ void GaussianPolicy::log_prob(const Matrix& mean, const Matrix& actions, Vector&
   log_prob.array() += constant;
 }
 
-void GaussianPolicy::log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob) const {
+void GaussianPolicy::log_prob(const ConstMatrixRef& mean, const ConstMatrixRef& actions,
+                              Vector& log_prob) const {
   PolicyScratch scratch;
   GaussianPolicy::log_prob(mean, actions, log_prob, scratch);
 }
 
-void GaussianPolicy::log_prob_backward(const Matrix& mean, const Matrix& actions,
-                                       const Vector& d_log_prob, Matrix& d_mean,
+void GaussianPolicy::log_prob_backward(const ConstMatrixRef& mean, const ConstMatrixRef& actions,
+                                       const Eigen::Ref<const Vector>& d_log_prob, Matrix& d_mean,
                                        Vector& d_log_std) const {
   check_shapes("log_prob_backward", mean, actions, act_dim());
   const Eigen::ArrayXd inv_var = (-2.0 * log_std_).array().exp();

@@ -3,6 +3,9 @@
 #include <Eigen/QR>
 #include <stdexcept>
 
+#include "ppos/core/small_gemm.hpp"
+#include "ppos/core/vector_math.hpp"
+
 namespace ppos::core {
 
 Activation parse_activation(const std::string& name) {
@@ -78,42 +81,75 @@ void Mlp::init_orthogonal(Rng& rng, const std::vector<double>& gains) {
   }
 }
 
-void Mlp::forward(const Matrix& x, Matrix& y, MlpCache& cache) const {
+void Mlp::forward(const ConstMatrixRef& x, Matrix& y, MlpCache& cache) const {
+  y.resize(output_size(), x.cols());
+  forward_into(x, y, cache);
+}
+
+void Mlp::forward_into(const ConstMatrixRef& x, Eigen::Ref<Matrix> y, MlpCache& cache) const {
   if (x.rows() != input_size()) {
     throw std::invalid_argument("Mlp::forward: input has " + std::to_string(x.rows()) +
                                 " rows, expected " + std::to_string(input_size()));
   }
+  if (y.rows() != output_size() || y.cols() != x.cols()) {
+    throw std::invalid_argument("Mlp::forward: output block is " + std::to_string(y.rows()) + "x" +
+                                std::to_string(y.cols()) + ", expected " +
+                                std::to_string(output_size()) + "x" + std::to_string(x.cols()));
+  }
+  const int batch = static_cast<int>(x.cols());
   const int last = num_layers() - 1;
   cache.hidden.resize(last);
-  const Matrix* in = &x;
-  for (int l = 0; l < last; ++l) {
-    Matrix& h = cache.hidden[l];
-    h.noalias() = weight(l) * (*in);
-    h.colwise() += bias(l);
-    if (activation_ == Activation::kRelu) {
-      h = h.cwiseMax(0.0);
+  const double* in = x.data();
+  std::ptrdiff_t in_rs = x.innerStride(), in_cs = x.outerStride();
+  for (int l = 0; l <= last; ++l) {
+    const int rows = sizes_[l + 1];
+    double* out = nullptr;
+    std::ptrdiff_t ld = rows;
+    if (l < last) {
+      cache.hidden[l].resize(rows, batch);
+      out = cache.hidden[l].data();
     } else {
-      h = h.array().tanh();
+      out = y.data();
+      ld = y.outerStride();
     }
-    in = &h;
+    small_gemm(rows, batch, sizes_[l], weight(l).data(), rows, in, in_rs, in_cs, out, ld,
+               bias(l).data());
+    if (l < last) {
+      Matrix& h = cache.hidden[l];
+      if (activation_ == Activation::kRelu) {
+        h = h.cwiseMax(0.0);
+      } else {
+        tanh_inplace(h.data(), h.size());
+      }
+      in = h.data();
+      in_rs = 1;
+      in_cs = rows;
+    }
   }
-  y.noalias() = weight(last) * (*in);
-  y.colwise() += bias(last);
 }
 
-void Mlp::backward(const Matrix& x, const MlpCache& cache, const Matrix& dy, Vector& grad,
+void Mlp::backward(const ConstMatrixRef& x, MlpCache& cache, const ConstMatrixRef& dy, Vector& grad,
                    Matrix* dx) const {
   grad.resize(params_.size());
-  Matrix delta = dy;  // dLoss/d(pre-activation) of the current layer, [out_l x batch]
-  Matrix d_in;
+  const int batch = static_cast<int>(x.cols());
+  Matrix& delta = cache.delta;  // dLoss/d(pre-activation) of the current layer, [out_l x batch]
+  Matrix& d_in = cache.d_in;
+  delta = dy;
   for (int l = num_layers() - 1; l >= 0; --l) {
-    const Matrix& in = (l == 0) ? x : cache.hidden[l - 1];
-    MatrixMap gw(grad.data() + offsets_[l], sizes_[l + 1], sizes_[l]);
-    VectorMap gb(grad.data() + offsets_[l] + sizes_[l + 1] * sizes_[l], sizes_[l + 1]);
-    gw.noalias() = delta * in.transpose();
-    gb = delta.rowwise().sum();
+    const int out = sizes_[l + 1];
+    const int in = sizes_[l];
+    // gW = delta * input^T: B(p, j) = input(j, p), p over the batch.
+    const double* input = l == 0 ? x.data() : cache.hidden[l - 1].data();
+    const std::ptrdiff_t input_rs = l == 0 ? x.innerStride() : 1;
+    const std::ptrdiff_t input_cs = l == 0 ? x.outerStride() : in;
+    small_gemm(out, in, batch, delta.data(), out, input, input_cs, input_rs,
+               grad.data() + offsets_[l], out);
+    VectorMap(grad.data() + offsets_[l] + out * in, out) = delta.rowwise().sum();
     if (l == 0 && dx == nullptr) break;
-    d_in.noalias() = weight(l).transpose() * delta;
+    // d_in = W^T * delta, through a contiguous copy of W^T.
+    cache.weight_t = weight(l).transpose();
+    d_in.resize(in, batch);
+    small_gemm(in, batch, out, cache.weight_t.data(), in, delta.data(), 1, out, d_in.data(), in);
     if (l == 0) {
       *dx = d_in;
       break;

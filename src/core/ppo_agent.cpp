@@ -192,12 +192,32 @@ void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Ve
   env_steps_ += n;
 }
 
+void PpoAgent::set_update_threads(int threads) {
+  if (threads < 1) {
+    throw std::invalid_argument("PpoAgent::set_update_threads: threads must be >= 1, got " +
+                                std::to_string(threads));
+  }
+  if (threads != update_team_.size()) update_team_ = ThreadTeam(threads);
+}
+
+void PpoAgent::critic_values(const ConstMatrixRef& obs, Matrix& values) {
+  const Eigen::Index samples = obs.cols();
+  values.resize(1, samples);
+  const int pieces = static_cast<int>((samples + kValueChunkSamples - 1) / kValueChunkSamples);
+  if (static_cast<int>(value_caches_.size()) < pieces) value_caches_.resize(pieces);
+  update_team_.run(pieces, [&](int p) {
+    const Eigen::Index begin = static_cast<Eigen::Index>(p) * kValueChunkSamples;
+    const Eigen::Index count = std::min<Eigen::Index>(kValueChunkSamples, samples - begin);
+    critic_.forward_into(obs.middleCols(begin, count), values.middleCols(begin, count),
+                         value_caches_[static_cast<std::size_t>(p)]);
+  });
+}
+
 void PpoAgent::compute_advantages(Vector& values, Vector& advantages, Vector& returns) {
   const Eigen::Index samples = buffer_.num_samples();
   Matrix v, next_v;  // [1 x samples]: the same order as the buffer's samples
-  MlpCache cache;
-  critic_.forward(buffer_.obs().leftCols(samples), v, cache);
-  critic_.forward(buffer_.next_obs().leftCols(samples), next_v, cache);
+  critic_values(buffer_.obs().leftCols(samples), v);
+  critic_values(buffer_.next_obs().leftCols(samples), next_v);
   values = v.transpose();
   compute_gae(buffer_.rewards().head(samples), values, ConstVectorMap(next_v.data(), samples),
               buffer_.terminated().head(samples), buffer_.truncated().head(samples),
@@ -258,8 +278,8 @@ UpdateStats PpoAgent::update() {
     for (std::size_t begin = 0; begin < samples; begin += batch) {
       const std::size_t end = std::min(samples, begin + batch);
       gather(index, begin, end, advantages, returns, values);
-      const LossTerms terms =
-          ppo_loss(policy_, critic_, loss_settings_, minibatch_, &grads_, workspace_);
+      const LossTerms terms = ppo_loss(policy_, critic_, loss_settings_, minibatch_, &grads_,
+                                       workspace_, &update_team_);
       stats.grad_norm += clip_grad_norm(grads, config_.max_grad_norm);
       adam_.step(params, const_grads, learning_rate_);
       stats.policy_loss += terms.policy_loss;

@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <sstream>
 
 #include "ppos/core/checkpoint.hpp"
@@ -291,13 +293,71 @@ TEST(CheckpointFormat, AVersion1FileLoadsWithTheConstantsItsCodeUsed) {
   EXPECT_EQ(loaded.agent.optimizer().options().epsilon, defaults.adam.epsilon);
 }
 
-// The same learner trained today is the one the file holds, bit for bit. Bit-identical numbers
-// hold within one build configuration: the fixture was written by the Release build (-O3, the
-// project's -march); a build with other code generation (the sanitizer builds) differs in the
-// last bits, so scripts/sanitizer_tests.sh leaves this case out.
-TEST(CheckpointFormat, AVersion1FileHoldsTheLearnerTrainedTodayBitForBit) {
+// format_v1_state.txt: the fields of the learner the file was written from, as hex floats, one
+// per line ("name count values..."; "#" lines are comments).
+std::map<std::string, std::vector<double>> read_state_fixture(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::map<std::string, std::vector<double>> fields;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string name, word;
+    words >> name;
+    std::vector<double> values;
+    while (words >> word) values.push_back(std::strtod(word.c_str(), nullptr));
+    if (name != "rng" && name != "adam_steps" && name != "env_steps" && name != "updates") {
+      EXPECT_EQ(values.front(), static_cast<double>(values.size() - 1)) << name;
+      values.erase(values.begin());  // the count
+    }
+    fields[name] = values;
+  }
+  return fields;
+}
+
+Vector as_vector(const std::vector<double>& values) {
+  return ConstVectorMap(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+// The file holds that learner bit for bit: every field the loader gives equals the recorded
+// bits. The record was taken when a learner trained with these settings still had exactly
+// these bits; the update's arithmetic has changed since (a vectorised tanh, other orders of the
+// products' sums), so a learner trained today is the same learner to rounding only (checked
+// below with a tolerance). Neither check depends on the build's code generation, so the case
+// also runs in the sanitizer builds.
+TEST(CheckpointFormat, AVersion1FileHoldsItsLearnerBitForBit) {
   const LoadedCheckpoint loaded =
       load_checkpoint(std::string(PPOS_TEST_DATA_DIR) + "/format_v1.ckpt");
+  const auto state = read_state_fixture(std::string(PPOS_TEST_DATA_DIR) + "/format_v1_state.txt");
+  const PpoAgent& a = loaded.agent;
+  EXPECT_EQ(a.policy().mean_net().params(), as_vector(state.at("actor")));
+  EXPECT_EQ(a.policy().log_std(), as_vector(state.at("log_std")));
+  EXPECT_EQ(a.critic().params(), as_vector(state.at("critic")));
+  EXPECT_EQ(a.obs_normalizer().stats().mean(), as_vector(state.at("obs_mean")));
+  EXPECT_EQ(a.obs_normalizer().stats().var(), as_vector(state.at("obs_var")));
+  EXPECT_EQ(a.obs_normalizer().stats().count(), state.at("obs_count").at(0));
+  EXPECT_EQ(a.reward_scaler().stats().var(), as_vector(state.at("return_var")));
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(a.optimizer().first_moments()[k], as_vector(state.at("adam_m" + std::to_string(k))));
+    EXPECT_EQ(a.optimizer().second_moments()[k], as_vector(state.at("adam_v" + std::to_string(k))));
+  }
+  EXPECT_EQ(a.learning_rate(), state.at("learning_rate").at(0));
+  EXPECT_EQ(a.optimizer().step_count(), static_cast<long>(state.at("adam_steps").at(0)));
+  EXPECT_EQ(a.env_steps(), static_cast<long>(state.at("env_steps").at(0)));
+  EXPECT_EQ(a.updates(), static_cast<long>(state.at("updates").at(0)));
+  // The rng words do not fit a double: read them again as integers.
+  std::ifstream in(std::string(PPOS_TEST_DATA_DIR) + "/format_v1_state.txt");
+  std::string line;
+  while (std::getline(in, line) && line.rfind("rng ", 0) != 0) {
+  }
+  std::istringstream words(line.substr(4));
+  std::array<std::uint64_t, 4> rng{};
+  for (auto& w : rng) words >> w;
+  EXPECT_EQ(a.rng().state().s, rng);
+
+  // The same learner trained today, to rounding: the same configuration, counters and random
+  // stream, and parameters within 1e-9.
   PpoConfig c;
   c.num_envs = 2;
   c.rollout_steps = 16;
@@ -309,5 +369,10 @@ TEST(CheckpointFormat, AVersion1FileHoldsTheLearnerTrainedTodayBitForBit) {
   c.seed = 11;
   PpoAgent today(c, 2, 1, Vector::Constant(1, -5.0), Vector::Constant(1, 5.0));
   train_on_lqr(today, 64);
-  expect_same_state(today, loaded.agent);  // the same learner, state and configuration
+  EXPECT_EQ(today.config().to_text(), a.config().to_text());
+  EXPECT_EQ(today.updates(), a.updates());
+  EXPECT_EQ(today.rng().state().s, a.rng().state().s);
+  EXPECT_TRUE(today.policy().mean_net().params().isApprox(a.policy().mean_net().params(), 1e-9));
+  EXPECT_TRUE(today.critic().params().isApprox(a.critic().params(), 1e-9));
+  EXPECT_TRUE(today.policy().log_std().isApprox(a.policy().log_std(), 1e-9));
 }

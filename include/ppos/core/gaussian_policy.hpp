@@ -40,14 +40,15 @@ class GaussianPolicy {
   void sample(const Matrix& mean, Rng& rng, Matrix& actions) const;
 
   /// log pi(a|s) per sample: mean and actions [act_dim x batch] -> log_prob [batch].
-  void log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob,
+  void log_prob(const ConstMatrixRef& mean, const ConstMatrixRef& actions, Vector& log_prob,
                 PolicyScratch& scratch) const;
-  void log_prob(const Matrix& mean, const Matrix& actions, Vector& log_prob) const;
+  void log_prob(const ConstMatrixRef& mean, const ConstMatrixRef& actions, Vector& log_prob) const;
 
   /// Given dLoss/dlog_prob per sample [batch], the gradients with respect to the means
   /// [act_dim x batch] and to log_std [act_dim].
-  void log_prob_backward(const Matrix& mean, const Matrix& actions, const Vector& d_log_prob,
-                         Matrix& d_mean, Vector& d_log_std) const;
+  void log_prob_backward(const ConstMatrixRef& mean, const ConstMatrixRef& actions,
+                         const Eigen::Ref<const Vector>& d_log_prob, Matrix& d_mean,
+                         Vector& d_log_std) const;
 
   /// Differential entropy (nats); the same for every state because log std is
   /// state-independent: sum(log_std) + act_dim/2 * (1 + log(2 pi)).

@@ -18,11 +18,16 @@ enum class Activation { kRelu, kTanh };
 Activation parse_activation(const std::string& name);
 std::string to_string(Activation activation);
 
-/// Hidden-layer outputs of one forward pass, kept for backward(). Reused between calls so
-/// that a steady batch size allocates nothing.
+/// Hidden-layer outputs of one forward pass, kept for backward(), and backward()'s scratch.
+/// Reused between calls so that a steady batch size allocates nothing.
 struct MlpCache {
   std::vector<Matrix> hidden;  ///< hidden[l]: output of hidden layer l, [size_l x batch]
+  Matrix delta, d_in;          ///< backward(): dLoss/d(pre-activation) and dLoss/d(layer input)
+  Matrix weight_t;             ///< backward(): the transpose of the layer's weights
 };
+
+/// A read-only batch [rows x batch] (a Matrix, a Map or a block of whole columns).
+using ConstMatrixRef = Eigen::Ref<const Matrix>;
 
 /// A fully connected network: in -> hidden[0] -> ... -> hidden[k-1] -> out.
 ///
@@ -44,14 +49,16 @@ class Mlp {
   /// `gains` holds one gain per layer (num_layers() values).
   void init_orthogonal(Rng& rng, const std::vector<double>& gains);
 
-  /// y = f(x) for a batch. x: [input_size x batch]; y: [output_size x batch].
-  /// With a cache, keeps what backward() needs.
-  void forward(const Matrix& x, Matrix& y, MlpCache& cache) const;
+  /// y = f(x) for a batch. x: [input_size x batch]; y: [output_size x batch] (resized).
+  /// Keeps in `cache` what backward() needs.
+  void forward(const ConstMatrixRef& x, Matrix& y, MlpCache& cache) const;
+  /// The same into a block of the right size (a column range of a larger batch, say).
+  void forward_into(const ConstMatrixRef& x, Eigen::Ref<Matrix> y, MlpCache& cache) const;
 
   /// Gradients of a loss through the network for the batch of the last forward(x, y, cache).
-  /// dy: dLoss/dy [output_size x batch]. Writes dLoss/dparams into `grad` (sized
-  /// num_params()) and, when `dx` is given, dLoss/dx [input_size x batch].
-  void backward(const Matrix& x, const MlpCache& cache, const Matrix& dy, Vector& grad,
+  /// dy: dLoss/dy [output_size x batch]. Writes dLoss/dparams, summed over the batch, into
+  /// `grad` (sized num_params()) and, when `dx` is given, dLoss/dx [input_size x batch].
+  void backward(const ConstMatrixRef& x, MlpCache& cache, const ConstMatrixRef& dy, Vector& grad,
                 Matrix* dx = nullptr) const;
 
   Vector& params() { return params_; }

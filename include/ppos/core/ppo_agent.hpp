@@ -14,6 +14,7 @@
 #include "ppos/core/rng.hpp"
 #include "ppos/core/rollout_buffer.hpp"
 #include "ppos/core/running_mean_std.hpp"
+#include "ppos/core/thread_team.hpp"
 #include "ppos/core/types.hpp"
 
 namespace ppos::core {
@@ -97,6 +98,17 @@ class PpoAgent {
   /// Runs config().repeat passes of minibatch updates over the stored rollout and clears it.
   UpdateStats update();
 
+  /// Threads of update() (the calling one included; 1 at construction). Every number the
+  /// learner computes is the same bits for any count: the work is split into pieces fixed by
+  /// the data alone (kLossChunkSamples, kValueChunkSamples) and summed in a fixed order. So it
+  /// is no setting of PpoConfig: it is not saved, and a checkpoint resumes with any count.
+  /// Throws std::invalid_argument for threads < 1.
+  void set_update_threads(int threads);
+  int update_threads() const { return update_team_.size(); }
+
+  /// Samples per piece of the value recomputation before each pass (see set_update_threads()).
+  static constexpr int kValueChunkSamples = 256;
+
   /// Maps policy outputs [act_dim x B] to environment actions (clip, then scale).
   void to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const;
 
@@ -132,6 +144,8 @@ class PpoAgent {
 
  private:
   void compute_advantages(Vector& values, Vector& advantages, Vector& returns);
+  /// values [1 x samples] of the critic for obs [obs_dim x samples], in kValueChunkSamples pieces.
+  void critic_values(const ConstMatrixRef& obs, Matrix& values);
   void gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,
               const Vector& advantages, const Vector& returns, const Vector& values);
 
@@ -170,6 +184,8 @@ class PpoAgent {
   double learning_rate_;
 
   // Update scratch space.
+  ThreadTeam update_team_;
+  std::vector<MlpCache> value_caches_;  ///< one per kValueChunkSamples piece
   Minibatch minibatch_;
   LossWorkspace workspace_;
   LossGradients grads_;

@@ -5,6 +5,7 @@
 #include "ppos/core/clip.hpp"
 #include "ppos/core/gaussian_policy.hpp"
 #include "ppos/core/mlp.hpp"
+#include "ppos/core/thread_team.hpp"
 #include "ppos/core/types.hpp"
 
 namespace ppos::core {
@@ -45,16 +46,34 @@ struct LossGradients {
   Vector critic;   ///< critic.params() layout
 };
 
-/// Reusable intermediate buffers (so that steady minibatch sizes allocate nothing).
-struct LossWorkspace {
+/// Samples per chunk: ppo_loss() splits a minibatch into chunks of this many samples (the last
+/// one shorter), computes each chunk's gradient on its own, possibly on another thread, and
+/// adds the chunks' gradients in chunk order. The split depends on nothing else, so a
+/// minibatch's gradient has the same bits whatever the number of threads.
+constexpr int kLossChunkSamples = 32;
+
+/// Buffers of one chunk.
+struct LossChunkWorkspace {
   MlpCache actor_cache, critic_cache;
   PolicyScratch policy;
-  Matrix mean, values, d_mean, d_values;
-  Vector log_prob, ratio, d_log_prob;
+  Vector log_prob;
+  Matrix d_mean, d_values;
+  LossGradients grads;  ///< the chunk's gradient sums
 };
 
-/// Loss of `batch` for the policy and critic as they are; fills `grads` when given.
+/// Reusable intermediate buffers (so that steady minibatch sizes allocate nothing).
+struct LossWorkspace {
+  Matrix mean, values;  ///< [act_dim x B], [1 x B]
+  Vector log_prob, ratio, d_log_prob;
+  Vector surrogate, squared_error, deviation;  ///< per sample [B]
+  std::vector<LossChunkWorkspace> chunks;
+};
+
+/// Loss of `batch` for the policy and critic as they are; fills `grads` when given. The
+/// chunks (see kLossChunkSamples) run on `team`'s threads when one is given; the result is
+/// the same bits either way.
 LossTerms ppo_loss(const GaussianPolicy& policy, const Mlp& critic, const LossSettings& settings,
-                   const Minibatch& batch, LossGradients* grads, LossWorkspace& workspace);
+                   const Minibatch& batch, LossGradients* grads, LossWorkspace& workspace,
+                   ThreadTeam* team = nullptr);
 
 }  // namespace ppos::core
