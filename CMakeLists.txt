@@ -229,6 +229,9 @@ if(benchmark_FOUND)
   target_link_libraries(ppos_bench_envs ppos_envs)
   ppos_strict_warnings(ppos_bench_envs)
 endif()
+add_executable(ppos_bench_evaluation benchmark/bench_evaluation.cpp)
+target_link_libraries(ppos_bench_evaluation ppos_evaluation)
+ppos_strict_warnings(ppos_bench_evaluation)
 add_executable(ppos_bench_nodes benchmark/bench_nodes.cpp)
 target_link_libraries(ppos_bench_nodes ppos_nodes)
 ppos_strict_warnings(ppos_bench_nodes)
@@ -256,6 +259,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_ppo_config.cpp
     test/core/test_closest_name.cpp
     test/core/test_update_threads.cpp
+    test/core/test_deterministic_policy.cpp
   )
   target_link_libraries(test_core ppos_core)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "ppos/core/vector_math.hpp"
-
 namespace ppos::core {
 
 DeterministicPolicy::DeterministicPolicy(const PpoAgent& agent)
@@ -15,13 +13,10 @@ DeterministicPolicy::DeterministicPolicy(const PpoAgent& agent)
       low_(agent.action_low()),
       high_(agent.action_high()),
       half_range_(0.5 * (agent.action_high() - agent.action_low()).array()),
-      scaling_(agent.config().action_scaling),
-      layer_out_(static_cast<std::size_t>(mean_net_.num_layers())),
-      x_(agent.obs_dim()) {
+      scaling_(agent.config().action_scaling) {
   // Same arithmetic as ObservationNormalizer::normalize(), precomputed once.
   obs_inv_std_ =
       (agent.obs_normalizer().stats().var().array() + agent.obs_normalizer().epsilon()).rsqrt();
-  for (int l = 0; l < mean_net_.num_layers(); ++l) layer_out_[l].resize(mean_net_.sizes()[l + 1]);
 }
 
 void DeterministicPolicy::act(const double* obs, int obs_size, double* action_out) {
@@ -35,33 +30,37 @@ void DeterministicPolicy::act(const double* obs, int obs_size, double* action_ou
       throw std::invalid_argument("observation[" + std::to_string(i) + "] is not finite");
     }
   }
-  const ConstVectorMap raw(obs, obs_size);
+  act_batch(obs, 1, action_out);
+}
+
+void DeterministicPolicy::act_batch(const double* obs, int count, double* actions_out) {
+  if (empty()) throw std::logic_error("DeterministicPolicy: no policy loaded");
+  const int d = obs_dim();
+  const ConstMatrixMap raw(obs, d, count);
+  if (!raw.allFinite()) {
+    for (int j = 0; j < count; ++j)
+      for (int i = 0; i < d; ++i)
+        if (!std::isfinite(raw(i, j))) {
+          throw std::invalid_argument("observation " + std::to_string(j) + ", value [" +
+                                      std::to_string(i) + "] is not finite");
+        }
+  }
   if (normalize_) {
-    x_ = ((raw - obs_mean_).array() * obs_inv_std_.array()).cwiseMax(-clip_).cwiseMin(clip_);
+    x_ = ((raw.array().colwise() - obs_mean_.array()).colwise() * obs_inv_std_.array())
+             .cwiseMax(-clip_)
+             .cwiseMin(clip_);
   } else {
     x_ = raw;
   }
-  const Vector* in = &x_;
-  const int last = mean_net_.num_layers() - 1;
-  for (int l = 0; l <= last; ++l) {
-    Vector& out = layer_out_[l];
-    out.noalias() = mean_net_.weight(l) * (*in);
-    out += mean_net_.bias(l);
-    if (l < last) {
-      if (mean_net_.activation() == Activation::kRelu) {
-        out = out.cwiseMax(0.0);
-      } else {
-        tanh_inplace(out.data(), out.size());
-      }
-    }
-    in = &out;
-  }
-  VectorMap action(action_out, act_dim());
+  mean_net_.forward(x_, mean_, cache_);
+  MatrixMap actions(actions_out, act_dim(), count);
   if (scaling_) {
     // Same order of operations as PpoAgent::to_env_actions(), so both give equal bits.
-    action = (in->array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0) * half_range_.array() + low_.array();
+    actions = ((mean_.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range_.array())
+                  .colwise() +
+              low_.array();
   } else {
-    action = in->cwiseMax(low_).cwiseMin(high_);
+    for (int j = 0; j < count; ++j) actions.col(j) = mean_.col(j).cwiseMax(low_).cwiseMin(high_);
   }
 }
 

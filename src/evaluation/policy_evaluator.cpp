@@ -1,5 +1,6 @@
 #include "ppos/evaluation/policy_evaluator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -55,10 +56,13 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
   std::vector<bool> finished(static_cast<std::size_t>(n), false);
   int remaining = n;
   while (remaining > 0) {
+    // Every environment's action in one batch (one matrix product per layer); the finished
+    // ones' rows are then set back to zeros.
+    policy.act_batch(obs_.data(), n, actions_.data());
     for (int i = 0; i < n; ++i) {
-      if (!finished[static_cast<std::size_t>(i)]) {
-        policy.act(obs_.data() + static_cast<std::ptrdiff_t>(i) * d, d,
-                   actions_.data() + static_cast<std::ptrdiff_t>(i) * a);
+      if (finished[static_cast<std::size_t>(i)]) {
+        std::fill(actions_.begin() + static_cast<std::ptrdiff_t>(i) * a,
+                  actions_.begin() + static_cast<std::ptrdiff_t>(i + 1) * a, 0.0);
       }
     }
     pool_->step(actions_.data(), batch_);

@@ -31,6 +31,13 @@ class DeterministicPolicy {
   /// Convenience form of act().
   std::vector<double> act(const std::vector<double>& obs);
 
+  /// The mean actions of `count` observations at once, with one matrix product per layer:
+  /// obs [count x obs_dim] row-major (= [obs_dim x count] column-major), actions_out
+  /// [count x act_dim]. Each row has the same bits as act() of that observation alone. Throws
+  /// std::invalid_argument naming the observation and value, writing nothing, when a value is
+  /// NaN/Inf.
+  void act_batch(const double* obs, int count, double* actions_out);
+
  private:
   Mlp mean_net_;
   bool normalize_ = false;
@@ -38,8 +45,9 @@ class DeterministicPolicy {
   Vector obs_mean_, obs_inv_std_;
   Vector low_, high_, half_range_;
   bool scaling_ = true;
-  std::vector<Vector> layer_out_;  ///< scratch, one per layer
-  Vector x_;
+  // act_batch() scratch: normalised observations, means [act_dim x count], the network's cache.
+  Matrix x_, mean_;
+  MlpCache cache_;
 };
 
 }  // namespace ppos::core
