@@ -57,7 +57,7 @@ const char* kUsage =
   --test-episodes N      per evaluation; 0 (default): total_steps / 25000 within 5..100
   --test-threads N       threads stepping the test episodes (2)
   --num-envs N           training environments (8)
-  --threads N            threads stepping them (2)
+  --threads N            threads stepping them, and computing the updates (2)
   --bag FILE             record the run (run_info, episodes, updates, evaluations) as
                          train.launch's bag:=FILE does (empty: no bag)
   --checkpoint FILE      ~/.ros/ppos_TASK_METHOD_SEED.ckpt (default)
@@ -277,6 +277,7 @@ int run(const Options& o) {
   settings.schedule = core::EpochSchedule{o.epochs, o.steps_per_epoch};
   settings.test_episodes = o.test_episodes;
   settings.test_threads = o.test_threads;
+  settings.update_threads = o.threads;  // the pool and the updates take turns: both get them all
   settings.model_dir = o.model_dir;
   settings.log_name = "ppos_train";
   settings.checkpoint_path = o.checkpoint.empty()

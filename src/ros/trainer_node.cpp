@@ -8,6 +8,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 #include "ppos/EnvState.h"
 #include "ppos/Episode.h"
@@ -61,6 +62,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   settings.schedule.steps_per_epoch = read_at_least("steps_per_epoch", 0, 0);
   settings.test_episodes = read_at_least("test_episodes", 0, 0);
   settings.test_threads = read_at_least("test_threads", 2, 1);
+  settings.update_threads = read_at_least(
+      "num_threads", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 1);
   settings.model_dir = pnh_.param<std::string>("model_dir", "");
   record_every_ = read_at_least("record_every", 10, 1);
   shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
@@ -200,10 +203,10 @@ std::set<std::string> TrainerNode::known_parameters() {
   const std::vector<std::string> fields = core::PpoConfig::keys();
   std::set<std::string> known(fields.begin(), fields.end());
   // The node's own parameters (see the class comment), and the per-task alphas of the configs.
-  for (const char* key :
-       {"sim", "alpha_ppos", "alpha_pporb", "checkpoint", "checkpoint_every", "resume",
-        "shutdown_when_done", "stall_warning", "lockstep_cpu", "epochs", "test_episodes",
-        "test_threads", "model_dir", "episode_bag", "record_every", "steps_per_epoch"}) {
+  for (const char* key : {"sim", "alpha_ppos", "alpha_pporb", "checkpoint", "checkpoint_every",
+                          "resume", "shutdown_when_done", "stall_warning", "lockstep_cpu", "epochs",
+                          "test_episodes", "test_threads", "num_threads", "model_dir",
+                          "episode_bag", "record_every", "steps_per_epoch"}) {
     known.insert(key);
   }
   return known;

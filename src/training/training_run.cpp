@@ -59,10 +59,14 @@ TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log
       log_(std::move(log)),
       trainer_(std::move(agent), static_cast<int>(settings_.reward_term_names.size()),
                settings_.schedule) {
-  if (settings_.checkpoint_every < 0 || settings_.test_episodes < 0 || settings_.test_threads < 1) {
+  if (settings_.checkpoint_every < 0 || settings_.test_episodes < 0 || settings_.test_threads < 1 ||
+      settings_.update_threads < 1) {
     throw std::invalid_argument(
-        "TrainingRun: checkpoint_every and test_episodes must be >= 0, test_threads >= 1");
+        "TrainingRun: checkpoint_every and test_episodes must be >= 0, test_threads and "
+        "update_threads >= 1");
   }
+  // Not saved in checkpoints: a resumed agent comes back with one thread.
+  trainer_.agent().set_update_threads(settings_.update_threads);
   if (!log_) log_ = [](LogLevel, const std::string&) {};
   if (settings_.schedule.enabled()) {
     // Default sized to the budget: 10 episodes for the paper's 250k steps, up to the paper's

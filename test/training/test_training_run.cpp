@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -176,4 +178,30 @@ TEST(TrainingRun, AGradientStepBudgetIsLoggedAndScheduledInGradientSteps) {
   EXPECT_TRUE(r.logged("ppos_trainer: 4/4 gradient steps (100.0%) | 200 env steps |"));
   EXPECT_TRUE(r.logged("budget 4 gradient steps") ||
               r.run->describe().find("budget 4 gradient steps") != std::string::npos);
+}
+
+TEST(TrainingRun, UpdateThreadsAreTheRunsAndDoNotChangeItsCheckpoint) {
+  // The same run with 1 and 2 update threads: the agent gets the count, the final checkpoints
+  // are the same bytes.
+  std::vector<std::string> bytes;
+  for (int threads : {1, 2}) {
+    training::RunSettings s;
+    s.schedule = core::EpochSchedule{0, 0};
+    s.update_threads = threads;
+    s.checkpoint_path = temp_path("threads_" + std::to_string(threads) + ".ckpt");
+    envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+    PoolRun r(s, PoolRun::agent(probe, 300));
+    EXPECT_EQ(r.run->agent().update_threads(), threads);
+    r.train();
+    std::ifstream in(s.checkpoint_path, std::ios::binary);
+    bytes.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::remove(s.checkpoint_path.c_str());
+  }
+  ASSERT_FALSE(bytes[0].empty());
+  EXPECT_EQ(bytes[0], bytes[1]);
+  training::RunSettings bad;
+  bad.schedule = core::EpochSchedule{0, 0};
+  bad.update_threads = 0;
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  EXPECT_THROW(PoolRun(bad, PoolRun::agent(probe, 300)), std::invalid_argument);
 }

@@ -49,6 +49,8 @@ namespace ppos::nodes {
 ///   budget, total_steps / 25,000 within 5..100]: deterministic test episodes per evaluation;
 ///   `test_threads` [2]: threads stepping them; `model_dir` [the package's models/]: their MJCF
 ///   directory.
+/// - `num_threads` [the machine's cores]: threads computing each update's gradients (results
+///   are bit-identical for any count).
 /// - `episode_bag` [empty]: bag receiving test episode 0 of every `record_every` [10]-th
 ///   evaluation, step by step, on the simulated timeline (for rosbag play).
 ///

@@ -42,6 +42,9 @@ struct RunSettings {
   core::EpochSchedule schedule{100, 0};
   int test_episodes = 0;  ///< per evaluation; 0: total_steps / 25,000 within 5..100
   int test_threads = 2;   ///< threads stepping the test episodes
+  /// Threads computing an update's gradients (core::PpoAgent::set_update_threads): results are
+  /// bit-identical for any count, so it is not part of the learner's configuration.
+  int update_threads = 1;
   std::string model_dir;  ///< MJCF directory of the test environments ("" : the default)
   std::string log_name = "ppos_trainer";  ///< prefix of the log lines
 };
