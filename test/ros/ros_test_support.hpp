@@ -6,16 +6,28 @@
 #include <ros/master.h>
 #include <ros/network.h>
 #include <ros/ros.h>
+#include <ros/serialization.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace ppos::test {
+
+/// The serialization of `m`, as a bag stores it.
+template <class M>
+std::string serialized(const M& m) {
+  std::string bytes(ros::serialization::serializationLength(m), '\0');
+  ros::serialization::OStream stream(reinterpret_cast<std::uint8_t*>(bytes.data()),
+                                     static_cast<std::uint32_t>(bytes.size()));
+  ros::serialization::serialize(stream, m);
+  return bytes;
+}
 
 /// Spins the global queue until `done()` or `timeout` seconds of wall time; returns done().
 inline bool spin_until(const std::function<bool()>& done, double timeout) {

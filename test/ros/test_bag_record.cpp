@@ -41,6 +41,7 @@ std::string prefix() {
   return prefix;
 }
 
+using ppos::test::serialized;
 using ppos::test::TrainLaunch;
 
 /// The arguments of the short InvertedPendulum trainings.
@@ -89,16 +90,6 @@ std::string only_file_ending(const std::string& dir, const std::string& suffix) 
     }
   }
   return found.size() == 1 ? found[0] : "";
-}
-
-/// The serialization of `m`, as a bag stores it.
-template <class M>
-std::string serialized(const M& m) {
-  std::string bytes(ros::serialization::serializationLength(m), '\0');
-  ros::serialization::OStream stream(reinterpret_cast<std::uint8_t*>(bytes.data()),
-                                     static_cast<std::uint32_t>(bytes.size()));
-  ros::serialization::serialize(stream, m);
-  return bytes;
 }
 
 std::string g_complete_bag;  // written by the first test, cut by the second

@@ -21,6 +21,7 @@
 #include "ros_test_support.hpp"
 
 namespace fs = std::filesystem;
+using ppos::test::serialized;
 using ppos::test::spin_until;
 using ppos::test::TrainLaunch;
 
@@ -35,15 +36,6 @@ std::string prefix() {
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-template <class M>
-std::string serialized(const M& m) {
-  std::string bytes(ros::serialization::serializationLength(m), '\0');
-  ros::serialization::OStream stream(reinterpret_cast<std::uint8_t*>(bytes.data()),
-                                     static_cast<std::uint32_t>(bytes.size()));
-  ros::serialization::serialize(stream, m);
-  return bytes;
 }
 
 // The fields that say when, not what: stamps and wall-clock times.
