@@ -284,6 +284,31 @@ class Interruption(unittest.TestCase):
             self.assertEqual({sweep.cell_state(out, c) for c in grid.cells}, {"interrupted"})
 
 
+class CellSelection(unittest.TestCase):
+    """--only: a grid run in parts (some tasks or seeds now, the rest later, same results)."""
+
+    def test_fields_match_together_and_seeds_take_ranges(self):
+        grid = sweep.load_grid(sweep.preset_grid_path("recommended"))
+        only = sweep.parse_only(["task=HalfCheetah,Swimmer", "seed=0-2", "seed=7"])
+        cells = sweep.selected_cells(grid, only)
+        self.assertEqual(len(cells), 2 * 3 * 4)
+        self.assertEqual({c.task for c in cells}, {"HalfCheetah", "Swimmer"})
+        self.assertEqual({c.seed for c in cells}, {0, 1, 2, 7})
+        # Indices stay the grid's (array tasks and results are those of the whole grid).
+        self.assertEqual([c.index for c in cells],
+                         [c.index for c in grid.cells if c in cells])
+        self.assertEqual(len(sweep.selected_cells(grid, sweep.parse_only(["method=ppos"]))), 50)
+        self.assertEqual(len(sweep.selected_cells(grid, {})), 150)
+
+    def test_bad_or_empty_selections_are_errors(self):
+        grid = sweep.load_grid(sweep.preset_grid_path("recommended"))
+        for spec in ("task", "colour=red", "task=", "seed=3-1"):
+            with self.assertRaises(sweep.GridError, msg=spec):
+                sweep.parse_only([spec])
+        with self.assertRaisesRegex(sweep.GridError, "matches no cell"):
+            sweep.selected_cells(grid, sweep.parse_only(["task=Halfcheetah"]))
+
+
 class SbatchScripts(unittest.TestCase):
     def test_one_array_task_per_cell_and_an_analysis_after_the_array(self):
         with tempfile.TemporaryDirectory() as d:
