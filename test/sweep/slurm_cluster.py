@@ -28,27 +28,6 @@ def missing_requirements():
     return None
 
 
-# slurmd reads the CPU topology from sysfs (hwloc) and, even with proctrack/linuxproc and
-# task/none, starts its cgroup plugin, which looks for a cgroup v1 layout (name=systemd and a
-# controller) or a pure cgroup v2 one under /sys/fs/cgroup. A bare chroot (a fresh Debian root
-# made with debootstrap, as CI's) has /proc but no /sys. Then slurmd starts in a mount namespace
-# of its own, where sysfs and a minimal cgroup v1 layout are mounted: nothing outside it sees
-# them, and they go with the daemon.
-_PRIVATE_SYSFS = (
-    "umount -l /sys 2>/dev/null; mount -t sysfs sysfs /sys && "
-    "mount -t tmpfs -o mode=755 tmpfs /sys/fs/cgroup && "
-    "mkdir -p /sys/fs/cgroup/systemd /sys/fs/cgroup/freezer && "
-    "mount -t cgroup -o none,name=systemd cgroup /sys/fs/cgroup/systemd && "
-    "mount -t cgroup -o freezer cgroup /sys/fs/cgroup/freezer && exec \"$0\" \"$@\"")
-
-
-def slurmd_needs_private_sysfs():
-    """True when this root lacks what slurmd needs from /sys (see _PRIVATE_SYSFS)."""
-    return not (os.path.isdir("/sys/devices/system/cpu") and
-                os.path.isdir("/sys/fs/cgroup/systemd") or
-                os.path.isfile("/sys/fs/cgroup/cgroup.controllers"))
-
-
 def _tool(name):
     return shutil.which(name) or os.path.join("/usr/sbin", name)
 
@@ -123,11 +102,19 @@ class SlurmCluster:
             "SlurmctldTimeout=30",
             "SlurmdTimeout=30",
             "MinJobAge=300",
+            # A bare chroot (a fresh Debian root made by debootstrap, as CI's) has /proc but
+            # no /sys: hwloc then sees no CPU topology, so the node is taken as configured.
+            "SlurmdParameters=config_overrides",
             "NodeName=%s CPUs=%d State=UNKNOWN" % (self.host, cpus),
             "PartitionName=test Nodes=%s Default=YES MaxTime=INFINITE State=UP" % self.host,
         ]
         with open(self.conf, "w") as f:
             f.write("\n".join(lines) + "\n")
+        # slurmd starts its cgroup plugin even with proctrack/linuxproc and task/none, and the
+        # default (autodetect) fails where /sys/fs/cgroup is not mounted (that chroot again).
+        # Named, cgroup/v1 loads without touching the file system: nothing here uses cgroups.
+        with open(os.path.join(os.path.dirname(self.conf), "cgroup.conf"), "w") as f:
+            f.write("CgroupPlugin=cgroup/v1\nCgroupAutomount=no\n")
 
     def start(self, timeout=60.0):
         self.write_config()
@@ -143,12 +130,7 @@ class SlurmCluster:
                    "--seed-file=%s/munged.seed" % munge_dir])
         self._wait_for(lambda: os.path.exists(self.munge_socket), 10, "munged's socket")
         self._run([_tool("slurmctld"), "-f", self.conf])
-        slurmd = [_tool("slurmd"), "-f", self.conf]
-        if slurmd_needs_private_sysfs():
-            # unshare(1) makes the namespace; the shell mounts, then becomes slurmd.
-            slurmd = ["unshare", "--mount", "--propagation", "private", "sh", "-c",
-                      _PRIVATE_SYSFS] + slurmd
-        self._run(slurmd)
+        self._run([_tool("slurmd"), "-f", self.conf])
         self._wait_for(self._node_idle, timeout, "the node to be idle in sinfo")
 
     def _run(self, cmd):
