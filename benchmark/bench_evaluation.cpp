@@ -3,8 +3,8 @@
 // (the speed does not depend on the weights: HalfCheetah's episodes always last 1,000 steps).
 //
 //   collection  an in-process EnvPool of 8 environments on `threads` threads with the learner's
-//               sampling and storing (PpoAgent::act, EnvPool::step, PpoAgent::observe), rollouts
-//               long enough that no update falls inside the measurement.
+//               sampling and storing (PpoAgent::act, EnvPool::step, PpoAgent::observe); updates
+//               (a checkpoint's rollouts fill up) run between the timed steps.
 //   evaluation  PolicyEvaluator::evaluate() of `episodes` deterministic test episodes at once on
 //               a pool of `threads` threads (the trainer's evaluation; 10 episodes for the
 //               default 250,000-step budget), every step's actions from one batched forward.
@@ -12,7 +12,13 @@
 //               (act_batch) against one call per observation (act), as the evaluation did before.
 // Each figure is the best of 3 repetitions.
 //
-// Usage: ppos_bench_evaluation [threads=2] [episodes=10]
+// MuJoCo's cost per step depends on the state (contacts, solver iterations), so the figures
+// depend on the policy: an untrained one lets the cheetah lie on the ground (more contacts) while
+// a trained one runs. With a checkpoint (e.g. the main job's runs/main_job/*.ckpt), collection
+// samples from its learner and the evaluation plays its mean actions, which is what a training
+// run's collection and evaluations do near its end.
+//
+// Usage: ppos_bench_evaluation [threads=2] [episodes=10] [checkpoint]
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +26,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "ppos/core/checkpoint.hpp"
 #include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/ppo_agent.hpp"
 #include "ppos/envs/env_pool.hpp"
@@ -48,7 +55,17 @@ core::PpoConfig default_config() {
   return c;
 }
 
+// The checkpoint's learner, if one was given (its rollouts made long, as default_config()'s).
+std::string g_checkpoint;
+
 core::PpoAgent make_agent(const envs::EnvPool& pool) {
+  if (!g_checkpoint.empty()) {
+    core::LoadedCheckpoint loaded = core::load_checkpoint(g_checkpoint);
+    if (loaded.agent.obs_dim() != pool.obs_dim() || loaded.agent.act_dim() != pool.act_dim()) {
+      throw std::invalid_argument(g_checkpoint + ": not a HalfCheetah checkpoint");
+    }
+    return std::move(loaded.agent);
+  }
   const auto& t = pool.task(0);
   return core::PpoAgent(default_config(), pool.obs_dim(), pool.act_dim(),
                         core::ConstVectorMap(t.action_low().data(), pool.act_dim()),
@@ -65,8 +82,10 @@ double collection_rate(int threads, int batches) {
   agent.reset(core::ConstMatrixMap(obs.data(), d, n));
   envs::StepBatch batch;
   core::Vector rewards(n), terminated(n), truncated(n);
-  const auto start = Clock::now();
+  double seconds = 0.0;  // of acting, stepping and storing; a checkpoint's updates are not timed
   for (int k = 0; k < batches; ++k) {
+    if (agent.ready_to_update()) agent.update();
+    const auto start = Clock::now();
     const core::Matrix& actions = agent.act();
     pool.step(actions.data(), batch);
     for (int i = 0; i < n; ++i) {
@@ -76,8 +95,9 @@ double collection_rate(int threads, int batches) {
     }
     agent.observe(rewards, terminated, truncated, core::ConstMatrixMap(batch.obs.data(), d, n),
                   core::ConstMatrixMap(batch.final_obs.data(), d, n));
+    seconds += seconds_since(start);
   }
-  return static_cast<double>(n) * batches / seconds_since(start);
+  return static_cast<double>(n) * batches / seconds;
 }
 
 // Evaluation: env steps/s of one evaluate() (every episode's steps counted).
@@ -125,15 +145,20 @@ double best_of_3(F f) {
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : 2;
   const int episodes = argc > 2 ? std::atoi(argv[2]) : 10;
+  if (argc > 3) g_checkpoint = argv[3];
   if (threads < 1 || episodes < 1) {
-    std::fprintf(stderr, "usage: ppos_bench_evaluation [threads >= 1] [episodes >= 1]\n");
+    std::fprintf(stderr,
+                 "usage: ppos_bench_evaluation [threads >= 1] [episodes >= 1] [checkpoint]\n");
     return 1;
   }
   const double collect = best_of_3([&] { return collection_rate(threads, 2000); });
   const double evaluate = best_of_3([&] { return evaluation_rate(threads, episodes); });
   const double batched = best_of_3([&] { return inference_rate(episodes, true); });
   const double one_by_one = best_of_3([&] { return inference_rate(episodes, false); });
-  std::printf("HalfCheetah, default networks (2 x 64 tanh), %d threads\n", threads);
+  std::printf("HalfCheetah, %s, %d threads\n",
+              g_checkpoint.empty() ? "default networks (2 x 64 tanh), untrained"
+                                   : ("the learner of " + g_checkpoint).c_str(),
+              threads);
   std::printf("  collection, 8 envs (act + step + observe)   %10.0f env steps/s\n", collect);
   std::printf(
       "  evaluation, %2d episodes at once             %10.0f env steps/s (%.2fx collection)\n",
