@@ -286,6 +286,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_episode_rollouts.cpp
     test/core/test_update_threads.cpp
     test/core/test_deterministic_policy.cpp
+    test/concurrency/test_spin_until.cpp
   )
   target_link_libraries(test_core ppos_core)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include "ppos/concurrency/spin_until.hpp"
+
 namespace ppos::core {
 
 namespace {
@@ -19,20 +21,6 @@ namespace {
 // minibatches follow each other within microseconds, evaluations and collection within
 // milliseconds.
 constexpr std::chrono::microseconds kSpin(200);
-
-template <typename Ready>
-bool spin_until(Ready ready) {
-  const auto deadline = std::chrono::steady_clock::now() + kSpin;
-  for (;;) {
-    for (int i = 0; i < 64; ++i) {
-      if (ready()) return true;
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-    }
-    if (std::chrono::steady_clock::now() >= deadline) return ready();
-  }
-}
 
 }  // namespace
 
@@ -73,7 +61,7 @@ struct ThreadTeam::Shared {
         return stopping.load(std::memory_order_acquire) ||
                generation.load(std::memory_order_acquire) != seen;
       };
-      if (!spin_until(has_job)) {
+      if (!concurrency::spin_until(has_job, kSpin)) {
         std::unique_lock<std::mutex> lock(mutex);
         start_cv.wait(lock, has_job);
       }
@@ -154,7 +142,7 @@ void ThreadTeam::run(int tasks, const std::function<void(int)>& task) {
   s.start_cv.notify_all();
   s.run_share(0);
   auto all_done = [&] { return s.pending.load(std::memory_order_acquire) == 0; };
-  if (!spin_until(all_done)) {
+  if (!concurrency::spin_until(all_done, kSpin)) {
     std::unique_lock<std::mutex> lock(s.mutex);
     s.done_cv.wait(lock, all_done);
   }

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "ppos/concurrency/spin_until.hpp"
 #include "ppos/envs/random.hpp"
 #include "ppos/envs/task_registry.hpp"
 #include "ppos/envs/thread_affinity.hpp"
@@ -56,25 +57,6 @@ void EnvPool::stop_workers() {
   workers_.clear();
 }
 
-namespace {
-
-// Spins until `ready()` or `budget` has passed; returns ready().
-template <typename Ready>
-bool spin_until(Ready ready, std::chrono::microseconds budget) {
-  const auto deadline = std::chrono::steady_clock::now() + budget;
-  for (;;) {
-    for (int i = 0; i < 64; ++i) {
-      if (ready()) return true;
-#if defined(__x86_64__) || defined(__i386__)
-      __builtin_ia32_pause();
-#endif
-    }
-    if (std::chrono::steady_clock::now() >= deadline) return ready();
-  }
-}
-
-}  // namespace
-
 void EnvPool::worker_loop(int slice) {
   std::uint64_t seen = 0;
   const auto budget = std::chrono::microseconds(kSpinMicroseconds);
@@ -83,7 +65,7 @@ void EnvPool::worker_loop(int slice) {
       return stopping_.load(std::memory_order_acquire) ||
              generation_.load(std::memory_order_acquire) != seen;
     };
-    if (!spin_until(has_job, budget)) {
+    if (!concurrency::spin_until(has_job, budget)) {
       std::unique_lock<std::mutex> lock(mutex_);
       start_cv_.wait(lock, has_job);
     }
@@ -109,7 +91,7 @@ void EnvPool::run_job(Job job) {
   run_slice(0);
   if (num_slices_ > 1) {
     auto all_done = [&] { return pending_.load(std::memory_order_acquire) == 0; };
-    if (!spin_until(all_done, std::chrono::microseconds(kSpinMicroseconds))) {
+    if (!concurrency::spin_until(all_done, std::chrono::microseconds(kSpinMicroseconds))) {
       std::unique_lock<std::mutex> lock(mutex_);
       done_cv_.wait(lock, all_done);
     }
