@@ -43,7 +43,7 @@ endfunction()
 # ---------------------------------------------------------------------------------------------------
 set(PPOS_CATKIN_COMPONENTS
   roscpp std_msgs geometry_msgs rosgraph_msgs tf2_msgs tf2_ros nodelet pluginlib rosbag
-  visualization_msgs)
+  visualization_msgs diagnostic_msgs diagnostic_updater)
 find_package(catkin REQUIRED COMPONENTS ${PPOS_CATKIN_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
@@ -154,6 +154,7 @@ ppos_strict_warnings(ppos_training)
 add_library(ppos_nodes
   src/ros/parameters.cpp
   src/ros/message_conversion.cpp
+  src/ros/diagnostic_conversion.cpp
   src/ros/body_transforms.cpp
   src/ros/sim_node.cpp
   src/ros/trainer_node.cpp
@@ -319,6 +320,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_message_conversion test/ros/test_message_conversion.cpp)
   target_link_libraries(test_message_conversion ppos_nodes)
   ppos_strict_warnings(test_message_conversion)
+  catkin_add_gtest(test_diagnostic_conversion test/ros/test_diagnostic_conversion.cpp)
+  target_link_libraries(test_diagnostic_conversion ppos_nodes)
+  ppos_strict_warnings(test_diagnostic_conversion)
   catkin_add_gtest(test_parameters test/ros/test_parameters.cpp)
   target_link_libraries(test_parameters ppos_nodes)
   ppos_strict_warnings(test_parameters)

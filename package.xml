@@ -23,6 +23,8 @@
   <depend>pluginlib</depend>
   <depend>rosbag</depend>
   <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
   <exec_depend>message_runtime</exec_depend>

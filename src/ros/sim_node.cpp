@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "ppos/ros/body_transforms.hpp"
+#include "ppos/ros/diagnostic_conversion.hpp"
 #include "ppos/ros/parameters.hpp"
 #include "ppos/ros/robot_markers.hpp"
 
@@ -23,7 +24,7 @@ std::uint64_t new_session_id() {
 }  // namespace
 
 SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockstep_thread)
-    : nh_(nh), pnh_(pnh) {
+    : nh_(nh), pnh_(pnh), updater_(nh, pnh, pnh.getNamespace()) {
   // Callbacks may start as soon as the subscription exists.
   std::lock_guard<std::mutex> lock(mutex_);
   task_name_ = pnh_.param<std::string>("task", "HalfCheetah");
@@ -115,6 +116,19 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
     realtime_timer_ =
         nh_.createSteadyTimer(ros::WallDuration(dt / factor), &SimNode::on_realtime_tick, this);
   }
+  // Health: a status every ~diagnostic_period seconds of wall clock, forced from a steady
+  // timer, because the updater's own schedule reads ros::Time, which is simulated time (this
+  // node's own /clock) under /use_sim_time.
+  diagnostic_stall_ = pnh_.param("diagnostic_stall", 5.0);
+  updater_.setHardwareID(task_name_ + " in " + pnh_.getNamespace());
+  updater_.add("simulation", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    fill_status(health(), status);
+  });
+  last_action_ = reported_at_ = ros::SteadyTime::now();
+  diagnostic_timer_ =
+      nh_.createSteadyTimer(ros::WallDuration(updater_.getPeriod()),
+                            [this](const ros::SteadyTimerEvent&) { updater_.force_update(); });
   ROS_INFO("ppos_sim: %s x %d (%s, %d threads, seed %llu), obs %d, act %d, dt %.4f s",
            task_name_.c_str(), num_envs, mode.c_str(), pool_->num_threads(),
            static_cast<unsigned long long>(seed_), pool_->obs_dim(), pool_->act_dim(), dt);
@@ -130,6 +144,7 @@ void SimNode::pin_workers() {
 }
 
 SimNode::~SimNode() {
+  diagnostic_timer_.stop();
   // Waits for a callback in progress in a delivering thread; none starts after.
   action_sub_.shutdown();
 }
@@ -195,6 +210,7 @@ void SimNode::publish_clock_and_tf() {
 void SimNode::step_and_publish(const double* actions) {
   pool_->step(actions, batch_);  // validates every action first; throws without stepping
   ++step_;
+  ++steps_total_;
   sim_time_ += pool_->task(0).dt();
   publish_observation(false);
   publish_clock_and_tf();
@@ -205,6 +221,7 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
   const EnvAction& msg = *event.getConstMessage();
   const std::string& sender = event.getPublisherName();
   const std::size_t expected = last_actions_.size();
+  ++action_messages_;
   if (!owner_.empty() && sender != owner_) {
     // Applied, it would step the session with an action its trainer never chose (and the
     // trainer's own would then be refused as stale).
@@ -240,6 +257,7 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
   try {
     if (lockstep_) {
       step_and_publish(msg.actions.data());
+      last_action_ = ros::SteadyTime::now();
       if (owner_.empty()) {
         // The first node to answer the session owns it.
         owner_ = sender;
@@ -254,6 +272,7 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
             msg.actions.data() + static_cast<std::ptrdiff_t>(i) * act_dim, act_dim);
       }
       last_actions_ = msg.actions;
+      last_action_ = ros::SteadyTime::now();
     }
   } catch (const std::invalid_argument& e) {
     ++refused_invalid_;
@@ -274,6 +293,26 @@ void SimNode::on_republish(const ros::SteadyTimerEvent&) {
   if ((ros::SteadyTime::now() - last_publish_).toSec() >= republish_period_) {
     publish_observation(last_was_reset_);
   }
+}
+
+SimHealth SimNode::health() {
+  SimHealth h;
+  h.task = task_name_;
+  h.node = pnh_.getNamespace();
+  h.lockstep = lockstep_;
+  h.num_envs = pool_->num_envs();
+  h.session = session_;
+  h.step = step_;
+  h.total = {steps_total_, action_messages_, refused_stale_, refused_invalid_, refused_foreign_};
+  h.period = h.total.since(reported_);
+  const ros::SteadyTime now = ros::SteadyTime::now();
+  h.period_seconds = (now - reported_at_).toSec();
+  h.seconds_since_action = (now - last_action_).toSec();
+  h.stall_seconds = diagnostic_stall_;
+  h.pool_error = pool_error_;
+  reported_ = h.total;
+  reported_at_ = now;
+  return h;
 }
 
 bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
@@ -311,10 +350,12 @@ bool SimNode::on_reset(Reset::Request& req, Reset::Response& res) {
     } catch (const std::exception& e) {
       res.success = false;
       res.message = e.what();
+      pool_error_ = "rebuilding it with seed " + std::to_string(req.seed) + ": " + e.what();
       ROS_ERROR("ppos_sim: reset failed: %s", e.what());
       return true;
     }
   }
+  pool_error_.clear();
   start_session();
   res.success = true;
   res.message = "reset " + std::to_string(pool_->num_envs()) + " environments, session " +

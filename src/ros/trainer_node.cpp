@@ -16,6 +16,7 @@
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
 #include "ppos/ros/body_transforms.hpp"
+#include "ppos/ros/diagnostic_conversion.hpp"
 #include "ppos/ros/get_action_service.hpp"
 #include "ppos/ros/message_conversion.hpp"
 #include "ppos/ros/parameters.hpp"
@@ -46,7 +47,7 @@ void ros_log(training::LogLevel level, const std::string& line) {
 }  // namespace
 
 TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockstep_thread)
-    : nh_(nh), pnh_(pnh) {
+    : nh_(nh), pnh_(pnh), updater_(nh, pnh, pnh.getNamespace()) {
   // Services get their own queue and thread so that get_action answers during updates.
   service_nh_ = pnh_;
   service_nh_.setCallbackQueue(&service_queue_);
@@ -186,11 +187,14 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   apply_lockstep_cpu(pnh_, obs_queue_.get());
 
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
+  simulator_.ns = nh_.resolveName(sim);
+  start_diagnostics();
   ROS_INFO("%s", run_->describe().c_str());
   if (run_->finished()) finish();
 }
 
 TrainerNode::~TrainerNode() {
+  diagnostic_timer_.stop();
   // Waits for an observation callback in progress in a delivering thread; none starts after.
   obs_sub_.shutdown();
   nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
@@ -206,7 +210,7 @@ std::set<std::string> TrainerNode::known_parameters() {
   for (const char* key : {"sim", "alpha_ppos", "alpha_pporb", "checkpoint", "checkpoint_every",
                           "resume", "shutdown_when_done", "stall_warning", "lockstep_cpu", "epochs",
                           "test_episodes", "test_threads", "num_threads", "model_dir",
-                          "episode_bag", "record_every", "steps_per_epoch"}) {
+                          "episode_bag", "record_every", "steps_per_epoch", "diagnostic_period"}) {
     known.insert(key);
   }
   return known;
@@ -298,16 +302,31 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   const core::Matrix* actions = nullptr;
   std::unique_lock<std::mutex> lock(agent_mutex_);
   const core::StepOutcome* outcome = nullptr;
+  const std::int64_t received_ns = last_obs_ns_.load(std::memory_order_relaxed);
+  if (actions_sent_ns_ >= 0) simulator_.wait_seconds += 1e-9 * (received_ns - actions_sent_ns_);
+  actions_sent_ns_ = -1;
+  const long env_steps_before = run_->agent().env_steps();
   try {
     outcome = &run_->step(view);
   } catch (const std::exception& e) {
     // Nothing was stored. The stream cannot go on from a bad state: ask for fresh episodes.
     ROS_ERROR("ppos_trainer: step %llu refused: %s; resetting the simulator",
               static_cast<unsigned long long>(msg.step), e.what());
+    run_health_.error = "step " + std::to_string(msg.step) + " refused (" + e.what() +
+                        "); waiting for the simulator's reset";
     stream_.lose();
     lock.unlock();
     request_sim_reset();
     return;
+  }
+  run_health_.error.clear();
+  // This simulator's part of the rollout (one simulator: all of it).
+  simulator_.rollout_samples += run_->agent().env_steps() - env_steps_before;
+  simulator_.rollout_total = simulator_.rollout_samples;
+  if (outcome->update) {
+    simulator_.last_rollout_samples = simulator_.rollout_samples;
+    simulator_.last_rollout_total = simulator_.rollout_total;
+    simulator_.rollout_samples = simulator_.rollout_total = 0;
   }
   const ros::Time now = ros::Time::now();
   for (const core::EpisodeSummary& e : *outcome)
@@ -319,6 +338,12 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   if (outcome->evaluation_due) evaluate(outcome->epoch);
   actions = outcome->actions;  // the learner's, unchanged until its next step
   long_step_next_.store(run_->next_step_is_long(), std::memory_order_release);
+  simulator_.in_session = true;
+  simulator_.session = msg.session;
+  if (actions != nullptr) {
+    ++simulator_.answered;
+    actions_sent_ns_ = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
+  }
   lock.unlock();
   stream_.answered(msg.session, msg.step);
   if (actions == nullptr) {
@@ -364,6 +389,9 @@ void TrainerNode::evaluate(long epoch) {
     ROS_ERROR("ppos_trainer: evaluation of epoch %ld failed: %s", epoch, e.what());
     return;
   }
+  run_health_.has_test_return = true;
+  run_health_.test_epoch = epoch;
+  run_health_.test_return = r.mean_return;
   const core::PpoAgent& agent = run_->agent();
   evaluation_pub_.publish(
       to_message(r, epoch, agent.env_steps(), agent.gradient_steps(), ros::Time::now()));
@@ -415,7 +443,10 @@ void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
 }
 
 void TrainerNode::finish() {
-  run_->finish();  // logs the totals and writes the final checkpoint
+  if (!run_->finish()) {  // logs the totals and writes the final checkpoint
+    std::lock_guard<std::mutex> lock(agent_mutex_);
+    run_health_.error = "the final checkpoint could not be written";
+  }
   if (episode_bag_) {
     ROS_INFO("ppos_trainer: test episodes recorded in %s", episode_bag_->getFileName().c_str());
     episode_bag_->close();  // complete and indexed: rosbag play can read it now
@@ -460,6 +491,57 @@ bool TrainerNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res.refused_invalid = 0;
   res.success = true;
   return true;
+}
+
+void TrainerNode::start_diagnostics() {
+  // Statuses every ~diagnostic_period seconds of wall clock, forced from a steady timer: the
+  // updater's own schedule reads ros::Time, which is the simulator's /clock under
+  // /use_sim_time. One status per simulator (named after its namespace), one for the run.
+  updater_.setHardwareID(core::to_string(run_->agent().config().method) + " on " + env_.task);
+  updater_.add(
+      "simulator " + simulator_.ns, [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+        std::lock_guard<std::mutex> lock(agent_mutex_);
+        SimulatorHealth h = simulator_;
+        h.node = stream_.publisher();
+        h.seconds_since_observation =
+            1e-9 * static_cast<double>(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()) -
+                                       last_obs_ns_.load(std::memory_order_relaxed));
+        h.stall_seconds = stall_warning_;
+        h.finished = run_->finished();
+        fill_status(h, status);
+      });
+  updater_.add("training", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
+    std::lock_guard<std::mutex> lock(agent_mutex_);
+    fill_status(health(), status);
+  });
+  reported_env_steps_ = run_->agent().env_steps();
+  started_budget_ = run_->agent().budget_used();
+  reported_at_ = started_at_ = ros::SteadyTime::now();
+  diagnostic_timer_ =
+      nh_.createSteadyTimer(ros::WallDuration(updater_.getPeriod()),
+                            [this](const ros::SteadyTimerEvent&) { updater_.force_update(); });
+}
+
+TrainerHealth TrainerNode::health() {
+  TrainerHealth h = run_health_;
+  const core::PpoAgent& agent = run_->agent();
+  h.task = env_.task;
+  h.method = core::to_string(agent.config().method);
+  h.env_steps = agent.env_steps();
+  h.period_env_steps = h.env_steps - reported_env_steps_;
+  const ros::SteadyTime now = ros::SteadyTime::now();
+  h.period_seconds = (now - reported_at_).toSec();
+  h.times = run_->times();
+  h.budget_used = agent.budget_used();
+  h.budget_total = agent.config().total_steps;
+  h.budget_unit = training::budget_unit_name(agent.config());
+  const double running = (now - started_at_).toSec();
+  h.budget_per_second =
+      running > 0.0 ? static_cast<double>(h.budget_used - started_budget_) / running : 0.0;
+  h.finished = run_->finished();
+  reported_env_steps_ = h.env_steps;
+  reported_at_ = now;
+  return h;
 }
 
 void TrainerNode::on_watchdog(const ros::SteadyTimerEvent&) {

@@ -3,6 +3,7 @@
 /// `ppos_sim`: hosts N MuJoCo environments of one task and exchanges batched observations and
 /// actions over ROS topics.
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -19,6 +20,7 @@
 #include "ppos/Reset.h"
 #include "ppos/envs/env_pool.hpp"
 #include "ppos/ros/immediate_callback_queue.hpp"
+#include "ppos/ros/sim_health.hpp"
 
 namespace ppos::nodes {
 
@@ -50,11 +52,14 @@ namespace ppos::nodes {
 ///   Actions of any other node are refused, counted (`refused_foreign`) and logged.
 /// - `visual_envs` [[0]]: environments whose geometry is published on `~robot_markers`
 ///   (visualization_msgs/MarkerArray, latched; one marker per geom in the frames `envK/<body>`).
+/// - `diagnostic_period` [1.0]: seconds between statuses on /diagnostics (wall clock);
+///   `diagnostic_stall` [5.0]: seconds without an action after which the status warns.
 ///
 /// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
 /// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
 /// simulated time), and tf.
-/// Services: `~env_info`, `~reset`.
+/// Services: `~env_info`, `~reset`. Health: a status on `/diagnostics` (diagnostic_updater;
+/// keys and levels in diagnostic_conversion.hpp).
 ///
 /// In lockstep the action callback runs in the thread that `lockstep_thread` names; the
 /// other callbacks run on the node handle's queue; a mutex keeps them apart.
@@ -80,6 +85,8 @@ class SimNode {
   void publish_clock_and_tf();
   /// Pins the pool's workers to worker_cpus_ (if any); throws naming the parameter.
   void pin_workers();
+  /// The node's health since the previous call (mutex_ held).
+  SimHealth health();
 
   ros::NodeHandle nh_, pnh_;
   /// Held by every callback: the action callback may run in the delivering thread.
@@ -121,6 +128,17 @@ class SimNode {
   std::uint64_t refused_stale_ = 0;
   std::uint64_t refused_invalid_ = 0;
   std::uint64_t refused_foreign_ = 0;
+
+  // Health on /diagnostics.
+  diagnostic_updater::Updater updater_;
+  std::uint64_t steps_total_ = 0;      ///< pool steps in the node's lifetime
+  std::uint64_t action_messages_ = 0;  ///< action messages received, applied or refused
+  ros::SteadyTime last_action_;        ///< when an action was last applied (or the start)
+  double diagnostic_stall_ = 5.0;
+  std::string pool_error_;  ///< why the last rebuild of the pool failed ("" : it did not)
+  SimCounts reported_;      ///< the counts of the previous status
+  ros::SteadyTime reported_at_;
+  ros::SteadyTimer diagnostic_timer_;  ///< last: stops first
 };
 
 }  // namespace ppos::nodes

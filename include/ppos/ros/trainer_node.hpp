@@ -3,6 +3,7 @@
 /// `ppos_trainer`: learns online from a simulator node with PPO, PPORB or PPOS and serves its
 /// deterministic policy while it trains.
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
@@ -20,6 +21,7 @@
 #include "ppos/SaveCheckpoint.h"
 #include "ppos/ros/immediate_callback_queue.hpp"
 #include "ppos/ros/lockstep_stream.hpp"
+#include "ppos/ros/trainer_health.hpp"
 #include "ppos/training/training_run.hpp"
 
 namespace ppos::nodes {
@@ -39,7 +41,9 @@ namespace ppos::nodes {
 ///   PpoConfig parameter of another value (method, seed, alpha unless `default`, ...) is an
 ///   error; `total_steps`, when set, replaces the checkpoint's budget (with a warning).
 /// - `shutdown_when_done` [true]: stop the node after total_steps.
-/// - `stall_warning` [5.0]: seconds without observations before a warning.
+/// - `stall_warning` [5.0]: seconds without observations before a warning (log and
+///   /diagnostics).
+/// - `diagnostic_period` [1.0]: seconds between statuses on /diagnostics (wall clock).
 /// - `lockstep_cpu` [-1]: CPU to pin the thread that answers observations to (over TCPROS
 ///   roscpp's network thread), the simulator's `lockstep_cpu`. -1: not pinned; leave it
 ///   unset in a nodelet manager.
@@ -63,6 +67,8 @@ namespace ppos::nodes {
 /// `~episodes` (ppos/Episode), `~updates` (ppos/UpdateStats), `~evaluations`
 /// (ppos/Evaluation), `~run_info` (ppos/RunInfo, latched).
 /// Services: `~get_action` (ppos/GetAction), `~save_checkpoint`, `~env_info`.
+/// Health: on `/diagnostics` (diagnostic_updater), a status per simulator and one for the run
+/// (keys and levels in diagnostic_conversion.hpp).
 class TrainerNode {
  public:
   /// Waits for the simulator's env_info, builds (or resumes) the learner and starts. With
@@ -96,6 +102,10 @@ class TrainerNode {
   /// Asks the simulator for fresh episodes, from the node handle's queue (a service call
   /// must not be made in roscpp's network thread).
   void request_sim_reset();
+  /// Adds the statuses of the simulator and the run to updater_ and starts their timer.
+  void start_diagnostics();
+  /// The run's health since the previous call (agent_mutex_ held).
+  TrainerHealth health();
 
   ros::NodeHandle nh_, pnh_;
   ros::NodeHandle service_nh_;  ///< on its own queue and thread: answers during updates
@@ -131,6 +141,17 @@ class TrainerNode {
   // get_action answers from its own copy of the latest snapshot (service thread only).
   std::shared_ptr<const core::DeterministicPolicy> served_source_;
   core::DeterministicPolicy served_;
+
+  // Health on /diagnostics; the counters are guarded by agent_mutex_.
+  diagnostic_updater::Updater updater_;
+  SimulatorHealth simulator_;          ///< the simulator's, kept up to date by on_observation
+  std::int64_t actions_sent_ns_ = -1;  ///< steady time the last actions were sent (-1: none)
+  TrainerHealth run_health_;           ///< test return and error, kept up to date
+  long reported_env_steps_ = 0;        ///< at the previous status
+  ros::SteadyTime reported_at_;
+  long started_budget_ = 0;  ///< budget used when the node started training
+  ros::SteadyTime started_at_;
+  ros::SteadyTimer diagnostic_timer_;  ///< last: stops first
 };
 
 }  // namespace ppos::nodes

@@ -1,0 +1,158 @@
+#include "ppos/ros/diagnostic_conversion.hpp"
+
+#include <diagnostic_msgs/KeyValue.h>
+
+#include <cstdio>
+#include <string>
+
+namespace ppos::nodes {
+
+namespace {
+
+using diagnostic_msgs::DiagnosticStatus;
+
+std::string fixed(double value, int decimals) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+std::string hex(std::uint64_t value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%llx", static_cast<unsigned long long>(value));
+  return text;
+}
+
+/// Replaces the values of a status, key by key, in the order added.
+class Values {
+ public:
+  explicit Values(DiagnosticStatus& status) : status_(status) { status_.values.clear(); }
+  Values& add(const std::string& key, const std::string& value) {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = key;
+    kv.value = value;
+    status_.values.push_back(kv);
+    return *this;
+  }
+  Values& add(const std::string& key, std::uint64_t value) {
+    return add(key, std::to_string(value));
+  }
+  Values& add(const std::string& key, long value) { return add(key, std::to_string(value)); }
+  Values& add(const std::string& key, int value) { return add(key, std::to_string(value)); }
+
+ private:
+  DiagnosticStatus& status_;
+};
+
+void set(DiagnosticStatus& status, std::uint8_t level, const std::string& message) {
+  status.level = level;
+  status.message = message;
+}
+
+}  // namespace
+
+void fill_status(const SimHealth& h, DiagnosticStatus& status) {
+  status.hardware_id = h.task + " in " + h.node;
+  const std::uint64_t refused = h.period.refused();
+  if (!h.pool_error.empty()) {
+    set(status, DiagnosticStatus::ERROR, "the pool failed: " + h.pool_error);
+  } else if (h.seconds_since_action > h.stall_seconds) {
+    set(status, DiagnosticStatus::WARN,
+        "no action for " + fixed(h.seconds_since_action, 1) + " s (diagnostic_stall " +
+            fixed(h.stall_seconds, 1) + " s)" + (h.lockstep ? ": not stepping" : ""));
+  } else if (refused > 0) {
+    set(status, DiagnosticStatus::WARN,
+        "refused " + std::to_string(refused) + " actions in the last " +
+            fixed(h.period_seconds, 1) + " s (stale " + std::to_string(h.period.refused_stale) +
+            ", invalid " + std::to_string(h.period.refused_invalid) + ", foreign " +
+            std::to_string(h.period.refused_foreign) + ")");
+  } else {
+    set(status, DiagnosticStatus::OK,
+        "stepping: " + fixed(h.env_steps_per_second(), 0) + " environment steps/s");
+  }
+  Values(status)
+      .add("task", h.task)
+      .add("mode", h.lockstep ? "lockstep" : "realtime")
+      .add("environments", h.num_envs)
+      .add("session", hex(h.session))
+      .add("step", h.step)
+      .add("steps", h.total.steps)
+      .add("environment steps/s", fixed(h.env_steps_per_second(), 1))
+      .add("action messages/s", fixed(h.action_messages_per_second(), 1))
+      .add("seconds since action", fixed(h.seconds_since_action, 1))
+      .add("refused stale", h.period.refused_stale)
+      .add("refused invalid", h.period.refused_invalid)
+      .add("refused foreign", h.period.refused_foreign)
+      .add("refused stale total", h.total.refused_stale)
+      .add("refused invalid total", h.total.refused_invalid)
+      .add("refused foreign total", h.total.refused_foreign)
+      .add("pool error", h.pool_error);
+}
+
+void fill_status(const SimulatorHealth& h, DiagnosticStatus& status) {
+  status.hardware_id = h.ns;
+  if (h.stalled()) {
+    set(status, DiagnosticStatus::WARN,
+        "no observation for " + fixed(h.seconds_since_observation, 1) + " s (stall_warning " +
+            fixed(h.stall_seconds, 1) + " s)");
+  } else if (h.finished) {
+    set(status, DiagnosticStatus::OK, "the run is finished");
+  } else {
+    set(status, DiagnosticStatus::OK,
+        "answering: " + fixed(h.rollout_share(), 1) + "% of the rollout");
+  }
+  const double per_step_ms = h.answered > 0 ? 1e3 * h.wait_seconds / h.answered : 0.0;
+  Values(status)
+      .add("node", h.node)
+      .add("session", h.in_session ? hex(h.session) : "none")
+      .add("steps answered", h.answered)
+      .add("rollout samples", h.rollout_samples)
+      .add("rollout share %", fixed(h.rollout_share(), 1))
+      .add("last rollout samples", h.last_rollout_samples)
+      .add("last rollout share %", fixed(h.last_rollout_share(), 1))
+      .add("waiting s", fixed(h.wait_seconds, 2))
+      .add("waiting per step ms", fixed(per_step_ms, 3))
+      .add("seconds since observation", fixed(h.seconds_since_observation, 1));
+}
+
+void fill_status(const TrainerHealth& h, DiagnosticStatus& status) {
+  status.hardware_id = h.method + " on " + h.task;
+  const double used =
+      percent(static_cast<double>(h.budget_used), static_cast<double>(h.budget_total));
+  const double to_go = h.seconds_to_budget();
+  if (!h.error.empty()) {
+    set(status, DiagnosticStatus::ERROR, "stopped: " + h.error);
+  } else if (h.finished) {
+    set(status, DiagnosticStatus::OK, "finished: the budget is spent");
+  } else {
+    set(status, DiagnosticStatus::OK,
+        "training: " + fixed(h.env_steps_per_second(), 0) + " environment steps/s, " +
+            fixed(used, 1) + "% of the budget" +
+            (to_go >= 0.0 ? ", " + fixed(to_go, 0) + " s to go" : ""));
+  }
+  const training::RunTimes& t = h.times;
+  const double all = t.total();
+  Values(status)
+      .add("task", h.task)
+      .add("method", h.method)
+      .add("environment steps", h.env_steps)
+      .add("environment steps/s", fixed(h.env_steps_per_second(), 1))
+      .add("simulator wait s", fixed(t.simulator, 2))
+      .add("simulator wait %", fixed(percent(t.simulator, all), 1))
+      .add("acting s", fixed(t.acting, 2))
+      .add("acting %", fixed(percent(t.acting, all), 1))
+      .add("updates s", fixed(t.updating, 2))
+      .add("updates %", fixed(percent(t.updating, all), 1))
+      .add("evaluations s", fixed(t.evaluating, 2))
+      .add("evaluations %", fixed(percent(t.evaluating, all), 1))
+      .add("budget unit", h.budget_unit)
+      .add("budget used", h.budget_used)
+      .add("budget", h.budget_total)
+      .add("budget used %", fixed(used, 1))
+      .add("time to budget s", to_go >= 0.0 ? fixed(to_go, 0) : std::string("unknown"))
+      .add("test return", h.has_test_return ? fixed(h.test_return, 2) : std::string("none"))
+      .add("test epoch", h.test_epoch)
+      .add("error", h.error);
+}
+
+}  // namespace ppos::nodes

@@ -1,0 +1,241 @@
+// The nodes' health as diagnostic_msgs/DiagnosticStatus, key by key and level by level,
+// without a roscore.
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+#include "ppos/ros/diagnostic_conversion.hpp"
+
+using namespace ppos;
+using diagnostic_msgs::DiagnosticStatus;
+
+namespace {
+
+/// The status's values by key; fails the test on a key given twice.
+std::map<std::string, std::string> values(const DiagnosticStatus& status) {
+  std::map<std::string, std::string> out;
+  for (const auto& kv : status.values) {
+    EXPECT_TRUE(out.emplace(kv.key, kv.value).second) << "key given twice: " << kv.key;
+  }
+  return out;
+}
+
+/// A simulator of 8 environments that stepped 500 times and received 510 actions in 2 s.
+nodes::SimHealth stepping_sim() {
+  nodes::SimHealth h;
+  h.task = "InvertedPendulum";
+  h.node = "/ppos_sim";
+  h.num_envs = 8;
+  h.session = 0xabc;
+  h.step = 480;
+  h.total = {1500, 1530, 2, 1, 3};
+  h.period = {500, 510, 0, 0, 0};
+  h.period_seconds = 2.0;
+  h.seconds_since_action = 0.01;
+  h.stall_seconds = 5.0;
+  return h;
+}
+
+nodes::SimulatorHealth answered_simulator() {
+  nodes::SimulatorHealth h;
+  h.ns = "/ppos_sim";
+  h.node = "/ppos_sim";
+  h.in_session = true;
+  h.session = 0xabc;
+  h.answered = 1000;
+  h.rollout_samples = h.rollout_total = 800;
+  h.last_rollout_samples = h.last_rollout_total = 2048;
+  h.wait_seconds = 0.5;
+  h.seconds_since_observation = 0.02;
+  h.stall_seconds = 5.0;
+  return h;
+}
+
+nodes::TrainerHealth training_run() {
+  nodes::TrainerHealth h;
+  h.task = "InvertedPendulum";
+  h.method = "ppos";
+  h.env_steps = 20000;
+  h.period_env_steps = 4000;
+  h.period_seconds = 2.0;
+  h.times.simulator = 3.0;
+  h.times.acting = 1.0;
+  h.times.updating = 4.0;
+  h.times.evaluating = 2.0;
+  h.budget_used = 20000;
+  h.budget_total = 60000;
+  h.budget_unit = "env_steps";
+  h.budget_per_second = 1000.0;
+  return h;
+}
+
+}  // namespace
+
+TEST(DiagnosticConversion, SteppingSimulatorIsOkWithItsRatesSessionAndRefusedCounts) {
+  DiagnosticStatus s;
+  s.name = "simulation";
+  nodes::fill_status(stepping_sim(), s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
+  EXPECT_EQ(s.name, "simulation");  // the updater's, left alone
+  EXPECT_EQ(s.hardware_id, "InvertedPendulum in /ppos_sim");
+  const auto v = values(s);
+  EXPECT_EQ(v.at("environment steps/s"), "2000.0");  // 500 steps x 8 envs / 2 s
+  EXPECT_EQ(v.at("action messages/s"), "255.0");
+  EXPECT_EQ(v.at("session"), "abc");
+  EXPECT_EQ(v.at("step"), "480");
+  EXPECT_EQ(v.at("environments"), "8");
+  EXPECT_EQ(v.at("mode"), "lockstep");
+  EXPECT_EQ(v.at("refused stale"), "0");
+  EXPECT_EQ(v.at("refused stale total"), "2");
+  EXPECT_EQ(v.at("refused invalid total"), "1");
+  EXPECT_EQ(v.at("refused foreign total"), "3");
+  EXPECT_EQ(v.at("pool error"), "");
+}
+
+TEST(DiagnosticConversion, SimulatorWarnsOnActionsRefusedInThePeriodByReason) {
+  nodes::SimHealth h = stepping_sim();
+  h.period.refused_stale = 1;
+  h.period.refused_foreign = 2;
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::WARN);
+  EXPECT_NE(s.message.find("refused 3 actions"), std::string::npos) << s.message;
+  const auto v = values(s);
+  EXPECT_EQ(v.at("refused stale"), "1");
+  EXPECT_EQ(v.at("refused invalid"), "0");
+  EXPECT_EQ(v.at("refused foreign"), "2");
+}
+
+TEST(DiagnosticConversion, SimulatorWarnsWhenNoActionCameForLongerThanTheStallLimit) {
+  nodes::SimHealth h = stepping_sim();
+  h.seconds_since_action = 5.0;  // at the limit: still OK
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
+  h.seconds_since_action = 5.5;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::WARN);
+  EXPECT_NE(s.message.find("no action for 5.5 s"), std::string::npos) << s.message;
+}
+
+TEST(DiagnosticConversion, FailedPoolIsAnErrorAboveEveryWarning) {
+  nodes::SimHealth h = stepping_sim();
+  h.seconds_since_action = 60.0;
+  h.period.refused_invalid = 4;
+  h.pool_error = "cannot load model 'x.xml'";
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::ERROR);
+  EXPECT_NE(s.message.find("cannot load model 'x.xml'"), std::string::npos) << s.message;
+  EXPECT_EQ(values(s).at("pool error"), "cannot load model 'x.xml'");
+}
+
+TEST(DiagnosticConversion, CountsSinceAnEarlierReportAreTheDifferences) {
+  const nodes::SimCounts now{100, 110, 5, 6, 7}, before{40, 45, 5, 2, 1};
+  const nodes::SimCounts d = now.since(before);
+  EXPECT_EQ(d.steps, 60u);
+  EXPECT_EQ(d.action_messages, 65u);
+  EXPECT_EQ(d.refused_stale, 0u);
+  EXPECT_EQ(d.refused_invalid, 4u);
+  EXPECT_EQ(d.refused_foreign, 6u);
+  EXPECT_EQ(d.refused(), 10u);
+}
+
+TEST(DiagnosticConversion, OneSimulatorHasTheWholeRolloutAndItsWaitingTime) {
+  DiagnosticStatus s;
+  nodes::fill_status(answered_simulator(), s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
+  EXPECT_EQ(s.hardware_id, "/ppos_sim");
+  const auto v = values(s);
+  EXPECT_EQ(v.at("rollout samples"), "800");
+  EXPECT_EQ(v.at("rollout share %"), "100.0");
+  EXPECT_EQ(v.at("last rollout samples"), "2048");
+  EXPECT_EQ(v.at("last rollout share %"), "100.0");
+  EXPECT_EQ(v.at("session"), "abc");
+  EXPECT_EQ(v.at("steps answered"), "1000");
+  EXPECT_EQ(v.at("waiting s"), "0.50");
+  EXPECT_EQ(v.at("waiting per step ms"), "0.500");
+}
+
+TEST(DiagnosticConversion, SimulatorShareIsItsPartOfTheRollout) {
+  nodes::SimulatorHealth h = answered_simulator();
+  h.rollout_samples = 300;
+  h.rollout_total = 1200;
+  h.last_rollout_samples = 0;
+  h.last_rollout_total = 0;  // before the first update
+  h.in_session = false;
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  const auto v = values(s);
+  EXPECT_EQ(v.at("rollout share %"), "25.0");
+  EXPECT_EQ(v.at("last rollout share %"), "0.0");
+  EXPECT_EQ(v.at("session"), "none");
+}
+
+TEST(DiagnosticConversion, SilentSimulatorWarnsUnlessTheRunIsFinished) {
+  nodes::SimulatorHealth h = answered_simulator();
+  h.seconds_since_observation = 6.0;
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::WARN);
+  EXPECT_NE(s.message.find("no observation for 6.0 s"), std::string::npos) << s.message;
+  h.finished = true;  // a finished run sends no actions: the simulator is silent on purpose
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
+}
+
+TEST(DiagnosticConversion, TrainingRunHasItsRateTimeBreakdownAndTimeToBudget) {
+  DiagnosticStatus s;
+  nodes::fill_status(training_run(), s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
+  EXPECT_EQ(s.hardware_id, "ppos on InvertedPendulum");
+  const auto v = values(s);
+  EXPECT_EQ(v.at("environment steps/s"), "2000.0");
+  EXPECT_EQ(v.at("simulator wait s"), "3.00");
+  EXPECT_EQ(v.at("simulator wait %"), "30.0");
+  EXPECT_EQ(v.at("acting %"), "10.0");
+  EXPECT_EQ(v.at("updates %"), "40.0");
+  EXPECT_EQ(v.at("evaluations s"), "2.00");
+  EXPECT_EQ(v.at("evaluations %"), "20.0");
+  EXPECT_EQ(v.at("budget used"), "20000");
+  EXPECT_EQ(v.at("budget"), "60000");
+  EXPECT_EQ(v.at("budget used %"), "33.3");
+  EXPECT_EQ(v.at("time to budget s"), "40");  // 40,000 steps left at 1,000/s
+  EXPECT_EQ(v.at("test return"), "none");
+}
+
+TEST(DiagnosticConversion, TimeToBudgetIsUnknownBeforeAnyProgressAndTestReturnIsTheLast) {
+  nodes::TrainerHealth h = training_run();
+  h.budget_per_second = 0.0;
+  h.has_test_return = true;
+  h.test_epoch = 3;
+  h.test_return = 987.654;
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  const auto v = values(s);
+  EXPECT_EQ(v.at("time to budget s"), "unknown");
+  EXPECT_EQ(v.at("test return"), "987.65");
+  EXPECT_EQ(v.at("test epoch"), "3");
+}
+
+TEST(DiagnosticConversion, TrainingStoppedOnAnErrorIsAnError) {
+  nodes::TrainerHealth h = training_run();
+  h.error = "the final checkpoint could not be written";
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::ERROR);
+  EXPECT_NE(s.message.find("the final checkpoint could not be written"), std::string::npos);
+  h.error.clear();
+  h.finished = true;
+  h.budget_used = h.budget_total;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
+  EXPECT_EQ(values(s).at("time to budget s"), "0");
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
