@@ -13,8 +13,8 @@ packages=(
   librostest-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev libros-rosgraph-msgs-dev libstd-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev
   python3-rostest python3-rosbag python3-roslaunch python3-rosservice python3-rosnode
   python3-rostopic ros-std-msgs
-  # Node health on /diagnostics (diagnostic_updater, diagnostic_msgs)
-  libdiagnostic-updater-dev libdiagnostic-msgs-dev
+  # Node health on /diagnostics (diagnostic_updater, diagnostic_msgs; Python: rostopic echo)
+  libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
   # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
   # Maths, tests, benchmarks, figures
