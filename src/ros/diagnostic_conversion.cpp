@@ -98,8 +98,11 @@ void fill_status(const SimulatorHealth& h, DiagnosticStatus& status) {
   } else if (h.finished) {
     set(status, DiagnosticStatus::OK, "the run is finished");
   } else {
+    // Just after an update the rollout being collected is empty: then the last one says more.
     set(status, DiagnosticStatus::OK,
-        "answering: " + fixed(h.rollout_share(), 1) + "% of the rollout");
+        h.rollout_total > 0 || h.last_rollout_total == 0
+            ? "answering: " + fixed(h.rollout_share(), 1) + "% of the rollout"
+            : "answering: " + fixed(h.last_rollout_share(), 1) + "% of the last rollout");
   }
   const double per_step_ms = h.answered > 0 ? 1e3 * h.wait_seconds / h.answered : 0.0;
   Values(status)

@@ -172,6 +172,12 @@ TEST(DiagnosticConversion, SimulatorShareIsItsPartOfTheRollout) {
   EXPECT_EQ(v.at("rollout share %"), "25.0");
   EXPECT_EQ(v.at("last rollout share %"), "0.0");
   EXPECT_EQ(v.at("session"), "none");
+  EXPECT_NE(s.message.find("25.0% of the rollout"), std::string::npos) << s.message;
+  h.rollout_samples = h.rollout_total = 0;  // just after an update
+  h.last_rollout_samples = 400;
+  h.last_rollout_total = 1600;
+  nodes::fill_status(h, s);
+  EXPECT_NE(s.message.find("25.0% of the last rollout"), std::string::npos) << s.message;
 }
 
 TEST(DiagnosticConversion, SilentSimulatorWarnsUnlessTheRunIsFinished) {
