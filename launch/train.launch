@@ -4,7 +4,9 @@
      Every node clears its private parameters first (clear_params): nothing set by an earlier
      launch on the same roscore survives. Bad num_envs / num_threads end the launch before
      anything starts (exit status 1); a simulator or trainer that fails at start ends it too
-     (both are required), with the node's error in the output. -->
+     (both are required), with the node's error in the output.
+     local_sim:=false starts no simulator: one started by sim.launch, on this host or another
+     against this launch's master, takes its place (README "Several hosts"). -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
   <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
@@ -24,6 +26,7 @@
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
   <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')"/>
+  <arg name="local_sim" default="true" doc="start the simulator here; false: the trainer (and the recorder) only, for a simulator started by sim.launch, possibly on another host"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager"/>
   <arg name="cpu_affinity" default="false" doc="TCPROS: pin both nodes' lockstep threads to CPU 0 and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run)"/>
   <arg name="tf_rate" default="20.0"/>
@@ -44,9 +47,9 @@
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
   <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
 
-  <param name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays) -->
+  <param if="$(arg local_sim)" name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays; local_sim:=false: sim.launch's trainer argument) -->
   <group unless="$(arg nodelet)">
-    <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
+    <node if="$(arg local_sim)" pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
@@ -80,7 +83,7 @@
     <node pkg="nodelet" type="nodelet" name="ppos_manager" args="manager" output="$(arg output)" required="true" clear_params="true">
       <param name="num_worker_threads" value="4"/>
     </node>
-    <node pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
+    <node if="$(arg local_sim)" pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>

@@ -1,14 +1,17 @@
-// train.launch, evaluate.launch, serve.launch and bench_collection.launch run as a user runs
-// them: `roslaunch` in a subprocess, on the test's roscore, within a time limit. A launch that
-// cannot work must end (never wait forever) and say why; a finished one must say it ended on
-// purpose; a launch must not read what an earlier one left on the parameter server.
+// train.launch, sim.launch, evaluate.launch, serve.launch and bench_collection.launch run as a
+// user runs them: `roslaunch` in a subprocess, on the test's roscore, within a time limit. A
+// launch that cannot work must end (never wait forever) and say why; a finished one must say it
+// ended on purpose; a launch must not read what an earlier one left on the parameter server.
+// machines.launch (an example needing a second host) is parsed only.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -44,6 +47,57 @@ LaunchResult roslaunch(const std::string& args, int limit = 150) {
   return r;
 }
 
+/// `roslaunch --nodes ARGS`: the node names the launch would start.
+std::set<std::string> launch_nodes(const std::string& args) {
+  const LaunchResult r = roslaunch("--nodes " + args, 60);
+  EXPECT_EQ(r.status, 0) << args << ":\n" << r.output;
+  std::set<std::string> nodes;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line[0] == '/') nodes.insert(line);
+  }
+  return nodes;
+}
+
+/// A `roslaunch ARGS` running in the background (output to a file) until stop().
+class BackgroundLaunch {
+ public:
+  BackgroundLaunch(const std::string& args, const std::string& log) : log_(log) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      const std::string command = "exec roslaunch --no-summary " + args + " >" + log + " 2>&1";
+      ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+  }
+  BackgroundLaunch(const BackgroundLaunch&) = delete;
+  BackgroundLaunch& operator=(const BackgroundLaunch&) = delete;
+  ~BackgroundLaunch() { stop(); }
+  /// Ends it as Ctrl-C does (SIGKILL after 20 s) and returns its output.
+  std::string stop() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGINT);
+      int status = 0;
+      for (int i = 0; i < 200 && ::waitpid(pid_, &status, WNOHANG) == 0; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      if (::waitpid(pid_, &status, WNOHANG) == 0) {
+        ::kill(pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+      }
+      pid_ = -1;
+    }
+    std::ifstream in(log_);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+ private:
+  std::string log_;
+  pid_t pid_ = -1;
+};
+
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
@@ -62,34 +116,87 @@ const std::string kShortRun = kTask + "total_steps:=2048 ";
 
 // Names of nodes never collide between the package's launch files, so that none of them
 // replaces a node of another that runs (an evaluation next to a training, a benchmark...).
+// Launches of one family run instead of each other (a training is train.launch, or
+// train.launch local_sim:=false with sim.launch, or machines.launch), never side by side.
 TEST(LaunchFiles, NodeNamesNeverCollide) {
-  const std::map<std::string, std::string> launches = {
-      {"train", "ppos train.launch"},
-      {"train (nodelet)", "ppos train.launch nodelet:=true"},
-      {"evaluate", "ppos evaluate.launch checkpoint:=/tmp/x.ckpt"},
-      {"serve", "ppos serve.launch checkpoint:=/tmp/x.ckpt"},
-      {"watch", "ppos watch.launch checkpoint:=/tmp/x.ckpt"},
-      {"bench_collection", "ppos bench_collection.launch"},
-      {"bench_collection (nodelet)", "ppos bench_collection.launch nodelet:=true"}};
+  struct Launch {
+    std::string family, args;
+  };
+  const std::map<std::string, Launch> launches = {
+      {"train", {"train", "ppos train.launch"}},
+      {"train (nodelet)", {"train", "ppos train.launch nodelet:=true"}},
+      {"train (local_sim:=false)", {"train", "ppos train.launch local_sim:=false"}},
+      {"sim", {"train", "ppos sim.launch"}},
+      {"machines", {"train", "ppos machines.launch"}},
+      {"evaluate", {"evaluate", "ppos evaluate.launch checkpoint:=/tmp/x.ckpt"}},
+      {"serve", {"serve", "ppos serve.launch checkpoint:=/tmp/x.ckpt"}},
+      {"watch", {"watch", "ppos watch.launch checkpoint:=/tmp/x.ckpt"}},
+      {"bench_collection", {"bench_collection", "ppos bench_collection.launch"}},
+      {"bench_collection (nodelet)",
+       {"bench_collection", "ppos bench_collection.launch nodelet:=true"}}};
   std::map<std::string, std::set<std::string>> nodes;
-  for (const auto& [name, args] : launches) {
-    const LaunchResult r = roslaunch("--nodes " + args, 60);
-    ASSERT_EQ(r.status, 0) << name << ":\n" << r.output;
-    std::istringstream lines(r.output);
-    for (std::string line; std::getline(lines, line);) {
-      if (!line.empty() && line[0] == '/') nodes[name].insert(line);
-    }
-    ASSERT_FALSE(nodes[name].empty()) << name << ":\n" << r.output;
+  for (const auto& [name, launch] : launches) {
+    nodes[name] = launch_nodes(launch.args);
+    ASSERT_FALSE(nodes[name].empty()) << name;
   }
   for (const auto& [a, nodes_a] : nodes) {
     for (const auto& [b, nodes_b] : nodes) {
-      // The two variants of one launch file never run together.
-      if (a >= b || a.substr(0, a.find(' ')) == b.substr(0, b.find(' '))) continue;
+      if (a >= b || launches.at(a).family == launches.at(b).family) continue;
       for (const std::string& node : nodes_a) {
         EXPECT_FALSE(nodes_b.count(node)) << node << " is started by " << a << " and " << b;
       }
     }
   }
+}
+
+// train.launch local_sim:=false leaves out its simulator and nothing else; sim.launch starts
+// that simulator under the same name, and machines.launch starts both halves.
+TEST(LaunchFiles, LocalSimFalseAndSimLaunchSplitTrainLaunch) {
+  const std::string bag = " bag:=/tmp/x.bag";
+  const std::set<std::string> whole = launch_nodes("ppos train.launch" + bag);
+  const std::set<std::string> trainer = launch_nodes("ppos train.launch local_sim:=false" + bag);
+  const std::set<std::string> sim = launch_nodes("ppos sim.launch");
+  EXPECT_EQ(sim, std::set<std::string>{"/ppos_sim"});
+  EXPECT_EQ(trainer, (std::set<std::string>{"/ppos_trainer", "/ppos_record"}));
+  std::set<std::string> both = trainer;
+  both.insert(sim.begin(), sim.end());
+  EXPECT_EQ(both, whole);
+  EXPECT_EQ(launch_nodes("ppos machines.launch" + bag), whole);
+  EXPECT_EQ(launch_nodes("ppos train.launch nodelet:=true local_sim:=false"),
+            (std::set<std::string>{"/ppos_manager", "/ppos_trainer"}));
+  EXPECT_EQ(launch_nodes("ppos sim.launch ns:=sim_b"), std::set<std::string>{"/sim_b"});
+}
+
+// machines.launch puts the simulator, and only it, on the remote machine, through its
+// env-loader, advertising the remote host's address (not this host's ROS_IP).
+TEST(LaunchFiles, MachinesLaunchPutsTheSimulatorOnTheRemoteHost) {
+  const std::string script =
+      "import sys; sys.argv = ['machines', 'sim_host:=10.0.0.12', 'sim_user:=someone', "
+      "'sim_env_loader:=/srv/ppos_env.sh', 'task:=InvertedPendulum']\n"
+      "import rospkg, roslaunch.config\n"
+      "path = rospkg.RosPack().get_path('ppos') + '/launch/machines.launch'\n"
+      "config = roslaunch.config.load_config_default([path], None)\n"
+      "for n in config.nodes:\n"
+      "    m = n.machine\n"
+      "    print(n.namespace + n.name, m.address, m.user, m.env_loader, dict(n.env_args)"
+      "['ROS_HOSTNAME'], config.params[n.namespace + n.name + '/task'].value "
+      "if n.type == 'ppos_sim' else '-')\n";
+  const std::string file = temp_path("machines.py");
+  std::ofstream(file) << script;
+  FILE* pipe = ::popen(
+      ("env -u ROS_HOSTNAME ROS_IP=10.0.0.1 /usr/bin/python3 " + file + " 2>&1").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
+    output.append(buffer, n);
+  EXPECT_EQ(::pclose(pipe), 0) << output;
+  fs::remove(file);
+  EXPECT_TRUE(contains(output,
+                       "/ppos_sim 10.0.0.12 someone /srv/ppos_env.sh 10.0.0.12 "
+                       "InvertedPendulum\n"))
+      << output;
+  EXPECT_TRUE(contains(output, "/ppos_trainer localhost None None 10.0.0.1 -\n")) << output;
 }
 
 // Arguments the simulator refuses end the launch at once with a failing status and the reason.
@@ -105,6 +212,38 @@ TEST(TrainLaunch, ArgumentsTheSimulatorRefusesFailTheLaunch) {
     EXPECT_NE(r.status, 0) << args << ":\n" << r.output;
     EXPECT_TRUE(contains(r.output, reason)) << args << ":\n" << r.output;
   }
+}
+
+// sim.launch refuses what train.launch refuses for its simulator, before anything starts.
+TEST(SimLaunch, ArgumentsTheSimulatorRefusesFailTheLaunch) {
+  const std::map<std::string, std::string> cases = {
+      {"num_envs:=0", "sim.launch: num_envs:=0 must be a positive integer"},
+      {"num_threads:=x", "sim.launch: num_threads:=x must be a positive integer"}};
+  for (const auto& [args, reason] : cases) {
+    const LaunchResult r = roslaunch("ppos sim.launch " + args, 90);
+    EXPECT_FALSE(r.timed_out) << args << " did not end:\n" << r.output;
+    EXPECT_NE(r.status, 0) << args << ":\n" << r.output;
+    EXPECT_TRUE(contains(r.output, reason)) << args << ":\n" << r.output;
+  }
+}
+
+// The trainer of train.launch local_sim:=false trains with the simulator of a separate
+// sim.launch on the same master, to the end of its budget (the split, on one host).
+TEST(SimLaunch, TrainsWithATrainerLaunchedWithoutItsSimulator) {
+  BackgroundLaunch sim("ppos sim.launch task:=InvertedPendulum num_envs:=4 tf_rate:=0 seed:=3",
+                       temp_path("sim_launch.log"));
+  const LaunchResult r =
+      roslaunch(kShortRun + "local_sim:=false seed:=3 checkpoint:=" + temp_path("split.ckpt"));
+  const std::string sim_output = sim.stop();
+  fs::remove(temp_path("sim_launch.log"));
+  fs::remove(temp_path("split.ckpt"));
+  EXPECT_FALSE(r.timed_out) << r.output << "\nsim.launch:\n" << sim_output;
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "the budget of 2048 steps is spent"))
+      << r.output << "\nsim.launch:\n"
+      << sim_output;
+  EXPECT_FALSE(contains(r.output, "process[ppos_sim")) << r.output;
+  EXPECT_TRUE(contains(sim_output, "process[ppos_sim")) << sim_output;
 }
 
 // A simulator that fails at start (here: pinned to a CPU that does not exist) ends the launch

@@ -1,0 +1,69 @@
+<!-- EXAMPLE, to copy and adapt: not run by the tests (they only parse it: no second host here).
+     A training whose simulator runs on another host, started from this one with roslaunch's
+     <machine> support (ssh): the master (roslaunch starts it when none runs), the trainer and
+     the recorder here, the simulator on SIM_HOST (README "Several hosts").
+       export ROS_MASTER_URI=http://THIS_HOST_ADDRESS:11311 ROS_IP=THIS_HOST_ADDRESS
+       roslaunch ppos machines.launch sim_host:=10.0.0.12 sim_env_loader:=/home/me/ppos_env.sh task:=HalfCheetah bag:=/tmp/run.bag
+     What SIM_HOST needs:
+       - ppos built (or installed) at the same version, and an ssh server that this host's user
+         reaches without a password prompt (key in ~/.ssh/authorized_keys there, SIM_HOST in
+         ~/.ssh/known_hosts here: roslaunch (paramiko, python3-paramiko) refuses unknown host
+         keys);
+       - the env-loader, an executable script on SIM_HOST that sets the environment up and runs
+         its arguments, for instance
+           #!/bin/sh
+           . /home/me/ppos/build/devel/setup.sh
+           export ROS_IP=10.0.0.12
+           exec "$@"
+         roslaunch gives the remote processes this launch's ROS_MASTER_URI: it must name this
+         host by an address SIM_HOST reaches (not localhost).
+     More simulators: one group per host, each with its own machine, ns and seed, once the
+     trainer takes a list of simulators (issue 12: ~sims). -->
+<launch>
+  <arg name="sim_host" default="sim-host" doc="the simulator host, as ssh reaches it (name or address)"/>
+  <arg name="sim_address" default="$(arg sim_host)" doc="the address the simulator advertises (its ROS_HOSTNAME): SIM_HOST's address on the private network"/>
+  <arg name="sim_user" default="$(optenv USER root)" doc="the ssh user on SIM_HOST"/>
+  <arg name="sim_env_loader" default="/opt/ppos/env.sh" doc="the env-loader script on SIM_HOST (see above)"/>
+
+  <!-- The training's arguments, passed to both sides (same names and defaults as train.launch). -->
+  <arg name="task" default="HalfCheetah"/>
+  <arg name="method" default="ppos"/>
+  <arg name="seed" default="0"/>
+  <arg name="total_steps" default=""/>
+  <arg name="alpha" default="default"/>
+  <arg name="preset" default="default"/>
+  <arg name="num_envs" default="8"/>
+  <arg name="num_threads" default="2"/>
+  <arg name="bag" default=""/>
+  <arg name="tf_rate" default="20.0"/>
+
+  <!-- Master, trainer and recorder on this host. -->
+  <include file="$(find ppos)/launch/train.launch">
+    <arg name="local_sim" value="false"/>
+    <arg name="task" value="$(arg task)"/>
+    <arg name="method" value="$(arg method)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="total_steps" value="$(arg total_steps)"/>
+    <arg name="alpha" value="$(arg alpha)"/>
+    <arg name="preset" value="$(arg preset)"/>
+    <arg name="num_envs" value="$(arg num_envs)"/>
+    <arg name="num_threads" value="$(arg num_threads)"/>
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="tf_rate" value="$(arg tf_rate)"/>
+  </include>
+
+  <!-- The simulator on SIM_HOST: the machine is this group's default, so sim.launch's node
+       runs there. -->
+  <group>
+    <machine name="ppos_sim_host" address="$(arg sim_host)" user="$(arg sim_user)"
+             env-loader="$(arg sim_env_loader)" timeout="20" default="true"/>
+    <include file="$(find ppos)/launch/sim.launch">
+      <arg name="address" value="$(arg sim_address)"/>
+      <arg name="task" value="$(arg task)"/>
+      <arg name="seed" value="$(arg seed)"/>
+      <arg name="num_envs" value="$(arg num_envs)"/>
+      <arg name="num_threads" value="$(arg num_threads)"/>
+      <arg name="tf_rate" value="$(arg tf_rate)"/>
+    </include>
+  </group>
+</launch>

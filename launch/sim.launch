@@ -1,0 +1,44 @@
+<!-- One simulator (ppos_sim) for a trainer that runs elsewhere: on another host, against that
+     host's master (README "Several hosts"), or on this one. It starts no trainer and no master
+     of its own when ROS_MASTER_URI names a running one.
+       host A:  roslaunch ppos train.launch local_sim:=false task:=HalfCheetah seed:=0 ...
+       host B:  ROS_MASTER_URI=http://A:11311 ROS_IP=B roslaunch ppos sim.launch task:=HalfCheetah seed:=0
+     The arguments are those that train.launch gives its own simulator, with the same names and
+     defaults; give the same task and seed as the trainer's launch (a trainer refuses a
+     simulator of another task). Bad num_envs / num_threads end the launch before anything
+     starts (exit status 1). The node clears its private parameters first (clear_params). -->
+<launch>
+  <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
+  <arg name="seed" default="0" doc="the environments' seed stream; the trainer's seed for the run train.launch would make"/>
+  <arg name="num_envs" default="8"/>
+  <arg name="num_threads" default="2" doc="threads stepping the environments"/>
+  <arg name="ns" default="ppos_sim" doc="the simulator's name, under which its services (env_info, reset) are: what the trainer's `sim` parameter names (train.launch: ppos_sim)"/>
+  <arg name="trainer" default="" doc="the caller id whose actions the simulator takes (a trainer in a nodelet manager publishes as its manager: ppos_manager); empty: the first trainer to answer"/>
+  <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU 0 and the workers to CPUs 1..num_threads-1 (for a machine given to the simulator)"/>
+  <arg name="tf_rate" default="20.0"/>
+  <arg name="output" default="screen"/>
+  <arg name="address" default="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))" doc="the address the node advertises (its ROS_HOSTNAME): by default the launching shell's ROS_HOSTNAME, else ROS_IP, else localhost; machines.launch gives the remote host's own"/>
+
+  <arg name="check_num_envs" value="$(eval 1 if str(num_envs).isdigit() and int(num_envs) > 0 else int('sim.launch: num_envs:=%s must be a positive integer' % num_envs))"/>
+  <arg name="check_num_threads" value="$(eval 1 if str(num_threads).isdigit() and int(num_threads) > 0 else int('sim.launch: num_threads:=%s must be a positive integer' % num_threads))"/>
+
+  <!-- As in train.launch: the node advertises ROS_HOSTNAME, else ROS_IP, else localhost, and
+       libppos_loopback_bind keeps its XML-RPC server on loopback only when that address is a
+       loopback one. With a real ROS_IP (the multi-host case) nothing is rewritten. (An argument,
+       not optenv alone: a launch that starts this on another machine evaluates optenv on its
+       own host, whose address the remote node must not advertise.) -->
+  <env name="ROS_HOSTNAME" value="$(arg address)"/>
+  <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
+
+  <node pkg="ppos" type="ppos_sim" name="$(arg ns)" output="$(arg output)" required="true" clear_params="true">
+    <param name="task" value="$(arg task)"/>
+    <param name="num_envs" value="$(arg num_envs)"/>
+    <param name="num_threads" value="$(arg num_threads)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="mode" value="lockstep"/>
+    <param name="tf_rate" value="$(arg tf_rate)"/>
+    <param name="trainer" value="$(arg trainer)"/>
+    <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
+    <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, max(2, int(num_threads))))))"/>
+  </node>
+</launch>
