@@ -431,4 +431,11 @@ if(CATKIN_ENABLE_TESTING)
       COMMAND "PPOS_BIN_DIR=${CATKIN_DEVEL_PREFIX}/lib/ppos /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-sweep_${suite}.xml ${PROJECT_SOURCE_DIR}/test/sweep/test_sweep_${suite}.py"
       DEPENDENCIES ${ppos_sweep_test_deps})
   endforeach()
+  # Two network hosts on this machine: network namespaces joined by a veth pair, made by the
+  # test (root; iproute2, util-linux's nsenter), train.launch local_sim:=false in one and
+  # sim.launch in the other, training through the veth. It fails, saying why, where namespaces
+  # cannot be made. Run by the same junit_runner.py as the sweep's tests.
+  catkin_run_tests_target(python network_two_hosts python-network_two_hosts.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-network_two_hosts.xml ${PROJECT_SOURCE_DIR}/test/network/test_two_hosts.py"
+    DEPENDENCIES ppos_sim ppos_trainer ppos_loopback_bind)
 endif()

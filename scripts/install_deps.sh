@@ -6,8 +6,8 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  # CI: the format check, the network check (ss, ps)
-  git clang-format iproute2 procps
+  # CI: the format check, the network checks (ss, ps; ip netns and nsenter for the two-host test)
+  git clang-format iproute2 procps util-linux
   # ROS 1 as packaged by Debian
   catkin ros-core-dev ros-message-generation libroscpp-dev librosbag-dev libtf2-ros-dev
   librostest-dev libnodeletlib-dev libnodeletlib-tools pluginlib-dev libros-rosgraph-msgs-dev libstd-msgs-dev libgeometry-msgs-dev libtf2-msgs-dev
