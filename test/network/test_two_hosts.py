@@ -103,8 +103,22 @@ class TwoHosts:
             raise RuntimeError("in %s: %s: %s" % (side, " ".join(command), r.stdout.strip()))
         return r
 
+    def remove_stale(self):
+        """Namespaces of an earlier run of this test that was killed (SIGKILL skips clean-up)."""
+        for line in run(["ip", "netns", "list"]).stdout.splitlines():
+            m = re.match(r"^(ppos_[ab]_(\d+))\b", line)
+            if m and not os.path.exists("/proc/" + m.group(2)):
+                for pid in run(["ip", "netns", "pids", m.group(1)]).stdout.split():
+                    try:
+                        os.kill(int(pid), signal.SIGKILL)
+                    except (ProcessLookupError, ValueError):
+                        pass
+                run(["ip", "netns", "del", m.group(1)])
+                print("test_two_hosts: removed %s, left by a killed run" % m.group(1))
+
     def make(self):
         """Returns None, or why namespaces cannot be made here."""
+        self.remove_stale()
         for side in ("A", "B"):
             r = run(["ip", "netns", "add", self.names[side]])
             if r.returncode != 0:
