@@ -11,9 +11,9 @@ at least 950, here the last evaluation's), and checks that
   - the master gives each node a URI on its side's veth address;
   - the trainer's TCP connections to the simulator go over the veth: every such connection
     seen from A (`ss -tnp`, 10.213.7.1 to 10.213.7.2, process ppos_trainer) is seen from B with
-    the ends swapped (process ppos_sim), and both topics' connections exist;
-  - with a real ROS_IP the preloaded libppos_loopback_bind leaves the simulator's listeners on
-    the network (its XML-RPC port does not listen on loopback only).
+    the ends swapped (process ppos_sim), and there are at least two (observations and actions);
+  - with a real ROS_IP the preloaded libppos_loopback_bind (in the simulator's environment)
+    leaves the simulator's listeners on the network: none listens on loopback only.
 
 Processes run in a namespace through `nsenter --net=/run/netns/NAME`, not `ip netns exec`:
 the latter also unshares the mount namespace and remounts /sys, which fails in a chroot whose /
@@ -34,7 +34,6 @@ import re
 import shutil
 import signal
 import subprocess
-import sys
 import tempfile
 import time
 import unittest
@@ -44,7 +43,7 @@ ADDRESS = {"A": SUBNET + ".1", "B": SUBNET + ".2"}
 MASTER_PORT = 11311  # inside namespace A: no other master can hold it there
 BUDGET = 60000  # trainer.test's budget and return
 MIN_RETURN = 950.0
-TRAINING_LIMIT = 150  # seconds for the whole training (about 60-90 s on this 2-core machine)
+TRAINING_LIMIT = 150  # seconds for the whole training (16-33 s measured on this 2-core machine, the longer ones under load)
 
 
 class Interrupted(Exception):
@@ -233,8 +232,24 @@ def connections(hosts, side):
 
 
 def listeners(hosts, side, process):
+    """The addresses PROCESS listens on in SIDE, and its pid (None when it does not listen)."""
     r = hosts.in_ns(side, "ss", "-ltnpH", check=False)
-    return [line.split()[3] for line in r.stdout.splitlines() if '"%s"' % process in line]
+    found, pid = [], None
+    for line in r.stdout.splitlines():
+        m = re.search(r'\(\("%s",pid=(\d+)' % re.escape(process), line)
+        if m:
+            found.append(line.split()[3])
+            pid = int(m.group(1))
+    return found, pid
+
+
+def environment(pid):
+    try:
+        with open("/proc/%d/environ" % pid, "rb") as f:
+            return dict(v.split("=", 1) for v in f.read().decode(errors="replace").split("\0")
+                        if "=" in v)
+    except OSError:
+        return {}
 
 
 class TwoHostTraining(unittest.TestCase):
@@ -281,7 +296,7 @@ class TwoHostTraining(unittest.TestCase):
                           ["roslaunch", "--no-summary", "ppos", "sim.launch"] + common)
 
         # While it trains: the master's view of the nodes and the sockets on both sides.
-        uris, pairs, sim_listens = {}, set(), []
+        uris, pairs, sim_listens, sim_env = {}, set(), [], {}
         while train.poll() is None and time.time() - started < TRAINING_LIMIT:
             for node in ("/ppos_sim", "/ppos_trainer"):
                 if node not in uris:
@@ -289,7 +304,8 @@ class TwoHostTraining(unittest.TestCase):
                     if answer and answer.startswith("[1,"):
                         uris[node] = answer
             if not sim_listens:
-                sim_listens = listeners(hosts, "B", "ppos_sim")
+                sim_listens, pid = listeners(hosts, "B", "ppos_sim")
+                sim_env = environment(pid) if pid else {}
             from_a = connections(hosts, "A")
             from_b = connections(hosts, "B")
             for local, lport, peer, pport, process in from_a:
@@ -317,6 +333,8 @@ class TwoHostTraining(unittest.TestCase):
         self.assertGreaterEqual(len(pairs), 2,
                                 "trainer-simulator connections over the veth: %s" % pairs)
         self.assertTrue(sim_listens, "no listener of ppos_sim seen in B")
+        self.assertIn("libppos_loopback_bind.so", sim_env.get("LD_PRELOAD", ""), sim_env)
+        self.assertEqual(sim_env.get("ROS_HOSTNAME"), ADDRESS["B"])
         for address in sim_listens:
             self.assertFalse(address.startswith("127."),
                              "ppos_sim listens on loopback with ROS_IP=%s: %s"
