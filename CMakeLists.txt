@@ -85,6 +85,7 @@ add_library(ppos_core
   src/core/adam.cpp
   src/core/rollout_buffer.cpp
   src/core/episode_rollout_buffer.cpp
+  src/core/sample_rollout_buffer.cpp
   src/core/ppo_loss.cpp
   src/core/ppo_config.cpp
   src/core/ppo_agent.cpp
@@ -286,8 +287,10 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_episode_rollouts.cpp
     test/core/test_update_threads.cpp
     test/core/test_deterministic_policy.cpp
+    test/core/test_multi_block.cpp
   )
-  target_link_libraries(test_core ppos_core)
+  # ppos_envs: test_multi_block learns InvertedPendulum from two in-process pools.
+  target_link_libraries(test_core ppos_core ppos_envs)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")
   ppos_strict_warnings(test_core)
 

@@ -2,8 +2,17 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace ppos::core {
+
+OnlineTrainer::Stream::Stream(int num_envs, int obs_dim, int num_terms)
+    : in_progress(num_envs, num_terms),
+      obs(obs_dim, num_envs),
+      final_obs(obs_dim, num_envs),
+      rewards(num_envs),
+      terminated(num_envs),
+      truncated(num_envs) {}
 
 OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms, EpochSchedule schedule)
     : agent_(std::move(agent)), num_terms_(num_reward_terms), schedule_(schedule) {
@@ -12,15 +21,10 @@ OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms, EpochSchedule
   if (schedule_.epochs < 0 || schedule_.steps_per_epoch < 0)
     throw std::invalid_argument("OnlineTrainer: negative epochs or steps per epoch");
   const int n = agent_.num_envs();
-  in_progress_ = EpisodeTracker(n, num_terms_);
+  lockstep_ = Stream(n, agent_.obs_dim(), num_terms_);
   finished_episodes_.resize(static_cast<std::size_t>(n));
   for (EpisodeSummary& e : finished_episodes_)
     e.reward_terms.reserve(static_cast<std::size_t>(num_terms_));
-  obs_.resize(agent_.obs_dim(), n);
-  final_obs_.resize(agent_.obs_dim(), n);
-  rewards_.resize(n);
-  terminated_.resize(n);
-  truncated_.resize(n);
   last_update_time_ = std::chrono::steady_clock::now();
   last_update_steps_ = agent_.env_steps();
   finished_ = agent_.budget_spent();
@@ -44,7 +48,36 @@ void OnlineTrainer::refresh_snapshot() {
   snapshot_ = std::move(fresh);
 }
 
+int OnlineTrainer::add_block(int num_envs) {
+  const int block = agent_.add_block(num_envs);  // validates
+  blocks_.emplace_back(num_envs, agent_.obs_dim(), num_terms_);
+  if (finished_episodes_.size() < static_cast<std::size_t>(num_envs)) {
+    finished_episodes_.resize(static_cast<std::size_t>(num_envs));
+    for (EpisodeSummary& e : finished_episodes_)
+      e.reward_terms.reserve(static_cast<std::size_t>(num_terms_));
+  }
+  return block;
+}
+
+void OnlineTrainer::drop_block(int block) {
+  agent_.drop(block);  // validates the index
+  blocks_[static_cast<std::size_t>(block)].in_progress.clear();
+}
+
 const StepOutcome& OnlineTrainer::step(const EnvStepView& view) {
+  if (agent_.multi_block()) throw std::logic_error("OnlineTrainer::step: the trainer takes blocks");
+  return step_stream(-1, view);
+}
+
+const StepOutcome& OnlineTrainer::step(int block, const EnvStepView& view) {
+  if (block < 0 || block >= num_blocks()) {
+    throw std::out_of_range("OnlineTrainer::step: no block " + std::to_string(block) + " (" +
+                            std::to_string(num_blocks()) + " blocks)");
+  }
+  return step_stream(block, view);
+}
+
+const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view) {
   StepOutcome& out = outcome_;
   out = StepOutcome{};
   out.episodes = finished_episodes_.data();
@@ -52,42 +85,66 @@ const StepOutcome& OnlineTrainer::step(const EnvStepView& view) {
     out.finished = true;
     return out;
   }
-  const int n = agent_.num_envs();
+  const bool lockstep = block < 0;
+  Stream& stream = lockstep ? lockstep_ : blocks_[static_cast<std::size_t>(block)];
+  const int n = lockstep ? agent_.num_envs() : agent_.block_envs(block);
   const int d = agent_.obs_dim();
   if (view.observations == nullptr) throw std::invalid_argument("OnlineTrainer: no observations");
-  obs_ = ConstMatrixMap(view.observations, d, n);
+  stream.obs = ConstMatrixMap(view.observations, d, n);
   if (view.is_reset) {
-    agent_.reset(obs_);  // also marks the stored steps as the end of their episodes
-    in_progress_.clear();
-    last_update_time_ = std::chrono::steady_clock::now();
-    last_update_steps_ = agent_.env_steps();
-    out.actions = &agent_.act();
+    if (lockstep) {
+      agent_.reset(stream.obs);  // also marks the stored steps as the end of their episodes
+      last_update_time_ = std::chrono::steady_clock::now();
+      last_update_steps_ = agent_.env_steps();
+    } else {
+      // Other blocks go on collecting: the collection rate keeps its clock.
+      agent_.reset(block, stream.obs);
+    }
+    stream.in_progress.clear();
+    out.actions = lockstep ? &agent_.act() : &agent_.act(block);
     return out;
+  }
+  if (!lockstep && !agent_.block_pending(block)) {
+    // Checked before anything is stored (the agent would refuse the step only after the
+    // tracker had counted it).
+    throw std::logic_error("OnlineTrainer::step: block " + std::to_string(block) +
+                           (agent_.block_active(block) ? " has no pending actions"
+                                                       : " has no stream (dropped or not reset)"));
   }
   if (view.rewards == nullptr || view.terminated == nullptr || view.truncated == nullptr ||
       view.final_observations == nullptr) {
     throw std::invalid_argument(
         "OnlineTrainer: a step needs rewards, flags and final observations");
   }
-  rewards_ = ConstVectorMap(view.rewards, n);
+  Vector& rewards = stream.rewards;
+  Vector& terminated = stream.terminated;
+  Vector& truncated = stream.truncated;
+  rewards = ConstVectorMap(view.rewards, n);
   for (int i = 0; i < n; ++i) {
-    terminated_(i) = view.terminated[i] ? 1.0 : 0.0;
-    truncated_(i) = view.truncated[i] ? 1.0 : 0.0;
+    terminated(i) = view.terminated[i] ? 1.0 : 0.0;
+    truncated(i) = view.truncated[i] ? 1.0 : 0.0;
   }
-  final_obs_ = ConstMatrixMap(view.final_observations, d, n);
-  const double entropy = agent_.policy().entropy();  // of the policy that chose these actions
-  agent_.observe(rewards_, terminated_, truncated_, obs_, final_obs_);  // validates
+  stream.final_obs = ConstMatrixMap(view.final_observations, d, n);
+  // Of the policy that chose these actions (a block's may be older than the current one, when
+  // an update ran while its actions were pending: the entropy is then the new policy's).
+  const double entropy = agent_.policy().entropy();
+  if (lockstep) {
+    agent_.observe(rewards, terminated, truncated, stream.obs, stream.final_obs);  // validates
+  } else {
+    agent_.observe(block, rewards, terminated, truncated, stream.obs, stream.final_obs);
+  }
 
   const bool terms = view.reward_terms != nullptr && num_terms_ > 0;
   for (int i = 0; i < n; ++i) {
-    in_progress_.add(
-        i, rewards_(i),
+    stream.in_progress.add(
+        i, rewards(i),
         terms ? view.reward_terms + static_cast<std::ptrdiff_t>(i) * num_terms_ : nullptr, entropy);
-    if (terminated_(i) > 0.5 || truncated_(i) > 0.5) {
+    if (terminated(i) > 0.5 || truncated(i) > 0.5) {
       EpisodeSummary& e = finished_episodes_[static_cast<std::size_t>(out.num_episodes++)];
-      in_progress_.end(i, e);
+      stream.in_progress.end(i, e);
+      e.block = lockstep ? 0 : block;
       e.env = i;
-      e.terminated = terminated_(i) > 0.5;
+      e.terminated = terminated(i) > 0.5;
       e.env_steps = agent_.env_steps();
       e.gradient_steps = agent_.gradient_steps();
       ++episodes_;
@@ -122,18 +179,39 @@ const StepOutcome& OnlineTrainer::step(const EnvStepView& view) {
     out.finished = true;
     return out;
   }
-  out.actions = &agent_.act();
+  out.actions = lockstep ? &agent_.act() : &agent_.act(block);
   return out;
 }
 
 bool OnlineTrainer::next_step_updates() const {
+  return next_step_updates_of(agent_.num_envs(), false);
+}
+
+bool OnlineTrainer::next_step_updates(int block) const {
+  return next_step_updates_of(agent_.block_envs(block), true);
+}
+
+bool OnlineTrainer::next_step_ends_epoch() const {
+  return next_step_ends_epoch_of(agent_.num_envs(), false);
+}
+
+bool OnlineTrainer::next_step_ends_epoch(int block) const {
+  return next_step_ends_epoch_of(agent_.block_envs(block), true);
+}
+
+bool OnlineTrainer::next_step_updates_of(long envs, bool blocks) const {
   if (finished_) return false;
   // step() stores one transition per env and updates when the buffer is full or the budget
   // is spent (with anything stored; the next step stores something).
   // A gradient-step budget is spent only by an update, which the rollout clause predicts.
   const PpoConfig& c = agent_.config();
   const bool env_budget = c.budget_unit == BudgetUnit::kEnvSteps;
-  const bool budget = env_budget && agent_.env_steps() + agent_.num_envs() >= c.total_steps;
+  const bool budget = env_budget && agent_.env_steps() + envs >= c.total_steps;
+  if (blocks) {
+    // The step stores `envs` samples; the rollout is complete at its sample count.
+    return agent_.learnable_samples() + envs >= static_cast<long>(c.rollout_steps) * c.num_envs ||
+           budget;
+  }
   if (c.rollout_episodes > 0) {
     // Conservative: every environment might end an episode in the next step.
     return agent_.rollout_episodes_ended() + agent_.num_envs() >= c.rollout_episodes || budget;
@@ -141,13 +219,13 @@ bool OnlineTrainer::next_step_updates() const {
   return agent_.rollout_size() + 1 >= c.rollout_steps || budget;
 }
 
-bool OnlineTrainer::next_step_ends_epoch() const {
+bool OnlineTrainer::next_step_ends_epoch_of(long envs, bool blocks) const {
   if (finished_ || !schedule_.enabled()) return false;
-  // The budget used grows by num_envs environment steps (an env-step budget) or by one
+  // The budget used grows by the stream's environment steps (an env-step budget) or by one
   // update's minibatches (a gradient-step budget, only at steps that update).
-  if (next_step_updates()) return true;
+  if (next_step_updates_of(envs, blocks)) return true;
   if (agent_.config().budget_unit != BudgetUnit::kEnvSteps) return false;
-  const long next = agent_.budget_used() + agent_.num_envs();
+  const long next = agent_.budget_used() + envs;
   return schedule_.epoch_at(next, agent_.config().total_steps) > last_epoch_;
 }
 

@@ -139,6 +139,7 @@ void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions)
 }
 
 void PpoAgent::reset(const Matrix& raw_obs) {
+  if (multi_block()) throw std::logic_error("PpoAgent::reset: the learner takes blocks");
   require_shape("reset observation", raw_obs, obs_dim_, num_envs());
   require_finite("reset observation", raw_obs);
   obs_norm_.update(raw_obs);
@@ -154,24 +155,31 @@ void PpoAgent::reset(const Matrix& raw_obs) {
   pending_ = false;
 }
 
+void PpoAgent::sample_actions(const Matrix& obs, Matrix& mean, MlpCache& cache,
+                              PolicyScratch& scratch, Matrix& sampled, Vector& log_prob,
+                              Matrix& env_actions) {
+  policy_.mean(obs, mean, cache);
+  policy_.sample(mean, rng_, sampled, scratch);
+  policy_.log_prob(mean, sampled, log_prob, scratch);
+  to_env_actions(sampled, env_actions);
+}
+
 const Matrix& PpoAgent::act() {
+  if (multi_block()) throw std::logic_error("PpoAgent::act: the learner takes blocks");
   if (!has_obs_) throw std::logic_error("PpoAgent::act: call reset() with the first observations");
   if (pending_) throw std::logic_error("PpoAgent::act: the previous actions await observe()");
   if (ready_to_update()) {
     throw std::logic_error("PpoAgent::act: the rollout is complete; call update()");
   }
-  policy_.mean(obs_, mean_, act_cache_);
-  policy_.sample(mean_, rng_, sampled_actions_, policy_scratch_);
-  policy_.log_prob(mean_, sampled_actions_, sampled_log_prob_, policy_scratch_);
-  to_env_actions(sampled_actions_, env_actions_);
+  sample_actions(obs_, mean_, act_cache_, policy_scratch_, sampled_actions_, sampled_log_prob_,
+                 env_actions_);
   pending_ = true;
   return env_actions_;
 }
 
-void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Vector& truncated,
-                       const Matrix& raw_next_obs, const Matrix& raw_final_obs) {
-  if (!pending_) throw std::logic_error("PpoAgent::observe: no actions are pending; call act()");
-  const int n = num_envs();
+void PpoAgent::check_step(const Vector& rewards, const Vector& terminated, const Vector& truncated,
+                          const Matrix& raw_next_obs, const Matrix& raw_final_obs, int n,
+                          Vector& done) const {
   require_shape("rewards", rewards, n, 1);
   require_shape("terminated", terminated, n, 1);
   require_shape("truncated", truncated, n, 1);
@@ -180,19 +188,32 @@ void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Ve
   require_finite("rewards", rewards);
   require_finite("next observation", raw_next_obs);
   for (int i = 0; i < n; ++i) {
-    done_(i) = (terminated(i) > 0.5 || truncated(i) > 0.5) ? 1.0 : 0.0;
-    if (done_(i) > 0.5 && !raw_final_obs.col(i).allFinite()) {
+    done(i) = (terminated(i) > 0.5 || truncated(i) > 0.5) ? 1.0 : 0.0;
+    if (done(i) > 0.5 && !raw_final_obs.col(i).allFinite()) {
       throw std::invalid_argument("PpoAgent: final observation of env " + std::to_string(i) +
                                   " is not finite");
     }
   }
-  // Nothing above changed the learner; from here on the step is stored.
+}
+
+void PpoAgent::normalize_step(const Matrix& raw_next_obs, const Matrix& raw_final_obs,
+                              const Vector& done, Matrix& next_obs, Matrix& bootstrap_obs) {
   obs_norm_.update(raw_next_obs);
-  obs_norm_.normalize(raw_next_obs, next_obs_);
-  bootstrap_obs_ = next_obs_;
-  for (int i = 0; i < n; ++i) {
-    if (done_(i) > 0.5) obs_norm_.normalize(raw_final_obs.col(i), bootstrap_obs_.col(i));
+  obs_norm_.normalize(raw_next_obs, next_obs);
+  bootstrap_obs = next_obs;
+  for (Eigen::Index i = 0; i < done.size(); ++i) {
+    if (done(i) > 0.5) obs_norm_.normalize(raw_final_obs.col(i), bootstrap_obs.col(i));
   }
+}
+
+void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Vector& truncated,
+                       const Matrix& raw_next_obs, const Matrix& raw_final_obs) {
+  if (multi_block()) throw std::logic_error("PpoAgent::observe: the learner takes blocks");
+  if (!pending_) throw std::logic_error("PpoAgent::observe: no actions are pending; call act()");
+  const int n = num_envs();
+  check_step(rewards, terminated, truncated, raw_next_obs, raw_final_obs, n, done_);
+  // Nothing above changed the learner; from here on the step is stored.
+  normalize_step(raw_next_obs, raw_final_obs, done_, next_obs_, bootstrap_obs_);
   scaled_rewards_ = rewards;
   reward_scaler_.scale(scaled_rewards_, done_);
   terminated_ = terminated.cwiseMin(1.0);
@@ -207,6 +228,126 @@ void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Ve
   obs_.swap(next_obs_);
   pending_ = false;
   env_steps_ += n;
+}
+
+const PpoAgent::Block& PpoAgent::block_at(int block) const {
+  if (block < 0 || block >= num_blocks()) {
+    throw std::out_of_range("PpoAgent: no block " + std::to_string(block) + " (" +
+                            std::to_string(num_blocks()) + " blocks)");
+  }
+  return blocks_[static_cast<std::size_t>(block)];
+}
+
+PpoAgent::Block& PpoAgent::block_at(int block) {
+  return const_cast<Block&>(static_cast<const PpoAgent&>(*this).block_at(block));
+}
+
+int PpoAgent::add_block(int num_envs) {
+  if (num_envs < 1) {
+    throw std::invalid_argument("PpoAgent::add_block: a block of " + std::to_string(num_envs) +
+                                " environments");
+  }
+  if (by_episodes()) {
+    throw std::invalid_argument(
+        "PpoAgent::add_block: blocks need fixed-length rollouts (rollout_episodes is " +
+        std::to_string(config_.rollout_episodes) + ")");
+  }
+  const long target = static_cast<long>(config_.rollout_steps) * config_.num_envs;
+  const long slots = (multi_block() ? samples_.num_slots() : 0) + static_cast<long>(num_envs);
+  if (slots > target) {
+    throw std::invalid_argument("PpoAgent::add_block: " + std::to_string(slots) +
+                                " environments in blocks, more than the " + std::to_string(target) +
+                                " samples of a rollout");
+  }
+  if (!multi_block()) {
+    if (has_obs_) {
+      throw std::logic_error("PpoAgent::add_block: the lockstep stream has started (reset())");
+    }
+    // The sample-count rollout and its one-environment batch replace the lockstep buffer; the
+    // lockstep environments' running returns belong to no block.
+    buffer_ = RolloutBuffer();
+    samples_ = SampleRolloutBuffer(target, obs_dim_, act_dim_, config_.rollout_steps);
+    episode_batch_ = RolloutBuffer(static_cast<int>(target), 1, obs_dim_, act_dim_);
+    reward_scaler_.discounted_returns().resize(0);
+  }
+  Block b;
+  b.num_envs = num_envs;
+  b.first_slot = samples_.add_slots(num_envs);
+  if (reward_scaler_.add_envs(num_envs) != b.first_slot) {
+    throw std::logic_error("PpoAgent::add_block: slots and running returns disagree");
+  }
+  b.obs.resize(obs_dim_, num_envs);
+  b.next_obs.resize(obs_dim_, num_envs);
+  b.bootstrap_obs.resize(obs_dim_, num_envs);
+  b.done.resize(num_envs);
+  b.scaled_rewards.resize(num_envs);
+  b.terminated.resize(num_envs);
+  b.truncated.resize(num_envs);
+  blocks_.push_back(std::move(b));
+  return num_blocks() - 1;
+}
+
+void PpoAgent::reset(int block, const Matrix& raw_obs) {
+  Block& b = block_at(block);
+  require_shape("reset observation", raw_obs, obs_dim_, b.num_envs);
+  require_finite("reset observation", raw_obs);
+  obs_norm_.update(raw_obs);
+  obs_norm_.normalize(raw_obs, b.obs);
+  // The block's episodes in progress end here as far as the learner is concerned.
+  samples_.cut(b.first_slot, b.num_envs);
+  reward_scaler_.discounted_returns().segment(b.first_slot, b.num_envs).setZero();
+  b.has_obs = true;
+  b.pending = false;
+}
+
+const Matrix& PpoAgent::act(int block) {
+  Block& b = block_at(block);
+  if (!b.has_obs) {
+    throw std::logic_error("PpoAgent::act: call reset(" + std::to_string(block) +
+                           ", obs) with block " + std::to_string(block) + "'s first observations");
+  }
+  if (b.pending) {
+    throw std::logic_error("PpoAgent::act: block " + std::to_string(block) +
+                           "'s previous actions await observe()");
+  }
+  if (ready_to_update()) {
+    throw std::logic_error("PpoAgent::act: the rollout is complete; call update()");
+  }
+  sample_actions(b.obs, b.mean, b.act_cache, b.policy_scratch, b.sampled_actions,
+                 b.sampled_log_prob, b.env_actions);
+  b.pending = true;
+  return b.env_actions;
+}
+
+void PpoAgent::observe(int block, const Vector& rewards, const Vector& terminated,
+                       const Vector& truncated, const Matrix& raw_next_obs,
+                       const Matrix& raw_final_obs) {
+  Block& b = block_at(block);
+  if (!b.pending) {
+    throw std::logic_error("PpoAgent::observe: no actions of block " + std::to_string(block) +
+                           " are pending; call act(" + std::to_string(block) + ")");
+  }
+  const int n = b.num_envs;
+  check_step(rewards, terminated, truncated, raw_next_obs, raw_final_obs, n, b.done);
+  // Nothing above changed the learner; from here on the step is stored.
+  normalize_step(raw_next_obs, raw_final_obs, b.done, b.next_obs, b.bootstrap_obs);
+  b.scaled_rewards = rewards;
+  reward_scaler_.scale(b.first_slot, b.scaled_rewards, b.done);
+  b.terminated = terminated.cwiseMin(1.0);
+  b.truncated = truncated.cwiseMin(1.0);
+  samples_.add(b.first_slot, b.obs, b.sampled_actions, b.sampled_log_prob, b.scaled_rewards,
+               b.terminated, b.truncated, b.bootstrap_obs);
+  b.obs.swap(b.next_obs);
+  b.pending = false;
+  env_steps_ += n;
+}
+
+void PpoAgent::drop(int block) {
+  Block& b = block_at(block);
+  samples_.cut(b.first_slot, b.num_envs);
+  reward_scaler_.discounted_returns().segment(b.first_slot, b.num_envs).setZero();
+  b.has_obs = false;
+  b.pending = false;
 }
 
 void PpoAgent::set_update_threads(int threads) {
@@ -270,6 +411,7 @@ UpdateStats PpoAgent::update() {
   if (learnable_samples() == 0) throw std::logic_error("PpoAgent::update: the rollout is empty");
   if (pending_) throw std::logic_error("PpoAgent::update: actions await observe()");
   if (by_episodes()) episodes_.take_finished(episode_batch_);
+  if (multi_block()) samples_.take(episode_batch_);
   const std::size_t samples = static_cast<std::size_t>(learner_batch().num_samples());
   UpdateStats stats;
   stats.update_index = updates_ + 1;
@@ -368,7 +510,12 @@ void PpoAgent::serialize(BinaryWriter& out) const {
   out.f64(reward_scaler_.stats().count());
   out.vec(reward_scaler_.stats().mean());
   out.vec(reward_scaler_.stats().var());
-  out.vec(reward_scaler_.discounted_returns());
+  // With blocks the running returns are per slot, and every block restarts them at its reset.
+  if (multi_block()) {
+    out.vec(Vector::Zero(config_.num_envs));
+  } else {
+    out.vec(reward_scaler_.discounted_returns());
+  }
   out.i64(adam_.step_count());
   for (std::size_t k = 0; k < adam_.first_moments().size(); ++k) {
     out.vec(adam_.first_moments()[k]);

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -31,7 +32,9 @@ struct EnvStepView {
 /// A finished training episode: its totals (mean_entropy: of the policies that chose its
 /// actions), where and when it ended.
 struct EpisodeSummary : EpisodeTotals {
-  int env = 0;
+  int block =
+      0;  ///< the block (simulator) it ran in, OnlineTrainer::add_block()'s index; 0 in lockstep
+  int env = 0;  ///< the environment within its block
   bool terminated = false;
   long env_steps = 0;       ///< trainer's environment-step count when it ended
   long gradient_steps = 0;  ///< trainer's gradient-step (minibatch update) count when it ended
@@ -63,7 +66,8 @@ struct EpochSchedule {
 /// step() (reused, so that a step allocates nothing).
 struct StepOutcome {
   /// Actions for the step, [act_dim x N] (column i is env i's, so the data are the row-major
-  /// [N x act_dim] array to send); nullptr once the budget is spent.
+  /// [N x act_dim] array to send; N of the block with step(block, view)); nullptr once the
+  /// budget is spent.
   const Matrix* actions = nullptr;
   const EpisodeSummary* episodes = nullptr;  ///< the episodes that ended at this step
   int num_episodes = 0;                      ///< how many: episodes[0 .. num_episodes - 1]
@@ -95,6 +99,31 @@ class OnlineTrainer {
   /// trainer can take the next step. The outcome is valid until the next call.
   const StepOutcome& step(const EnvStepView& view);
 
+  // --- Blocks of environments that step independently (K simulators; see PpoAgent) ----------
+  //
+  // All calls from one thread at a time: a node that answers several simulators holds one
+  // mutex around step(block, view), add_block() and drop_block(). The outcome of a step (its
+  // actions, episodes, update) is valid until the next step of any block.
+
+  /// Adds a block of `num_envs` environments (PpoAgent::add_block(); the first call puts the
+  /// trainer in block mode, where step(view) throws); returns its index. Its stream starts with
+  /// a step(block, view) whose view.is_reset is set. Throws what PpoAgent::add_block() throws.
+  int add_block(int num_envs);
+  /// As step(view), for one block: view holds N_block environments, the outcome's actions are
+  /// [act_dim x N_block] and its episodes carry `block`. A reset view starts a new session of
+  /// the block (its episodes in progress are cut, not reported). The rollout is complete at
+  /// rollout_steps x num_envs samples of all blocks together (then this step updates, while
+  /// other blocks may await their actions); epochs, the budget and the snapshot behave as with
+  /// step(view). Throws std::out_of_range for an unknown block, std::logic_error for a step of
+  /// a block that has no stream or no pending actions (dropped), std::invalid_argument on bad
+  /// data; in each case nothing is stored.
+  const StepOutcome& step(int block, const EnvStepView& view);
+  /// The block's stream ends (its simulator stopped answering): its episodes in progress are
+  /// cut as truncated for the learner and not reported, and its pending actions forgotten. A
+  /// later step(block, reset view) takes it back as a new session.
+  void drop_block(int block);
+  int num_blocks() const { return agent_.num_blocks(); }
+
   /// True once the budget has been collected and learned from (PpoAgent::budget_spent()).
   bool finished() const { return finished_; }
 
@@ -104,6 +133,10 @@ class OnlineTrainer {
   bool next_step_updates() const;
   /// True if the next step of a continuing stream may end an epoch (evaluation_due).
   bool next_step_ends_epoch() const;
+  /// As next_step_updates(), for the next step of `block`.
+  bool next_step_updates(int block) const;
+  /// As next_step_ends_epoch(), for the next step of `block`.
+  bool next_step_ends_epoch(int block) const;
 
   const EpochSchedule& schedule() const { return schedule_; }
   /// Index of the last epoch that ended (0 before the first).
@@ -121,6 +154,20 @@ class OnlineTrainer {
  private:
   void refresh_snapshot();
 
+  /// One stream of steps: the lockstep one, or a block's. Its episodes in progress and the
+  /// step's data as the agent takes them (sized once: a step allocates nothing).
+  struct Stream {
+    EpisodeTracker in_progress;  ///< per environment, the episode in progress
+    Matrix obs, final_obs;
+    Vector rewards, terminated, truncated;
+    Stream() = default;
+    Stream(int num_envs, int obs_dim, int num_terms);
+  };
+  /// step(view) (block -1) and step(block, view).
+  const StepOutcome& step_stream(int block, const EnvStepView& view);
+  bool next_step_updates_of(long envs, bool blocks) const;
+  bool next_step_ends_epoch_of(long envs, bool blocks) const;
+
   long epoch_now() const;
 
   PpoAgent agent_;
@@ -130,15 +177,14 @@ class OnlineTrainer {
   bool finished_ = false;
   long episodes_ = 0;
 
-  EpisodeTracker in_progress_;  ///< per environment, the episode in progress
+  Stream lockstep_;            ///< step(view)
+  std::deque<Stream> blocks_;  ///< step(block, view), one per block
 
-  // Reused every step: the outcome, its episodes (one slot per environment, each keeping its
-  // reward_terms capacity) and its update statistics.
+  // Reused every step: the outcome, its episodes (one slot per environment of the largest
+  // stream, each keeping its reward_terms capacity) and its update statistics.
   StepOutcome outcome_;
   std::vector<EpisodeSummary> finished_episodes_;
   UpdateStats last_update_;
-  Matrix obs_, final_obs_;
-  Vector rewards_, terminated_, truncated_;
 
   std::chrono::steady_clock::time_point last_update_time_;
   long last_update_steps_ = 0;

@@ -1,8 +1,10 @@
 #pragma once
 /// @file
-/// An online PPO / PPORB / PPOS learner for N environments that step together.
+/// An online PPO / PPORB / PPOS learner for N environments that step together, or for several
+/// blocks of environments (simulators) that step independently.
 
 #include <cstdint>
+#include <deque>
 
 #include "ppos/core/adam.hpp"
 #include "ppos/core/binary_io.hpp"
@@ -15,6 +17,7 @@
 #include "ppos/core/rng.hpp"
 #include "ppos/core/rollout_buffer.hpp"
 #include "ppos/core/running_mean_std.hpp"
+#include "ppos/core/sample_rollout_buffer.hpp"
 #include "ppos/core/thread_team.hpp"
 #include "ppos/core/types.hpp"
 
@@ -63,6 +66,28 @@ struct LearnerConstants {
 ///
 /// Observations are raw (the agent normalises them); actions are mapped into the action
 /// bounds; the unclipped samples are what the learner trains on.
+///
+/// Several blocks of environments that step independently (K simulators of N_k environments):
+///
+///     int a = agent.add_block(4), b = agent.add_block(8);
+///     agent.reset(a, obs_a); send(a, agent.act(a));      // each block in its own time
+///     on the answer of block k:
+///       agent.observe(k, rewards, terminated, truncated, next_obs, final_obs);
+///       if (agent.ready_to_update()) agent.update();     // other blocks may await answers
+///       send(k, agent.act(k));
+///
+/// Every block's environments are slots of their own in a SampleRolloutBuffer. The rollout is
+/// complete when it holds config().rollout_steps x config().num_envs samples, whatever the number
+/// of blocks and however fast each steps: the learner's batch is the configured one, and a slow
+/// block holds back only its own share. A block can be dropped (drop()) and come back as a new
+/// session (reset(block, obs)), and blocks can be added at any time. The first add_block() puts
+/// the learner in this mode for good (the lockstep reset()/act()/observe() then throw); it
+/// needs fixed-length rollouts (rollout_episodes 0). Given the order in which the calls arrive,
+/// everything is deterministic; another order (another interleaving of the blocks) samples other
+/// actions and learns from another batch.
+///
+/// Not thread-safe: all calls from one thread at a time (a node that answers several simulators
+/// holds a mutex around them).
 class PpoAgent {
  public:
   /// action_low/high: [act_dim] bounds of the environments' action space.
@@ -72,6 +97,8 @@ class PpoAgent {
   const PpoConfig& config() const { return config_; }
   int obs_dim() const { return obs_dim_; }
   int act_dim() const { return act_dim_; }
+  /// Environments stepped together (config().num_envs). With blocks, the rollout's size is
+  /// still rollout_steps x num_envs() samples; the blocks have their own sizes (block_envs()).
   int num_envs() const { return config_.num_envs; }
   double alpha() const { return loss_settings_.clip.alpha; }
   const Vector& action_low() const { return action_low_; }
@@ -97,15 +124,65 @@ class PpoAgent {
 
   /// True when the rollout holds config().rollout_steps steps; with config().rollout_episodes
   /// > 0, when at least that many episodes have ended since the last update.
+  /// With blocks: when it holds rollout_steps x num_envs samples.
   bool ready_to_update() const {
+    if (multi_block()) return samples_.full();
     return by_episodes() ? episodes_.finished_episodes() >= config_.rollout_episodes
                          : buffer_.full();
   }
   /// Runs config().repeat passes of minibatch updates over the stored rollout and clears it.
   /// With rollout_episodes > 0 the rollout is every step of the episodes that have ended (or
   /// were cut by reset()) since the last update, each whole; the steps of episodes still running
-  /// stay for a later update. Throws std::logic_error when there is nothing to learn from.
+  /// stay for a later update. With blocks, the rollout is the samples of every slot (see
+  /// SampleRolloutBuffer::take()); blocks whose actions await observe() keep them, and their
+  /// answers go into the next rollout with the log-probabilities of the policy that chose them.
+  /// Throws std::logic_error when there is nothing to learn from.
   UpdateStats update();
+
+  // --- Blocks of environments that step independently (see the class comment) --------------
+
+  /// Adds a block of `num_envs` environments, with no stream yet (reset(block, obs) starts it);
+  /// returns its index (0, 1, ... in the order of the calls). Its environments take the next
+  /// slots of the rollout caches and of the reward scaler's running returns. The first call
+  /// switches the learner to blocks; the running returns of the lockstep environments are
+  /// dropped. Throws std::invalid_argument for num_envs < 1, with rollout_episodes > 0, or when
+  /// all blocks together would have more environments than the rollout has samples (one step
+  /// of every environment must fit in a rollout); std::logic_error once the lockstep stream has
+  /// started (reset()).
+  int add_block(int num_envs);
+  /// True once add_block() has been called.
+  bool multi_block() const { return !blocks_.empty(); }
+  int num_blocks() const { return static_cast<int>(blocks_.size()); }
+  /// Environments of `block`. Throws std::out_of_range for an unknown block (as every block
+  /// call does).
+  int block_envs(int block) const { return block_at(block).num_envs; }
+  /// Index of the first slot of `block` in sample_caches() (its envs are consecutive slots).
+  int block_first_slot(int block) const { return block_at(block).first_slot; }
+  /// True while `block` has a stream (reset(block, ...) and no drop(block) since).
+  bool block_active(int block) const { return block_at(block).has_obs; }
+  /// True while `block`'s actions await observe(block, ...).
+  bool block_pending(int block) const { return block_at(block).pending; }
+
+  /// Starts (or restarts: a new session) the stream of `block` with its first observations,
+  /// raw_obs [obs_dim x N_block]. As reset() for its environments: a pending action is
+  /// dropped, the last stored step of each of its slots is cut as truncated (nothing is
+  /// bootstrapped across sessions) and their running returns restart at 0.
+  void reset(int block, const Matrix& raw_obs);
+  /// As act(), for `block`: its actions [act_dim x N_block], valid until the next act(block).
+  /// Throws std::logic_error before reset(block, ...), while its previous actions await
+  /// observe(block, ...), or when the rollout is complete (call update()).
+  const Matrix& act(int block);
+  /// As observe(), for `block` (vectors [N_block], matrices [obs_dim x N_block]). Its columns
+  /// fill the rollout up to its size in column order; the rest go into the next rollout. Throws
+  /// std::logic_error when no actions of `block` are pending.
+  void observe(int block, const Vector& rewards, const Vector& terminated, const Vector& truncated,
+               const Matrix& raw_next_obs, const Matrix& raw_final_obs);
+  /// The stream of `block` ends (a simulator that stopped answering): its last stored steps are
+  /// cut as truncated, its pending actions forgotten (an answer to them is refused) and its
+  /// running returns restart at 0. reset(block, obs) takes it back as a new session.
+  void drop(int block);
+  /// With blocks: the per-slot caches of the rollout (for tests and diagnostics).
+  const SampleRolloutBuffer& sample_caches() const { return samples_; }
 
   /// Threads of update() (the calling one included; 1 at construction). Every number the
   /// learner computes is the same bits for any count: the work is split into pieces fixed by
@@ -137,10 +214,11 @@ class PpoAgent {
   long updates() const { return updates_; }
   double learning_rate() const { return learning_rate_; }
   /// Steps stored in the current fixed-length rollout (per environment); 0 with
-  /// rollout_episodes > 0 (see learnable_samples() and rollout_episodes_ended()).
+  /// rollout_episodes > 0 or with blocks (see learnable_samples() and rollout_episodes_ended()).
   int rollout_size() const { return buffer_.size(); }
   /// Samples the next update() would learn from now (all environments together).
   long learnable_samples() const {
+    if (multi_block()) return samples_.current_samples();
     return by_episodes() ? episodes_.finished_steps() : buffer_.num_samples();
   }
   /// With rollout_episodes > 0: episodes ended since the last update (0 otherwise).
@@ -162,7 +240,11 @@ class PpoAgent {
 
   /// Writes every part of the learner's state (not the partly collected rollout, nor, with
   /// rollout_episodes, the caches of the episodes in progress), in the
-  /// layout of checkpoint format kCheckpointFormatVersion (see checkpoint.hpp).
+  /// layout of checkpoint format kCheckpointFormatVersion (see checkpoint.hpp). With blocks the
+  /// layout is the same: the blocks, their caches and their running returns are not saved
+  /// (the discounted returns are written as num_envs() zeros, what every reset gives them), so
+  /// the file resumes a learner in lockstep mode, which may then take any number of blocks, each
+  /// starting as a new session.
   void serialize(BinaryWriter& out) const;
   /// Rebuilds a learner from the serialize() output of checkpoint format `format_version` (1:
   /// without the constants, which then take LearnerConstants' defaults, the values that format's
@@ -171,8 +253,41 @@ class PpoAgent {
 
  private:
   bool by_episodes() const { return config_.rollout_episodes > 0; }
-  /// What update() learns from: the fixed-length rollout, or the batch of whole episodes.
-  const RolloutBuffer& learner_batch() const { return by_episodes() ? episode_batch_ : buffer_; }
+  /// What update() learns from: the fixed-length rollout, or the one-environment batch (whole
+  /// episodes, or the segments of the blocks' slots).
+  const RolloutBuffer& learner_batch() const {
+    return by_episodes() || multi_block() ? episode_batch_ : buffer_;
+  }
+
+  /// One block of environments that steps on its own: its stream state and the scratch of its
+  /// act() and observe() (sized once, so that interleaved blocks of other sizes allocate
+  /// nothing).
+  struct Block {
+    int num_envs = 0;
+    int first_slot = 0;  ///< in samples_ and in the reward scaler
+    bool has_obs = false;
+    bool pending = false;
+    Matrix obs;  ///< current normalised observations [obs_dim x N_block]
+    Matrix sampled_actions, env_actions, mean;
+    Vector sampled_log_prob;
+    MlpCache act_cache;
+    PolicyScratch policy_scratch;
+    Matrix next_obs, bootstrap_obs;
+    Vector done, scaled_rewards, terminated, truncated;
+  };
+  const Block& block_at(int block) const;
+  Block& block_at(int block);
+  /// The checks of observe(): nothing is stored when they throw. Fills done [n].
+  void check_step(const Vector& rewards, const Vector& terminated, const Vector& truncated,
+                  const Matrix& raw_next_obs, const Matrix& raw_final_obs, int n,
+                  Vector& done) const;
+  /// Updates the normaliser with raw_next_obs and writes the normalised next observations and
+  /// the bootstrap ones (the final observation where `done`).
+  void normalize_step(const Matrix& raw_next_obs, const Matrix& raw_final_obs, const Vector& done,
+                      Matrix& next_obs, Matrix& bootstrap_obs);
+  /// Samples actions for normalised observations `obs` into the given outputs.
+  void sample_actions(const Matrix& obs, Matrix& mean, MlpCache& cache, PolicyScratch& scratch,
+                      Matrix& sampled, Vector& log_prob, Matrix& env_actions);
   void compute_advantages(Vector& values, Vector& advantages, Vector& returns);
   /// values [1 x samples] of the critic for obs [obs_dim x samples], in kValueChunkSamples pieces.
   void critic_values(const ConstMatrixRef& obs, Matrix& values);
@@ -194,7 +309,9 @@ class PpoAgent {
   Rng rng_;
   RolloutBuffer buffer_;           ///< the fixed-length rollout (empty with rollout_episodes)
   EpisodeRolloutBuffer episodes_;  ///< with rollout_episodes: per-env episode caches
-  RolloutBuffer episode_batch_;    ///< with rollout_episodes: one env, the finished episodes
+  RolloutBuffer episode_batch_;    ///< one env: the finished episodes, or the blocks' segments
+  SampleRolloutBuffer samples_;    ///< with blocks: per-slot caches of the sample-count rollout
+  std::deque<Block> blocks_;  ///< a deque: act(block)'s actions stay valid across add_block()
 
   Matrix obs_;  ///< current normalised observations [obs_dim x N]
   bool has_obs_ = false;

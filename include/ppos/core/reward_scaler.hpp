@@ -27,6 +27,14 @@ class RewardScaler {
   /// restarts environment i's discounted return after this step. rewards, done: [num_envs].
   void scale(Eigen::Ref<Vector> rewards, const Eigen::Ref<const Vector>& done);
 
+  /// As scale(), for the environments first .. first + n - 1 only (n = rewards.size()): one
+  /// step of a block of environments that steps on its own. The running variance takes the n
+  /// returns as one batch. Throws std::invalid_argument for environments out of range.
+  void scale(int first, Eigen::Ref<Vector> rewards, const Eigen::Ref<const Vector>& done);
+
+  /// Adds `count` environments whose discounted returns start at 0; returns the first's index.
+  int add_envs(int count);
+
   /// Current divisor sqrt(var + epsilon) (1 when disabled).
   double scale_factor() const;
 
