@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
@@ -21,6 +22,7 @@
 #include "ppos/core/rng.hpp"
 #include "ppos/envs/env_pool.hpp"
 #include "ppos/envs/task.hpp"
+#include "ppos/envs/task_registry.hpp"
 
 using namespace ppos::core;
 
@@ -485,4 +487,203 @@ TEST(MultiBlock, StrictAlternationIsBitIdenticalGivenTheArrivalOrder) {
   EXPECT_EQ(state1, state2);
   const auto [actions3, losses3, state3] = run(true);
   EXPECT_NE(state1, state3);
+}
+
+// A learner with blocks saves the learner state in format 2's layout (not its blocks, caches or
+// running returns); the file resumes a learner in lockstep mode, which takes any number of
+// blocks (each a new session) or the lockstep stream, with the counters and statistics saved.
+TEST(MultiBlock, ACheckpointHoldsTheLearnerAndResumesWithAnyNumberOfBlocks) {
+  OnlineTrainer trainer(make_agent(block_config(40000)), 0);
+  const int a = trainer.add_block(4), b = trainer.add_block(2);
+  ScriptedSim sim_a(4, 1), sim_b(2, 2);
+  trainer.step(a, sim_a.reset_view());
+  trainer.step(b, sim_b.reset_view());
+  while (trainer.agent().updates() < 1 || trainer.agent().learnable_samples() < 300) {
+    trainer.step(a, sim_a.next());
+    trainer.step(b, sim_b.next());
+  }
+  const PpoAgent& saved = trainer.agent();
+  const std::string bytes = serialized(saved);
+  BinaryReader in(bytes, "in memory");
+  PpoAgent loaded = PpoAgent::deserialize(in, kCheckpointFormatVersion);
+  EXPECT_TRUE(in.at_end());
+  EXPECT_FALSE(loaded.multi_block());
+  EXPECT_EQ(serialized(loaded), bytes);  // the same learner, written the same way
+  EXPECT_EQ(loaded.env_steps(), saved.env_steps());
+  EXPECT_EQ(loaded.updates(), 1);
+  EXPECT_EQ(loaded.reward_scaler().discounted_returns(), Vector::Zero(8));
+  EXPECT_EQ(loaded.obs_normalizer().stats().count(), saved.obs_normalizer().stats().count());
+  EXPECT_EQ(loaded.reward_scaler().stats().var(), saved.reward_scaler().stats().var());
+  EXPECT_EQ(loaded.learnable_samples(), 0);  // the partial rollout is not saved, as in lockstep
+
+  // Through a file, resumed with three blocks of other sizes: the next update is the configured
+  // 2,048 samples again, counted on from the saved steps.
+  const std::string path = ::testing::TempDir() + "multi_block_resume.ckpt";
+  save_checkpoint(path, saved);
+  OnlineTrainer resumed(load_checkpoint(path).agent, 0);
+  std::remove(path.c_str());
+  std::vector<ScriptedSim> sims{ScriptedSim(1, 5), ScriptedSim(3, 6), ScriptedSim(5, 7)};
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(resumed.add_block(sims[static_cast<std::size_t>(k)].n), k);
+    resumed.step(k, sims[static_cast<std::size_t>(k)].reset_view());
+  }
+  const long start = resumed.agent().env_steps();
+  EXPECT_EQ(start, saved.env_steps());
+  long samples = 0;
+  for (int t = 0; samples == 0; ++t) {
+    const int k = t % 3;
+    const StepOutcome& out = resumed.step(k, sims[static_cast<std::size_t>(k)].next());
+    if (out.update) samples = out.update->samples;
+  }
+  EXPECT_EQ(samples, 2048);
+  EXPECT_EQ(resumed.agent().updates(), 2);
+
+  // The same file resumes the lockstep stream of 8 environments, and the blocks' learner then
+  // refuses blocks no more than a fresh one does: both are the format's learner.
+  BinaryReader again(bytes, "in memory");
+  OnlineTrainer lockstep(PpoAgent::deserialize(again, kCheckpointFormatVersion), 0);
+  ScriptedSim sim8(8, 3);
+  ASSERT_NE(lockstep.step(sim8.reset_view()).actions, nullptr);
+  EXPECT_EQ(lockstep.step(sim8.next()).actions->cols(), 8);
+  EXPECT_THROW(lockstep.add_block(2), std::logic_error);  // its lockstep stream has started
+}
+
+TEST(MultiBlock, RefusesBlocksWithEpisodeRolloutsAndLockstepCallsOnceInBlocks) {
+  PpoConfig episodes = block_config(1000);
+  episodes.rollout_episodes = 4;
+  PpoAgent by_episodes = make_agent(episodes);
+  EXPECT_THROW(by_episodes.add_block(2), std::invalid_argument);
+  PpoAgent agent = make_agent(block_config(1000));
+  EXPECT_THROW(agent.add_block(0), std::invalid_argument);
+  EXPECT_THROW(agent.add_block(2049), std::invalid_argument);  // more envs than samples
+  const int a = agent.add_block(2);
+  EXPECT_THROW(agent.reset(Matrix::Zero(kObs, 8)), std::logic_error);
+  EXPECT_THROW(agent.act(), std::logic_error);
+  EXPECT_THROW(agent.act(a), std::logic_error);  // no stream yet
+  EXPECT_THROW(agent.act(a + 1), std::out_of_range);
+  agent.reset(a, Matrix::Zero(kObs, 2));
+  agent.act(a);
+  EXPECT_THROW(agent.act(a), std::logic_error);  // pending
+  EXPECT_THROW(agent.observe(a, Vector::Zero(3), Vector::Zero(3), Vector::Zero(3),
+                             Matrix::Zero(kObs, 3), Matrix::Zero(kObs, 3)),
+               std::invalid_argument);
+  EXPECT_EQ(agent.learnable_samples(), 0);
+  EXPECT_TRUE(agent.block_pending(a));
+}
+
+// Each block's environments keep a running discounted return of their own: the returns and the
+// scale are those of one scaler fed each block's columns in the order they arrived.
+TEST(RewardScaler, ABlockScalesItsOwnEnvironmentsAndRestartsTheirReturns) {
+  RewardScaler blocks(0, 0.9, true);
+  EXPECT_EQ(blocks.add_envs(2), 0);
+  EXPECT_EQ(blocks.add_envs(3), 2);
+  RewardScaler reference_a(2, 0.9, true), reference_b(3, 0.9, true);
+  RunningMeanStd stats(1);
+  Rng rng(3);
+  for (int t = 0; t < 20; ++t) {
+    const bool a = t % 3 != 2;
+    const int first = a ? 0 : 2, n = a ? 2 : 3;
+    Vector r(n), done = Vector::Zero(n);
+    for (int i = 0; i < n; ++i) r(i) = rng.normal();
+    if (t % 7 == 6) done(0) = 1.0;
+    RewardScaler& ref = a ? reference_a : reference_b;
+    ref.discounted_returns() = ref.discounted_returns() * 0.9 + r;
+    stats.update(ConstMatrixMap(ref.discounted_returns().data(), 1, n));
+    Vector expected = r / std::sqrt(stats.var()(0) + 1e-8);
+    ref.discounted_returns() = (done.array() > 0.5).select(0.0, ref.discounted_returns());
+    blocks.scale(first, r, done);
+    EXPECT_EQ(r, expected) << t;
+    EXPECT_EQ(Vector(blocks.discounted_returns().segment(first, n)), ref.discounted_returns());
+  }
+  Vector r(3);
+  EXPECT_THROW(blocks.scale(3, r, Vector::Zero(3)), std::invalid_argument);
+}
+
+// The usual judge of InvertedPendulum (trainer.test): the recommended settings, 60,000 steps, the
+// deterministic policy's mean return over 5 fresh episodes >= 950. Here from two pools of 3 and 5
+// environments (8, as configured) as two blocks, in an order drawn at random (block A about
+// twice as often as B), so that the rollouts hold unequal shares and messages pass the count.
+TEST(MultiBlock, LearnsInvertedPendulumFromTwoInterleavedPools) {
+  PpoConfig c;  // config/base.yaml and config/InvertedPendulum.yaml
+  c.method = ClipMethod::kPpos;
+  c.eps = 0.2;
+  c.learning_rate = 3e-4;
+  c.lr_decay = true;
+  c.gamma = 0.99;
+  c.gae_lambda = 0.95;
+  c.minibatch_size = 64;
+  c.repeat = 10;
+  c.num_envs = 8;
+  c.rollout_steps = 256;
+  c.actor_hidden = {64, 64};
+  c.critic_hidden = {64, 64};
+  c.activation = Activation::kTanh;
+  c.initial_log_std = -0.5;
+  c.vf_coef = 0.25;
+  c.ent_coef = 0.0;
+  c.max_grad_norm = 0.5;
+  c.total_steps = 60000;
+  c.seed = 0;
+  ppos::envs::EnvPool pool_a("InvertedPendulum", 3, 1, 0), pool_b("InvertedPendulum", 5, 1, 1);
+  const int d = pool_a.obs_dim();
+  const ppos::envs::Task& task = pool_a.task(0);
+  OnlineTrainer trainer(
+      PpoAgent(c, d, task.act_dim(), Eigen::Map<const Vector>(task.action_low().data(), 1),
+               Eigen::Map<const Vector>(task.action_high().data(), 1)),
+      0);
+  struct Sim {
+    ppos::envs::EnvPool& pool;
+    ppos::envs::StepBatch batch;
+    const Matrix* actions = nullptr;
+  };
+  std::vector<Sim> sims{{pool_a, {}, nullptr}, {pool_b, {}, nullptr}};
+  for (int k = 0; k < 2; ++k) {
+    Sim& s = sims[static_cast<std::size_t>(k)];
+    ASSERT_EQ(trainer.add_block(s.pool.num_envs()), k);
+    s.batch.obs.resize(static_cast<std::size_t>(s.pool.num_envs() * d));
+    s.pool.reset(s.batch.obs.data());
+    EnvStepView v;
+    v.is_reset = true;
+    v.observations = s.batch.obs.data();
+    const StepOutcome& out = trainer.step(k, v);
+    s.actions = out.actions;
+  }
+  Rng order(17);
+  long steps[2] = {0, 0}, carried_updates = 0;
+  while (!trainer.finished()) {
+    const int k = order.uniform_index(3) < 2 ? 0 : 1;
+    Sim& s = sims[static_cast<std::size_t>(k)];
+    s.pool.step(s.actions->data(), s.batch);
+    EnvStepView v;
+    v.observations = s.batch.obs.data();
+    v.rewards = s.batch.reward.data();
+    v.terminated = s.batch.terminated.data();
+    v.truncated = s.batch.truncated.data();
+    v.final_observations = s.batch.final_obs.data();
+    const StepOutcome& out = trainer.step(k, v);
+    ++steps[k];
+    if (out.update && trainer.agent().learnable_samples() > 0) ++carried_updates;
+    if (out.update && !out.finished) {
+      EXPECT_EQ(out.update->samples, 2048);
+    }
+    s.actions = out.actions;
+  }
+  EXPECT_GT(steps[0], steps[1] * 3 / 2);  // unequal shares
+  EXPECT_GT(carried_updates, 0);
+  DeterministicPolicy policy(trainer.agent());
+  auto eval = ppos::envs::make_task("InvertedPendulum");
+  std::vector<double> obs(static_cast<std::size_t>(d));
+  double total = 0.0;
+  for (int e = 0; e < 5; ++e) {
+    eval->seed(static_cast<std::uint64_t>(1000 + e));
+    eval->reset(obs.data());
+    for (bool done = false; !done;) {
+      const std::vector<double> action = policy.act(obs);
+      const ppos::envs::StepOutcome out = eval->step(action.data(), 1, obs.data());
+      total += out.reward;
+      done = out.terminated || out.truncated;
+    }
+  }
+  RecordProperty("mean_return", std::to_string(total / 5));
+  EXPECT_GE(total / 5, 950.0) << "after " << trainer.agent().env_steps() << " steps";
 }
