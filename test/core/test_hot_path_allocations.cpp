@@ -93,14 +93,16 @@ PpoConfig hot_path_config() {
   return c;
 }
 
-/// Observations, rewards and episode ends (env i every 5 + i steps), all preallocated.
+/// Observations, rewards and episode ends (env i every 5 + i steps) of `n` environments, all
+/// preallocated.
 struct Stream {
-  Matrix obs = Matrix::Zero(kObs, kEnvs), final_obs = Matrix::Zero(kObs, kEnvs);
-  Vector rewards = Vector::Zero(kEnvs), terminated = Vector::Zero(kEnvs),
-         truncated = Vector::Zero(kEnvs);
-  std::vector<std::uint8_t> terminated_flags = std::vector<std::uint8_t>(kEnvs, 0),
-                            truncated_flags = std::vector<std::uint8_t>(kEnvs, 0);
-  std::vector<double> terms = std::vector<double>(2 * kEnvs, 0.0);
+  explicit Stream(int n = kEnvs) : n(n) {}
+  int n;
+  Matrix obs = Matrix::Zero(kObs, n), final_obs = Matrix::Zero(kObs, n);
+  Vector rewards = Vector::Zero(n), terminated = Vector::Zero(n), truncated = Vector::Zero(n);
+  std::vector<std::uint8_t> terminated_flags = std::vector<std::uint8_t>(n, 0),
+                            truncated_flags = std::vector<std::uint8_t>(n, 0);
+  std::vector<double> terms = std::vector<double>(2 * n, 0.0);
   Rng rng{9};
   long t = 0;
 
@@ -108,7 +110,7 @@ struct Stream {
     ++t;
     for (int k = 0; k < obs.size(); ++k) obs(k) = rng.normal();
     for (int k = 0; k < final_obs.size(); ++k) final_obs(k) = rng.normal();
-    for (int i = 0; i < kEnvs; ++i) {
+    for (int i = 0; i < n; ++i) {
       rewards(i) = rng.normal();
       const bool done = t % (5 + i) == 0;
       terminated(i) = done && i % 2 == 0 ? 1.0 : 0.0;
@@ -215,6 +217,48 @@ TEST(HotPathAllocations, OnlineTrainerStepOfEpisodeRolloutsAllocatesNothingBetwe
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(counted, 200);
   EXPECT_GT(trainer.agent().updates(), updates_before + 10);  // the updates ran in between
+}
+
+// Blocks of unequal sizes stepped in turn (several simulators): each has scratch of its own and
+// the per-slot caches grow during the warm-up, then the steps that do not update allocate
+// nothing, the steps whose columns pass the rollout's count included.
+TEST(HotPathAllocations, OnlineTrainerStepOfInterleavedBlocksAllocatesNothingBetweenUpdates) {
+  PpoConfig c = hot_path_config();
+  c.rollout_steps = 20;  // 80 samples: 28 per round of 7 steps, an update every 20 steps
+  c.total_steps = 1000000;
+  OnlineTrainer trainer(
+      PpoAgent(c, kObs, kAct, Vector::Constant(kAct, -1.0), Vector::Constant(kAct, 1.0)),
+      /*num_reward_terms=*/2);
+  std::vector<Stream> streams{Stream(3), Stream(7), Stream(2)};
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(trainer.add_block(streams[static_cast<std::size_t>(k)].n), k);
+    EnvStepView reset = streams[static_cast<std::size_t>(k)].view();
+    reset.is_reset = true;
+    ASSERT_NE(trainer.step(k, reset).actions, nullptr);
+  }
+  const int order[] = {0, 1, 0, 2, 0, 0, 1};  // unequal speeds
+  const auto step = [&](int t, bool count) -> long {
+    const int k = order[t % 7];
+    Stream& s = streams[static_cast<std::size_t>(k)];
+    s.next();
+    if (count && trainer.next_step_updates(k)) count = false;  // may update: not counted
+    AllocationCounter counter;
+    trainer.step(k, s.view());
+    const long allocations = counter.stop();
+    return count ? allocations : -1;
+  };
+  for (int t = 0; t < 2000; ++t) step(t, false);  // warm-up
+  const long updates_before = trainer.agent().updates();
+  long counted = 0, allocations = 0;
+  for (int t = 0; t < 700; ++t) {
+    const long a = step(t, true);
+    if (a < 0) continue;
+    allocations += a;
+    ++counted;
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(counted, 400);
+  EXPECT_EQ(trainer.agent().updates(), updates_before + 35);  // 700 steps x 4 samples / 80
 }
 
 TEST(HotPathAllocations, EnvPoolStepAllocatesNothingAlsoWhenEpisodesReset) {

@@ -417,6 +417,10 @@ TEST(MultiBlock, ADroppedBlockIsCutAndRejoinsAsANewSessionWithoutMixingThem) {
     EXPECT_EQ(caches.cache(i).truncated()(2), 1.0) << "env " << i << " of the dropped block";
   }
   for (int i = 2; i < 5; ++i) EXPECT_EQ(caches.cache(i).truncated()(2), 0.0) << i;
+  // Its running returns restart (the next session's rewards are scaled from 0), B's go on.
+  const Vector& returns = agent.reward_scaler().discounted_returns();
+  EXPECT_EQ(returns.head(2), Vector::Zero(2));
+  EXPECT_GT(returns.tail(3).cwiseAbs().minCoeff(), 0.0);
   // The dropped session's answer is refused and stores nothing.
   const long stored = agent.learnable_samples();
   EXPECT_THROW(trainer.step(a, sim_a.next()), std::logic_error);
@@ -454,6 +458,16 @@ TEST(MultiBlock, ADroppedBlockIsCutAndRejoinsAsANewSessionWithoutMixingThem) {
   }
   // A's cut episodes were not reported; B's env 0 ended at its step 5, A's new env 0 at 5.
   EXPECT_EQ(trainer.episodes(), 2);
+
+  // A new session of B without a drop (its simulator restarted): the same cut.
+  trainer.step(b, sim_b.next());
+  ASSERT_EQ(caches.cache(2).size(), 6);
+  EXPECT_EQ(caches.cache(2).truncated()(5), 0.0);  // B's envs 0 and 2 are mid-episode at step 6
+  EXPECT_EQ(caches.cache(4).truncated()(5), 0.0);
+  trainer.step(b, sim_b.reset_view());
+  for (int i = 2; i < 5; ++i) EXPECT_EQ(caches.cache(i).truncated()(5), 1.0) << i;
+  EXPECT_EQ(agent.reward_scaler().discounted_returns().tail(3), Vector::Zero(3));
+  EXPECT_NE(agent.reward_scaler().discounted_returns().head(2), Vector::Zero(2));
 }
 
 // Two blocks in strict alternation are deterministic given the arrival order: two runs agree
