@@ -102,6 +102,7 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
     }
     stream.in_progress.clear();
     out.actions = lockstep ? &agent_.act() : &agent_.act(block);
+    stream.act_entropy = agent_.policy().entropy();
     return out;
   }
   if (!lockstep && !agent_.block_pending(block)) {
@@ -125,9 +126,9 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
     truncated(i) = view.truncated[i] ? 1.0 : 0.0;
   }
   stream.final_obs = ConstMatrixMap(view.final_observations, d, n);
-  // Of the policy that chose these actions (a block's may be older than the current one, when
-  // an update ran while its actions were pending: the entropy is then the new policy's).
-  const double entropy = agent_.policy().entropy();
+  // Of the policy that chose these actions: a block's may be older than the current one (an
+  // update ran while its actions were pending).
+  const double entropy = lockstep ? agent_.policy().entropy() : stream.act_entropy;
   if (lockstep) {
     agent_.observe(rewards, terminated, truncated, stream.obs, stream.final_obs);  // validates
   } else {
@@ -180,6 +181,7 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
     return out;
   }
   out.actions = lockstep ? &agent_.act() : &agent_.act(block);
+  stream.act_entropy = agent_.policy().entropy();
   return out;
 }
 

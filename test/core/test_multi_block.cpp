@@ -701,3 +701,34 @@ TEST(MultiBlock, LearnsInvertedPendulumFromTwoInterleavedPools) {
   RecordProperty("mean_return", std::to_string(total / 5));
   EXPECT_GE(total / 5, 950.0) << "after " << trainer.agent().env_steps() << " steps";
 }
+
+// An episode's mean entropy is that of the policies that chose its actions: for a block whose
+// actions were pending while another block's step ran an update, the policy before it.
+TEST(MultiBlock, AnEpisodeCountsTheEntropyOfThePoliciesThatChoseItsActions) {
+  PpoConfig c = block_config(20000);
+  c.rollout_steps = 8;     // 64 samples: an update every 3 rounds
+  c.learning_rate = 0.05;  // log_std moves visibly at each update
+  c.lr_decay = false;
+  OnlineTrainer trainer(make_agent(c), 0);
+  const int a = trainer.add_block(1), b = trainer.add_block(7);
+  ScriptedSim sim_a(1, 1), sim_b(7, 2);
+  trainer.step(a, sim_a.reset_view());
+  std::vector<double> chosen{trainer.agent().policy().entropy()};  // A's pending action's
+  trainer.step(b, sim_b.reset_view());
+  int checked = 0, updates_while_pending = 0;
+  while (checked < 10) {
+    const StepOutcome& out = trainer.step(a, sim_a.next());
+    for (const EpisodeSummary& e : out) {
+      if (e.block != a) continue;
+      ASSERT_EQ(e.length, 5);
+      double sum = 0.0;
+      for (std::size_t k = chosen.size() - 5; k < chosen.size(); ++k) sum += chosen[k];
+      EXPECT_DOUBLE_EQ(e.mean_entropy, sum / 5.0);
+      ++checked;
+    }
+    chosen.push_back(trainer.agent().policy().entropy());  // chose A's next action
+    // B's step completes the round of 8 samples: it updates while A's action is pending.
+    if (trainer.step(b, sim_b.next()).update) ++updates_while_pending;
+  }
+  EXPECT_EQ(updates_while_pending, 6);  // 50 rounds of 8 samples, 64 per rollout
+}

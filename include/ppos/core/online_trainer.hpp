@@ -32,8 +32,8 @@ struct EnvStepView {
 /// A finished training episode: its totals (mean_entropy: of the policies that chose its
 /// actions), where and when it ended.
 struct EpisodeSummary : EpisodeTotals {
-  int block =
-      0;  ///< the block (simulator) it ran in, OnlineTrainer::add_block()'s index; 0 in lockstep
+  /// The block (simulator) it ran in: OnlineTrainer::add_block()'s index; 0 in lockstep.
+  int block = 0;
   int env = 0;  ///< the environment within its block
   bool terminated = false;
   long env_steps = 0;       ///< trainer's environment-step count when it ended
@@ -160,6 +160,9 @@ class OnlineTrainer {
     EpisodeTracker in_progress;  ///< per environment, the episode in progress
     Matrix obs, final_obs;
     Vector rewards, terminated, truncated;
+    /// A block's: entropy of the policy that chose its pending actions (an update may have
+    /// run since).
+    double act_entropy = 0.0;
     Stream() = default;
     Stream(int num_envs, int obs_dim, int num_terms);
   };
