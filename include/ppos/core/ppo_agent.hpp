@@ -311,7 +311,7 @@ class PpoAgent {
   EpisodeRolloutBuffer episodes_;  ///< with rollout_episodes: per-env episode caches
   RolloutBuffer episode_batch_;    ///< one env: the finished episodes, or the blocks' segments
   SampleRolloutBuffer samples_;    ///< with blocks: per-slot caches of the sample-count rollout
-  std::deque<Block> blocks_;  ///< a deque: act(block)'s actions stay valid across add_block()
+  std::deque<Block> blocks_;       ///< a deque: act(block)'s actions stay valid across add_block()
 
   Matrix obs_;  ///< current normalised observations [obs_dim x N]
   bool has_obs_ = false;
