@@ -57,7 +57,9 @@ class SampleRolloutBuffer {
   /// Appends one step of the N slots first_slot .. first_slot + N - 1, N = obs.cols() (the
   /// arguments of RolloutBuffer::add(), column i for slot first_slot + i). Columns go into the
   /// current rollout while it has room, in column order; the others into the next one. Throws
-  /// std::invalid_argument for slots out of range or mismatched sizes (nothing is stored).
+  /// std::invalid_argument for slots out of range or mismatched sizes, std::logic_error when
+  /// the next rollout would pass the count too (a caller that never calls take()); in either
+  /// case nothing is stored.
   void add(int first_slot, const Matrix& obs, const Matrix& actions, const Vector& log_prob,
            const Vector& rewards, const Vector& terminated, const Vector& truncated,
            const Matrix& next_obs);
