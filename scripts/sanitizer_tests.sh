@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the ROS-free gtest suites with sanitizers, each kind in a build directory of its own, and
 # runs them; their JUnit files go to DIR/test_results, where count_test_results.py counts them:
-#   BUILD-asan  -fsanitize=address,undefined: test_core (but its long LQR learning runs) and
+#   BUILD-asan  -fsanitize=address,undefined: test_core (but its long learning runs) and
 #               test_envs
 #   BUILD-tsan  -fsanitize=thread: the EnvPool tests (its worker threads) and
 #               test_immediate_callback_queue
@@ -70,9 +70,10 @@ configure_and_build "$asan" address,undefined test_core test_envs
 # halt_on_error: the first report ends the binary (the crash case above then names it).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# Not the LQR learning runs: 200,000 steps each, the update code that Determinism already runs,
-# about 16 times slower here (minutes each) than in the Release build.
-run_suite "$asan" test_core '-*LqrLearning*'
+# Not the LQR learning runs (200,000 steps each) nor InvertedPendulum learnt from two blocks
+# (60,000 steps, 103 s here): the update code that Determinism and the other MultiBlock cases
+# already run, about 16 times slower here (minutes each) than in the Release build.
+run_suite "$asan" test_core '-*LqrLearning*:MultiBlock.LearnsInvertedPendulum*'
 run_suite "$asan" test_envs
 
 configure_and_build "$tsan" thread test_core test_envs test_immediate_callback_queue
