@@ -3,6 +3,11 @@
      of its own when ROS_MASTER_URI names a running one.
        host A:  roslaunch ppos train.launch local_sim:=false task:=HalfCheetah seed:=0 ...
        host B:  ROS_MASTER_URI=http://A:11311 ROS_IP=B roslaunch ppos sim.launch task:=HalfCheetah seed:=0
+     Simulator k of a training with num_sims:=K (K > 1): index:=k, on any host. It is then
+     ppos_sim_k, with topics ppos_sim_k/observations and ppos_sim_k/actions and the seed
+     stream seed + k, as train.launch num_sims:=K names its own (the trainer's `sims` list).
+       host A:  roslaunch ppos train.launch local_sim:=false num_sims:=2 seed:=0 ...
+       host B:  ... roslaunch ppos sim.launch index:=0 seed:=0     host C:  ... index:=1 seed:=0
      The arguments are those that train.launch gives its own simulator, with the same names and
      defaults; give the same task and seed as the trainer's launch (a trainer refuses a
      simulator of another task). Bad num_envs / num_threads end the launch before anything
@@ -12,7 +17,9 @@
   <arg name="seed" default="0" doc="the environments' seed stream; the trainer's seed for the run train.launch would make"/>
   <arg name="num_envs" default="8"/>
   <arg name="num_threads" default="2" doc="threads stepping the environments"/>
-  <arg name="ns" default="ppos_sim" doc="the simulator's name, under which its services (env_info, reset) are: what the trainer's `sim` parameter names (train.launch: ppos_sim)"/>
+  <arg name="index" default="" doc="empty: the one simulator of a training (ppos_sim, topics /observations and /actions); k: simulator k of several (ppos_sim_k, topics ppos_sim_k/observations and ppos_sim_k/actions, seed + k)"/>
+  <arg name="check_index" value="$(eval 1 if str(index) == '' or str(index).isdigit() else int('sim.launch: index:=%s must be empty or an integer >= 0' % index))"/>
+  <arg name="ns" default="$(eval 'ppos_sim' if str(index) == '' else 'ppos_sim_%s' % index)" doc="the simulator's name, under which its services (env_info, reset) are: what the trainer's `sim` parameter (or an entry of its `sims` list) names (train.launch: ppos_sim; with index:=k, ppos_sim_k)"/>
   <arg name="trainer" default="" doc="the caller id whose actions the simulator takes (a trainer in a nodelet manager publishes as its manager: ppos_manager); empty: the first trainer to answer"/>
   <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU 0 and the workers to CPUs 1..num_threads-1 (for a machine given to the simulator)"/>
   <arg name="tf_rate" default="20.0"/>
@@ -31,10 +38,13 @@
   <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
 
   <node pkg="ppos" type="ppos_sim" name="$(arg ns)" output="$(arg output)" required="true" clear_params="true">
+    <!-- One of several: its own topics, named after it, which its env_info tells the trainer. -->
+    <remap if="$(eval str(index) != '')" from="observations" to="$(arg ns)/observations"/>
+    <remap if="$(eval str(index) != '')" from="actions" to="$(arg ns)/actions"/>
     <param name="task" value="$(arg task)"/>
     <param name="num_envs" value="$(arg num_envs)"/>
     <param name="num_threads" value="$(arg num_threads)"/>
-    <param name="seed" value="$(arg seed)"/>
+    <param name="seed" value="$(eval seed if str(index) == '' else int(seed) + int(index))"/>
     <param name="mode" value="lockstep"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>
     <param name="trainer" value="$(arg trainer)"/>

@@ -6,7 +6,11 @@
      anything starts (exit status 1); a simulator or trainer that fails at start ends it too
      (both are required), with the node's error in the output.
      local_sim:=false starts no simulator: one started by sim.launch, on this host or another
-     against this launch's master, takes its place (README "Several hosts"). -->
+     against this launch's master, takes its place (README "Several hosts").
+     num_sims:=K (K > 1) starts K simulators ppos_sim_0..ppos_sim_K-1 instead of ppos_sim, each
+     of num_envs environments, seed + k and its own topics ppos_sim_k/observations and
+     ppos_sim_k/actions (launch/include/simulators.launch), and gives the trainer their list
+     (~sims); with local_sim:=false none of them is started here (sim.launch index:=k). -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
   <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
@@ -26,6 +30,7 @@
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
   <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')"/>
+  <arg name="num_sims" default="1" doc="simulators feeding the trainer, each of num_envs environments; 1: ppos_sim on /observations and /actions; K > 1: ppos_sim_0..ppos_sim_K-1, seeds seed + k, topics ppos_sim_k/observations and ppos_sim_k/actions"/>
   <arg name="local_sim" default="true" doc="start the simulator here; false: the trainer (and the recorder) only, for a simulator started by sim.launch, possibly on another host"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager"/>
   <arg name="cpu_affinity" default="false" doc="TCPROS: pin both nodes' lockstep threads to CPU 0 and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run)"/>
@@ -39,6 +44,9 @@
        exits 0 when a required node dies, so a node cannot give the launch a failing status). -->
   <arg name="check_num_envs" value="$(eval 1 if str(num_envs).isdigit() and int(num_envs) > 0 else int('train.launch: num_envs:=%s must be a positive integer' % num_envs))"/>
   <arg name="check_num_threads" value="$(eval 1 if str(num_threads).isdigit() and int(num_threads) > 0 else int('train.launch: num_threads:=%s must be a positive integer' % num_threads))"/>
+  <arg name="check_num_sims" value="$(eval 1 if str(num_sims).isdigit() and int(num_sims) > 0 else int('train.launch: num_sims:=%s must be a positive integer' % num_sims))"/>
+  <!-- The trainer's ~sims with num_sims:=K > 1, a YAML list: [ppos_sim_0, ..., ppos_sim_K-1]. -->
+  <arg name="sims" value="$(eval '[' + ', '.join('ppos_sim_%d' % k for k in range(int(num_sims))) + ']')"/>
   <arg name="check_total_steps" value="$(eval 1 if total_steps == '' or str(total_steps).isdigit() and int(total_steps) > 0 else int('train.launch: total_steps:=%s must be a positive integer (or empty: the config\'s)' % total_steps))"/>
 
   <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
@@ -47,9 +55,9 @@
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
   <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
 
-  <param if="$(arg local_sim)" name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays; local_sim:=false: sim.launch's trainer argument) -->
+  <param if="$(eval local_sim and num_sims == 1)" name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays; local_sim:=false: sim.launch's trainer argument) -->
   <group unless="$(arg nodelet)">
-    <node if="$(arg local_sim)" pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
+    <node if="$(eval local_sim and num_sims == 1)" pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
@@ -76,6 +84,7 @@
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
+      <param if="$(eval num_sims > 1)" name="sims" type="yaml" value="$(arg sims)"/>
     </node>
   </group>
 
@@ -83,7 +92,7 @@
     <node pkg="nodelet" type="nodelet" name="ppos_manager" args="manager" output="$(arg output)" required="true" clear_params="true">
       <param name="num_worker_threads" value="4"/>
     </node>
-    <node if="$(arg local_sim)" pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
+    <node if="$(eval local_sim and num_sims == 1)" pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
@@ -107,8 +116,23 @@
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
+      <param if="$(eval num_sims > 1)" name="sims" type="yaml" value="$(arg sims)"/>
     </node>
   </group>
+
+  <!-- Simulators 0..K-1 of num_sims:=K > 1 (one recursive include, roslaunch having no loop). -->
+  <include if="$(eval local_sim and num_sims > 1)" file="$(dirname)/include/simulators.launch">
+    <arg name="index" value="0"/>
+    <arg name="num_sims" value="$(arg num_sims)"/>
+    <arg name="task" value="$(arg task)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="num_envs" value="$(arg num_envs)"/>
+    <arg name="num_threads" value="$(arg num_threads)"/>
+    <arg name="tf_rate" value="$(arg tf_rate)"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
 
   <!-- Uncompressed chunks: the recorder writes each message to the file as it records the
        next one, so a run killed with SIGKILL keeps all but its last message in BAG.active

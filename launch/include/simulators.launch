@@ -1,0 +1,54 @@
+<!-- Simulators index..num_sims-1 of train.launch num_sims:=K (K > 1): simulator k is the node
+     ppos_sim_k (sim.launch index:=k; a nodelet in ppos_manager with nodelet:=true), seed + k,
+     topics ppos_sim_k/observations and ppos_sim_k/actions. roslaunch has no loop: this file
+     starts simulator `index` and includes itself for the next one. Not meant to be run alone. -->
+<launch>
+  <arg name="index"/>
+  <arg name="num_sims"/>
+  <arg name="task"/>
+  <arg name="seed"/>
+  <arg name="num_envs"/>
+  <arg name="num_threads"/>
+  <arg name="tf_rate"/>
+  <arg name="nodelet"/>
+  <arg name="cpu_affinity"/>
+  <arg name="output"/>
+  <arg name="name" value="ppos_sim_$(arg index)"/>
+
+  <include unless="$(arg nodelet)" file="$(dirname)/../sim.launch">
+    <arg name="index" value="$(arg index)"/>
+    <arg name="task" value="$(arg task)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="num_envs" value="$(arg num_envs)"/>
+    <arg name="num_threads" value="$(arg num_threads)"/>
+    <arg name="tf_rate" value="$(arg tf_rate)"/>
+    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <!-- Nodelets publish as their manager: the simulator takes ppos_manager's actions. -->
+  <param if="$(arg nodelet)" name="$(arg name)/trainer" value="ppos_manager"/>
+  <node if="$(arg nodelet)" pkg="nodelet" type="nodelet" name="$(arg name)" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
+    <remap from="observations" to="$(arg name)/observations"/>
+    <remap from="actions" to="$(arg name)/actions"/>
+    <param name="task" value="$(arg task)"/>
+    <param name="num_envs" value="$(arg num_envs)"/>
+    <param name="num_threads" value="$(arg num_threads)"/>
+    <param name="seed" value="$(eval int(seed) + int(index))"/>
+    <param name="mode" value="lockstep"/>
+    <param name="tf_rate" value="$(arg tf_rate)"/>
+  </node>
+
+  <include if="$(eval int(index) + 1 &lt; int(num_sims))" file="$(dirname)/simulators.launch">
+    <arg name="index" value="$(eval int(index) + 1)"/>
+    <arg name="num_sims" value="$(arg num_sims)"/>
+    <arg name="task" value="$(arg task)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="num_envs" value="$(arg num_envs)"/>
+    <arg name="num_threads" value="$(arg num_threads)"/>
+    <arg name="tf_rate" value="$(arg tf_rate)"/>
+    <arg name="nodelet" value="$(arg nodelet)"/>
+    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+</launch>
