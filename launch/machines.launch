@@ -17,13 +17,20 @@
            exec "$@"
          roslaunch gives the remote processes this launch's ROS_MASTER_URI: it must name this
          host by an address SIM_HOST reaches (not localhost).
-     More simulators: one group per host, each with its own machine, ns and seed, once the
-     trainer takes a list of simulators (issue 12: ~sims). -->
+     A second simulator host: sim_host_2:=10.0.0.13 (and sim_address_2, sim_user_2,
+     sim_env_loader_2 as above): the training then has num_sims:=2, simulator ppos_sim_0 on
+     SIM_HOST and ppos_sim_1 on SIM_HOST_2 (sim.launch index:=0 and index:=1). More: one group
+     per host in the same way, each with its own machine and index. -->
 <launch>
   <arg name="sim_host" default="sim-host" doc="the simulator host, as ssh reaches it (name or address)"/>
   <arg name="sim_address" default="$(arg sim_host)" doc="the address the simulator advertises (its ROS_HOSTNAME): SIM_HOST's address on the private network"/>
   <arg name="sim_user" default="$(optenv USER root)" doc="the ssh user on SIM_HOST"/>
   <arg name="sim_env_loader" default="/opt/ppos/env.sh" doc="the env-loader script on SIM_HOST (see above)"/>
+  <arg name="sim_host_2" default="" doc="a second simulator host (empty: none), as ssh reaches it"/>
+  <arg name="sim_address_2" default="$(arg sim_host_2)"/>
+  <arg name="sim_user_2" default="$(arg sim_user)"/>
+  <arg name="sim_env_loader_2" default="$(arg sim_env_loader)"/>
+  <arg name="num_sims" value="$(eval 1 if sim_host_2 == '' else 2)"/>
 
   <!-- The training's arguments, passed to both sides (same names and defaults as train.launch). -->
   <arg name="task" default="HalfCheetah"/>
@@ -40,6 +47,7 @@
   <!-- Master, trainer and recorder on this host. -->
   <include file="$(find ppos)/launch/train.launch">
     <arg name="local_sim" value="false"/>
+    <arg name="num_sims" value="$(arg num_sims)"/>
     <arg name="task" value="$(arg task)"/>
     <arg name="method" value="$(arg method)"/>
     <arg name="seed" value="$(arg seed)"/>
@@ -59,6 +67,22 @@
              env-loader="$(arg sim_env_loader)" timeout="20" default="true"/>
     <include file="$(find ppos)/launch/sim.launch">
       <arg name="address" value="$(arg sim_address)"/>
+      <arg name="index" value="$(eval '' if num_sims == 1 else 0)"/>
+      <arg name="task" value="$(arg task)"/>
+      <arg name="seed" value="$(arg seed)"/>
+      <arg name="num_envs" value="$(arg num_envs)"/>
+      <arg name="num_threads" value="$(arg num_threads)"/>
+      <arg name="tf_rate" value="$(arg tf_rate)"/>
+    </include>
+  </group>
+
+  <!-- The second simulator on SIM_HOST_2. -->
+  <group if="$(eval num_sims == 2)">
+    <machine name="ppos_sim_host_2" address="$(arg sim_host_2)" user="$(arg sim_user_2)"
+             env-loader="$(arg sim_env_loader_2)" timeout="20" default="true"/>
+    <include file="$(find ppos)/launch/sim.launch">
+      <arg name="address" value="$(arg sim_address_2)"/>
+      <arg name="index" value="1"/>
       <arg name="task" value="$(arg task)"/>
       <arg name="seed" value="$(arg seed)"/>
       <arg name="num_envs" value="$(arg num_envs)"/>
