@@ -5,6 +5,7 @@
 // machines.launch (an example needing a second host) is parsed only.
 
 #include <gtest/gtest.h>
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -107,6 +108,70 @@ std::string temp_path(const std::string& name) {
       .string();
 }
 
+/// What `roslaunch ARGS` would start, read by roslaunch's own loader without starting it: per
+/// node (full name) its remappings "from=to" in order, and every parameter (full name) with
+/// its value as Python's repr. `file` is a launch file of the package, `args` NAME:=VALUE ones.
+struct LaunchConfig {
+  std::map<std::string, std::vector<std::string>> remaps;
+  std::map<std::string, std::string> params;
+  std::map<std::string, std::string> machines;  ///< per node, the address of its machine
+  int status = -1;
+  std::string output;
+};
+
+LaunchConfig launch_config(const std::string& file, const std::string& args) {
+  const std::string script =
+      "import sys, rospkg, roslaunch.config\n"
+      "path = rospkg.RosPack().get_path('ppos') + '/launch/' + sys.argv[1]\n"
+      "sys.argv = ['launch'] + sys.argv[2:]\n"
+      "config = roslaunch.config.load_config_default([path], None)\n"
+      "for n in config.nodes:\n"
+      "    print('node', n.namespace + n.name, *[a + '=' + b for a, b in n.remap_args])\n"
+      "    print('machine', n.namespace + n.name, n.machine.address)\n"
+      "for name, p in sorted(config.params.items()):\n"
+      "    print('param', name, repr(p.value))\n";
+  const std::string path = temp_path("launch_config.py");
+  std::ofstream(path) << script;
+  LaunchConfig c;
+  FILE* pipe =
+      ::popen(("/usr/bin/python3 " + path + " " + file + " " + args + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return c;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
+    c.output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  c.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  fs::remove(path);
+  std::istringstream lines(c.output);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string kind, name;
+    words >> kind >> name;
+    if (kind == "node") {
+      auto& remaps = c.remaps[name];
+      for (std::string r; words >> r;) remaps.push_back(r);
+    } else if (kind == "machine") {
+      words >> c.machines[name];
+    } else if (kind == "param") {
+      std::string value;
+      std::getline(words, value);
+      c.params[name] = value.empty() ? value : value.substr(1);
+    }
+  }
+  EXPECT_EQ(c.status, 0) << file << " " << args << ":\n" << c.output;
+  return c;
+}
+
+/// The parameters of `params` under `prefix` (a node's full name and '/'), named relative to it.
+std::map<std::string, std::string> params_under(const std::map<std::string, std::string>& params,
+                                                const std::string& prefix) {
+  std::map<std::string, std::string> under;
+  for (const auto& [name, value] : params) {
+    if (name.rfind(prefix, 0) == 0) under[name.substr(prefix.size())] = value;
+  }
+  return under;
+}
+
 /// InvertedPendulum on 4 environments without evaluations; with kShortRun, 2,048 steps.
 const std::string kTask =
     "ppos train.launch task:=InvertedPendulum epochs:=0 num_envs:=4 tf_rate:=0 ";
@@ -131,7 +196,13 @@ TEST(LaunchFiles, NodeNamesNeverCollide) {
       {"evaluate", {"evaluate", "ppos evaluate.launch checkpoint:=/tmp/x.ckpt"}},
       {"serve", {"serve", "ppos serve.launch checkpoint:=/tmp/x.ckpt"}},
       {"watch", {"watch", "ppos watch.launch checkpoint:=/tmp/x.ckpt"}},
+      {"train (num_sims:=3)", {"train", "ppos train.launch num_sims:=3"}},
+      {"train (num_sims:=2, nodelet)", {"train", "ppos train.launch num_sims:=2 nodelet:=true"}},
+      {"sim (index:=1)", {"train", "ppos sim.launch index:=1"}},
+      {"machines (two hosts)", {"train", "ppos machines.launch sim_host_2:=b"}},
       {"bench_collection", {"bench_collection", "ppos bench_collection.launch"}},
+      {"bench_collection (num_sims:=4)",
+       {"bench_collection", "ppos bench_collection.launch num_sims:=4"}},
       {"bench_collection (nodelet)",
        {"bench_collection", "ppos bench_collection.launch nodelet:=true"}}};
   std::map<std::string, std::set<std::string>> nodes;
@@ -258,6 +329,157 @@ TEST(TrainLaunch, ASimulatorThatFailsAtStartEndsTheLaunch) {
   EXPECT_FALSE(r.timed_out) << "the launch did not end:\n" << r.output;
   EXPECT_TRUE(contains(r.output, "/ppos_sim/worker_cpus")) << r.output;
   EXPECT_TRUE(contains(r.output, "REQUIRED process [ppos_sim")) << r.output;
+}
+
+namespace {
+
+std::set<std::string> node_names(const LaunchConfig& c) {
+  std::set<std::string> names;
+  for (const auto& [name, remaps] : c.remaps) names.insert(name);
+  return names;
+}
+
+}  // namespace
+
+// num_sims:=1, the default, is the one simulator of before: ppos_sim on /observations and
+// /actions (no remapping), and a trainer without `sims`.
+TEST(TrainLaunch, OneSimulatorIsTheDefaultSetup) {
+  for (const std::string mode : {"", " nodelet:=true"}) {
+    const LaunchConfig plain = launch_config("train.launch", "seed:=7" + mode);
+    LaunchConfig one = launch_config("train.launch", "seed:=7 num_sims:=1" + mode);
+    EXPECT_EQ(one.params, plain.params) << mode;
+    EXPECT_EQ(one.remaps, plain.remaps) << mode;
+    std::set<std::string> expected = {"/ppos_sim", "/ppos_trainer"};
+    if (!mode.empty()) expected.insert("/ppos_manager");
+    EXPECT_EQ(node_names(one), expected) << one.output;
+    EXPECT_TRUE(one.remaps["/ppos_sim"].empty()) << one.output;
+    EXPECT_EQ(one.params["/ppos_sim/seed"], "7");
+    EXPECT_FALSE(one.params.count("/ppos_trainer/sims")) << one.output;
+  }
+}
+
+// num_sims:=K > 1: simulators ppos_sim_0..ppos_sim_K-1, each as ppos_sim would be but for its
+// seed (seed + k) and its topics (ppos_sim_k/observations, ppos_sim_k/actions), and the
+// trainer's parameters of K = 1 plus the list of them (`sims`).
+TEST(TrainLaunch, SeveralSimulatorsHaveTheirOwnNamesSeedsAndTopics) {
+  for (const std::string mode : {"", " nodelet:=true"}) {
+    const LaunchConfig one = launch_config("train.launch", "seed:=7" + mode);
+    const std::map<std::string, std::string> sim = params_under(one.params, "/ppos_sim/");
+    const std::map<std::string, std::string> trainer = params_under(one.params, "/ppos_trainer/");
+    ASSERT_FALSE(sim.empty()) << one.output;
+    for (const int k : {2, 4}) {
+      const std::string args = "seed:=7 num_sims:=" + std::to_string(k) + mode;
+      LaunchConfig c = launch_config("train.launch", args);
+      std::set<std::string> expected = {"/ppos_trainer"};
+      if (!mode.empty()) expected.insert("/ppos_manager");
+      std::string list;
+      for (int i = 0; i < k; ++i) {
+        const std::string name = "ppos_sim_" + std::to_string(i);
+        expected.insert("/" + name);
+        list += (i == 0 ? "" : ", ") + ("'" + name + "'");
+        EXPECT_EQ(c.remaps["/" + name],
+                  (std::vector<std::string>{"observations=" + name + "/observations",
+                                            "actions=" + name + "/actions"}))
+            << args;
+        std::map<std::string, std::string> p = params_under(c.params, "/" + name + "/");
+        EXPECT_EQ(p["seed"], std::to_string(7 + i)) << args << " " << name;
+        p["seed"] = "7";
+        EXPECT_EQ(p, sim) << args << " " << name;
+      }
+      EXPECT_EQ(node_names(c), expected) << args << ":\n" << c.output;
+      std::map<std::string, std::string> t = params_under(c.params, "/ppos_trainer/");
+      EXPECT_EQ(t["sims"], "[" + list + "]") << args;
+      t.erase("sims");
+      EXPECT_EQ(t, trainer) << args;
+    }
+  }
+}
+
+// A num_sims that is not a positive integer ends the launch at once, with the reason.
+TEST(TrainLaunch, ANumSimsThatIsNotAPositiveIntegerFailsTheLaunch) {
+  for (const std::string bad : {"0", "-1", "x", "1.5"}) {
+    const LaunchResult r = roslaunch("ppos train.launch num_sims:=" + bad, 60);
+    EXPECT_FALSE(r.timed_out) << bad << " did not end:\n" << r.output;
+    EXPECT_EQ(r.status, 1) << bad << ":\n" << r.output;
+    EXPECT_TRUE(
+        contains(r.output, "train.launch: num_sims:=" + bad + " must be a positive integer"))
+        << r.output;
+    EXPECT_FALSE(contains(r.output, "process[")) << r.output;
+  }
+}
+
+// train.launch num_sims:=2 local_sim:=false leaves out both simulators and nothing else;
+// sim.launch index:=0 and index:=1 (on any host) start them as train.launch would, and
+// machines.launch with a second host starts all of it.
+TEST(LaunchFiles, SeveralSimulatorsSplitLikeOne) {
+  const LaunchConfig whole = launch_config("train.launch", "num_sims:=2 seed:=7");
+  LaunchConfig split = launch_config("train.launch", "num_sims:=2 seed:=7 local_sim:=false");
+  EXPECT_EQ(node_names(split), std::set<std::string>{"/ppos_trainer"}) << split.output;
+  for (const std::string index : {"0", "1"}) {
+    const LaunchConfig sim = launch_config("sim.launch", "seed:=7 index:=" + index);
+    EXPECT_EQ(node_names(sim), std::set<std::string>{"/ppos_sim_" + index}) << sim.output;
+    split.remaps.insert(sim.remaps.begin(), sim.remaps.end());
+    split.params.insert(sim.params.begin(), sim.params.end());
+  }
+  EXPECT_EQ(split.remaps, whole.remaps);
+  EXPECT_EQ(split.params, whole.params);
+
+  const LaunchConfig machines =
+      launch_config("machines.launch", "sim_host:=10.0.0.12 sim_host_2:=10.0.0.13 seed:=7");
+  EXPECT_EQ(machines.remaps, whole.remaps) << machines.output;
+  EXPECT_EQ(machines.params, whole.params) << machines.output;
+  EXPECT_EQ(machines.machines, (std::map<std::string, std::string>{{"/ppos_trainer", "localhost"},
+                                                                   {"/ppos_sim_0", "10.0.0.12"},
+                                                                   {"/ppos_sim_1", "10.0.0.13"}}))
+      << machines.output;
+  // Without the second host, machines.launch and sim.launch are those of one simulator.
+  const LaunchConfig single = launch_config("machines.launch", "sim_host:=10.0.0.12 seed:=7");
+  EXPECT_EQ(single.params, launch_config("train.launch", "seed:=7").params);
+  EXPECT_EQ(launch_config("sim.launch", "seed:=7").remaps,
+            (std::map<std::string, std::vector<std::string>>{{"/ppos_sim", {}}}));
+}
+
+// sim.launch refuses an index that is not an integer >= 0.
+TEST(SimLaunch, ABadIndexFailsTheLaunch) {
+  const LaunchResult r = roslaunch("ppos sim.launch index:=-1", 60);
+  EXPECT_FALSE(r.timed_out) << r.output;
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "sim.launch: index:=-1 must be empty or an integer >= 0"))
+      << r.output;
+}
+
+// Simulator 1 of several, running, publishes and subscribes on its own topics only (what the
+// master says, not what the launch file says).
+TEST(SimLaunch, SimulatorKRunsOnItsOwnTopics) {
+  const std::string log = temp_path("sim_index.log");
+  BackgroundLaunch sim("ppos sim.launch task:=InvertedPendulum num_envs:=2 tf_rate:=0 index:=1",
+                       log);
+  std::set<std::string> published, subscribed;
+  for (int i = 0; i < 600 && !(published.count("/ppos_sim_1/observations") &&
+                               subscribed.count("/ppos_sim_1/actions"));
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    XmlRpc::XmlRpcValue request, response, payload;
+    request[0] = ros::this_node::getName();
+    if (!ros::master::execute("getSystemState", request, response, payload, false)) continue;
+    published.clear();
+    subscribed.clear();
+    for (int kind = 0; kind < 2; ++kind) {
+      for (int t = 0; t < payload[kind].size(); ++t) {
+        for (int n = 0; n < payload[kind][t][1].size(); ++n) {
+          if (static_cast<std::string>(payload[kind][t][1][n]) == "/ppos_sim_1") {
+            (kind == 0 ? published : subscribed).insert(payload[kind][t][0]);
+          }
+        }
+      }
+    }
+  }
+  const std::string output = sim.stop();
+  fs::remove(log);
+  EXPECT_TRUE(published.count("/ppos_sim_1/observations")) << output;
+  EXPECT_TRUE(subscribed.count("/ppos_sim_1/actions")) << output;
+  EXPECT_FALSE(published.count("/observations")) << output;
+  EXPECT_FALSE(subscribed.count("/actions")) << output;
 }
 
 class ShortTraining : public ::testing::Test {
