@@ -406,6 +406,10 @@ TEST(TrainLaunch, ANumSimsThatIsNotAPositiveIntegerFailsTheLaunch) {
         << r.output;
     EXPECT_FALSE(contains(r.output, "process[")) << r.output;
   }
+  const LaunchResult r = roslaunch("ppos bench_collection.launch num_sims:=0", 60);
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "bench_collection.launch: num_sims:=0 must be a positive integer"))
+      << r.output;
 }
 
 // train.launch num_sims:=2 local_sim:=false leaves out both simulators and nothing else;
