@@ -1,6 +1,7 @@
 # One finished training episode.
 
 Header header
+string sim                   # the simulator's namespace, resolved (e.g. /ppos_sim)
 uint32 env                   # environment index within the simulator node
 float64 episode_return       # undiscounted sum of rewards
 uint32 length                # steps

@@ -104,7 +104,10 @@ class RunRecordBuilder {
     if (md5sum != "*" && md5sum != expected_md5) {
       throw BagReadError(run_.source, "topic " + topic + " holds " + datatype +
                                           " of another definition (md5 " + md5sum +
-                                          ", this tool reads md5 " + expected_md5 + ")");
+                                          ", this tool reads md5 " + expected_md5 +
+                                          "): a bag recorded by an older or newer ppos, whose "
+                                          "message definitions differ; read it with that "
+                                          "version)");
     }
     M message;
     if (!read(message)) return std::nullopt;

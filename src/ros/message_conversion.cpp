@@ -5,9 +5,10 @@
 namespace ppos::nodes {
 
 Episode to_message(const core::EpisodeSummary& e, const std::vector<std::string>& reward_term_names,
-                   const ros::Time& stamp) {
+                   const ros::Time& stamp, const std::string& sim) {
   Episode msg;
   msg.header.stamp = stamp;
+  msg.sim = sim;
   msg.env = static_cast<std::uint32_t>(e.env);
   msg.episode_return = e.episode_return;
   msg.length = static_cast<std::uint32_t>(e.length);

@@ -334,6 +334,8 @@ bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res.node = ros::this_node::getName();
   res.peer = owner_;
   res.refused_foreign = refused_foreign_;
+  res.observations_topic = obs_pub_.getTopic();
+  res.actions_topic = action_sub_.getTopic();
   res.success = true;
   return true;
 }

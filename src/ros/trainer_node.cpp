@@ -80,23 +80,68 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     check_writable_file(checkpoint_path_, "parameter '" + pnh_.resolveName("checkpoint") + "'");
   }
 
-  const std::string sim = pnh_.param<std::string>("sim", "ppos_sim");
-  const std::string info_name = nh_.resolveName(sim + "/env_info");
-  sim_reset_service_ = nh_.resolveName(sim + "/reset");
-  ROS_INFO("ppos_trainer: waiting for the simulator (%s)", info_name.c_str());
-  EnvInfo info;
-  while (ros::ok()) {
-    if (ros::service::waitForService(info_name, ros::Duration(5.0)) &&
-        ros::service::call(info_name, info) && info.response.success) {
-      break;
-    }
-    ROS_WARN("ppos_trainer: still waiting for %s", info_name.c_str());
+  sim_timeout_ = pnh_.param("sim_timeout", 5.0);
+  if (!(sim_timeout_ > 0.0)) {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("sim_timeout") +
+                                "' must be > 0, got " + std::to_string(sim_timeout_));
   }
-  if (!ros::ok()) throw std::runtime_error("shut down while waiting for " + info_name);
-  env_ = info.response;
-  // Observations are taken from the simulator's node only, by caller id (a simulator too old
-  // to name itself leaves it empty: then from any publisher).
-  stream_.set_publisher(env_.node);
+  lockstep_thread_ = lockstep_thread;
+  std::vector<std::string> namespaces;
+  if (pnh_.hasParam("sims")) {
+    if (pnh_.hasParam("sim")) {
+      throw std::invalid_argument("parameters '" + pnh_.resolveName("sim") + "' and '" +
+                                  pnh_.resolveName("sims") + "' are both set: give one");
+    }
+    if (!pnh_.getParam("sims", namespaces) || namespaces.empty()) {
+      throw std::invalid_argument("parameter '" + pnh_.resolveName("sims") +
+                                  "' must be a non-empty list of simulator namespaces");
+    }
+  } else {
+    namespaces.push_back(pnh_.param<std::string>("sim", "ppos_sim"));
+  }
+  blocks_ = namespaces.size() > 1;
+  for (const std::string& ns : namespaces) {
+    auto sim = std::make_unique<Simulator>();
+    sim->ns = nh_.resolveName(ns);
+    for (const auto& other : sims_) {
+      if (other->ns == sim->ns) {
+        throw std::invalid_argument("parameter '" + pnh_.resolveName("sims") + "' lists " +
+                                    sim->ns + " twice");
+      }
+    }
+    sim->info_service = nh_.resolveName(ns + "/env_info");
+    sim->reset_service = nh_.resolveName(ns + "/reset");
+    sim->health.ns = sim->ns;
+    sims_.push_back(std::move(sim));
+  }
+  // Training starts with the first simulator that is up; with blocks, the others join later
+  // (on_join_timer).
+  ROS_INFO("ppos_trainer: waiting for the simulator (%s%s)", sims_[0]->info_service.c_str(),
+           blocks_ ? " or another listed one" : "");
+  Simulator* first = nullptr;
+  while (ros::ok() && first == nullptr) {
+    for (const auto& sim : sims_) {
+      EnvInfo info;
+      const double wait = blocks_ ? 1.0 : 5.0;
+      if (ros::service::waitForService(sim->info_service, ros::Duration(wait)) &&
+          ros::service::call(sim->info_service, info) && info.response.success) {
+        sim->env = info.response;
+        sim->known = true;
+        first = sim.get();
+        break;
+      }
+    }
+    if (first == nullptr)
+      ROS_WARN("ppos_trainer: still waiting for %s", sims_[0]->info_service.c_str());
+  }
+  if (!ros::ok()) throw std::runtime_error("shut down while waiting for " + sims_[0]->info_service);
+  env_ = first->env;
+  if (blocks_) {
+    // The rollout's size: rollout_steps x num_envs samples, whichever simulators give them.
+    int num_envs = static_cast<int>(sims_.size() * env_.num_envs);
+    if (pnh_.hasParam("num_envs")) num_envs = read_at_least("num_envs", num_envs, 1);
+    env_.num_envs = static_cast<std::uint32_t>(num_envs);
+  }
 
   const core::PpoConfig config = load_config(env_);
   if (!pnh_.hasParam("checkpoint")) {
@@ -133,7 +178,6 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
         log);
   }
 
-  action_pub_ = nh_.advertise<EnvAction>("actions", 4);
   episode_pub_ = pnh_.advertise<Episode>("episodes", 100);
   update_pub_ = pnh_.advertise<UpdateStats>("updates", 100);
   run_info_pub_ = pnh_.advertise<RunInfo>("run_info", 1, /*latch=*/true);
@@ -170,24 +214,15 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
   service_spinner_->start();
 
-  last_obs_ns_ = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
-  long_step_next_ = run_->next_step_is_long();
-  ros::SubscribeOptions observations;
-  // The whole event: its publisher's caller id is checked against the simulator's.
-  observations.initByFullCallbackType<const ros::MessageEvent<const EnvObservation>&>(
-      "observations", 16,
-      [this](const ros::MessageEvent<const EnvObservation>& event) { on_observation(event); });
-  observations.transport_hints = ros::TransportHints().tcpNoDelay();
-  if (lockstep_thread == LockstepThread::kDelivering) {
-    obs_queue_ = std::make_unique<ImmediateCallbackQueue>(
-        nh_.getCallbackQueue(), [this] { return long_step_next_.load(std::memory_order_acquire); });
-    observations.callback_queue = obs_queue_.get();
+  for (const auto& sim : sims_) {
+    sim->last_obs_ns = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
   }
-  obs_sub_ = nh_.subscribe(observations);
-  apply_lockstep_cpu(pnh_, obs_queue_.get());
+  connect(*first, lockstep_thread);
+  if (blocks_) {
+    join_timer_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_join_timer, this);
+  }
 
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
-  simulator_.ns = nh_.resolveName(sim);
   start_diagnostics();
   ROS_INFO("%s", run_->describe().c_str());
   if (run_->finished()) finish();
@@ -195,8 +230,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
 
 TrainerNode::~TrainerNode() {
   diagnostic_timer_.stop();
+  join_timer_.stop();
   // Waits for an observation callback in progress in a delivering thread; none starts after.
-  obs_sub_.shutdown();
+  for (const auto& sim : sims_) sim->sub.shutdown();
   nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
   if (service_spinner_) service_spinner_->stop();
   // Shutdown checkpoint (a finished run has written its final one already).
@@ -207,10 +243,26 @@ std::set<std::string> TrainerNode::known_parameters() {
   const std::vector<std::string> fields = core::PpoConfig::keys();
   std::set<std::string> known(fields.begin(), fields.end());
   // The node's own parameters (see the class comment), and the per-task alphas of the configs.
-  for (const char* key : {"sim", "alpha_ppos", "alpha_pporb", "checkpoint", "checkpoint_every",
-                          "resume", "shutdown_when_done", "stall_warning", "lockstep_cpu", "epochs",
-                          "test_episodes", "test_threads", "num_threads", "model_dir",
-                          "episode_bag", "record_every", "steps_per_epoch", "diagnostic_period"}) {
+  for (const char* key : {"sim",
+                          "sims",
+                          "sim_timeout",
+                          "alpha_ppos",
+                          "alpha_pporb",
+                          "checkpoint",
+                          "checkpoint_every",
+                          "resume",
+                          "shutdown_when_done",
+                          "stall_warning",
+                          "lockstep_cpu",
+                          "epochs",
+                          "test_episodes",
+                          "test_threads",
+                          "num_threads",
+                          "model_dir",
+                          "episode_bag",
+                          "record_every",
+                          "steps_per_epoch",
+                          "diagnostic_period"}) {
     known.insert(key);
   }
   return known;
@@ -241,10 +293,100 @@ core::PpoConfig TrainerNode::load_config(const EnvInfo::Response& info) {
   return config;
 }
 
-void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& event) {
+void TrainerNode::check_same_task(const Simulator& sim) const {
+  const EnvInfo::Response& e = sim.env;
+  const auto mismatch = [&](const std::string& what) {
+    return std::invalid_argument(
+        "ppos_trainer: simulator " + sim.ns + " runs " + what + "; the trainer learns " +
+        env_.task + " (obs " + std::to_string(env_.obs_dim) + ", act " +
+        std::to_string(env_.act_dim) + ") of the first simulator: all of " +
+        pnh_.resolveName("sims") + " must run the same task");
+  };
+  if (e.task != env_.task) throw mismatch("task " + e.task);
+  if (e.obs_dim != env_.obs_dim || e.act_dim != env_.act_dim) {
+    throw mismatch("obs " + std::to_string(e.obs_dim) + ", act " + std::to_string(e.act_dim));
+  }
+  if (e.action_low != env_.action_low || e.action_high != env_.action_high) {
+    throw mismatch("other action bounds");
+  }
+  if (e.reward_term_names != env_.reward_term_names) throw mismatch("other reward terms");
+}
+
+void TrainerNode::connect(Simulator& sim, LockstepThread lockstep_thread) {
+  if (blocks_) {
+    std::lock_guard<std::mutex> lock(agent_mutex_);
+    sim.block = run_->trainer().add_block(static_cast<int>(sim.env.num_envs));  // throws
+    sim.last_obs_ns = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
+  }
+  // Observations are taken from the simulator's node only, by caller id (a simulator too old
+  // to name itself leaves it empty: then from any publisher).
+  sim.stream.set_publisher(sim.env.node);
+  sim.health.node = sim.env.node;
+  const std::string obs_topic =
+      sim.env.observations_topic.empty() ? "observations" : sim.env.observations_topic;
+  const std::string act_topic = sim.env.actions_topic.empty() ? "actions" : sim.env.actions_topic;
+  sim.action_pub = nh_.advertise<EnvAction>(act_topic, 4);
+  Simulator* target = &sim;
+  ros::SubscribeOptions observations;
+  // The whole event: its publisher's caller id is checked against the simulator's.
+  observations.initByFullCallbackType<const ros::MessageEvent<const EnvObservation>&>(
+      obs_topic, 16, [this, target](const ros::MessageEvent<const EnvObservation>& event) {
+        on_observation(*target, event);
+      });
+  observations.transport_hints = ros::TransportHints().tcpNoDelay();
+  if (lockstep_thread == LockstepThread::kDelivering) {
+    sim.queue = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue(), [target] {
+      return target->long_step_next.load(std::memory_order_acquire);
+    });
+    observations.callback_queue = sim.queue.get();
+  }
+  {
+    std::lock_guard<std::mutex> lock(agent_mutex_);
+    update_long_step_flags();
+  }
+  sim.sub = nh_.subscribe(observations);
+  apply_lockstep_cpu(pnh_, sim.queue.get());
+  if (blocks_) {
+    ROS_INFO("ppos_trainer: simulator %s (%s, %u envs) joins as block %d; observations on %s",
+             sim.ns.c_str(), sim.env.node.c_str(), sim.env.num_envs, sim.block,
+             sim.sub.getTopic().c_str());
+  }
+}
+
+void TrainerNode::on_join_timer(const ros::SteadyTimerEvent&) {
+  for (const auto& sim : sims_) {
+    if (sim->known) continue;
+    if (!ros::service::exists(sim->info_service, false)) continue;
+    EnvInfo info;
+    if (!ros::service::call(sim->info_service, info) || !info.response.success) continue;
+    sim->env = info.response;
+    try {
+      check_same_task(*sim);
+      sim->known = true;
+      connect(*sim, lockstep_thread_);
+    } catch (const std::exception& e) {
+      ROS_ERROR_THROTTLE(30.0, "%s", e.what());
+    }
+  }
+}
+
+void TrainerNode::update_long_step_flags() {
+  for (const auto& sim : sims_) {
+    if (sim->block >= 0) {
+      sim->long_step_next.store(run_->next_step_is_long(sim->block), std::memory_order_release);
+    } else if (!blocks_) {
+      sim->long_step_next.store(run_->next_step_is_long(), std::memory_order_release);
+    }
+  }
+}
+
+void TrainerNode::on_observation(Simulator& sim,
+                                 const ros::MessageEvent<const EnvObservation>& event) {
   const EnvObservation& msg = *event.getConstMessage();
+  LockstepStream& stream = sim.stream;
+  if (sim.lose_stream.exchange(false)) stream.lose();  // dropped by the watchdog
   const StreamMessage kind =
-      stream_.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
+      stream.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
   if (kind == StreamMessage::kForeign) {
     // Anyone can publish on the topic: forged steps would be learned from, and their
     // episodes published as the simulator's.
@@ -253,22 +395,24 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
                       "%llu): the simulator is %s; %llu refused so far",
                       event.getPublisherName().c_str(),
                       static_cast<unsigned long long>(msg.session),
-                      static_cast<unsigned long long>(msg.step), stream_.publisher().c_str(),
-                      static_cast<unsigned long long>(stream_.refused_foreign()));
+                      static_cast<unsigned long long>(msg.step), stream.publisher().c_str(),
+                      static_cast<unsigned long long>(stream.refused_foreign()));
     return;
   }
-  last_obs_ns_.store(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()),
-                     std::memory_order_relaxed);
-  if (stalled_.exchange(false)) ROS_INFO("ppos_trainer: the simulator answers again");
+  sim.last_obs_ns.store(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()),
+                        std::memory_order_relaxed);
+  if (sim.stalled.exchange(false)) {
+    ROS_INFO("ppos_trainer: the simulator %s answers again", sim.ns.c_str());
+  }
   if (run_->finished()) return;
-  const std::size_t n = env_.num_envs, d = env_.obs_dim;
-  if (msg.task != env_.task || msg.num_envs != env_.num_envs || msg.obs_dim != env_.obs_dim ||
+  const std::size_t n = sim.env.num_envs, d = env_.obs_dim;
+  if (msg.task != env_.task || msg.num_envs != sim.env.num_envs || msg.obs_dim != env_.obs_dim ||
       msg.observations.size() != n * d) {
     ROS_ERROR_THROTTLE(5.0,
-                       "ppos_trainer: ignoring an observation of %s x %u (obs %u, %zu values); "
-                       "training %s x %zu (obs %zu)",
+                       "ppos_trainer: ignoring an observation of %s x %u (obs %u, %zu values) "
+                       "from %s; training %s x %zu (obs %zu)",
                        msg.task.c_str(), msg.num_envs, msg.obs_dim, msg.observations.size(),
-                       env_.task.c_str(), n, d);
+                       sim.ns.c_str(), env_.task.c_str(), n, d);
     return;
   }
   if (kind == StreamMessage::kAnswered) return;  // a republished step already answered
@@ -276,12 +420,16 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   view.observations = msg.observations.data();
   if (starts_stream(kind)) {
     if (kind == StreamMessage::kNewSession) {
-      ROS_WARN("ppos_trainer: the simulator restarted (session %llx); episodes in progress are cut",
-               static_cast<unsigned long long>(msg.session));
+      ROS_WARN(
+          "ppos_trainer: the simulator %s restarted (session %llx); episodes in progress "
+          "are cut",
+          sim.ns.c_str(), static_cast<unsigned long long>(msg.session));
     } else if (kind == StreamMessage::kGap) {
-      ROS_WARN("ppos_trainer: steps %llu to %llu were not received; episodes in progress are cut",
-               static_cast<unsigned long long>(stream_.last_step() + 1),
-               static_cast<unsigned long long>(msg.step - 1));
+      ROS_WARN(
+          "ppos_trainer: steps %llu to %llu of %s were not received; episodes in progress "
+          "are cut",
+          static_cast<unsigned long long>(stream.last_step() + 1),
+          static_cast<unsigned long long>(msg.step - 1), sim.ns.c_str());
     }
     view.is_reset = true;
   } else {
@@ -301,52 +449,65 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   }
   const core::Matrix* actions = nullptr;
   std::unique_lock<std::mutex> lock(agent_mutex_);
+  // Another simulator's step may have spent the budget while this one waited for the lock.
+  if (run_->finished()) return;
+  if (sim.dropped) {
+    if (!view.is_reset) return;  // cannot happen: a dropped stream was lost
+    sim.dropped = false;
+    ROS_WARN("ppos_trainer: the simulator %s is back (session %llx): taken back as a new session",
+             sim.ns.c_str(), static_cast<unsigned long long>(msg.session));
+  }
+  SimulatorHealth& health = sim.health;
   const core::StepOutcome* outcome = nullptr;
-  const std::int64_t received_ns = last_obs_ns_.load(std::memory_order_relaxed);
-  if (actions_sent_ns_ >= 0) simulator_.wait_seconds += 1e-9 * (received_ns - actions_sent_ns_);
-  actions_sent_ns_ = -1;
+  const std::int64_t received_ns = sim.last_obs_ns.load(std::memory_order_relaxed);
+  if (sim.actions_sent_ns >= 0) health.wait_seconds += 1e-9 * (received_ns - sim.actions_sent_ns);
+  sim.actions_sent_ns = -1;
   const long env_steps_before = run_->agent().env_steps();
   try {
-    outcome = &run_->step(view);
+    outcome = blocks_ ? &run_->step(sim.block, view) : &run_->step(view);
   } catch (const std::exception& e) {
     // Nothing was stored. The stream cannot go on from a bad state: ask for fresh episodes.
-    ROS_ERROR("ppos_trainer: step %llu refused: %s; resetting the simulator",
-              static_cast<unsigned long long>(msg.step), e.what());
-    run_health_.error = "step " + std::to_string(msg.step) + " refused (" + e.what() +
-                        "); waiting for the simulator's reset";
-    stream_.lose();
+    ROS_ERROR("ppos_trainer: step %llu of %s refused: %s; resetting the simulator",
+              static_cast<unsigned long long>(msg.step), sim.ns.c_str(), e.what());
+    run_health_.error = "step " + std::to_string(msg.step) + " of " + sim.ns + " refused (" +
+                        e.what() + "); waiting for the simulator's reset";
+    stream.lose();
     lock.unlock();
-    request_sim_reset();
+    request_sim_reset(sim);
     return;
   }
   run_health_.error.clear();
-  // This simulator's part of the rollout (one simulator: all of it).
-  simulator_.rollout_samples += run_->agent().env_steps() - env_steps_before;
-  simulator_.rollout_total = simulator_.rollout_samples;
+  // This simulator's part of the rollout: the samples its steps added.
+  const long added = run_->agent().env_steps() - env_steps_before;
+  health.rollout_samples += added;
+  for (const auto& other : sims_) other->health.rollout_total += added;
   if (outcome->update) {
-    simulator_.last_rollout_samples = simulator_.rollout_samples;
-    simulator_.last_rollout_total = simulator_.rollout_total;
-    simulator_.rollout_samples = simulator_.rollout_total = 0;
+    for (const auto& other : sims_) {
+      SimulatorHealth& h = other->health;
+      h.last_rollout_samples = h.rollout_samples;
+      h.last_rollout_total = h.rollout_total;
+      h.rollout_samples = h.rollout_total = 0;
+    }
   }
   const ros::Time now = ros::Time::now();
   for (const core::EpisodeSummary& e : *outcome)
-    episode_pub_.publish(to_message(e, env_.reward_term_names, now));
+    episode_pub_.publish(to_message(e, env_.reward_term_names, now, sim.ns));
   if (outcome->update) {
     update_pub_.publish(to_message(*outcome->update, outcome->steps_per_second,
                                    outcome->update_seconds, run_->times(), now));
   }
   if (outcome->evaluation_due) evaluate(outcome->epoch);
   actions = outcome->actions;  // the learner's, unchanged until its next step
-  long_step_next_.store(run_->next_step_is_long(), std::memory_order_release);
-  simulator_.in_session = true;
-  simulator_.session = msg.session;
+  update_long_step_flags();
+  health.in_session = true;
+  health.session = msg.session;
   if (actions != nullptr) {
-    ++simulator_.answered;
-    actions_sent_ns_ = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
+    ++health.answered;
+    sim.actions_sent_ns = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
   }
-  lock.unlock();
-  stream_.answered(msg.session, msg.step);
+  stream.answered(msg.session, msg.step);
   if (actions == nullptr) {
+    lock.unlock();
     finish();
     return;
   }
@@ -354,20 +515,24 @@ void TrainerNode::on_observation(const ros::MessageEvent<const EnvObservation>& 
   out->header.stamp = msg.header.stamp;
   out->session = msg.session;
   out->step = msg.step;
-  out->num_envs = env_.num_envs;
+  out->num_envs = sim.env.num_envs;
   out->act_dim = env_.act_dim;
-  // [act_dim x N] column-major is the row-major [N x act_dim] the message carries.
+  // [act_dim x N] column-major is the row-major [N x act_dim] the message carries. Copied
+  // under the lock: with blocks, another simulator's step reuses the learner's storage.
   out->actions.assign(actions->data(), actions->data() + actions->size());
-  action_pub_.publish(EnvAction::ConstPtr(out));
+  lock.unlock();
+  sim.action_pub.publish(EnvAction::ConstPtr(out));
 }
 
-void TrainerNode::request_sim_reset() {
+void TrainerNode::request_sim_reset(const Simulator& sim) {
+  const std::string service = sim.reset_service;
   nh_.getCallbackQueue()->addCallback(
-      boost::make_shared<DeferredCall>([this] {
+      boost::make_shared<DeferredCall>([service] {
         Reset reset;
         reset.request.seed = -1;
-        if (!ros::service::call(sim_reset_service_, reset)) {
-          ROS_ERROR("ppos_trainer: the simulator's reset service did not answer");
+        if (!ros::service::call(service, reset)) {
+          ROS_ERROR("ppos_trainer: the simulator's reset service %s did not answer",
+                    service.c_str());
         }
       }),
       reinterpret_cast<std::uint64_t>(this));
@@ -485,8 +650,9 @@ bool TrainerNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res = env_;
   res.mode = "trainer";
   res.node = ros::this_node::getName();
-  res.peer = stream_.publisher();
-  res.refused_foreign = stream_.refused_foreign();
+  res.peer = sims_[0]->stream.publisher();
+  res.refused_foreign = 0;
+  for (const auto& sim : sims_) res.refused_foreign += sim->stream.refused_foreign();
   res.refused_stale = 0;  // the simulator's counts when the trainer started: not the trainer's
   res.refused_invalid = 0;
   res.success = true;
@@ -498,18 +664,26 @@ void TrainerNode::start_diagnostics() {
   // updater's own schedule reads ros::Time, which is the simulator's /clock under
   // /use_sim_time. One status per simulator (named after its namespace), one for the run.
   updater_.setHardwareID(core::to_string(run_->agent().config().method) + " on " + env_.task);
-  updater_.add(
-      "simulator " + simulator_.ns, [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
-        std::lock_guard<std::mutex> lock(agent_mutex_);
-        SimulatorHealth h = simulator_;
-        h.node = stream_.publisher();
-        h.seconds_since_observation =
-            1e-9 * static_cast<double>(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()) -
-                                       last_obs_ns_.load(std::memory_order_relaxed));
-        h.stall_seconds = stall_warning_;
-        h.finished = run_->finished();
-        fill_status(h, status);
-      });
+  for (const auto& entry : sims_) {
+    Simulator* sim = entry.get();
+    updater_.add("simulator " + sim->ns, [this, sim](
+                                             diagnostic_updater::DiagnosticStatusWrapper& status) {
+      std::lock_guard<std::mutex> lock(agent_mutex_);
+      SimulatorHealth h = sim->health;
+      h.node = sim->stream.publisher();
+      h.seconds_since_observation =
+          1e-9 * static_cast<double>(static_cast<std::int64_t>(ros::SteadyTime::now().toNSec()) -
+                                     sim->last_obs_ns.load(std::memory_order_relaxed));
+      h.stall_seconds = stall_warning_;
+      h.finished = run_->finished();
+      if (sim->dropped || !sim->known) h.in_session = false;
+      fill_status(h, status);
+      if (blocks_) {
+        status.add("dropped", sim->dropped ? "true" : "false");
+        status.add("joined", sim->known ? "true" : "false");
+      }
+    });
+  }
   updater_.add("training", [this](diagnostic_updater::DiagnosticStatusWrapper& status) {
     std::lock_guard<std::mutex> lock(agent_mutex_);
     fill_status(health(), status);
@@ -545,19 +719,39 @@ TrainerHealth TrainerNode::health() {
 }
 
 void TrainerNode::on_watchdog(const ros::SteadyTimerEvent&) {
-  {
-    std::lock_guard<std::mutex> lock(agent_mutex_);
-    if (run_->finished()) return;
-  }
-  if (stalled_) return;
   const std::int64_t now = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
-  if (1e-9 * static_cast<double>(now - last_obs_ns_.load(std::memory_order_relaxed)) >
-      stall_warning_) {
-    stalled_ = true;
-    ROS_WARN(
-        "ppos_trainer: no observation for %.0f s; waiting for the simulator (collected data are "
-        "kept)",
-        stall_warning_);
+  std::lock_guard<std::mutex> lock(agent_mutex_);
+  if (run_->finished()) return;
+  for (const auto& entry : sims_) {
+    Simulator& sim = *entry;
+    if (!sim.known) continue;
+    // With blocks, a simulator that leaves its actions unanswered is dropped from the
+    // rollout, so that its pending actions do not hold the others' samples back.
+    // (An observation that came during a long step and waits for the lock is not silence.)
+    const std::int64_t heard =
+        std::max(sim.actions_sent_ns, sim.last_obs_ns.load(std::memory_order_relaxed));
+    if (blocks_ && !sim.dropped && sim.actions_sent_ns >= 0 &&
+        1e-9 * static_cast<double>(now - heard) > sim_timeout_) {
+      run_->trainer().drop_block(sim.block);
+      sim.dropped = true;
+      sim.actions_sent_ns = -1;
+      sim.health.in_session = false;
+      sim.lose_stream = true;
+      ROS_WARN(
+          "ppos_trainer: the simulator %s left its actions unanswered for %.1f s (sim_timeout): "
+          "dropped from the rollout, its episodes in progress cut; it is taken back as a new "
+          "session when it publishes again",
+          sim.ns.c_str(), sim_timeout_);
+    }
+    if (sim.stalled) continue;
+    if (1e-9 * static_cast<double>(now - sim.last_obs_ns.load(std::memory_order_relaxed)) >
+        stall_warning_) {
+      sim.stalled = true;
+      ROS_WARN(
+          "ppos_trainer: no observation from %s for %.0f s; waiting for the simulator (collected "
+          "data are kept)",
+          sim.ns.c_str(), stall_warning_);
+    }
   }
 }
 

@@ -85,6 +85,14 @@ long TrainingRun::epochs() const {
 }
 
 const core::StepOutcome& TrainingRun::step(const core::EnvStepView& view) {
+  return step_stream(-1, view);
+}
+
+const core::StepOutcome& TrainingRun::step(int block, const core::EnvStepView& view) {
+  return step_stream(block, view);
+}
+
+const core::StepOutcome& TrainingRun::step_stream(int block, const core::EnvStepView& view) {
   const Clock::time_point begin = Clock::now();
   if (!started_) {
     started_ = true;
@@ -107,7 +115,7 @@ const core::StepOutcome& TrainingRun::step(const core::EnvStepView& view) {
     }
   } account{*this, begin};
 
-  const core::StepOutcome& out = trainer_.step(view);
+  const core::StepOutcome& out = block < 0 ? trainer_.step(view) : trainer_.step(block, view);
   for (const core::EpisodeSummary& e : out) {
     recent_[recent_next_] = e.episode_return;
     recent_next_ = (recent_next_ + 1) % kRecent;

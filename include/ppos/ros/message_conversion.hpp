@@ -20,9 +20,9 @@
 namespace ppos::nodes {
 
 /// A finished training episode; `reward_term_names` are the simulator's, in the order of
-/// e.reward_terms.
+/// e.reward_terms; `sim` the namespace of the simulator it ran in (empty: in-process).
 Episode to_message(const core::EpisodeSummary& e, const std::vector<std::string>& reward_term_names,
-                   const ros::Time& stamp);
+                   const ros::Time& stamp, const std::string& sim = {});
 
 /// An update's statistics, with the collection rate and the update's time (StepOutcome) and
 /// the run's time breakdown so far.

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "ppos/EnvAction.h"
 #include "ppos/EnvInfo.h"
@@ -30,9 +31,18 @@ namespace ppos::nodes {
 /// threads around one training::TrainingRun, which does the rest (schedules, checkpoints,
 /// progress log). Parameters (private namespace, default in brackets): every field of
 /// core::PpoConfig (see config/base.yaml: `method`, `eps`, `seed`, `total_steps`, ...), and
-/// - `sim` [ppos_sim]: namespace of the simulator's services. Observations are learned from
-///   that simulator's node only (the caller id its env_info names); those of any other
-///   publisher are refused, counted (`~env_info` refused_foreign) and logged.
+/// - `sims` [[ppos_sim]]: namespaces of the simulators' services (`sim`: the one-entry form;
+///   both set is an error). Observations are learned from each simulator's node only (the
+///   caller id its env_info names); those of any other publisher are refused, counted
+///   (`~env_info` refused_foreign) and logged. Each simulator's topics are the ones its
+///   env_info names (an old simulator's: `observations` and `actions`). With one entry the
+///   trainer steps in lockstep with it (core::OnlineTrainer::step(view)); with K > 1 each is a
+///   block of the learner (step(block, view)), all running the same task, and the rollout is
+///   rollout_steps x `num_envs` samples (`num_envs` [K x the first simulator's]) whichever
+///   simulators give them. A listed simulator that is not up at start joins when it appears.
+/// - `sim_timeout` [5.0]: with K > 1, seconds a simulator may leave actions unanswered before
+///   it is dropped from the rollout (with a warning); it is taken back as a new session when
+///   it publishes again.
 /// - `alpha` [default]: `default` (alpha_ppos or alpha_pporb of the task config), `auto`
 ///   (alpha(|O|) = 0.3333 exp(-0.0048 |O|)) or a number.
 /// - `checkpoint` [~/.ros/ppos_<task>_<method>_<seed>.ckpt]; `checkpoint_every` [10]: updates
@@ -83,7 +93,39 @@ class TrainerNode {
   bool finished() const { return run_ && run_->finished(); }
 
  private:
-  void on_observation(const ros::MessageEvent<const EnvObservation>& event);
+  /// One simulator the trainer learns from: its stream, topics and health.
+  struct Simulator {
+    std::string ns;  ///< namespace of its services, resolved
+    std::string info_service, reset_service;
+    bool known = false;  ///< its env_info has been received (then `env` is valid)
+    EnvInfo::Response env;
+    int block = -1;         ///< its block of the learner; -1: lockstep (one simulator)
+    LockstepStream stream;  ///< its session and last step answered
+    ros::Subscriber sub;
+    ros::Publisher action_pub;
+    std::unique_ptr<ImmediateCallbackQueue> queue;  ///< LockstepThread::kDelivering only
+    std::atomic<bool> long_step_next{false};        ///< divert its next observation
+    std::atomic<std::int64_t> last_obs_ns{0};       ///< steady time of its last observation
+    std::atomic<bool> stalled{false};
+    /// Set when it is dropped: its observation callback forgets the stream before the next
+    /// message (LockstepStream is the callback's alone).
+    std::atomic<bool> lose_stream{false};
+    // Guarded by agent_mutex_:
+    SimulatorHealth health;
+    std::int64_t actions_sent_ns = -1;  ///< steady time its last actions were sent (-1: none)
+    bool dropped = false;               ///< dropped for its silence, not yet back
+  };
+
+  void on_observation(Simulator& sim, const ros::MessageEvent<const EnvObservation>& event);
+  /// Subscribes to and advertises `sim`'s topics (its env_info known); with blocks, adds its
+  /// block first (agent_mutex_ not held).
+  void connect(Simulator& sim, LockstepThread lockstep_thread);
+  /// Throws naming `sim` when it runs another task, dimensions or action bounds than env_.
+  void check_same_task(const Simulator& sim) const;
+  /// With blocks: polls the env_info of the simulators not up yet and connects those that are.
+  void on_join_timer(const ros::SteadyTimerEvent& event);
+  /// Recomputes every simulator's long_step_next (agent_mutex_ held).
+  void update_long_step_flags();
   bool on_get_action(GetAction::Request& req, GetAction::Response& res);
   bool on_save_checkpoint(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res);
   bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
@@ -101,7 +143,7 @@ class TrainerNode {
   void finish();
   /// Asks the simulator for fresh episodes, from the node handle's queue (a service call
   /// must not be made in roscpp's network thread).
-  void request_sim_reset();
+  void request_sim_reset(const Simulator& sim);
   /// Adds the statuses of the simulator and the run to updater_ and starts their timer.
   void start_diagnostics();
   /// The run's health since the previous call (agent_mutex_ held).
@@ -112,18 +154,19 @@ class TrainerNode {
   ros::CallbackQueue service_queue_;
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
 
-  EnvInfo::Response env_;          ///< what the simulator runs
-  std::string sim_reset_service_;  ///< called when the stream cannot go on
+  EnvInfo::Response env_;  ///< what the (first) simulator runs: every one runs the same
+  std::vector<std::unique_ptr<Simulator>> sims_;
+  bool blocks_ = false;  ///< K > 1: each simulator is a block of the learner
+  LockstepThread lockstep_thread_ = LockstepThread::kSpinner;
+  double sim_timeout_ = 5.0;
+  ros::SteadyTimer join_timer_;
   std::unique_ptr<training::TrainingRun> run_;
   std::mutex agent_mutex_;  ///< held while the learner steps or is saved
   std::string checkpoint_path_;
   bool shutdown_when_done_ = true;
   std::string alpha_setting_;
 
-  ros::Subscriber obs_sub_;
-  std::unique_ptr<ImmediateCallbackQueue> obs_queue_;  ///< LockstepThread::kDelivering only
-  std::atomic<bool> long_step_next_{false};            ///< divert the next observation
-  ros::Publisher action_pub_, episode_pub_, update_pub_, run_info_pub_, evaluation_pub_;
+  ros::Publisher episode_pub_, update_pub_, run_info_pub_, evaluation_pub_;
 
   // Recording of test episodes.
   std::unique_ptr<rosbag::Bag> episode_bag_;
@@ -133,10 +176,7 @@ class TrainerNode {
   ros::ServiceServer get_action_srv_, save_srv_, info_srv_;
   ros::SteadyTimer watchdog_;
 
-  LockstepStream stream_;                     ///< the simulator's session and last step answered
-  std::atomic<std::int64_t> last_obs_ns_{0};  ///< steady time of the last observation
   double stall_warning_ = 5.0;
-  std::atomic<bool> stalled_{false};
 
   // get_action answers from its own copy of the latest snapshot (service thread only).
   std::shared_ptr<const core::DeterministicPolicy> served_source_;
@@ -144,10 +184,8 @@ class TrainerNode {
 
   // Health on /diagnostics; the counters are guarded by agent_mutex_.
   diagnostic_updater::Updater updater_;
-  SimulatorHealth simulator_;          ///< the simulator's, kept up to date by on_observation
-  std::int64_t actions_sent_ns_ = -1;  ///< steady time the last actions were sent (-1: none)
-  TrainerHealth run_health_;           ///< test return and error, kept up to date
-  long reported_env_steps_ = 0;        ///< at the previous status
+  TrainerHealth run_health_;     ///< test return and error, kept up to date
+  long reported_env_steps_ = 0;  ///< at the previous status
   ros::SteadyTime reported_at_;
   long started_budget_ = 0;  ///< budget used when the node started training
   ros::SteadyTime started_at_;

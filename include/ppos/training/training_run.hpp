@@ -74,6 +74,10 @@ class TrainingRun {
   /// returns of the episodes that ended for the progress log, logs an update's line and
   /// writes the periodic checkpoint after it. The outcome is valid until the next call.
   const core::StepOutcome& step(const core::EnvStepView& view);
+  /// As step(view), for a block of environments (core::OnlineTrainer::step(block, view)): K
+  /// simulators stepping independently. The time between two steps of any blocks counts as the
+  /// simulator's (the trainer had no observation to answer).
+  const core::StepOutcome& step(int block, const core::EnvStepView& view);
 
   /// Runs the evaluation of `epoch` (StepOutcome::epoch, when evaluation_due) with the
   /// current policy, its normaliser statistics frozen, and logs its line. `observer` sees the
@@ -93,6 +97,11 @@ class TrainingRun {
   bool next_step_is_long() const {
     return trainer_.next_step_updates() || (evaluator_ && trainer_.next_step_ends_epoch());
   }
+  /// As next_step_is_long(), for the next step of `block`.
+  bool next_step_is_long(int block) const {
+    return trainer_.next_step_updates(block) ||
+           (evaluator_ && trainer_.next_step_ends_epoch(block));
+  }
   bool finished() const { return trainer_.finished(); }
 
   /// "ppo on HalfCheetah (obs 17, act 6, 8 envs), alpha ..., budget ...; checkpoint ...".
@@ -110,6 +119,8 @@ class TrainingRun {
 
  private:
   using Clock = std::chrono::steady_clock;
+  /// step(view) (block -1) and step(block, view).
+  const core::StepOutcome& step_stream(int block, const core::EnvStepView& view);
   void log_update(const core::UpdateStats& s);
   double mean_recent_return() const;
   /// Seconds since `since`.
