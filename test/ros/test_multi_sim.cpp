@@ -108,7 +108,7 @@ TEST(MultiSim, TrainsFromEverySimulator) {
   ros::Subscriber updates = nh.subscribe("/ppos_trainer/updates", 1000, on_update);
   ros::Subscriber episodes = nh.subscribe("/ppos_trainer/episodes", 100000, on_episode);
   ros::Subscriber diagnostics = nh.subscribe("/diagnostics", 1000, on_diagnostics);
-  ros::Subscriber log = nh.subscribe("/rosout_agg", 1000, on_log);
+  ros::Subscriber log = nh.subscribe("/rosout", 1000, on_log);
   std::vector<std::string> sims;
   ASSERT_TRUE(pnh.getParam("sims", sims));
   const int budget = pnh.param("budget", 60000);
