@@ -27,6 +27,9 @@ TEST(MessageConversion, EpisodeCarriesBothCountersAndTheRewardTerms) {
   EXPECT_EQ(m.reward_term_names, (std::vector<std::string>{"forward", "alive"}));
   EXPECT_EQ(m.reward_terms, (std::vector<double>{10.0, 2.5}));
   EXPECT_EQ(m.mean_entropy, 0.7);
+  EXPECT_EQ(m.sim, "");  // in-process (ppos_train): no simulator node
+  EXPECT_EQ(nodes::to_message(e, {"forward", "alive"}, ros::Time(5, 6), "/ppos_sim_1").sim,
+            "/ppos_sim_1");
 }
 
 TEST(MessageConversion, UpdateStatsCarriesEveryStatisticAndTheTimeBreakdown) {
