@@ -348,8 +348,11 @@ int run(const Options& o) {
     const core::StepOutcome& out = run->step(*view);
     const ros::Time now = ros::Time::now();
     if (bag) {
+      // The bag is the nodes' of the one-simulator setup (train.launch), so its episodes name
+      // that simulator: ppos_train's bag of a seed equals the nodes' (train_parity.test).
       for (const core::EpisodeSummary& e : out)
-        bag->write("/ppos_trainer/episodes", nodes::to_message(e, settings.reward_term_names, now));
+        bag->write("/ppos_trainer/episodes",
+                   nodes::to_message(e, settings.reward_term_names, now, "/ppos_sim"));
       if (out.update) {
         bag->write("/ppos_trainer/updates",
                    nodes::to_message(*out.update, out.steps_per_second, out.update_seconds,

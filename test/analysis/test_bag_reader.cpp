@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 
+#include "ppos/Episode.h"
 #include "ppos/analysis/bag_reader.hpp"
 #include "ppos/analysis/bag_recovery.hpp"
 #include "ppos/analysis/curves.hpp"
@@ -299,6 +300,28 @@ TEST(BagReader, WrongTypeOnATopicIsAnErrorNamingTheTopic) {
   }
   expect_read_error([&] { read_run_record(bag_path); }, bag_path,
                     "topic /ppos_trainer/evaluations holds std_msgs/String");
+}
+
+TEST(BagReader, EpisodesOfAnOlderDefinitionAreAnErrorSayingSo) {
+  // A bag of a ppos before Episode.sim: the same type, another md5.
+  TempDir dir;
+  const std::string bag_path = dir.file("old.bag");
+  {
+    rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
+    bag.write(kRunInfoTopic, ros::Time(1, 0), test_support::run_info_message(forty_epochs()));
+    ppos::Episode episode;
+    const auto old = boost::make_shared<ros::M_string>(
+        ros::M_string{{"callerid", "/ppos_trainer"},
+                      {"topic", kEpisodesTopic},
+                      {"type", ros::message_traits::datatype<ppos::Episode>()},
+                      {"md5sum", "0123456789abcdef0123456789abcdef"},
+                      {"message_definition", ros::message_traits::definition<ppos::Episode>()}});
+    bag.write(kEpisodesTopic, ros::Time(2, 0), episode, old);
+  }
+  expect_read_error([&] { read_run_record(bag_path); }, bag_path,
+                    "md5 0123456789abcdef0123456789abcdef, this tool reads md5 " +
+                        std::string(ros::message_traits::md5sum<ppos::Episode>()) +
+                        "): a bag recorded by an older or newer ppos");
 }
 
 TEST(BagReader, RepeatedEpochKeepsTheLastWithAWarning) {
