@@ -133,6 +133,7 @@ void fill_status(const TrainerHealth& h, DiagnosticStatus& status) {
             fixed(used, 1) + "% of the budget" +
             (to_go >= 0.0 ? ", " + fixed(to_go, 0) + " s to go" : ""));
   }
+  // Milliseconds: a short evaluation (a few steps of a falling pendulum) takes less than 0.01 s.
   const training::RunTimes& t = h.times;
   const double all = t.total();
   Values(status)
@@ -140,13 +141,13 @@ void fill_status(const TrainerHealth& h, DiagnosticStatus& status) {
       .add("method", h.method)
       .add("environment steps", h.env_steps)
       .add("environment steps/s", fixed(h.env_steps_per_second(), 1))
-      .add("simulator wait s", fixed(t.simulator, 2))
+      .add("simulator wait s", fixed(t.simulator, 3))
       .add("simulator wait %", fixed(percent(t.simulator, all), 1))
-      .add("acting s", fixed(t.acting, 2))
+      .add("acting s", fixed(t.acting, 3))
       .add("acting %", fixed(percent(t.acting, all), 1))
-      .add("updates s", fixed(t.updating, 2))
+      .add("updates s", fixed(t.updating, 3))
       .add("updates %", fixed(percent(t.updating, all), 1))
-      .add("evaluations s", fixed(t.evaluating, 2))
+      .add("evaluations s", fixed(t.evaluating, 3))
       .add("evaluations %", fixed(percent(t.evaluating, all), 1))
       .add("budget unit", h.budget_unit)
       .add("budget used", h.budget_used)

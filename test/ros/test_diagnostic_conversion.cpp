@@ -199,11 +199,11 @@ TEST(DiagnosticConversion, TrainingRunHasItsRateTimeBreakdownAndTimeToBudget) {
   EXPECT_EQ(s.hardware_id, "ppos on InvertedPendulum");
   const auto v = values(s);
   EXPECT_EQ(v.at("environment steps/s"), "2000.0");
-  EXPECT_EQ(v.at("simulator wait s"), "3.00");
+  EXPECT_EQ(v.at("simulator wait s"), "3.000");
   EXPECT_EQ(v.at("simulator wait %"), "30.0");
   EXPECT_EQ(v.at("acting %"), "10.0");
   EXPECT_EQ(v.at("updates %"), "40.0");
-  EXPECT_EQ(v.at("evaluations s"), "2.00");
+  EXPECT_EQ(v.at("evaluations s"), "2.000");
   EXPECT_EQ(v.at("evaluations %"), "20.0");
   EXPECT_EQ(v.at("budget used"), "20000");
   EXPECT_EQ(v.at("budget"), "60000");

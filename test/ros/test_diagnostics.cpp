@@ -86,7 +86,9 @@ TEST(Diagnostics, SimulatorAndTrainerReportTheirHealthWhileTraining) {
                s.level_is(kTraining, DiagnosticStatus::OK) &&
                s.number(kTraining, "environment steps/s") > 0.0 &&
                s.value(kTraining, "test return") != "none" &&
-               !s.value(kTraining, "test return").empty();
+               !s.value(kTraining, "test return").empty() &&
+               // The status of the period in which the evaluation ran may predate its time.
+               s.number(kTraining, "evaluations s") > 0.0;
       },
       120.0))
       << describe(s, kSimulation) << "\n"
