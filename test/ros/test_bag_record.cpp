@@ -109,7 +109,9 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
   ASSERT_TRUE(launch.wait_for_nodes(60.0)) << read_file(prefix() + "_complete.log");
   ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 4; }, 200.0))
       << evaluations_seen << " evaluations";
-  ros::WallDuration(1.0).sleep();  // the recorder receives the last messages too
+  // The recorder receives the last messages too: it is another process, which a loaded machine
+  // may leave unscheduled for a while (1 s was too short beside a CI run).
+  ros::WallDuration(3.0).sleep();
 
   // Stop the recorder as roslaunch would (SIGINT), so that it closes the bag.
   ASSERT_EQ(::kill(launch.recorder_pid(), SIGINT), 0);

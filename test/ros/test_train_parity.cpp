@@ -93,7 +93,9 @@ TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
     ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 4; }, 300.0))
         << evaluations_seen << " evaluations\n"
         << read_file(prefix() + "_nodes.log");
-    ros::WallDuration(1.0).sleep();  // the recorder receives the last messages too
+    // The recorder receives the last messages too: it is another process, which a loaded machine
+    // may leave unscheduled for a while (1 s was too short beside a CI run).
+    ros::WallDuration(3.0).sleep();
     ASSERT_EQ(::kill(launch.recorder_pid(), SIGINT), 0);  // it closes the bag
     ASSERT_TRUE(spin_until(
         [&] { return fs::exists(nodes_bag) && !fs::exists(nodes_bag + ".active"); }, 30.0));
