@@ -29,6 +29,9 @@ namespace ppos::nodes {
 
 namespace {
 
+/// Wall-clock seconds between the last messages of a finished run and the node's shutdown.
+constexpr double kShutdownGraceSeconds = 2.0;
+
 /// The run's log lines as ROS log messages.
 void ros_log(training::LogLevel level, const std::string& line) {
   switch (level) {
@@ -625,6 +628,10 @@ void TrainerNode::finish() {
         "on purpose (roslaunch reports that as \"REQUIRED process [...] has died!\": this is "
         "the normal end)",
         run_->agent().config().total_steps);
+    // roslaunch stops the recorder (SIGINT) as soon as this required node is gone, and roscpp
+    // does not flush its publishers' queues at shutdown: on a loaded machine the recorder then
+    // missed the last evaluation. Subscribers get a moment to receive what was just published.
+    ros::WallDuration(kShutdownGraceSeconds).sleep();
     ros::requestShutdown();
   }
 }
