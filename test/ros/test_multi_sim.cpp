@@ -164,9 +164,13 @@ TEST(MultiSim, TrainsFromEverySimulator) {
     const std::string resolved = ros::names::resolve(kill);
     bool warned = false;
     for (const std::string& w : g_trainer_warnings)
+      // Dropped after sim_timeout, or, when its respawn answered before the timeout ran out
+      // (a long update under load delays the actions that start it), seen as a new session:
+      // either way its episodes in progress are cut and nothing is mixed.
       warned = warned || (w.find(resolved) != std::string::npos &&
-                          w.find("dropped from the rollout") != std::string::npos);
-    EXPECT_TRUE(warned) << "the trainer did not warn that it dropped " << resolved;
+                          (w.find("dropped from the rollout") != std::string::npos ||
+                           w.find("restarted") != std::string::npos));
+    EXPECT_TRUE(warned) << "the trainer did not warn that it dropped (or saw restart) " << resolved;
     int later = 0;
     for (const ppos::Episode& e : g_episodes)
       later += e.sim == resolved && static_cast<long>(e.env_steps) > respawned_at;
