@@ -231,6 +231,7 @@ int main(int argc, char** argv) {
   // 3. The same collection in one process, as many times; the median likewise.
   std::vector<double> local_rates;
   const int num_threads = pnh.param("num_threads", 2);
+  const int sim_threads = pnh.param("sim_threads", num_threads);
   const bool cpu_affinity = pnh.param("cpu_affinity", false);
   for (int k = 1; k < rollouts; ++k) {
     local_rates.push_back(
@@ -241,14 +242,15 @@ int main(int argc, char** argv) {
   std::printf(
       "\nppos_bench_nodes (%s%s): HalfCheetah, %d simulator(s) x 8 envs, %d sim threads each, "
       "lockstep, sampling included; in one process: one pool of %d envs, %d threads\n",
-      transport.c_str(), cpu_affinity ? ", cpu_affinity" : "", num_sims, num_threads, 8 * num_sims,
+      transport.c_str(), cpu_affinity ? ", cpu_affinity" : "", num_sims, sim_threads, 8 * num_sims,
       num_threads);
   std::printf("  through the nodes   %10.0f env steps/s (median of %zu rollouts)\n", ros_rate,
               rates.size() - 1);
   std::printf("  in one process      %10.0f env steps/s (median of %zu runs)\n", local_rate,
               local_rates.size());
-  std::printf("  ratio               %10.1f %%  (targets: 70%% over TCPROS, 90%% with nodelets)\n",
-              100.0 * ros_rate / local_rate);
+  std::printf(
+      "  ratio               %10.1f %%  (targets: %s)\n", 100.0 * ros_rate / local_rate,
+      num_sims == 1 ? "70% over TCPROS, 90% with nodelets" : "95% with 2 simulators over TCPROS");
   // The trainer's limit: the steps/s its CPU could absorb at that cost, and how many
   // simulators collecting at this run's per-simulator rate that is.
   const bool have_cpu = transport == "tcpros" && !cpu_per_step.empty();

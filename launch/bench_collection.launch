@@ -5,16 +5,19 @@
        roslaunch ppos bench_collection.launch cpu_affinity:=true   (TCPROS, pinned)
        roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager)
        roslaunch ppos bench_collection.launch num_sims:=2      (2 simulators of 8 environments, TCPROS)
-     With num_sims:=K the in-process figure is one pool of K x 8 environments on the same
-     threads, and the table gives the trainer's CPU time per collected step (TCPROS only: in a
-     nodelet manager the simulators share its process), 1 / that (the steps/s one trainer could
-     absorb) and how many simulators at this run's rate that is.
+     With num_sims:=K the in-process figure is one pool of K x 8 environments on num_threads
+     threads, against K simulators of num_threads / K threads each (at least 1), and the table
+     gives the trainer's CPU time per collected step (TCPROS only: in a nodelet manager the
+     simulators share its process), 1 / that (the steps/s one trainer could absorb) and how
+     many simulators at this run's rate that is.
      Everything runs in the namespace ppos_bench, apart from a training's /ppos_sim and /ppos_trainer. -->
 <launch>
   <arg name="nodelet" default="false"/>
   <arg name="cpu_affinity" default="false" doc="TCPROS: pin the lockstep threads to CPU 0 and the workers to CPU 1.. (the in-process run likewise)"/>
-  <arg name="num_threads" default="2" doc="threads of each simulator (and of the in-process pool)"/>
+  <arg name="num_threads" default="2" doc="threads of the in-process pool, and of the simulators together (train.launch num_threads)"/>
   <arg name="num_sims" default="1" doc="simulators of 8 environments each (train.launch num_sims)"/>
+  <!-- As train.launch shares num_threads out among its simulators. -->
+  <arg name="sim_threads" value="$(eval max(1, int(num_threads) // int(num_sims)) if str(num_sims).isdigit() and int(num_sims) > 0 else 1)"/>
   <arg name="rollout_steps" default="4000" doc="32,000 env steps per rollout: no update during a measurement"/>
   <arg name="rollouts" default="6" doc="rollouts measured (the first is a warm-up)"/>
   <arg name="check_num_sims" value="$(eval 1 if str(num_sims).isdigit() and int(num_sims) > 0 else int('bench_collection.launch: num_sims:=%s must be a positive integer' % num_sims))"/>
@@ -48,6 +51,7 @@
       <param name="rollout_steps" value="$(arg rollout_steps)"/>
       <param name="rollouts" value="$(arg rollouts)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
+      <param name="sim_threads" value="$(arg sim_threads)"/>
       <param name="num_sims" value="$(arg num_sims)"/>
       <param name="trainer_process" value="$(eval '' if nodelet else '/ppos_bench/ppos_trainer')"/>
       <param name="cpu_affinity" value="$(arg cpu_affinity)"/>

@@ -21,7 +21,8 @@
   <arg name="check_index" value="$(eval 1 if str(index) == '' or str(index).isdigit() else int('sim.launch: index:=%s must be empty or an integer >= 0' % index))"/>
   <arg name="ns" default="$(eval 'ppos_sim' if str(index) == '' else 'ppos_sim_%s' % index)" doc="the simulator's name, under which its services (env_info, reset) are: what the trainer's `sim` parameter (or an entry of its `sims` list) names (train.launch: ppos_sim; with index:=k, ppos_sim_k)"/>
   <arg name="trainer" default="" doc="the caller id whose actions the simulator takes (a trainer in a nodelet manager publishes as its manager: ppos_manager); empty: the first trainer to answer"/>
-  <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU 0 and the workers to CPUs 1..num_threads-1 (for a machine given to the simulator)"/>
+  <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU first_cpu and the workers to CPUs first_cpu+1..first_cpu+num_threads-1 (for a machine given to the simulator)"/>
+  <arg name="first_cpu" default="0" doc="with cpu_affinity: the lockstep thread's CPU (train.launch num_sims:=K gives simulator k its own CPUs)"/>
   <arg name="tf_rate" default="20.0"/>
   <arg name="output" default="screen"/>
   <arg name="address" default="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))" doc="the address the node advertises (its ROS_HOSTNAME): by default the launching shell's ROS_HOSTNAME, else ROS_IP, else localhost; machines.launch gives the remote host's own"/>
@@ -48,7 +49,7 @@
     <param name="mode" value="lockstep"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>
     <param name="trainer" value="$(arg trainer)"/>
-    <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
-    <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, max(2, int(num_threads))))))"/>
+    <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="$(arg first_cpu)"/>
+    <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(int(first_cpu) + 1, int(first_cpu) + int(num_threads)))))"/>
   </node>
 </launch>

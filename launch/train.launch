@@ -18,7 +18,7 @@
   <arg name="total_steps" default="" doc="the budget, in the config's budget_unit (default preset: environment steps; paper: gradient steps); empty: the config's (250000; 1000000 for Humanoid, and with the default preset Hopper, Walker2d), or on resume:=true the checkpoint's"/>
   <arg name="alpha" default="default" doc="default (alpha_ppos / alpha_pporb of the config; on resume the checkpoint's), auto (alpha(|O|) rule) or a number"/>
   <arg name="num_envs" default="8"/>
-  <arg name="num_threads" default="2" doc="threads stepping the environments"/>
+  <arg name="num_threads" default="2" doc="threads stepping the environments; with num_sims:=K > 1 shared out among the K simulators (num_threads / K each, at least 1)"/>
   <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's protocol: gradient-step budget, 10-episode rollouts)"/>
   <arg name="config" default="" doc="a YAML file of your own, loaded after the preset's two (its keys win); not read on resume"/>
   <arg name="checkpoint" default="$(env HOME)/.ros/ppos_$(arg task)_$(arg method)_$(arg seed).ckpt"/>
@@ -33,7 +33,7 @@
   <arg name="num_sims" default="1" doc="simulators feeding the trainer, each of num_envs environments; 1: ppos_sim on /observations and /actions; K > 1: ppos_sim_0..ppos_sim_K-1, seeds seed + k, topics ppos_sim_k/observations and ppos_sim_k/actions"/>
   <arg name="local_sim" default="true" doc="start the simulator here; false: the trainer (and the recorder) only, for a simulator started by sim.launch, possibly on another host"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager"/>
-  <arg name="cpu_affinity" default="false" doc="TCPROS: pin both nodes' lockstep threads to CPU 0 and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run)"/>
+  <arg name="cpu_affinity" default="false" doc="TCPROS: pin both nodes' lockstep threads to CPU 0 and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run); num_sims:=K > 1: simulator k's threads to CPUs from k x num_threads / K on, the trainer not pinned"/>
   <arg name="tf_rate" default="20.0"/>
   <arg name="shutdown_when_done" default="true" doc="stop the trainer (and the launch) at the end of the budget"/>
   <arg name="output" default="screen"/>
@@ -65,13 +65,15 @@
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
       <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
-      <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, max(2, int(num_threads))))))"/>
+      <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, int(num_threads)))))"/>
     </node>
     <node pkg="ppos" type="ppos_trainer" name="ppos_trainer" output="$(arg output)" required="true" clear_params="true">
       <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
       <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/$(arg task).yaml"/>
       <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
-      <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
+      <!-- One simulator: its network thread beside the simulator's; several: not pinned, as
+           that thread answers all of them. -->
+      <param if="$(eval cpu_affinity and int(num_sims) == 1)" name="lockstep_cpu" value="0"/>
       <param name="method" value="$(arg method)"/>
       <param name="seed" value="$(arg seed)"/>
       <param if="$(eval total_steps != '')" name="total_steps" value="$(arg total_steps)"/>

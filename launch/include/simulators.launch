@@ -8,21 +8,28 @@
   <arg name="task"/>
   <arg name="seed"/>
   <arg name="num_envs"/>
-  <arg name="num_threads"/>
+  <arg name="num_threads" doc="the threads of all num_sims simulators: each has num_threads / num_sims of them (at least 1)"/>
   <arg name="tf_rate"/>
   <arg name="nodelet"/>
   <arg name="cpu_affinity"/>
   <arg name="output"/>
   <arg name="name" value="ppos_sim_$(arg index)"/>
+  <!-- K simulators on one host share its threads instead of each taking them all: a worker that
+       spins for its next job steals the core another simulator needs (2 simulators of 2 threads
+       on 2 cores collected at 64% of one process, of 1 thread at 100-109%). -->
+  <arg name="sim_threads" value="$(eval max(1, int(num_threads) // int(num_sims)))"/>
+  <!-- cpu_affinity: simulator k from CPU k x sim_threads on, modulo num_threads. -->
+  <arg name="first_cpu" value="$(eval int(index) * int(sim_threads) % max(1, int(num_threads)))"/>
 
   <include unless="$(arg nodelet)" file="$(dirname)/../sim.launch">
     <arg name="index" value="$(arg index)"/>
     <arg name="task" value="$(arg task)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="num_envs" value="$(arg num_envs)"/>
-    <arg name="num_threads" value="$(arg num_threads)"/>
+    <arg name="num_threads" value="$(arg sim_threads)"/>
     <arg name="tf_rate" value="$(arg tf_rate)"/>
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
+    <arg name="first_cpu" value="$(arg first_cpu)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
 
@@ -33,7 +40,7 @@
     <remap from="actions" to="$(arg name)/actions"/>
     <param name="task" value="$(arg task)"/>
     <param name="num_envs" value="$(arg num_envs)"/>
-    <param name="num_threads" value="$(arg num_threads)"/>
+    <param name="num_threads" value="$(arg sim_threads)"/>
     <param name="seed" value="$(eval int(seed) + int(index))"/>
     <param name="mode" value="lockstep"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>

@@ -383,7 +383,10 @@ TEST(TrainLaunch, SeveralSimulatorsHaveTheirOwnNamesSeedsAndTopics) {
             << args;
         std::map<std::string, std::string> p = params_under(c.params, "/" + name + "/");
         EXPECT_EQ(p["seed"], std::to_string(7 + i)) << args << " " << name;
+        // The two threads of num_threads' default are shared out: one each.
+        EXPECT_EQ(p["num_threads"], "1") << args << " " << name;
         p["seed"] = "7";
+        p["num_threads"] = "2";
         EXPECT_EQ(p, sim) << args << " " << name;
       }
       EXPECT_EQ(node_names(c), expected) << args << ":\n" << c.output;
@@ -416,7 +419,9 @@ TEST(TrainLaunch, ANumSimsThatIsNotAPositiveIntegerFailsTheLaunch) {
 // sim.launch index:=0 and index:=1 (on any host) start them as train.launch would, and
 // machines.launch with a second host starts all of it.
 TEST(LaunchFiles, SeveralSimulatorsSplitLikeOne) {
-  const LaunchConfig whole = launch_config("train.launch", "num_sims:=2 seed:=7");
+  // Split, each simulator has its host's num_threads (2); together on one host they share
+  // num_threads: 4 gives the same 2 each.
+  const LaunchConfig whole = launch_config("train.launch", "num_sims:=2 seed:=7 num_threads:=4");
   LaunchConfig split = launch_config("train.launch", "num_sims:=2 seed:=7 local_sim:=false");
   EXPECT_EQ(node_names(split), std::set<std::string>{"/ppos_trainer"}) << split.output;
   for (const std::string index : {"0", "1"}) {
@@ -441,6 +446,35 @@ TEST(LaunchFiles, SeveralSimulatorsSplitLikeOne) {
   EXPECT_EQ(single.params, launch_config("train.launch", "seed:=7").params);
   EXPECT_EQ(launch_config("sim.launch", "seed:=7").remaps,
             (std::map<std::string, std::vector<std::string>>{{"/ppos_sim", {}}}));
+}
+
+// cpu_affinity:=true with num_sims:=K: simulator k's lockstep thread and workers on CPUs of
+// their own (from k x num_threads / K on), the trainer unpinned; with one simulator, both
+// lockstep threads on CPU 0 and the workers on 1..num_threads-1.
+TEST(TrainLaunch, CpuAffinityGivesEachSimulatorItsOwnCpus) {
+  LaunchConfig one = launch_config("train.launch", "cpu_affinity:=true num_threads:=3");
+  EXPECT_EQ(one.params["/ppos_sim/lockstep_cpu"], "0") << one.output;
+  EXPECT_EQ(one.params["/ppos_sim/worker_cpus"], "[1, 2]") << one.output;
+  EXPECT_EQ(one.params["/ppos_trainer/lockstep_cpu"], "0") << one.output;
+
+  LaunchConfig four =
+      launch_config("train.launch", "cpu_affinity:=true num_sims:=2 num_threads:=4");
+  EXPECT_EQ(four.params["/ppos_sim_0/num_threads"], "2") << four.output;
+  EXPECT_EQ(four.params["/ppos_sim_0/lockstep_cpu"], "0") << four.output;
+  EXPECT_EQ(four.params["/ppos_sim_0/worker_cpus"], "[1]") << four.output;
+  EXPECT_EQ(four.params["/ppos_sim_1/num_threads"], "2") << four.output;
+  EXPECT_EQ(four.params["/ppos_sim_1/lockstep_cpu"], "2") << four.output;
+  EXPECT_EQ(four.params["/ppos_sim_1/worker_cpus"], "[3]") << four.output;
+  EXPECT_FALSE(four.params.count("/ppos_trainer/lockstep_cpu")) << four.output;
+
+  // More simulators than threads: one thread each, the CPUs taken in turn.
+  LaunchConfig three = launch_config("train.launch", "cpu_affinity:=true num_sims:=3");
+  for (const auto& [sim, cpu] : std::map<std::string, std::string>{
+           {"/ppos_sim_0", "0"}, {"/ppos_sim_1", "1"}, {"/ppos_sim_2", "0"}}) {
+    EXPECT_EQ(three.params[sim + "/num_threads"], "1") << sim << three.output;
+    EXPECT_EQ(three.params[sim + "/lockstep_cpu"], cpu) << sim << three.output;
+    EXPECT_EQ(three.params[sim + "/worker_cpus"], "[]") << sim << three.output;
+  }
 }
 
 // sim.launch refuses an index that is not an integer >= 0.
