@@ -347,9 +347,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_multi_sim ppos_nodes)
   add_dependencies(test_multi_sim ppos_trainer ppos_sim)
   ppos_strict_warnings(test_multi_sim)
-  # two_sims_respawn.test (a simulator SIGKILLed and respawned) is not in the suite yet: its check
-  # of the trainer's drop warning fails intermittently (issue 12, unfinished). Run it by hand:
-  # rostest ppos two_sims_respawn.test
+  add_rostest(test/ros/two_sims_respawn.test DEPENDENCIES test_multi_sim)
   add_rostest(test/ros/late_sim.test DEPENDENCIES test_multi_sim)
   add_rostest_gtest(test_train_parity test/ros/train_parity.test test/ros/test_train_parity.cpp)
   target_link_libraries(test_train_parity ppos_nodes ppos_analysis)

@@ -6,8 +6,8 @@
 // - `budget`: the trainer's total_steps; `samples`: rollout_steps x num_envs;
 // - `late` [""]: a simulator started late: training must have begun before it comes up;
 // - `kill` [""]: a simulator node killed with SIGKILL (roslaunch respawns it) once `kill_at`
-//   environment steps are collected: the trainer must warn that it dropped it, and episodes of
-//   its new session must arrive.
+//   environment steps are collected and it has given an episode: the trainer must warn that it
+//   dropped it (or saw it restart), and episodes of its new session must arrive.
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
@@ -127,6 +127,17 @@ TEST(MultiSim, TrainsFromEverySimulator) {
   if (!kill.empty()) {
     ASSERT_TRUE(spin_until([&] { return g_steps >= kill_at; }, 120.0))
         << "training stopped at " << g_steps;
+    // Killed before the trainer answered it once, a simulator that joined late would have
+    // nothing to drop: its respawn is then its first session (only the stall is warned of).
+    const std::string resolved = ros::names::resolve(kill);
+    ASSERT_TRUE(spin_until(
+        [&] {
+          for (const ppos::Episode& e : g_episodes)
+            if (e.sim == resolved) return true;
+          return false;
+        },
+        120.0))
+        << "no episode of " << resolved << " to kill it after";
     ppos::EnvInfo::Response before, after;
     ASSERT_TRUE(env_info(kill, before));
     const int pid = ppos::test::node_pid(kill);
