@@ -115,6 +115,8 @@ void fill_status(const SimulatorHealth& h, DiagnosticStatus& status) {
       .add("last rollout share %", fixed(h.last_rollout_share(), 1))
       .add("waiting s", fixed(h.wait_seconds, 2))
       .add("waiting per step ms", fixed(per_step_ms, 3))
+      .add("long steps deferred", h.deferred)
+      .add("long steps in network thread", h.long_steps_in_network_thread)
       .add("seconds since observation", fixed(h.seconds_since_observation, 1));
 }
 

@@ -20,6 +20,10 @@ ImmediateCallbackQueue::ImmediateCallbackQueue(ros::CallbackQueueInterface* fall
   if (fallback_ == nullptr) throw std::invalid_argument("ImmediateCallbackQueue: fallback is null");
 }
 
+bool ImmediateCallbackQueue::running_here() {
+  return running_depth > 0;
+}
+
 void ImmediateCallbackQueue::pin_delivering_thread(int cpu) {
   envs::require_available_cpu(cpu);
   pin_cpu_ = cpu;

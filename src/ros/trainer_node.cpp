@@ -338,8 +338,9 @@ void TrainerNode::connect(Simulator& sim, LockstepThread lockstep_thread) {
       });
   observations.transport_hints = ros::TransportHints().tcpNoDelay();
   if (lockstep_thread == LockstepThread::kDelivering) {
-    sim.queue = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue(), [target] {
-      return target->long_step_next.load(std::memory_order_acquire);
+    sim.queue = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue(), [this, target] {
+      return target->long_step_next.load(std::memory_order_acquire) ||
+             long_step_running_.load(std::memory_order_acquire);
     });
     observations.callback_queue = sim.queue.get();
   }
@@ -387,10 +388,7 @@ void TrainerNode::on_observation(Simulator& sim,
                                  const ros::MessageEvent<const EnvObservation>& event) {
   const EnvObservation& msg = *event.getConstMessage();
   LockstepStream& stream = sim.stream;
-  if (sim.lose_stream.exchange(false)) stream.lose();  // dropped by the watchdog
-  const StreamMessage kind =
-      stream.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
-  if (kind == StreamMessage::kForeign) {
+  if (!stream.accepts(event.getPublisherName())) {
     // Anyone can publish on the topic: forged steps would be learned from, and their
     // episodes published as the simulator's.
     ROS_WARN_THROTTLE(5.0,
@@ -407,7 +405,6 @@ void TrainerNode::on_observation(Simulator& sim,
   if (sim.stalled.exchange(false)) {
     ROS_INFO("ppos_trainer: the simulator %s answers again", sim.ns.c_str());
   }
-  if (run_->finished()) return;
   const std::size_t n = sim.env.num_envs, d = env_.obs_dim;
   if (msg.task != env_.task || msg.num_envs != sim.env.num_envs || msg.obs_dim != env_.obs_dim ||
       msg.observations.size() != n * d) {
@@ -418,6 +415,34 @@ void TrainerNode::on_observation(Simulator& sim,
                        sim.ns.c_str(), env_.task.c_str(), n, d);
     return;
   }
+  // The stream and the learner change under the lock only: a step that the delivering thread
+  // took as short may have become long (another simulator's step brought the rollout's end
+  // nearer while this one waited), and the watchdog may have dropped this simulator.
+  std::unique_lock<std::mutex> lock(agent_mutex_);
+  if (run_->finished()) return;
+  const bool long_step = blocks_ ? run_->next_step_is_long(sim.block) : run_->next_step_is_long();
+  if (blocks_ && long_step && ImmediateCallbackQueue::running_here()) {
+    // An update, an evaluation or the run's end must not hold the network thread: hand the
+    // message to the spinner, as the divert predicate would have done.
+    ++sim.health.deferred;
+    lock.unlock();
+    Simulator* target = &sim;
+    nh_.getCallbackQueue()->addCallback(
+        boost::make_shared<DeferredCall>([this, target, event] { on_observation(*target, event); }),
+        0);
+    return;
+  }
+  // Set until this function returns (the lock with it).
+  struct LongStepMark {
+    std::atomic<bool>* flag;
+    ~LongStepMark() {
+      if (flag) flag->store(false, std::memory_order_release);
+    }
+  } mark{long_step ? &long_step_running_ : nullptr};
+  if (mark.flag) mark.flag->store(true, std::memory_order_release);
+  if (sim.lose_stream.exchange(false)) stream.lose();  // dropped by the watchdog
+  const StreamMessage kind =
+      stream.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
   if (kind == StreamMessage::kAnswered) return;  // a republished step already answered
   core::EnvStepView view;
   view.observations = msg.observations.data();
@@ -451,9 +476,6 @@ void TrainerNode::on_observation(Simulator& sim,
     }
   }
   const core::Matrix* actions = nullptr;
-  std::unique_lock<std::mutex> lock(agent_mutex_);
-  // Another simulator's step may have spent the budget while this one waited for the lock.
-  if (run_->finished()) return;
   if (sim.dropped) {
     if (!view.is_reset) return;  // cannot happen: a dropped stream was lost
     sim.dropped = false;
@@ -498,6 +520,10 @@ void TrainerNode::on_observation(Simulator& sim,
   if (outcome->update) {
     update_pub_.publish(to_message(*outcome->update, outcome->steps_per_second,
                                    outcome->update_seconds, run_->times(), now));
+  }
+  if (ImmediateCallbackQueue::running_here() &&
+      (outcome->update || outcome->evaluation_due || outcome->actions == nullptr)) {
+    ++health.long_steps_in_network_thread;
   }
   if (outcome->evaluation_due) evaluate(outcome->epoch);
   actions = outcome->actions;  // the learner's, unchanged until its next step

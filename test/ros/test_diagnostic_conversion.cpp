@@ -48,6 +48,8 @@ nodes::SimulatorHealth answered_simulator() {
   h.rollout_samples = h.rollout_total = 800;
   h.last_rollout_samples = h.last_rollout_total = 2048;
   h.wait_seconds = 0.5;
+  h.deferred = 3;
+  h.long_steps_in_network_thread = 1;
   h.seconds_since_observation = 0.02;
   h.stall_seconds = 5.0;
   return h;
@@ -157,6 +159,8 @@ TEST(DiagnosticConversion, OneSimulatorHasTheWholeRolloutAndItsWaitingTime) {
   EXPECT_EQ(v.at("steps answered"), "1000");
   EXPECT_EQ(v.at("waiting s"), "0.50");
   EXPECT_EQ(v.at("waiting per step ms"), "0.500");
+  EXPECT_EQ(v.at("long steps deferred"), "3");
+  EXPECT_EQ(v.at("long steps in network thread"), "1");
 }
 
 TEST(DiagnosticConversion, SimulatorShareIsItsPartOfTheRollout) {

@@ -50,6 +50,25 @@ TEST(ImmediateCallbackQueue, RunsCallbacksAtOnceInTheDeliveringThread) {
   EXPECT_EQ(queue.diverted(), 0u);
 }
 
+TEST(ImmediateCallbackQueue, RunningHereIsTrueOnlyInsideItsCallbacks) {
+  ros::CallbackQueue fallback;
+  bool divert = false;
+  ImmediateCallbackQueue queue(&fallback, [&] { return divert; });
+  EXPECT_FALSE(ImmediateCallbackQueue::running_here());
+  bool inside = false;
+  queue.addCallback(
+      boost::make_shared<Probe>([&] { inside = ImmediateCallbackQueue::running_here(); }), 1);
+  EXPECT_TRUE(inside);
+  EXPECT_FALSE(ImmediateCallbackQueue::running_here());
+  // Diverted, the callback runs in the spinner of the fallback: not "here".
+  divert = true;
+  inside = true;
+  queue.addCallback(
+      boost::make_shared<Probe>([&] { inside = ImmediateCallbackQueue::running_here(); }), 1);
+  fallback.callAvailable();
+  EXPECT_FALSE(inside);
+}
+
 TEST(ImmediateCallbackQueue, DivertsToTheFallbackWhenThePredicateSaysSo) {
   ros::CallbackQueue fallback;
   bool divert = true;

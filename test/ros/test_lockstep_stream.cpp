@@ -72,6 +72,18 @@ TEST(LockstepStream, RefusesAndCountsOtherPublishers) {
   EXPECT_EQ(stream.refused_foreign(), 3u);
 }
 
+TEST(LockstepStream, AcceptsOnlyThePairedPublisherAndCountsTheOthers) {
+  LockstepStream stream("/ppos_sim");
+  EXPECT_TRUE(stream.accepts("/ppos_sim"));
+  EXPECT_FALSE(stream.accepts("/rogue"));
+  EXPECT_FALSE(stream.accepts(""));
+  EXPECT_EQ(stream.refused_foreign(), 2u);
+  EXPECT_FALSE(stream.in_session());  // the session is not touched
+  stream.set_publisher("");
+  EXPECT_TRUE(stream.accepts("/rogue"));
+  EXPECT_EQ(stream.refused_foreign(), 2u);
+}
+
 }  // namespace
 }  // namespace ppos::nodes
 

@@ -34,6 +34,8 @@ long g_steps = 0;  // the trainer's, at its last update
 std::vector<ppos::UpdateStats> g_updates;
 std::vector<ppos::Episode> g_episodes;
 std::map<std::string, double> g_max_share;  // per simulator status: largest last rollout share
+// Per simulator status: its long steps run in roscpp's network thread, at the last status.
+std::map<std::string, long> g_network_thread_long_steps;
 std::vector<std::string> g_trainer_warnings;
 
 void on_update(const ppos::UpdateStats::ConstPtr& msg) {
@@ -54,6 +56,8 @@ void on_diagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
       if (kv.key == "last rollout share %") {
         const double share = std::atof(kv.value.c_str());
         if (share > g_max_share[ns]) g_max_share[ns] = share;
+      } else if (kv.key == "long steps in network thread") {
+        g_network_thread_long_steps[ns] = std::atol(kv.value.c_str());
       }
     }
   }
@@ -165,6 +169,11 @@ TEST(MultiSim, TrainsFromEverySimulator) {
     const std::string resolved = ros::names::resolve(ns);
     EXPECT_GT(per_sim[resolved], 0) << "no episode of " << resolved;
     EXPECT_GT(g_max_share[resolved], 0.0) << "no share of a rollout for " << resolved;
+    // An update, evaluation or the end in the network thread holds every simulator's messages
+    // and every service: each is handed to the spinner, even when another simulator's step
+    // made it long after its delivery.
+    ASSERT_TRUE(g_network_thread_long_steps.count(resolved)) << "no status of " << resolved;
+    EXPECT_EQ(g_network_thread_long_steps[resolved], 0) << resolved;
   }
   for (const auto& [ns, count] : per_sim) {
     bool listed = false;

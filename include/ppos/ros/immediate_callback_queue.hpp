@@ -55,6 +55,9 @@ class ImmediateCallbackQueue : public ros::CallbackQueueInterface {
   void addCallback(const ros::CallbackInterfacePtr& callback, uint64_t owner_id) override;
   void removeByID(uint64_t owner_id) override;
 
+  /// True inside a callback that an ImmediateCallbackQueue runs (in the delivering thread).
+  static bool running_here();
+
   /// Callbacks run here / handed to the fallback queue so far (for tests and diagnostics).
   std::uint64_t ran_here() const { return ran_here_.load(std::memory_order_relaxed); }
   std::uint64_t diverted() const { return diverted_.load(std::memory_order_relaxed); }

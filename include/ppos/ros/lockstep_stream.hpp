@@ -42,8 +42,9 @@ inline bool starts_stream(StreamMessage m) {
 }
 
 /// The state of one answered stream: the paired publisher, the session and the last step
-/// answered. classify() and answered() are called from one thread at a time (the
-/// subscription's callback); refused_foreign() may be read from any thread.
+/// answered. classify(), answered() and lose() are called from one thread at a time (the
+/// subscription's callback, or under its owner's lock); accepts() and refused_foreign() from
+/// any thread.
 class LockstepStream {
  public:
   /// Accepts messages from the caller id `publisher` (a node name, e.g. "/ppos_sim"; in a
@@ -54,14 +55,19 @@ class LockstepStream {
   void set_publisher(std::string publisher) { publisher_ = std::move(publisher); }
   const std::string& publisher() const { return publisher_; }
 
+  /// Whether a message of `publisher` is the paired publisher's; counts the refused ones. Reads
+  /// only the pairing, which set_publisher() sets before any message: callable from any thread.
+  bool accepts(const std::string& publisher) {
+    if (publisher_.empty() || publisher == publisher_) return true;
+    refused_foreign_.fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+
   /// What the message of `publisher` with `session`, `step` and `is_reset` is. Counts a
   /// foreign message and changes nothing else: call answered() once the message is acted on.
   StreamMessage classify(const std::string& publisher, std::uint64_t session, std::uint64_t step,
                          bool is_reset) {
-    if (!publisher_.empty() && publisher != publisher_) {
-      refused_foreign_.fetch_add(1, std::memory_order_relaxed);
-      return StreamMessage::kForeign;
-    }
+    if (!accepts(publisher)) return StreamMessage::kForeign;
     if (!in_session_) return StreamMessage::kFirst;
     if (session != session_) return StreamMessage::kNewSession;
     if (step <= last_step_) return StreamMessage::kAnswered;

@@ -29,6 +29,13 @@ struct SimulatorHealth {
   /// The same for the last rollout learned from (0 before the first update).
   long last_rollout_samples = 0, last_rollout_total = 0;
   double wait_seconds = 0.0;  ///< from sending it actions to its next observation, summed
+  /// Its long steps (an update, an evaluation, the run's end) that found themselves in the
+  /// thread that delivered the message and were handed to the spinner instead: another
+  /// simulator's step had made them long after the delivery was decided.
+  std::uint64_t deferred = 0;
+  /// Its long steps run in the delivering thread (roscpp's network thread over TCPROS), which
+  /// then read no message and answered no service for as long: 0 unless something is wrong.
+  std::uint64_t long_steps_in_network_thread = 0;
   double seconds_since_observation = 0.0;  ///< since its last observation (or the start)
   double stall_seconds = 5.0;              ///< `~stall_warning`: longer without one warns
   bool finished = false;                   ///< the run is over: silence is expected

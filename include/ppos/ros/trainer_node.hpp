@@ -162,6 +162,10 @@ class TrainerNode {
   ros::SteadyTimer join_timer_;
   std::unique_ptr<training::TrainingRun> run_;
   std::mutex agent_mutex_;  ///< held while the learner steps or is saved
+  /// A long step (update, evaluation, the end) holds agent_mutex_: every simulator's
+  /// observation goes to the spinner, so that roscpp's network thread, which would wait for
+  /// the lock, goes on reading messages and service calls (get_action) meanwhile.
+  std::atomic<bool> long_step_running_{false};
   std::string checkpoint_path_;
   bool shutdown_when_done_ = true;
   std::string alpha_setting_;
