@@ -351,6 +351,14 @@ if(CATKIN_ENABLE_TESTING)
   # of the trainer's drop warning fails intermittently (issue 12, unfinished). Run it by hand:
   # rostest ppos two_sims_respawn.test
   add_rostest(test/ros/late_sim.test DEPENDENCIES test_multi_sim)
+  # The trainer's `~sims` errors, and resume with any number of simulators (TrainerNode in the
+  # test process).
+  foreach(suite sims_params multi_sim_resume)
+    add_rostest_gtest(test_${suite} test/ros/${suite}.test test/ros/test_${suite}.cpp)
+    target_link_libraries(test_${suite} ppos_nodes)
+    add_dependencies(test_${suite} ppos_sim)
+    ppos_strict_warnings(test_${suite})
+  endforeach()
   add_rostest_gtest(test_train_parity test/ros/train_parity.test test/ros/test_train_parity.cpp)
   target_link_libraries(test_train_parity ppos_nodes ppos_analysis)
   add_dependencies(test_train_parity ppos_train ppos_trainer ppos_sim)

@@ -91,7 +91,9 @@ void fill_status(const SimHealth& h, DiagnosticStatus& status) {
 
 void fill_status(const SimulatorHealth& h, DiagnosticStatus& status) {
   status.hardware_id = h.ns;
-  if (h.stalled()) {
+  if (!h.error.empty()) {
+    set(status, DiagnosticStatus::ERROR, "refused: " + h.error);
+  } else if (h.stalled()) {
     set(status, DiagnosticStatus::WARN,
         "no observation for " + fixed(h.seconds_since_observation, 1) + " s (stall_warning " +
             fixed(h.stall_seconds, 1) + " s)");

@@ -163,10 +163,15 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
       XmlRpc::XmlRpcValue value;
       if (pnh_.getParam(key, value)) given[key] = param_to_text(value);
     }
+    // The rollout's width is the checkpoint's unless `num_envs` is given with blocks: a run
+    // resumes with any number of simulators.
+    const int width = blocks_ && pnh_.hasParam("num_envs") ? static_cast<int>(env_.num_envs) : 0;
     training::ResumedAgent resumed = training::resume_agent(
         checkpoint_path_, env_.task, static_cast<int>(env_.obs_dim), static_cast<int>(env_.act_dim),
-        static_cast<int>(env_.num_envs), given, log,
-        "ppos_trainer");  // throws, naming the checkpoint
+        width, given, log, "ppos_trainer");  // throws, naming the checkpoint
+    env_.num_envs = static_cast<std::uint32_t>(resumed.agent.num_envs());
+    // One simulator of another width than the checkpoint's (written with several) is its block.
+    if (env_.num_envs != first->env.num_envs) blocks_ = true;
     alpha_setting_ = resumed.alpha_setting;
     settings.alpha_setting = alpha_setting_;
     run_ = std::make_unique<training::TrainingRun>(settings, std::move(resumed.agent), log);
@@ -222,6 +227,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   }
   connect(*first, lockstep_thread);
   if (blocks_) {
+    on_join_timer(ros::SteadyTimerEvent());  // the others that are up already join now
     join_timer_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_join_timer, this);
   }
 
@@ -366,9 +372,15 @@ void TrainerNode::on_join_timer(const ros::SteadyTimerEvent&) {
     try {
       check_same_task(*sim);
       sim->known = true;
+      {
+        std::lock_guard<std::mutex> lock(agent_mutex_);
+        sim->health.error.clear();
+      }
       connect(*sim, lockstep_thread_);
     } catch (const std::exception& e) {
       ROS_ERROR_THROTTLE(30.0, "%s", e.what());
+      std::lock_guard<std::mutex> lock(agent_mutex_);
+      sim->health.error = e.what();  // also on /diagnostics, as long as it is refused
     }
   }
 }

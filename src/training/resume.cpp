@@ -47,9 +47,13 @@ ResumedAgent resume_agent(const std::string& path, const std::string& task, int 
                              "', the simulator runs '" + task + "'");
   }
   if (loaded.agent.obs_dim() != obs_dim || loaded.agent.act_dim() != act_dim ||
-      loaded.agent.num_envs() != num_envs) {
-    throw std::runtime_error("checkpoint '" + path +
-                             "' was trained with other dimensions or number of environments");
+      (num_envs > 0 && loaded.agent.num_envs() != num_envs)) {
+    throw std::runtime_error(
+        "checkpoint '" + path + "' was trained with obs " + std::to_string(loaded.agent.obs_dim()) +
+        ", act " + std::to_string(loaded.agent.act_dim()) + ", " +
+        std::to_string(loaded.agent.num_envs()) + " environments; asked: obs " +
+        std::to_string(obs_dim) + ", act " + std::to_string(act_dim) + ", " +
+        (num_envs > 0 ? std::to_string(num_envs) : std::string("any number of")) + " environments");
   }
   // The checkpoint's configuration is the run's: a setting that asks for another value
   // (method, seed, alpha, any other field) is refused rather than silently dropped or applied.

@@ -192,6 +192,19 @@ TEST(DiagnosticConversion, SilentSimulatorWarnsUnlessTheRunIsFinished) {
   EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
 }
 
+TEST(DiagnosticConversion, RefusedSimulatorIsAnErrorNamingWhyEvenWhenSilentOrFinished) {
+  nodes::SimulatorHealth h = answered_simulator();
+  h.error = "simulator /b runs task Hopper";
+  h.seconds_since_observation = 60.0;  // never heard from: the refusal says more than a stall
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::ERROR);
+  EXPECT_EQ(s.message, "refused: simulator /b runs task Hopper");
+  h.finished = true;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::ERROR) << s.message;
+}
+
 TEST(DiagnosticConversion, TrainingRunHasItsRateTimeBreakdownAndTimeToBudget) {
   DiagnosticStatus s;
   nodes::fill_status(training_run(), s);

@@ -142,6 +142,14 @@ TEST(TrainingRun, ResumeRefusesAnotherTaskOtherSettingsAndTakesANewBudget) {
                std::runtime_error);
   EXPECT_THROW(training::resume_agent(path, "InvertedPendulum", obs + 1, act, 2, {}, log, "t"),
                std::runtime_error);
+  EXPECT_THROW(training::resume_agent(path, "InvertedPendulum", obs, act, 3, {}, log, "t"),
+               std::runtime_error);
+  // num_envs 0: the checkpoint's width, whatever it is (a trainer fed by blocks).
+  EXPECT_EQ(
+      training::resume_agent(path, "InvertedPendulum", obs, act, 0, {}, log, "t").agent.num_envs(),
+      2);
+  EXPECT_THROW(training::resume_agent(path, "InvertedPendulum", obs + 1, act, 0, {}, log, "t"),
+               std::runtime_error);
   EXPECT_THROW(
       training::resume_agent(path, "InvertedPendulum", obs, act, 2, {{"seed", "6"}}, log, "t"),
       std::runtime_error);

@@ -32,6 +32,8 @@ struct SimulatorHealth {
   double seconds_since_observation = 0.0;  ///< since its last observation (or the start)
   double stall_seconds = 5.0;              ///< `~stall_warning`: longer without one warns
   bool finished = false;                   ///< the run is over: silence is expected
+  /// Why the trainer refuses it ("": it does not), e.g. it runs another task than the first.
+  std::string error;
 
   double rollout_share() const { return percent(rollout_samples, rollout_total); }
   double last_rollout_share() const { return percent(last_rollout_samples, last_rollout_total); }

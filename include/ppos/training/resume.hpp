@@ -29,10 +29,12 @@ struct ResumedAgent {
 };
 
 /// The learner of checkpoint `path`, to go on training `task` with `obs_dim` observations,
-/// `act_dim` actions and `num_envs` environments. Throws std::runtime_error naming the file when
-/// it is another task's, has other dimensions, or when `given` (the PpoConfig keys the user
-/// gave, as text) asks for other settings (see resume_conflicts()). A `total_steps` in `given`
-/// replaces the checkpoint's budget (with a warning to `log`); `log_name` prefixes the lines.
+/// `act_dim` actions and `num_envs` environments (<= 0: the checkpoint's, whatever it is: a
+/// learner fed by blocks of any sizes, whose rollout width is its own). Throws std::runtime_error
+/// naming the file when it is another task's, has other dimensions, or when `given` (the PpoConfig
+/// keys the user gave, as text) asks for other settings (see resume_conflicts()). A `total_steps`
+/// in `given` replaces the checkpoint's budget (with a warning to `log`); `log_name` prefixes the
+/// lines.
 ResumedAgent resume_agent(const std::string& path, const std::string& task, int obs_dim,
                           int act_dim, int num_envs,
                           const std::map<std::string, std::string>& given, const LogSink& log,
