@@ -192,6 +192,19 @@ TEST(MultiSimResume, OneSimulatorRunResumesWithTwo) {
   ASSERT_EQ(one.updates, 3);
   EXPECT_EQ(one.num_envs, 4);
 
+  // Another width asked for explicitly is refused at start, naming the checkpoint and both.
+  set_trainer_params("/two_wide", {"ppos_sim_0", "ppos_sim_1"}, kBudget + kOneSimSamples, true);
+  ros::NodeHandle("/two_wide").setParam("num_envs", 8);
+  try {
+    ppos::nodes::TrainerNode trainer(ros::NodeHandle(), ros::NodeHandle("/two_wide"));
+    ADD_FAILURE() << "resumed a 4-environment checkpoint with num_envs 8";
+  } catch (const std::runtime_error& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find(checkpoint_path()), std::string::npos) << what;
+    EXPECT_NE(what.find("4 environments; asked: obs 4, act 1, 8 environments"), std::string::npos)
+        << what;
+  }
+
   // Two simulators of 4 environments share the checkpoint's rollout of 4 x 256 samples.
   Recorder e("/two_e");
   set_trainer_params("/two_e", {"ppos_sim_0", "ppos_sim_1"}, kBudget + 4 * kOneSimSamples, true);
