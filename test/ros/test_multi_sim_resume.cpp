@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "ppos/EnvAction.h"
 #include "ppos/Episode.h"
 #include "ppos/UpdateStats.h"
 #include "ppos/core/checkpoint.hpp"
@@ -128,6 +129,21 @@ void expect_continues(Recorder& r, const Counts& from, long samples, long total_
   }
 }
 
+/// Publishers of the simulators' action topics held by the test process from start to end.
+/// The trainers of this process come and go, all under its one caller id: without a
+/// publisher that stays, each one's end unadvertised the topic and the next one advertised it
+/// again at once, and the simulator, told of both by the master, could be left unconnected
+/// to the new publisher: the new trainer's actions were lost, and it waited forever (1 run in
+/// 2). A trainer process of its own is a publisher of its own: that race is this test's.
+struct KeepActionTopics {
+  std::vector<ros::Publisher> pubs;
+  KeepActionTopics() {
+    ros::NodeHandle nh;
+    for (const char* topic : {"/ppos_sim_0/actions", "/ppos_sim_1/actions"})
+      pubs.push_back(nh.advertise<ppos::EnvAction>(topic, 4));
+  }
+};
+
 constexpr long kTwoSimSamples = 2 * 4 * 256;  // rollout_steps x (K x the first's envs)
 constexpr long kOneSimSamples = 4 * 256;
 
@@ -141,7 +157,7 @@ TEST(MultiSimResume, TwoSimulatorsStoppedMidRunResumeWithTwoThenWithOne) {
     ASSERT_TRUE(ros::service::waitForService(std::string(ns) + "/env_info", ros::Duration(60.0)));
   }
   const std::vector<std::string> both{"ppos_sim_0", "ppos_sim_1"};
-  constexpr long kBudget = 8 * kTwoSimSamples;
+  constexpr long kBudget = 10 * kTwoSimSamples;
 
   // Run A: stopped after its third update, mid-run: its destructor writes the checkpoint.
   Recorder a("/two_a");
@@ -157,7 +173,8 @@ TEST(MultiSimResume, TwoSimulatorsStoppedMidRunResumeWithTwoThenWithOne) {
   ASSERT_LT(stopped.env_steps, kBudget) << "run A was not stopped mid-run";
   EXPECT_EQ(stopped.num_envs, 8);
 
-  // Run B: the same two simulators resume it to the end of its budget.
+  // Run B: the same two simulators resume it to the end of its budget (some 7 rollouts:
+  // past the time limit of 1000 steps in every environment with even shares).
   Recorder b("/two_b");
   set_trainer_params("/two_b", both, kBudget, true);
   run_to_end("/two_b", b);
@@ -205,11 +222,13 @@ TEST(MultiSimResume, OneSimulatorRunResumesWithTwo) {
         << what;
   }
 
-  // Two simulators of 4 environments share the checkpoint's rollout of 4 x 256 samples.
+  // Two simulators of 4 environments share the checkpoint's rollout of 4 x 256 samples. Over
+  // 16 rollouts each steps its environments past the time limit of 1000 steps (an episode of
+  // each, however good the policy), unless one of them has less than a quarter of the samples.
   Recorder e("/two_e");
-  set_trainer_params("/two_e", {"ppos_sim_0", "ppos_sim_1"}, kBudget + 4 * kOneSimSamples, true);
+  set_trainer_params("/two_e", {"ppos_sim_0", "ppos_sim_1"}, kBudget + 16 * kOneSimSamples, true);
   run_to_end("/two_e", e);
-  expect_continues(e, one, kOneSimSamples, kBudget + 4 * kOneSimSamples);
+  expect_continues(e, one, kOneSimSamples, kBudget + 16 * kOneSimSamples);
   EXPECT_GT(e.per_sim()["/ppos_sim_0"], 0) << "no episode of /ppos_sim_0 after the resume";
   EXPECT_GT(e.per_sim()["/ppos_sim_1"], 0) << "no episode of /ppos_sim_1 after the resume";
   std::remove(checkpoint_path().c_str());
@@ -220,5 +239,8 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_multi_sim_resume");
   ros::NodeHandle keep_alive;
+  const KeepActionTopics keep;  // for every test: between two of them too
+  // The simulators connected to it: no trainer's first actions go out before that.
+  for (const ros::Publisher& pub : keep.pubs) ppos::test::wait_for_subscriber(pub, 60.0);
   return RUN_ALL_TESTS();
 }
