@@ -49,7 +49,9 @@ namespace ppos::nodes {
 ///   between periodic checkpoints (0: none); the path is checked writable at start.
 ///   `resume` [false]: continue from `checkpoint`, steps and all, with its configuration: a
 ///   PpoConfig parameter of another value (method, seed, alpha unless `default`, ...) is an
-///   error; `total_steps`, when set, replaces the checkpoint's budget (with a warning).
+///   error; `total_steps`, when set, replaces the checkpoint's budget (with a warning). Any
+///   number of simulators resumes any checkpoint: the rollout keeps its width (`num_envs`, an
+///   error when given otherwise with K > 1); one simulator of another width is its one block.
 /// - `shutdown_when_done` [true]: stop the node after total_steps.
 /// - `stall_warning` [5.0]: seconds without observations before a warning (log and
 ///   /diagnostics).
