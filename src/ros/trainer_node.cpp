@@ -455,7 +455,23 @@ void TrainerNode::on_observation(Simulator& sim,
   if (sim.lose_stream.exchange(false)) stream.lose();  // dropped by the watchdog
   const StreamMessage kind =
       stream.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
-  if (kind == StreamMessage::kAnswered) return;  // a republished step already answered
+  if (kind == StreamMessage::kAnswered) {
+    // A republished step. The simulator republishes the step it waits on: if that is the one
+    // answered last, its actions were lost on the way; send them again. Older steps are late
+    // copies.
+    const EnvAction::ConstPtr again = sim.last_actions;
+    if (!again || again->session != msg.session || again->step != msg.step) return;
+    ++sim.resent;
+    const std::uint64_t resent = sim.resent;
+    lock.unlock();
+    ROS_WARN_THROTTLE(5.0,
+                      "ppos_trainer: %s republished step %llu, already answered: its actions "
+                      "were lost, sent again (%llu times so far)",
+                      sim.ns.c_str(), static_cast<unsigned long long>(msg.step),
+                      static_cast<unsigned long long>(resent));
+    sim.action_pub.publish(again);
+    return;
+  }
   core::EnvStepView view;
   view.observations = msg.observations.data();
   if (starts_stream(kind)) {
@@ -561,8 +577,10 @@ void TrainerNode::on_observation(Simulator& sim,
   // [act_dim x N] column-major is the row-major [N x act_dim] the message carries. Copied
   // under the lock: with blocks, another simulator's step reuses the learner's storage.
   out->actions.assign(actions->data(), actions->data() + actions->size());
+  const EnvAction::ConstPtr sent(out);
+  sim.last_actions = sent;
   lock.unlock();
-  sim.action_pub.publish(EnvAction::ConstPtr(out));
+  sim.action_pub.publish(sent);
 }
 
 void TrainerNode::request_sim_reset(const Simulator& sim) {

@@ -105,6 +105,11 @@ class TrainerNode {
     LockstepStream stream;  ///< its session and last step answered
     ros::Subscriber sub;
     ros::Publisher action_pub;
+    /// The last actions sent (agent_mutex_ held), sent again when the simulator republishes
+    /// the step they answer: they were lost on the way (a connection not yet made, a dropped
+    /// one), and the simulator would wait for them forever.
+    EnvAction::ConstPtr last_actions;
+    std::uint64_t resent = 0;  ///< actions sent again so far (agent_mutex_ held)
     std::unique_ptr<ImmediateCallbackQueue> queue;  ///< LockstepThread::kDelivering only
     std::atomic<bool> long_step_next{false};        ///< divert its next observation
     std::atomic<std::int64_t> last_obs_ns{0};       ///< steady time of its last observation
