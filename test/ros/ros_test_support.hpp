@@ -88,16 +88,19 @@ class TrainLaunch {
     }
   }
 
-  /// Waits until the launch's three nodes are registered and remembers their processes.
-  bool wait_for_nodes(double timeout) {
+  /// Waits until the launch's nodes (the recorder, the trainer and `sims`) are registered and
+  /// remembers their processes.
+  bool wait_for_nodes(double timeout, const std::vector<std::string>& sims = {"/ppos_sim"}) {
+    std::vector<std::string> names = {"/ppos_record", "/ppos_trainer"};
+    names.insert(names.end(), sims.begin(), sims.end());
     return spin_until(
                [&] {
                  nodes_.clear();
-                 for (const char* node : {"/ppos_record", "/ppos_trainer", "/ppos_sim"}) {
+                 for (const std::string& node : names) {
                    const int pid = ppos::test::node_pid(node);
                    if (pid > 0) nodes_.push_back(pid);
                  }
-                 return nodes_.size() == 3 || ended();
+                 return nodes_.size() == names.size() || ended();
                },
                timeout) &&
            !ended();

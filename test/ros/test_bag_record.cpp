@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -174,6 +175,46 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
   EXPECT_TRUE(frames.count("eval/cart")) << "no eval/cart frame";
   spin_until([] { return false; }, 1.0);
   fs::remove(episode_bag_path);
+}
+
+// train.launch num_sims:=2: the bag holds the episodes of both simulators, each named after
+// its simulator, and every update of the whole rollout.
+TEST(BagRecord, TheBagOfTwoSimulatorsHoldsTheEpisodesOfBoth) {
+  ros::NodeHandle nh;
+  const std::string bag_path = prefix() + "_two_sims.bag";
+  int evaluations_seen = 0;
+  ros::Subscriber sub = nh.subscribe<ppos::Evaluation>(
+      "/ppos_trainer/evaluations", 10,
+      [&](const ppos::Evaluation::ConstPtr&) { ++evaluations_seen; });
+  // 2 x 4 environments: rollouts of 256 x 8 = 2048 samples, from both.
+  TrainLaunch launch(training_args(bag_path,
+                                   "num_sims:=2 num_envs:=4 seed:=5 total_steps:=8192 epochs:=2 "
+                                   "test_episodes:=2 tf_rate:=0 shutdown_when_done:=false"),
+                     prefix() + "_two_sims.log");
+  ASSERT_TRUE(launch.wait_for_nodes(60.0, {"/ppos_sim_0", "/ppos_sim_1"}))
+      << read_file(prefix() + "_two_sims.log");
+  ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 2; }, 200.0))
+      << evaluations_seen << " evaluations";
+  ros::WallDuration(3.0).sleep();  // as above: the recorder receives the last messages too
+  ASSERT_EQ(::kill(launch.recorder_pid(), SIGINT), 0);
+  ASSERT_TRUE(
+      spin_until([&] { return fs::exists(bag_path) && !fs::exists(bag_path + ".active"); }, 30.0));
+
+  rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+  std::map<std::string, int> episodes;  // per simulator
+  std::vector<ppos::UpdateStats> updates;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    if (auto e = m.instantiate<ppos::Episode>()) ++episodes[e->sim];
+    if (auto u = m.instantiate<ppos::UpdateStats>()) updates.push_back(*u);
+  }
+  bag.close();
+  EXPECT_GT(episodes["/ppos_sim_0"], 0);
+  EXPECT_GT(episodes["/ppos_sim_1"], 0);
+  EXPECT_EQ(episodes.size(), 2u) << "episodes of another simulator than ppos_sim_0 and ppos_sim_1";
+  ASSERT_EQ(updates.size(), 4u);  // 8192 steps / 2048
+  for (const ppos::UpdateStats& u : updates) EXPECT_EQ(u.samples, 2048u) << "update " << u.update;
+  fs::remove(bag_path);
+  fs::remove(bag_path + ".ckpt");
 }
 
 TEST(BagRecord, TheBagCutInHalfKeepsTheMessagesOfItsFirstHalf) {
