@@ -441,7 +441,7 @@ void TrainerNode::on_observation(Simulator& sim,
     Simulator* target = &sim;
     nh_.getCallbackQueue()->addCallback(
         boost::make_shared<DeferredCall>([this, target, event] { on_observation(*target, event); }),
-        0);
+        reinterpret_cast<std::uint64_t>(this));  // removed by the destructor if still queued
     return;
   }
   // Set until this function returns (the lock with it).
