@@ -173,23 +173,26 @@ TEST(MultiSimResume, TwoSimulatorsStoppedMidRunResumeWithTwoThenWithOne) {
   ASSERT_LT(stopped.env_steps, kBudget) << "run A was not stopped mid-run";
   EXPECT_EQ(stopped.num_envs, 8);
 
-  // Run B: the same two simulators resume it to the end of its budget (some 7 rollouts:
-  // past the time limit of 1000 steps in every environment with even shares).
+  // Run B: the same two simulators resume it, with a longer budget (some 39 rollouts): each
+  // starts when it republishes the step that run A left unanswered, up to half a second after
+  // the trainer subscribed (7 rollouts took 0.5 s here), and then steps every environment past
+  // the time limit of 1000 steps unless it has less than a tenth of the samples.
+  constexpr long kResumedBudget = kBudget + 32 * kTwoSimSamples;
   Recorder b("/two_b");
-  set_trainer_params("/two_b", both, kBudget, true);
+  set_trainer_params("/two_b", both, kResumedBudget, true);
   run_to_end("/two_b", b);
-  expect_continues(b, stopped, kTwoSimSamples, kBudget);
+  expect_continues(b, stopped, kTwoSimSamples, kResumedBudget);
   EXPECT_GT(b.per_sim()["/ppos_sim_0"], 0) << "no episode of /ppos_sim_0 after the resume";
   EXPECT_GT(b.per_sim()["/ppos_sim_1"], 0) << "no episode of /ppos_sim_1 after the resume";
 
   // Run C: one simulator of 4 environments resumes the two-simulator checkpoint (8 wide): its
   // rollouts keep the checkpoint's 2048 samples.
   const Counts finished = checkpoint_counts();
-  EXPECT_GE(finished.env_steps, kBudget);
+  EXPECT_GE(finished.env_steps, kResumedBudget);
   Recorder c("/one_c");
-  set_trainer_params("/one_c", {"ppos_sim_0"}, kBudget + 3 * kTwoSimSamples, true);
+  set_trainer_params("/one_c", {"ppos_sim_0"}, kResumedBudget + 3 * kTwoSimSamples, true);
   run_to_end("/one_c", c);
-  expect_continues(c, finished, kTwoSimSamples, kBudget + 3 * kTwoSimSamples);
+  expect_continues(c, finished, kTwoSimSamples, kResumedBudget + 3 * kTwoSimSamples);
   const auto c_sims = c.per_sim();
   EXPECT_GT(c_sims.count("/ppos_sim_0"), 0u);
   EXPECT_EQ(c_sims.size(), 1u) << "episodes of another simulator than /ppos_sim_0";
@@ -222,13 +225,17 @@ TEST(MultiSimResume, OneSimulatorRunResumesWithTwo) {
         << what;
   }
 
-  // Two simulators of 4 environments share the checkpoint's rollout of 4 x 256 samples. Over
-  // 16 rollouts each steps its environments past the time limit of 1000 steps (an episode of
-  // each, however good the policy), unless one of them has less than a quarter of the samples.
+  // Two simulators of 4 environments share the checkpoint's rollout of 4 x 256 samples. Each
+  // starts when it republishes the step it has waited on since its last run, up to half a
+  // second after the trainer subscribed: 16 rollouts (0.5 s here) were sometimes over before
+  // the second one had finished an episode. Over 64 each steps its environments past the time
+  // limit of 1000 steps (an episode of each, however good the policy), unless one of them has
+  // less than a sixteenth of the samples.
+  constexpr long kResumedBudget = kBudget + 64 * kOneSimSamples;
   Recorder e("/two_e");
-  set_trainer_params("/two_e", {"ppos_sim_0", "ppos_sim_1"}, kBudget + 16 * kOneSimSamples, true);
+  set_trainer_params("/two_e", {"ppos_sim_0", "ppos_sim_1"}, kResumedBudget, true);
   run_to_end("/two_e", e);
-  expect_continues(e, one, kOneSimSamples, kBudget + 16 * kOneSimSamples);
+  expect_continues(e, one, kOneSimSamples, kResumedBudget);
   EXPECT_GT(e.per_sim()["/ppos_sim_0"], 0) << "no episode of /ppos_sim_0 after the resume";
   EXPECT_GT(e.per_sim()["/ppos_sim_1"], 0) << "no episode of /ppos_sim_1 after the resume";
   std::remove(checkpoint_path().c_str());
