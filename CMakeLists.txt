@@ -431,6 +431,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_rviz_view test/ros/rviz_view.test test/ros/test_rviz_view.cpp)
   target_link_libraries(test_rviz_view ${catkin_LIBRARIES})
   target_include_directories(test_rviz_view SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_include_directories(test_rviz_view PRIVATE ${PROJECT_SOURCE_DIR}/include)  # node_pid.hpp
   ppos_strict_warnings(test_rviz_view)
   add_dependencies(test_rviz_view ppos_sim)
   # An episode of a real training rendered offscreen, encoded and probed; bad inputs.

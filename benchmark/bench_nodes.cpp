@@ -11,11 +11,8 @@
 //   roslaunch ppos bench_collection.launch num_sims:=2
 //   roslaunch ppos bench_collection.launch nodelet:=true
 
-#include <ros/master.h>
-#include <ros/network.h>
 #include <ros/ros.h>
 #include <unistd.h>
-#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +28,7 @@
 #include "ppos/core/online_trainer.hpp"
 #include "ppos/envs/env_pool.hpp"
 #include "ppos/envs/thread_affinity.hpp"
+#include "ppos/ros/node_pid.hpp"
 
 namespace {
 
@@ -80,27 +78,6 @@ double in_process_rate(int num_envs, int rollout_steps, int batches, int num_thr
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return static_cast<double>(num_envs) * batches / seconds;
-}
-
-/// The process id of the ROS node `name` (its XML-RPC getPid), or -1 when the master or the
-/// node does not answer.
-int node_pid(const std::string& name) {
-  XmlRpc::XmlRpcValue request, response, payload;
-  request[0] = ros::this_node::getName();
-  request[1] = name;
-  if (!ros::master::execute("lookupNode", request, response, payload, false)) return -1;
-  std::string host;
-  uint32_t port = 0;
-  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return -1;
-  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-  XmlRpc::XmlRpcValue args, result;
-  args[0] = ros::this_node::getName();
-  if (!client.execute("getPid", args, result) ||
-      result.getType() != XmlRpc::XmlRpcValue::TypeArray || result.size() != 3 ||
-      static_cast<int>(result[0]) != 1) {
-    return -1;
-  }
-  return static_cast<int>(result[2]);
 }
 
 /// CPU time (user + system, all threads) that process `pid` has used so far, in seconds; a
@@ -179,7 +156,8 @@ int main(int argc, char** argv) {
   std::vector<CpuSample> cpu;
   while (ros::ok() && static_cast<int>(rates.size()) < rollouts) {
     ros::spinOnce();
-    if (!trainer_process.empty() && trainer_pid < 0) trainer_pid = node_pid(trainer_process);
+    if (!trainer_process.empty() && trainer_pid < 0)
+      trainer_pid = ppos::nodes::node_pid(trainer_process);
     if (trainer_pid > 0) {
       const double used = process_cpu_seconds(trainer_pid);
       if (used >= 0.0) cpu.push_back({ros::WallTime::now().toSec(), used});

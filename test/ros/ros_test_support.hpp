@@ -3,19 +3,18 @@
 
 #include <fcntl.h>
 #include <ros/callback_queue.h>
-#include <ros/master.h>
-#include <ros/network.h>
 #include <ros/ros.h>
 #include <ros/serialization.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <xmlrpcpp/XmlRpcClient.h>
 
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "ppos/ros/node_pid.hpp"
 
 namespace ppos::test {
 
@@ -44,24 +43,7 @@ bool wait_for_subscriber(const Publisher& pub, double timeout) {
   return spin_until([&] { return pub.getNumSubscribers() > 0; }, timeout);
 }
 
-/// The process id of a node, asked through its XML-RPC API (getPid), as rosnode does; -1 if
-/// it cannot be found.
-inline int node_pid(const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  args[1] = node;
-  if (!ros::master::execute("lookupNode", args, result, payload, true)) return -1;
-  std::string host;
-  std::uint32_t port = 0;
-  if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return -1;
-  XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
-  XmlRpc::XmlRpcValue call_args, reply;
-  call_args[0] = ros::this_node::getName();
-  if (!client.execute("getPid", call_args, reply) ||
-      reply.getType() != XmlRpc::XmlRpcValue::TypeArray)
-    return -1;
-  return static_cast<int>(reply[2]);
-}
+using ppos::nodes::node_pid;
 
 /// `roslaunch ppos train.launch ARGS` on this test's master, its output in `log`.
 class TrainLaunch {
