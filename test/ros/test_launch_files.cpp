@@ -31,18 +31,25 @@ struct LaunchResult {
   std::string output;      ///< stdout and stderr
 };
 
+/// Runs the shell command `command` to its end: its output (stdout; add 2>&1 for stderr) into
+/// `output`, and its wait status as pclose() gives it (-1: it could not be started).
+int run_command(const std::string& command, std::string& output) {
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return -1;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
+    output.append(buffer, n);
+  return ::pclose(pipe);
+}
+
 /// Runs `roslaunch ARGS` and waits for it to end, at most `limit` seconds (then SIGINT, as
 /// Ctrl-C, and SIGKILL 20 s later).
 LaunchResult roslaunch(const std::string& args, int limit = 150) {
   const std::string command =
       "timeout -s INT -k 20 " + std::to_string(limit) + " roslaunch --no-summary " + args + " 2>&1";
   LaunchResult r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
-    r.output.append(buffer, n);
-  const int status = ::pclose(pipe);
+  const int status = run_command(command, r.output);
+  if (status == -1) return r;
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.timed_out = r.status == 124 || r.status == 128 + 9;
   return r;
@@ -133,13 +140,9 @@ LaunchConfig launch_config(const std::string& file, const std::string& args) {
   const std::string path = temp_path("launch_config.py");
   std::ofstream(path) << script;
   LaunchConfig c;
-  FILE* pipe =
-      ::popen(("/usr/bin/python3 " + path + " " + file + " " + args + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return c;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
-    c.output.append(buffer, n);
-  const int status = ::pclose(pipe);
+  const int status =
+      run_command("/usr/bin/python3 " + path + " " + file + " " + args + " 2>&1", c.output);
+  if (status == -1) return c;
   c.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   fs::remove(path);
   std::istringstream lines(c.output);
@@ -254,14 +257,11 @@ TEST(LaunchFiles, MachinesLaunchPutsTheSimulatorOnTheRemoteHost) {
       "if n.type == 'ppos_sim' else '-')\n";
   const std::string file = temp_path("machines.py");
   std::ofstream(file) << script;
-  FILE* pipe = ::popen(
-      ("env -u ROS_HOSTNAME ROS_IP=10.0.0.1 /usr/bin/python3 " + file + " 2>&1").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
   std::string output;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0;)
-    output.append(buffer, n);
-  EXPECT_EQ(::pclose(pipe), 0) << output;
+  const int status =
+      run_command("env -u ROS_HOSTNAME ROS_IP=10.0.0.1 /usr/bin/python3 " + file + " 2>&1", output);
+  ASSERT_NE(status, -1);
+  EXPECT_EQ(status, 0) << output;
   fs::remove(file);
   EXPECT_TRUE(contains(output,
                        "/ppos_sim 10.0.0.12 someone /srv/ppos_env.sh 10.0.0.12 "
