@@ -90,6 +90,7 @@ add_library(ppos_core
   src/core/ppo_config.cpp
   src/core/ppo_agent.cpp
   src/core/checkpoint.cpp
+  src/core/durable_file.cpp
   src/core/deterministic_policy.cpp
   src/core/online_trainer.cpp
   src/core/binary_io.cpp

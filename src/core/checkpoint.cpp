@@ -1,12 +1,12 @@
 #include "ppos/core/checkpoint.hpp"
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "ppos/core/binary_io.hpp"
+#include "ppos/core/durable_file.hpp"
 
 namespace ppos::core {
 
@@ -34,23 +34,13 @@ void save_checkpoint(const std::string& path, const PpoAgent& agent,
   header.u64(payload.bytes().size());
   header.u64(fnv1a64(payload.bytes()));
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error("checkpoint '" + path + "': cannot open '" + tmp + "' for writing");
-    out.write(kMagic, sizeof(kMagic));
-    out.write(header.bytes().data(), static_cast<std::streamsize>(header.bytes().size()));
-    out.write(payload.bytes().data(), static_cast<std::streamsize>(payload.bytes().size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("checkpoint '" + path + "': writing '" + tmp + "' failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("checkpoint '" + path + "': cannot rename '" + tmp + "' into place");
+  std::string bytes(kMagic, sizeof(kMagic));
+  bytes += header.bytes();
+  bytes += payload.bytes();
+  try {
+    write_file_durably(path, bytes);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("checkpoint ") + e.what());
   }
 }
 

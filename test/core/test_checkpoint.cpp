@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/core/deterministic_policy.hpp"
@@ -110,6 +111,68 @@ TEST_F(Checkpoint, SavingAgainReplacesTheFileAtomically) {
   EXPECT_EQ(load_checkpoint(path_).agent.updates(), agent.updates());
   EXPECT_THROW(save_checkpoint((dir_ / "no_such_dir" / "x.ckpt").string(), agent),
                std::runtime_error);
+}
+
+TEST_F(Checkpoint, SavingLeavesNoTemporaryFileBehind) {
+  save_checkpoint(path_, trained_agent());
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename());
+  EXPECT_EQ(names, std::vector<std::string>{"agent.ckpt"});
+}
+
+TEST_F(Checkpoint, ConcurrentSavesToOnePathEachLeaveAWholeFile) {
+  // The trainer's final save and a save_checkpoint service call may write one path at once:
+  // with one shared temporary name they truncated each other's file (or renamed it away).
+  PpoAgent a = trained_agent();
+  PpoAgent b = a;
+  train_on_lqr(b, 512);
+  for (int round = 0; round < 20; ++round) {
+    std::vector<std::string> errors(2);
+    std::thread first([&] {
+      try {
+        save_checkpoint(path_, a);
+      } catch (const std::exception& e) {
+        errors[0] = e.what();
+      }
+    });
+    std::thread second([&] {
+      try {
+        save_checkpoint(path_, b);
+      } catch (const std::exception& e) {
+        errors[1] = e.what();
+      }
+    });
+    first.join();
+    second.join();
+    EXPECT_EQ(errors, std::vector<std::string>(2)) << "round " << round;
+    const long updates = load_checkpoint(path_).agent.updates();  // whole, one or the other
+    EXPECT_TRUE(updates == a.updates() || updates == b.updates()) << updates;
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+TEST_F(Checkpoint, AFilePlantedUnderATemporaryNameIsNotWrittenThrough) {
+  // A symbolic link waiting under the name the writer would use must not redirect the write.
+  const fs::path victim = dir_ / "victim";
+  write(victim.string(), "precious");
+  fs::create_symlink(victim, path_ + ".tmp");
+  save_checkpoint(path_, trained_agent());
+  EXPECT_EQ(read(victim.string()), "precious");
+  EXPECT_NO_THROW(load_checkpoint(path_));
+}
+
+TEST_F(Checkpoint, AFailedRenameNamesTheFileAndLeavesNoTemporaryFile) {
+  // A directory in the checkpoint's place: everything but the rename succeeds.
+  fs::create_directories(fs::path(path_) / "occupied");
+  std::string error;
+  try {
+    save_checkpoint(path_, trained_agent());
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  EXPECT_NE(error.find(path_), std::string::npos) << error;
+  EXPECT_NE(error.find("renaming"), std::string::npos) << error;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
 }
 
 TEST_F(Checkpoint, EveryCorruptionFailsWithTheFileNameAndLeavesTheAgentUntouched) {

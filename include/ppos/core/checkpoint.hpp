@@ -71,9 +71,10 @@ struct LoadedCheckpoint {
   std::string ppos_version;  ///< version of the package that wrote it
 };
 
-/// Writes `agent` to `path` atomically: to `path.tmp` first, then renamed over `path`, so a
-/// crash never leaves a half-written checkpoint under the real name. Throws
-/// std::runtime_error naming the file when it cannot be written.
+/// Writes `agent` to `path` atomically and durably (write_file_durably(): a temporary file of
+/// its own, fsync, rename, directory fsync), so that neither a crash nor a power cut nor a
+/// concurrent save leaves a half-written checkpoint under the real name. Throws
+/// std::runtime_error naming the file and the step that failed.
 void save_checkpoint(const std::string& path, const PpoAgent& agent,
                      const CheckpointMetadata& metadata = {});
 
