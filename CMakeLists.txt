@@ -110,6 +110,7 @@ ppos_strict_warnings(ppos_core)
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_envs
   src/envs/mujoco_task.cpp
+  src/envs/task_options.cpp
   src/envs/task_registry.cpp
   src/envs/half_cheetah.cpp
   src/envs/ant.cpp
@@ -142,6 +143,7 @@ ppos_strict_warnings(ppos_evaluation)
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_training
   src/training/training_run.cpp
+  src/training/progress_file.cpp
   src/training/resume.cpp
   src/training/checkpoint_path.cpp
   src/training/alpha_setting.cpp
@@ -285,6 +287,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_online_trainer.cpp
     test/core/test_episode_tracker.cpp
     test/core/test_ppo_config.cpp
+    test/core/test_paper_protocol.cpp
     test/core/test_closest_name.cpp
     test/core/test_episode_rollouts.cpp
     test/core/test_update_threads.cpp

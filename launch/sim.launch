@@ -24,6 +24,8 @@
   <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU first_cpu and the workers to CPUs first_cpu+1..first_cpu+num_threads-1 (for a machine given to the simulator)"/>
   <arg name="first_cpu" default="0" doc="with cpu_affinity: the lockstep thread's CPU (train.launch num_sims:=K gives simulator k its own CPUs)"/>
   <arg name="tf_rate" default="20.0"/>
+  <arg name="preset" default="default" doc="the training's preset: its sim.yaml (default: actions clamped into the control ranges; paper: Gym -v2's raw actions and zero contact forces)"/>
+  <arg name="preset_dir" default="$(eval find('ppos') + '/config' + ('' if preset == 'default' else '/' + preset))"/>
   <arg name="output" default="screen"/>
   <arg name="address" default="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))" doc="the address the node advertises (its ROS_HOSTNAME): by default the launching shell's ROS_HOSTNAME, else ROS_IP, else localhost; machines.launch gives the remote host's own"/>
 
@@ -46,6 +48,7 @@
     <param name="num_envs" value="$(arg num_envs)"/>
     <param name="num_threads" value="$(arg num_threads)"/>
     <param name="seed" value="$(eval seed if str(index) == '' else int(seed) + int(index))"/>
+    <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
     <param name="mode" value="lockstep"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>
     <param name="trainer" value="$(arg trainer)"/>

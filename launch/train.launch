@@ -21,12 +21,13 @@
   <arg name="num_threads" default="2" doc="threads stepping the environments; with num_sims:=K > 1 shared out among the K simulators (num_threads / K each, at least 1)"/>
   <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's protocol: gradient-step budget, 10-episode rollouts)"/>
   <arg name="config" default="" doc="a YAML file of your own, loaded after the preset's two (its keys win); not read on resume"/>
-  <arg name="checkpoint" default="$(env HOME)/.ros/ppos_$(arg task)_$(arg method)_$(arg seed).ckpt"/>
+  <arg name="checkpoint" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/ppos_%s_%s_%s%s%s.ckpt' % (task, method, seed, '' if preset == 'default' else '_' + preset, '' if alpha == 'default' or method == 'ppo' else '_a' + str(alpha)))" doc="$ROS_HOME (~/.ros)/ppos_TASK_METHOD_SEED[_PRESET][_aALPHA].ckpt"/>
+  <arg name="overwrite" default="false" doc="start afresh even though the checkpoint exists (replacing it); without it or resume:=true an existing checkpoint ends the launch"/>
   <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>
   <arg name="resume" default="false" doc="continue from the checkpoint: its configuration and budget (unless total_steps is given); method, seed and alpha must match it"/>
   <arg name="bag" default="" doc="record the run to this bag file (empty: no bag)"/>
   <arg name="epochs" default="100" doc="evaluations over the budget (the paper: 100 epochs)"/>
-  <arg name="test_episodes" default="0" doc="deterministic test episodes per evaluation; 0: total_steps / 25000 within 5..100 (the paper: 100)"/>
+  <arg name="test_episodes" default="" doc="test episodes per evaluation; empty: the preset's (default: 2; paper: 100, played by the policy's samples)"/>
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
   <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')"/>
@@ -62,6 +63,7 @@
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
       <param name="seed" value="$(arg seed)"/>
+      <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
       <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
@@ -82,7 +84,8 @@
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
       <param name="resume" value="$(arg resume)"/>
       <param name="epochs" value="$(arg epochs)"/>
-      <param name="test_episodes" value="$(arg test_episodes)"/>
+      <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
+      <param name="overwrite" value="$(arg overwrite)"/>
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
@@ -99,6 +102,7 @@
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
       <param name="seed" value="$(arg seed)"/>
+      <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
     </node>
@@ -114,7 +118,8 @@
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
       <param name="resume" value="$(arg resume)"/>
       <param name="epochs" value="$(arg epochs)"/>
-      <param name="test_episodes" value="$(arg test_episodes)"/>
+      <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
+      <param name="overwrite" value="$(arg overwrite)"/>
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
@@ -131,6 +136,7 @@
     <arg name="num_envs" value="$(arg num_envs)"/>
     <arg name="num_threads" value="$(arg num_threads)"/>
     <arg name="tf_rate" value="$(arg tf_rate)"/>
+    <arg name="preset_dir" value="$(arg preset_dir)"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="output" value="$(arg output)"/>

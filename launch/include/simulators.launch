@@ -10,6 +10,7 @@
   <arg name="num_envs"/>
   <arg name="num_threads" doc="the threads of all num_sims simulators: each has num_threads / num_sims of them (at least 1)"/>
   <arg name="tf_rate"/>
+  <arg name="preset_dir" doc="the preset's config directory: its sim.yaml goes to every simulator"/>
   <arg name="nodelet"/>
   <arg name="cpu_affinity"/>
   <arg name="output"/>
@@ -28,6 +29,7 @@
     <arg name="num_envs" value="$(arg num_envs)"/>
     <arg name="num_threads" value="$(arg sim_threads)"/>
     <arg name="tf_rate" value="$(arg tf_rate)"/>
+    <arg name="preset_dir" value="$(arg preset_dir)"/>
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="first_cpu" value="$(arg first_cpu)"/>
     <arg name="output" value="$(arg output)"/>
@@ -42,6 +44,7 @@
     <param name="num_envs" value="$(arg num_envs)"/>
     <param name="num_threads" value="$(arg sim_threads)"/>
     <param name="seed" value="$(eval int(seed) + int(index))"/>
+    <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
     <param name="mode" value="lockstep"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>
   </node>
@@ -54,6 +57,7 @@
     <arg name="num_envs" value="$(arg num_envs)"/>
     <arg name="num_threads" value="$(arg num_threads)"/>
     <arg name="tf_rate" value="$(arg tf_rate)"/>
+    <arg name="preset_dir" value="$(arg preset_dir)"/>
     <arg name="nodelet" value="$(arg nodelet)"/>
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="output" value="$(arg output)"/>

@@ -4,8 +4,9 @@
 /// progress log, and the bag that train.launch records (same topics, types and contents).
 ///     ppos_train --task HalfCheetah --method ppos --seed 0 --bag /tmp/run.bag
 /// Settings as train.launch: the preset's base.yaml and <task>.yaml, then --config FILE, then
-/// the flags. Exit status 0 at the end of the budget, 1 on bad input, 130 / 143 after SIGINT /
-/// SIGTERM (the checkpoint and the bag are written first).
+/// the flags. Exit status 0 at the end of the budget, 1 on bad input, 3 when the checkpoint to
+/// resume cannot be read, 130 / 143 after SIGINT / SIGTERM (the checkpoint and the bag are written
+/// first, also in the middle of an evaluation, which the resumed run then runs first).
 
 #include <ros/time.h>
 #include <rosbag/bag.h>
@@ -52,17 +53,24 @@ const char* kUsage =
                          loaded after the preset's two; not read with --resume
   --alpha A              default (alpha_ppos / alpha_pporb of the config), auto or a number
   --total-steps N        the budget (default: the config's; on --resume the checkpoint's)
-  --epochs N             evaluations over the budget (100)
+  --epochs N             evaluations over the budget (100, or the config's `epochs`)
   --steps-per-epoch N    an evaluation every N units of the budget instead (0: use --epochs)
-  --test-episodes N      per evaluation; 0 (default): total_steps / 25000 within 5..100
+  --test-episodes N      per evaluation (the config's `test_episodes`, else 2)
+  --test-policy P        deterministic (mean actions; default) or stochastic (sampled, as the
+                         paper's trainer; config key `test_policy`)
   --test-threads N       threads stepping the test episodes (2)
   --num-envs N           training environments (8)
   --threads N            threads stepping them, and computing the updates (2)
   --bag FILE             record the run (run_info, episodes, updates, evaluations) as
                          train.launch's bag:=FILE does (empty: no bag)
-  --checkpoint FILE      ~/.ros/ppos_TASK_METHOD_SEED.ckpt (default)
+  --checkpoint FILE      $ROS_HOME/ppos_TASK_METHOD_SEED[_PRESET][_aALPHA].ckpt (default; ROS_HOME
+                         defaults to ~/.ros)
   --checkpoint-every N   updates between checkpoints (10; 0: only the final one)
   --resume               continue from the checkpoint (its settings; method, seed, alpha must match)
+  --overwrite            start afresh even though the checkpoint exists (it is replaced); without
+                         it or --resume an existing checkpoint is an error
+  --progress FILE        the progress CSV, a row per update and per evaluation (default: beside
+                         the checkpoint, CHECKPOINT without .ckpt + .progress.csv)
   --model-dir DIR        MJCF directory (default: the package's models/)
   --help                 this text
 )";
@@ -72,11 +80,14 @@ struct Options {
               alpha = "default";
   std::uint64_t seed = 0;
   std::optional<long> total_steps;
-  int epochs = 100, test_episodes = 0, test_threads = 2, num_envs = 8, threads = 2;
+  // Unset: the config files' values (the trainer's own keys there), else the defaults.
+  std::optional<int> epochs, test_episodes;
+  std::optional<long> steps_per_epoch;
+  std::optional<std::string> test_policy;
+  int test_threads = 2, num_envs = 8, threads = 2;
   int checkpoint_every = 10;
-  long steps_per_epoch = 0;
-  std::string bag, checkpoint, model_dir;
-  bool resume = false;
+  std::string bag, checkpoint, model_dir, progress;
+  bool resume = false, overwrite = false;
 };
 
 long parse_integer(const std::string& flag, const std::string& text, long minimum) {
@@ -96,25 +107,12 @@ long parse_integer(const std::string& flag, const std::string& text, long minimu
 
 /// Returns nullopt for --help.
 std::optional<Options> parse_flags(int argc, char** argv) {
-  const std::vector<std::string> flags = {"--task",
-                                          "--method",
-                                          "--seed",
-                                          "--preset",
-                                          "--config",
-                                          "--alpha",
-                                          "--total-steps",
-                                          "--epochs",
-                                          "--steps-per-epoch",
-                                          "--test-episodes",
-                                          "--test-threads",
-                                          "--num-envs",
-                                          "--threads",
-                                          "--bag",
-                                          "--checkpoint",
-                                          "--checkpoint-every",
-                                          "--resume",
-                                          "--model-dir",
-                                          "--help"};
+  const std::vector<std::string> flags = {
+      "--task",        "--method",      "--seed",       "--preset",           "--config",
+      "--alpha",       "--total-steps", "--epochs",     "--steps-per-epoch",  "--test-episodes",
+      "--test-policy", "--overwrite",   "--progress",   "--test-threads",     "--num-envs",
+      "--threads",     "--bag",         "--checkpoint", "--checkpoint-every", "--resume",
+      "--model-dir",   "--help"};
   Options o;
   for (int i = 1; i < argc; ++i) {
     std::string flag = argv[i], value;
@@ -126,8 +124,8 @@ std::optional<Options> parse_flags(int argc, char** argv) {
       inline_value = true;
     }
     if (flag == "--help" || flag == "-h") return std::nullopt;
-    if (flag == "--resume") {
-      o.resume = true;
+    if (flag == "--resume" || flag == "--overwrite") {
+      (flag == "--resume" ? o.resume : o.overwrite) = true;
       continue;
     }
     if (std::find(flags.begin(), flags.end(), flag) == flags.end()) {
@@ -158,6 +156,10 @@ std::optional<Options> parse_flags(int argc, char** argv) {
       o.steps_per_epoch = parse_integer(flag, value, 0);
     else if (flag == "--test-episodes")
       o.test_episodes = static_cast<int>(parse_integer(flag, value, 0));
+    else if (flag == "--test-policy")
+      o.test_policy = value;
+    else if (flag == "--progress")
+      o.progress = value;
     else if (flag == "--test-threads")
       o.test_threads = static_cast<int>(parse_integer(flag, value, 1));
     else if (flag == "--num-envs")
@@ -175,6 +177,8 @@ std::optional<Options> parse_flags(int argc, char** argv) {
   }
   if (o.preset != "default" && o.preset != "paper")
     throw std::invalid_argument("--preset " + o.preset + ": expected default or paper");
+  if (o.resume && o.overwrite)
+    throw std::invalid_argument("--resume and --overwrite: give one (continue, or start afresh)");
   return o;
 }
 
@@ -263,27 +267,89 @@ class RunBag {
   std::map<std::string, std::uint32_t> seq_;
 };
 
+/// The trainer's own keys that a config file may hold besides PpoConfig's fields (as in the
+/// trainer node's namespace): the per-task alphas and the evaluation protocol.
+const std::vector<std::string> kRunKeys = {"alpha_ppos",      "alpha_pporb",   "epochs",
+                                           "steps_per_epoch", "test_episodes", "test_policy"};
+
+/// The preset's files and the user's, merged in order (later keys win).
+std::map<std::string, std::string> read_config_files(const Options& o) {
+  std::map<std::string, std::string> values;
+  const std::string dir = config_dir() + (o.preset == "default" ? "" : "/" + o.preset);
+  for (const std::string& file :
+       {dir + "/base.yaml", dir + "/" + o.task + ".yaml", o.config_file}) {
+    if (file.empty()) continue;
+    for (const auto& [k, v] : read_flat_yaml(file)) values[k] = v;
+  }
+  return values;
+}
+
+/// The simulator options of the preset (`<preset>/sim.yaml`, what train.launch gives ppos_sim).
+envs::TaskOptions read_task_options(const Options& o) {
+  const std::string path =
+      config_dir() + (o.preset == "default" ? "" : "/" + o.preset) + "/sim.yaml";
+  std::string text;
+  if (std::filesystem::exists(path)) {
+    for (const auto& [k, v] : read_flat_yaml(path)) text += k + " = " + v + "\n";
+  }
+  try {
+    return envs::parse_task_options(text);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+/// A flag's value, else the config files', else `fallback`.
+long setting(const std::optional<long>& flag, const std::map<std::string, std::string>& values,
+             const std::string& key, long fallback) {
+  if (flag) return *flag;
+  const auto it = values.find(key);
+  return it == values.end() ? fallback : parse_integer(key + " (config)", it->second, 0);
+}
+
 int run(const Options& o) {
   const training::LogSink log = [](training::LogLevel level, const std::string& line) {
     (level == training::LogLevel::kInfo ? std::cout : std::cerr) << line << std::endl;
   };
-  envs::EnvPool pool(o.task, o.num_envs, o.threads, o.seed, o.model_dir);  // as ppos_sim's
+  const envs::TaskOptions task_options = read_task_options(o);
+  envs::EnvPool pool(o.task, o.num_envs, o.threads, o.seed, o.model_dir,
+                     task_options);  // as ppos_sim's
   const envs::Task& task = pool.task(0);
+  // The run keys are read on resume too (the configuration is the checkpoint's, the protocol
+  // the preset's); PpoConfig's keys only for a new run.
+  const std::map<std::string, std::string> values = read_config_files(o);
 
   training::RunSettings settings;
   settings.task = o.task;
   settings.reward_term_names = task.reward_term_names();
   settings.checkpoint_every = o.checkpoint_every;
-  settings.schedule = core::EpochSchedule{o.epochs, o.steps_per_epoch};
-  settings.test_episodes = o.test_episodes;
+  settings.schedule = core::EpochSchedule{
+      static_cast<int>(
+          setting(o.epochs ? std::optional<long>(*o.epochs) : std::nullopt, values, "epochs", 100)),
+      setting(o.steps_per_epoch, values, "steps_per_epoch", 0)};
+  settings.test_episodes = static_cast<int>(
+      setting(o.test_episodes ? std::optional<long>(*o.test_episodes) : std::nullopt, values,
+              "test_episodes", 0));
+  const auto policy_value = values.find("test_policy");
+  settings.test_policy = evaluation::parse_test_policy(
+      o.test_policy ? *o.test_policy
+                    : (policy_value == values.end() ? "deterministic" : policy_value->second));
+  settings.task_options = task_options;
   settings.test_threads = o.test_threads;
   settings.update_threads = o.threads;  // the pool and the updates take turns: both get them all
   settings.model_dir = o.model_dir;
   settings.log_name = "ppos_train";
-  settings.checkpoint_path = o.checkpoint.empty()
-                                 ? training::default_checkpoint_path(o.task, o.method, o.seed)
-                                 : o.checkpoint;
+  settings.checkpoint_path = o.checkpoint.empty() ? training::default_checkpoint_path(
+                                                        o.task, o.method, o.seed, o.preset, o.alpha)
+                                                  : o.checkpoint;
   training::check_writable_file(settings.checkpoint_path, "--checkpoint");
+  if (!o.resume && !o.overwrite && std::filesystem::exists(settings.checkpoint_path)) {
+    throw std::invalid_argument("the checkpoint '" + settings.checkpoint_path +
+                                "' exists (an earlier run's): --resume continues it, --overwrite "
+                                "replaces it, --checkpoint FILE starts one elsewhere");
+  }
+  settings.progress_path =
+      o.progress.empty() ? training::progress_path_beside(settings.checkpoint_path) : o.progress;
 
   std::unique_ptr<training::TrainingRun> run;
   if (o.resume) {
@@ -294,21 +360,15 @@ int run(const Options& o) {
         training::resume_agent(settings.checkpoint_path, o.task, pool.obs_dim(), pool.act_dim(),
                                pool.num_envs(), given, log, "ppos_train");
     settings.alpha_setting = resumed.alpha_setting;
+    settings.evaluated_epoch = resumed.evaluated_epoch;
     run = std::make_unique<training::TrainingRun>(settings, std::move(resumed.agent), log);
   } else {
-    std::map<std::string, std::string> values;
-    const std::string dir = config_dir() + (o.preset == "default" ? "" : "/" + o.preset);
-    for (const std::string& file :
-         {dir + "/base.yaml", dir + "/" + o.task + ".yaml", o.config_file}) {
-      if (file.empty()) continue;
-      for (const auto& [k, v] : read_flat_yaml(file)) values[k] = v;
-    }
     std::vector<std::string> known = core::PpoConfig::keys();
-    known.push_back("alpha_ppos");
-    known.push_back("alpha_pporb");
+    known.insert(known.end(), kRunKeys.begin(), kRunKeys.end());
     core::PpoConfig config;
     for (const auto& [key, value] : values) {
-      if (key == "alpha_ppos" || key == "alpha_pporb" || key == "alpha") continue;
+      if (key == "alpha" || std::find(kRunKeys.begin(), kRunKeys.end(), key) != kRunKeys.end())
+        continue;
       if (std::find(known.begin(), known.end(), key) == known.end()) {
         throw std::invalid_argument("unknown config key '" + key + "' (did you mean " +
                                     core::closest_name(key, known) + "?)");
@@ -341,9 +401,28 @@ int run(const Options& o) {
   log(training::LogLevel::kInfo, run->describe());
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  const auto stopping = [] { return g_signal.load() != 0; };
+  // An evaluation left undone by a stopped run is its epoch's: it comes first.
+  bool interrupted = false;
+  const auto evaluate = [&](long epoch) {
+    try {
+      const evaluation::EvaluationResult r = run->evaluate(epoch, {}, stopping);
+      if (bag) {
+        bag->write("/ppos_trainer/evaluations",
+                   nodes::to_message(r, epoch, run->agent().env_steps(),
+                                     run->agent().gradient_steps(), ros::Time::now()));
+      }
+    } catch (const evaluation::EvaluationInterrupted& e) {
+      log(training::LogLevel::kWarn, "ppos_train: the evaluation of epoch " +
+                                         std::to_string(epoch) + " was " + e.what() +
+                                         "; the resumed run runs it first");
+      interrupted = true;
+    }
+  };
+  if (const long pending = run->pending_evaluation(); pending > 0) evaluate(pending);
 
   training::EnvPoolStream stream(pool);
-  const core::EnvStepView* view = run->finished() ? nullptr : &stream.reset();
+  const core::EnvStepView* view = run->finished() || interrupted ? nullptr : &stream.reset();
   while (view != nullptr && g_signal.load() == 0) {
     const core::StepOutcome& out = run->step(*view);
     const ros::Time now = ros::Time::now();
@@ -359,19 +438,13 @@ int run(const Options& o) {
                                      run->times(), now));
       }
     }
-    if (out.evaluation_due) {
-      const evaluation::EvaluationResult r = run->evaluate(out.epoch);
-      if (bag) {
-        bag->write("/ppos_trainer/evaluations",
-                   nodes::to_message(r, out.epoch, run->agent().env_steps(),
-                                     run->agent().gradient_steps(), ros::Time::now()));
-      }
-    }
+    if (out.evaluation_due) evaluate(out.epoch);
+    if (interrupted) break;
     if (out.finished) break;
     view = &stream.step(*out.actions);
   }
   int status = 0;
-  if (run->finished()) {
+  if (run->finished() && run->pending_evaluation() == 0) {
     if (!run->finish()) status = 1;
   } else {
     const int sig = g_signal.load();
@@ -401,6 +474,9 @@ int main(int argc, char** argv) {
     }
     ros::Time::init();  // wall-clock stamps, no master
     return run(*options);
+  } catch (const training::UnreadableCheckpoint& e) {
+    std::cerr << "ppos_train: " << e.what() << "\n";
+    return training::kUnreadableCheckpointStatus;
   } catch (const std::exception& e) {
     std::cerr << "ppos_train: " << e.what() << "\n";
     return 1;

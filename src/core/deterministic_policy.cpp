@@ -7,6 +7,9 @@ namespace ppos::core {
 
 DeterministicPolicy::DeterministicPolicy(const PpoAgent& agent)
     : mean_net_(agent.policy().mean_net()),
+      mean_bound_(agent.policy().mean_bound()),
+      std_(agent.policy().log_std().array().exp()),
+      clip_actions_(agent.config().clip_actions),
       normalize_(agent.obs_normalizer().enabled()),
       clip_(agent.obs_normalizer().clip()),
       obs_mean_(agent.obs_normalizer().stats().mean()),
@@ -33,7 +36,7 @@ void DeterministicPolicy::act(const double* obs, int obs_size, double* action_ou
   act_batch(obs, 1, action_out);
 }
 
-void DeterministicPolicy::act_batch(const double* obs, int count, double* actions_out) {
+void DeterministicPolicy::compute_means(const double* obs, int count) {
   if (empty()) throw std::logic_error("DeterministicPolicy: no policy loaded");
   const int d = obs_dim();
   const ConstMatrixMap raw(obs, d, count);
@@ -53,15 +56,43 @@ void DeterministicPolicy::act_batch(const double* obs, int count, double* action
     x_ = raw;
   }
   mean_net_.forward(x_, mean_, cache_);
+  if (mean_bound_.size() != 0) {
+    // As GaussianPolicy::squash(), so that the served mean is the learner's.
+    mean_ = (mean_.array().tanh().colwise() * mean_bound_.array()).matrix();
+  }
+}
+
+void DeterministicPolicy::to_actions(const Matrix& policy_actions, int count, bool clip,
+                                     double* actions_out) const {
   MatrixMap actions(actions_out, act_dim(), count);
   if (scaling_) {
     // Same order of operations as PpoAgent::to_env_actions(), so both give equal bits.
-    actions = ((mean_.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range_.array())
+    actions = ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() *
+               half_range_.array())
                   .colwise() +
               low_.array();
+  } else if (clip) {
+    for (int j = 0; j < count; ++j)
+      actions.col(j) = policy_actions.col(j).cwiseMax(low_).cwiseMin(high_);
   } else {
-    for (int j = 0; j < count; ++j) actions.col(j) = mean_.col(j).cwiseMax(low_).cwiseMin(high_);
+    actions = policy_actions;
   }
+}
+
+void DeterministicPolicy::act_batch(const double* obs, int count, double* actions_out) {
+  compute_means(obs, count);
+  // The mean action is served to robots: always within the bounds.
+  to_actions(mean_, count, /*clip=*/true, actions_out);
+}
+
+void DeterministicPolicy::sample_batch(const double* obs, int count, Rng& rng,
+                                       double* actions_out) {
+  compute_means(obs, count);
+  sampled_.resize(mean_.rows(), mean_.cols());
+  for (Eigen::Index j = 0; j < mean_.cols(); ++j)
+    for (Eigen::Index i = 0; i < mean_.rows(); ++i)
+      sampled_(i, j) = mean_(i, j) + std_(i) * rng.normal();
+  to_actions(sampled_, count, clip_actions_, actions_out);
 }
 
 std::vector<double> DeterministicPolicy::act(const std::vector<double>& obs) {

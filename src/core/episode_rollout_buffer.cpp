@@ -42,6 +42,7 @@ void EpisodeRolloutBuffer::add(const Matrix& obs, const Matrix& actions, const V
     cache.append_env_step(obs, actions, log_prob, rewards, terminated, truncated, next_obs, i);
     if (terminated(i) > 0.5 || truncated(i) > 0.5) {
       finished_length_[static_cast<std::size_t>(i)] = cache.size();
+      ends_.push_back({i, cache.size()});
       ++finished_episodes_;
     }
   }
@@ -53,6 +54,7 @@ void EpisodeRolloutBuffer::truncate_last() {
     if (cache.size() == finished_length_[i]) continue;  // no episode in progress
     cache.set_truncated(cache.size() - 1, 0);
     finished_length_[i] = cache.size();
+    ends_.push_back({static_cast<int>(i), cache.size()});
   }
 }
 
@@ -63,12 +65,19 @@ void EpisodeRolloutBuffer::take_finished(RolloutBuffer& batch) {
         "one-environment buffer");
   }
   batch.clear();
+  // In the order the episodes ended (environment order within a step), as Tianshou's collector
+  // moves each finished episode from its cache into the buffer.
+  std::vector<int> start(caches_.size(), 0);
+  for (const End& e : ends_) {
+    const std::size_t i = static_cast<std::size_t>(e.env);
+    batch.append_steps(caches_[i], start[i], e.end - start[i]);
+    start[i] = e.end;
+  }
   for (std::size_t i = 0; i < caches_.size(); ++i) {
-    const int length = finished_length_[i];
-    batch.append_steps(caches_[i], 0, length);
-    caches_[i].drop_front(length);
+    caches_[i].drop_front(finished_length_[i]);
     finished_length_[i] = 0;
   }
+  ends_.clear();
   finished_episodes_ = 0;
 }
 
@@ -77,6 +86,7 @@ void EpisodeRolloutBuffer::clear() {
     caches_[i].clear();
     finished_length_[i] = 0;
   }
+  ends_.clear();
   finished_episodes_ = 0;
 }
 

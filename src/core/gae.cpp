@@ -35,6 +35,45 @@ void compute_gae(const Eigen::Ref<const Vector>& rewards, const Eigen::Ref<const
   returns = advantages + values;
 }
 
+namespace {
+
+/// (x - mean) / std over all of x, std with `ddof` (0: population, 1: sample), unless std is
+/// at most 1e-8 (numpy.isclose(std, 0, 1e-2) in Tianshou 0.3: then x is left as it is).
+void standardize(Vector& x, int ddof) {
+  const Eigen::Index n = x.size();
+  if (n <= ddof) return;
+  const double mean = x.mean();
+  const double std = std::sqrt((x.array() - mean).square().sum() / static_cast<double>(n - ddof));
+  if (std <= 1e-8) return;
+  x = ((x.array() - mean) / std).matrix();
+}
+
+}  // namespace
+
+void compute_batch_targets(const BatchTargetRules& rules, const Eigen::Ref<const Vector>& rewards,
+                           const Eigen::Ref<const Vector>& values,
+                           const Eigen::Ref<const Vector>& next_values,
+                           const Eigen::Ref<const Vector>& terminated,
+                           const Eigen::Ref<const Vector>& truncated, int num_envs, double gamma,
+                           double lambda, Vector& advantages, Vector& returns) {
+  if (!rules.rew_norm && rules.bootstrap_truncated) {
+    compute_gae(rewards, values, next_values, terminated, truncated, num_envs, gamma, lambda,
+                advantages, returns);
+    return;
+  }
+  Vector scaled = rewards;
+  if (rules.rew_norm) standardize(scaled, 0);
+  Vector terminal = terminated;
+  if (!rules.bootstrap_truncated) terminal = terminal.cwiseMax(truncated);
+  compute_gae(scaled, values, next_values, terminal, truncated, num_envs, gamma, lambda, advantages,
+              returns);
+  if (rules.rew_norm) {
+    standardize(returns, 0);
+    advantages = returns - values;
+    standardize(advantages, 1);
+  }
+}
+
 void normalize_advantages(Eigen::Ref<Vector> x) {
   if (x.size() == 0) return;
   const double mean = x.mean();

@@ -20,12 +20,33 @@ void check_shapes(const char* where, const ConstMatrixRef& mean, const ConstMatr
 }
 }  // namespace
 
-GaussianPolicy::GaussianPolicy(Mlp mean_net, double initial_log_std)
+GaussianPolicy::GaussianPolicy(Mlp mean_net, double initial_log_std, Vector mean_bound)
     : mean_net_(std::move(mean_net)),
-      log_std_(Vector::Constant(mean_net_.output_size(), initial_log_std)) {}
+      log_std_(Vector::Constant(mean_net_.output_size(), initial_log_std)),
+      mean_bound_(std::move(mean_bound)) {
+  if (mean_bound_.size() != 0 && (mean_bound_.size() != act_dim() ||
+                                  !(mean_bound_.array() > 0.0).all() || !mean_bound_.allFinite())) {
+    throw std::invalid_argument("GaussianPolicy: the mean bound needs " +
+                                std::to_string(act_dim()) + " finite values > 0, got " +
+                                std::to_string(mean_bound_.size()));
+  }
+}
 
 void GaussianPolicy::mean(const Matrix& obs, Matrix& mean, MlpCache& cache) const {
   mean_net_.forward(obs, mean, cache);
+  squash(mean);
+}
+
+void GaussianPolicy::squash(Eigen::Ref<Matrix> outputs) const {
+  if (mean_bound_.size() == 0) return;
+  outputs = (outputs.array().tanh().colwise() * mean_bound_.array()).matrix();
+}
+
+void GaussianPolicy::squash_backward(const ConstMatrixRef& mean, Eigen::Ref<Matrix> d_mean) const {
+  if (mean_bound_.size() == 0) return;
+  // d(b tanh z)/dz = b (1 - tanh^2 z) = b - (b tanh z)^2 / b.
+  const Eigen::ArrayXXd factor = (-mean.array().square()).colwise() * mean_bound_.array().inverse();
+  d_mean = (d_mean.array() * (factor.colwise() + mean_bound_.array())).matrix();
 }
 
 void GaussianPolicy::sample(const Matrix& mean, Rng& rng, Matrix& actions,

@@ -40,7 +40,8 @@ void require_finite(const char* what, const Eigen::MatrixBase<Derived>& m) {
   }
 }
 
-std::vector<double> layer_gains(std::size_t hidden_layers, double output_gain) {
+std::vector<double> layer_gains(WeightInit init, std::size_t hidden_layers, double output_gain) {
+  if (init == WeightInit::kUnit) return std::vector<double>(hidden_layers + 1, 1.0);
   std::vector<double> gains(hidden_layers, kSqrt2);
   gains.push_back(output_gain);
   return gains;
@@ -97,10 +98,12 @@ PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vect
   loss_settings_.value_clip = config_.value_clip;
 
   Mlp actor(obs_dim, config_.actor_hidden, act_dim, config_.activation);
-  actor.init_orthogonal(rng_, layer_gains(config_.actor_hidden.size(), 0.01));
-  policy_ = GaussianPolicy(std::move(actor), config_.initial_log_std);
+  actor.init_orthogonal(rng_, layer_gains(config_.weight_init, config_.actor_hidden.size(), 0.01));
+  policy_ = GaussianPolicy(std::move(actor), config_.initial_log_std,
+                           config_.mean_squash ? action_high_.cwiseAbs() : Vector());
   critic_ = Mlp(obs_dim, config_.critic_hidden, 1, config_.activation);
-  critic_.init_orthogonal(rng_, layer_gains(config_.critic_hidden.size(), 1.0));
+  critic_.init_orthogonal(rng_,
+                          layer_gains(config_.weight_init, config_.critic_hidden.size(), 1.0));
   adam_ = Adam({policy_.mean_net().num_params(), act_dim, critic_.num_params()}, constants_.adam);
   obs_norm_ = ObservationNormalizer(obs_dim, config_.obs_norm, config_.obs_clip,
                                     constants_.obs_norm_epsilon);
@@ -131,10 +134,12 @@ void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions)
         ((policy_actions.array().cwiseMax(-1.0).cwiseMin(1.0) + 1.0).colwise() * half_range_)
             .colwise() +
         action_low_.array();
-  } else {
+  } else if (config_.clip_actions) {
     const Eigen::Index n = policy_actions.cols();
     env_actions =
         policy_actions.cwiseMax(action_low_.replicate(1, n)).cwiseMin(action_high_.replicate(1, n));
+  } else {
+    env_actions = policy_actions;  // the raw samples: the environment decides what it clamps
   }
 }
 
@@ -380,9 +385,13 @@ void PpoAgent::compute_advantages(Vector& values, Vector& advantages, Vector& re
   critic_values(batch.obs().leftCols(samples), v);
   critic_values(batch.next_obs().leftCols(samples), next_v);
   values = v.transpose();
-  compute_gae(batch.rewards().head(samples), values, ConstVectorMap(next_v.data(), samples),
-              batch.terminated().head(samples), batch.truncated().head(samples), batch.num_envs(),
-              config_.gamma, config_.gae_lambda, advantages, returns);
+  BatchTargetRules rules;
+  rules.rew_norm = config_.rew_norm;
+  rules.bootstrap_truncated = config_.bootstrap_truncated;
+  compute_batch_targets(rules, batch.rewards().head(samples), values,
+                        ConstVectorMap(next_v.data(), samples), batch.terminated().head(samples),
+                        batch.truncated().head(samples), batch.num_envs(), config_.gamma,
+                        config_.gae_lambda, advantages, returns);
 }
 
 void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin, std::size_t end,
@@ -439,8 +448,10 @@ UpdateStats PpoAgent::update() {
     for (std::size_t k = samples; k > 1; --k) {  // Fisher-Yates
       std::swap(index[k - 1], index[rng_.uniform_index(k)]);
     }
-    for (std::size_t begin = 0; begin < samples; begin += batch) {
-      const std::size_t end = std::min(samples, begin + batch);
+    // Tianshou's split(merge_last=True): the short last minibatch joins the one before it.
+    const bool merge = config_.merge_last_minibatch && samples % batch != 0;
+    for (std::size_t begin = 0, end = 0; begin < samples; begin = end) {
+      end = merge && begin + 2 * batch >= samples ? samples : std::min(samples, begin + batch);
       gather(index, begin, end, advantages, returns, values);
       const LossTerms terms = ppo_loss(policy_, critic_, loss_settings_, minibatch_, &grads_,
                                        workspace_, &update_team_);

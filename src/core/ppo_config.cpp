@@ -150,6 +150,17 @@ struct budget_unit {
   static std::string print(BudgetUnit x) { return to_string(x); }
 };
 
+struct weight_init {
+  static WeightInit parse(const std::string& key, const std::string& value) {
+    try {
+      return parse_weight_init(value);
+    } catch (const std::invalid_argument&) {
+      throw bad_value(key, value, "is not scaled or unit");
+    }
+  }
+  static std::string print(WeightInit x) { return to_string(x); }
+};
+
 struct alpha {
   static std::string parse(const std::string&, const std::string& value) {
     parse_alpha(value, 1);  // "auto" or a number
@@ -194,6 +205,16 @@ BudgetUnit parse_budget_unit(const std::string& text) {
   if (text == "env_steps") return BudgetUnit::kEnvSteps;
   if (text == "gradient_steps") return BudgetUnit::kGradientSteps;
   throw std::invalid_argument("budget unit '" + text + "' is not env_steps or gradient_steps");
+}
+
+std::string to_string(WeightInit init) {
+  return init == WeightInit::kUnit ? "unit" : "scaled";
+}
+
+WeightInit parse_weight_init(const std::string& text) {
+  if (text == "scaled") return WeightInit::kScaled;
+  if (text == "unit") return WeightInit::kUnit;
+  throw std::invalid_argument("weight init '" + text + "' is not scaled or unit");
 }
 
 std::vector<std::string> PpoConfig::keys() {
@@ -268,19 +289,44 @@ void PpoConfig::validate() const {
           "must be >= 0 (0: fixed-length rollouts), got " + std::to_string(rollout_episodes));
   require(total_steps > 0, "total_steps", "must be > 0");
   require(obs_clip > 0.0, "obs_clip", "must be > 0");
+  // Upper bounds: a configuration is also read from files (checkpoints, bags) that may be
+  // hostile, and it sizes the learner's networks and buffers before anything else is checked.
+  // Each bound is far above any run's (Humanoid's widest networks have 1,024 units).
+  const auto bounded = [&](long value, long limit, const std::string& key) {
+    require(value <= limit, key,
+            "must be <= " + std::to_string(limit) + ", got " + std::to_string(value));
+  };
+  bounded(static_cast<long>(actor_hidden.size()), kMaxHiddenLayers, "actor_hidden (layers)");
+  bounded(static_cast<long>(critic_hidden.size()), kMaxHiddenLayers, "critic_hidden (layers)");
+  for (int h : actor_hidden) bounded(h, kMaxLayerWidth, "actor_hidden");
+  for (int h : critic_hidden) bounded(h, kMaxLayerWidth, "critic_hidden");
+  bounded(num_envs, kMaxEnvs, "num_envs");
+  bounded(static_cast<long>(num_envs) * rollout_steps, kMaxRolloutSamples,
+          "rollout_steps x num_envs");
+  bounded(minibatch_size, kMaxRolloutSamples, "minibatch_size");
+  bounded(repeat, kMaxRepeat, "repeat");
+  bounded(rollout_episodes, kMaxRolloutSamples, "rollout_episodes");
+  require(!(mean_squash && action_scaling), "mean_squash",
+          "needs action_scaling false (the squashed mean is in the action's own units)");
 }
 
 double PpoConfig::resolved_alpha(int obs_dim) const {
   return parse_alpha(alpha, obs_dim);
 }
 
+long PpoConfig::minibatches_per_pass(long samples) const {
+  const long full = samples / minibatch_size;
+  // A short last minibatch is one of its own, or merged into the one before it.
+  if (samples % minibatch_size == 0) return full;
+  return merge_last_minibatch && full > 0 ? full : full + 1;
+}
+
 long PpoConfig::total_updates() const {
   if (rollout_episodes > 0) return 0;
   const long samples = static_cast<long>(num_envs) * rollout_steps;
   // What one update of a full rollout adds to the budget, in budget_unit.
-  const long per_update = budget_unit == BudgetUnit::kGradientSteps
-                              ? repeat * ((samples + minibatch_size - 1) / minibatch_size)
-                              : samples;
+  const long per_update =
+      budget_unit == BudgetUnit::kGradientSteps ? repeat * minibatches_per_pass(samples) : samples;
   return (total_steps + per_update - 1) / per_update;
 }
 

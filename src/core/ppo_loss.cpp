@@ -20,6 +20,7 @@ void loss_chunk(const GaussianPolicy& policy, const Mlp& critic, const LossSetti
 
   // Policy term.
   policy.mean_net().forward_into(obs, ws.mean.middleCols(begin, count), chunk.actor_cache);
+  policy.squash(ws.mean.middleCols(begin, count));
   const auto mean = ws.mean.middleCols(begin, count);
   policy.log_prob(mean, actions, chunk.log_prob, chunk.policy);
   ws.log_prob.segment(begin, count) = chunk.log_prob;
@@ -66,6 +67,7 @@ void loss_chunk(const GaussianPolicy& policy, const Mlp& critic, const LossSetti
   if (want_grads) {
     policy.log_prob_backward(mean, actions, ws.d_log_prob.segment(begin, count), chunk.d_mean,
                              chunk.grads.log_std);
+    policy.squash_backward(mean, chunk.d_mean);
     policy.mean_net().backward(obs, chunk.actor_cache, chunk.d_mean, chunk.grads.actor);
     critic.backward(obs, chunk.critic_cache, chunk.d_values, chunk.grads.critic);
   }

@@ -114,9 +114,9 @@ void EnvPool::run_slice(int slice) {
   int i = begin;
   try {
     for (; i < end; ++i) {
-      if (job_ == Job::kReset) {
+      if (job_ == Job::kReset || job_ == Job::kResetContinuing) {
         Task& t = *tasks_[static_cast<std::size_t>(i)];
-        t.seed(env_seed(seed_, i));
+        if (job_ == Job::kReset) t.seed(env_seed(seed_, i));
         t.reset(job_obs_ + static_cast<std::size_t>(i) * obs_dim_);
       } else {
         step_env(i);
@@ -161,6 +161,12 @@ void EnvPool::reset(double* obs_out) {
   if (obs_out == nullptr) throw std::invalid_argument("EnvPool: reset: obs_out is a null pointer");
   job_obs_ = obs_out;
   run_job(Job::kReset);
+}
+
+void EnvPool::reset_continuing(double* obs_out) {
+  if (obs_out == nullptr) throw std::invalid_argument("EnvPool: reset: obs_out is a null pointer");
+  job_obs_ = obs_out;
+  run_job(Job::kResetContinuing);
 }
 
 void EnvPool::step(const double* actions, StepBatch& out) {

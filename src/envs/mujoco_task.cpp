@@ -113,9 +113,14 @@ StepOutcome Task::step(const double* action, int action_size, double* obs_out) {
 StepOutcome Task::step_validated(const double* action, double* obs_out) {
   const mjModel* m = model();
   mjData* d = data_.get();
-  for (int i = 0; i < spec_.nu; ++i) {
-    const double a = action[i];
-    d->ctrl[i] = a < action_low_[i] ? action_low_[i] : (a > action_high_[i] ? action_high_[i] : a);
+  if (options_.clamp_actions) {
+    for (int i = 0; i < spec_.nu; ++i) {
+      const double a = action[i];
+      d->ctrl[i] =
+          a < action_low_[i] ? action_low_[i] : (a > action_high_[i] ? action_high_[i] : a);
+    }
+  } else {
+    mju_copy(d->ctrl, action, spec_.nu);
   }
   double* terms = reward_terms_.data();
   before_step(d->ctrl, terms);

@@ -26,14 +26,27 @@ EvaluationResult summarize_episodes(std::vector<double> returns, std::vector<int
   return result;
 }
 
+std::string to_string(TestPolicy policy) {
+  return policy == TestPolicy::kStochastic ? "stochastic" : "deterministic";
+}
+
+TestPolicy parse_test_policy(const std::string& text) {
+  if (text == "deterministic") return TestPolicy::kDeterministic;
+  if (text == "stochastic") return TestPolicy::kStochastic;
+  throw std::invalid_argument("test policy '" + text + "' is not deterministic or stochastic");
+}
+
 PolicyEvaluator::PolicyEvaluator(const std::string& task, int episodes, int num_threads,
                                  std::uint64_t seed, const std::string& model_dir,
-                                 const envs::TaskOptions& options)
-    : pool_(
-          std::make_unique<envs::EnvPool>(task, episodes, num_threads, seed, model_dir, options)) {}
+                                 const envs::TaskOptions& options, TestPolicy test_policy)
+    : pool_(std::make_unique<envs::EnvPool>(task, episodes, num_threads, seed, model_dir, options)),
+      test_policy_(test_policy),
+      // Apart from the environments' streams (SplitMix64 of the seed and their index).
+      rng_(seed ^ 0x7e57a5c7105e5eedULL) {}
 
 EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
-                                           const StepObserver& observer) {
+                                           const StepObserver& observer,
+                                           const std::function<bool()>& should_stop) {
   const int n = pool_->num_envs();
   const int d = pool_->obs_dim();
   const int a = pool_->act_dim();
@@ -45,7 +58,12 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
   }
   obs_.resize(static_cast<std::size_t>(n * d));
   actions_.assign(static_cast<std::size_t>(n * a), 0.0);
-  pool_->reset(obs_.data());
+  const bool stochastic = test_policy_ == TestPolicy::kStochastic;
+  if (stochastic) {
+    pool_->reset_continuing(obs_.data());
+  } else {
+    pool_->reset(obs_.data());
+  }
   if (observer) observer(0, pool_->task(0), obs_.data(), nullptr, 0.0, false, false);
 
   // Each environment's first episode is the test; it then idles on zero actions, and its
@@ -55,10 +73,20 @@ EvaluationResult PolicyEvaluator::evaluate(core::DeterministicPolicy& policy,
   std::vector<int> lengths(static_cast<std::size_t>(n), 0);
   std::vector<bool> finished(static_cast<std::size_t>(n), false);
   int remaining = n;
-  while (remaining > 0) {
+  long steps = 0;
+  for (; remaining > 0; ++steps) {
     // Every environment's action in one batch (one matrix product per layer); the finished
     // ones' rows are then set back to zeros.
-    policy.act_batch(obs_.data(), n, actions_.data());
+    if (should_stop && should_stop()) {
+      throw EvaluationInterrupted("evaluation abandoned after " + std::to_string(steps) +
+                                  " steps (" + std::to_string(n - remaining) + " of " +
+                                  std::to_string(n) + " episodes ended)");
+    }
+    if (stochastic) {
+      policy.sample_batch(obs_.data(), n, rng_, actions_.data());
+    } else {
+      policy.act_batch(obs_.data(), n, actions_.data());
+    }
     for (int i = 0; i < n; ++i) {
       if (finished[static_cast<std::size_t>(i)]) {
         std::fill(actions_.begin() + static_cast<std::ptrdiff_t>(i) * a,

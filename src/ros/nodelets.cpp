@@ -7,6 +7,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <thread>
 
+#include "ppos/ros/node_main.hpp"
 #include "ppos/ros/policy_node.hpp"
 #include "ppos/ros/sim_node.hpp"
 #include "ppos/ros/trainer_node.hpp"
@@ -18,6 +19,7 @@ template <typename Node, auto... NodeArgs>
 class NodeletOf : public nodelet::Nodelet {
  private:
   void onInit() override {
+    shut_down_on_sigterm();  // the manager's process: its nodelets' shutdown paths run
     // The trainer waits for the simulator in its constructor: construct off the manager's
     // loading thread so that nodelets loaded into the same manager do not wait for each other.
     init_thread_ = std::thread([this] {

@@ -39,6 +39,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   lockstep_ = mode == "lockstep";
   envs::TaskOptions options;
   options.zero_contact_forces = pnh_.param("zero_contact_forces", false);
+  options.clamp_actions = pnh_.param("clamp_actions", true);
+  task_options_ = envs::to_text(options);
   model_dir_ = pnh_.param<std::string>("model_dir", "");
   pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_, model_dir_,
                                           options);
@@ -326,6 +328,7 @@ bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res.dt = t.dt();
   res.num_envs = static_cast<std::uint32_t>(pool_->num_envs());
   res.reward_term_names = t.reward_term_names();
+  res.task_options = task_options_;
   res.mode = lockstep_ ? "lockstep" : "realtime";
   res.session = session_;
   res.step = step_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <stdexcept>
@@ -69,6 +70,9 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   settings.update_threads = read_at_least(
       "num_threads", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 1);
   settings.model_dir = pnh_.param<std::string>("model_dir", "");
+  settings.test_policy =
+      evaluation::parse_test_policy(pnh_.param<std::string>("test_policy", "deterministic"));
+  const bool overwrite = pnh_.param("overwrite", false);
   record_every_ = read_at_least("record_every", 10, 1);
   shutdown_when_done_ = pnh_.param("shutdown_when_done", true);
   stall_warning_ = pnh_.param("stall_warning", 5.0);
@@ -148,9 +152,24 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
 
   const core::PpoConfig config = load_config(env_);
   if (!pnh_.hasParam("checkpoint")) {
-    checkpoint_path_ =
-        training::default_checkpoint_path(env_.task, core::to_string(config.method), config.seed);
+    checkpoint_path_ = training::default_checkpoint_path(env_.task, core::to_string(config.method),
+                                                         config.seed, "default", alpha_setting_);
     check_writable_file(checkpoint_path_, "the default checkpoint");
+  }
+  if (!resume && !overwrite && std::filesystem::exists(checkpoint_path_)) {
+    throw std::invalid_argument(
+        "the checkpoint '" + checkpoint_path_ +
+        "' exists (an earlier run's): resume:=true continues it, "
+        "overwrite:=true replaces it, checkpoint:=FILE starts one elsewhere");
+  }
+  checkpoint_dir_ = pnh_.param<std::string>(
+      "checkpoint_dir", std::filesystem::absolute(checkpoint_path_).parent_path().string());
+  settings.progress_path =
+      pnh_.param<std::string>("progress", training::progress_path_beside(checkpoint_path_));
+  try {
+    settings.task_options = envs::parse_task_options(env_.task_options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("the simulator's task_options: " + std::string(e.what()));
   }
   settings.task = env_.task;
   settings.reward_term_names = env_.reward_term_names;
@@ -174,6 +193,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     if (env_.num_envs != first->env.num_envs) blocks_ = true;
     alpha_setting_ = resumed.alpha_setting;
     settings.alpha_setting = alpha_setting_;
+    settings.evaluated_epoch = resumed.evaluated_epoch;
     run_ = std::make_unique<training::TrainingRun>(settings, std::move(resumed.agent), log);
   } else {
     const Eigen::Map<const core::Vector> low(env_.action_low.data(), env_.act_dim);
@@ -222,6 +242,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   service_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &service_queue_);
   service_spinner_->start();
 
+  // The evaluation that a stopped run left undone belongs to its epoch: it comes first.
+  if (const long pending = run_->pending_evaluation(); pending > 0) evaluate(pending);
   for (const auto& sim : sims_) {
     sim->last_obs_ns = static_cast<std::int64_t>(ros::SteadyTime::now().toNSec());
   }
@@ -244,8 +266,14 @@ TrainerNode::~TrainerNode() {
   for (const auto& sim : sims_) sim->sub.shutdown();
   nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
   if (service_spinner_) service_spinner_->stop();
-  // Shutdown checkpoint (a finished run has written its final one already).
-  if (run_ && !run_->finished() && !checkpoint_path_.empty()) run_->save(checkpoint_path_);
+  // Shutdown checkpoint (a finished run has written its final one already); the lock waits for
+  // a save_checkpoint call in progress.
+  std::lock_guard<std::mutex> lock(agent_mutex_);
+  if (run_ && !run_->finished() && !checkpoint_path_.empty()) {
+    std::string message;
+    if (run_->save(checkpoint_path_, &message))
+      ROS_INFO("ppos_trainer: shutting down: %s", message.c_str());
+  }
 }
 
 std::set<std::string> TrainerNode::known_parameters() {
@@ -271,7 +299,11 @@ std::set<std::string> TrainerNode::known_parameters() {
                           "episode_bag",
                           "record_every",
                           "steps_per_epoch",
-                          "diagnostic_period"}) {
+                          "diagnostic_period",
+                          "test_policy",
+                          "overwrite",
+                          "progress",
+                          "checkpoint_dir"}) {
     known.insert(key);
   }
   return known;
@@ -398,6 +430,34 @@ void TrainerNode::update_long_step_flags() {
 
 void TrainerNode::on_observation(Simulator& sim,
                                  const ros::MessageEvent<const EnvObservation>& event) {
+  // Over TCPROS this runs in roscpp's network thread, where an exception would end the
+  // process on the spot: the run is saved and the node ends through its shutdown path instead.
+  try {
+    handle_observation(sim, event);
+  } catch (const std::exception& e) {
+    ROS_FATAL("ppos_trainer: %s while answering %s; saving the run and shutting down", e.what(),
+              sim.ns.c_str());
+    abort_run(e.what());
+  }
+}
+
+void TrainerNode::abort_run(const std::string& why) {
+  {
+    std::lock_guard<std::mutex> lock(agent_mutex_);
+    run_health_.error = "stopped: " + why;
+    std::string message;
+    if (!checkpoint_path_.empty() && run_->save(checkpoint_path_, &message))
+      ROS_INFO("ppos_trainer: %s", message.c_str());
+    if (episode_bag_) {
+      episode_bag_->close();
+      episode_bag_.reset();
+    }
+  }
+  ros::requestShutdown();
+}
+
+void TrainerNode::handle_observation(Simulator& sim,
+                                     const ros::MessageEvent<const EnvObservation>& event) {
   const EnvObservation& msg = *event.getConstMessage();
   LockstepStream& stream = sim.stream;
   if (!stream.accepts(event.getPublisherName())) {
@@ -667,9 +727,12 @@ void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
 }
 
 void TrainerNode::finish() {
-  if (!run_->finish()) {  // logs the totals and writes the final checkpoint
+  {
+    // A save_checkpoint call may be writing the same file: one writer of the learner at a time.
     std::lock_guard<std::mutex> lock(agent_mutex_);
-    run_health_.error = "the final checkpoint could not be written";
+    if (!run_->finish()) {  // logs the totals and writes the final checkpoint
+      run_health_.error = "the final checkpoint could not be written";
+    }
   }
   if (episode_bag_) {
     ROS_INFO("ppos_trainer: test episodes recorded in %s", episode_bag_->getFileName().c_str());
@@ -693,9 +756,19 @@ void TrainerNode::finish() {
 }
 
 bool TrainerNode::on_save_checkpoint(SaveCheckpoint::Request& req, SaveCheckpoint::Response& res) {
+  res.path = req.path.empty() ? checkpoint_path_ : req.path;
+  // Any node may call the service: it writes only into the checkpoint directory, not wherever a
+  // caller asks (over a user's files).
+  const std::string refusal = training::outside_directory(res.path, checkpoint_dir_);
+  if (!refusal.empty()) {
+    res.success = false;
+    res.message = "refused: " + refusal + " (parameter " + pnh_.resolveName("checkpoint_dir") +
+                  " sets the directory)";
+    ROS_ERROR("ppos_trainer: save_checkpoint to '%s' %s", res.path.c_str(), res.message.c_str());
+    return true;
+  }
   // This runs on the service thread: wait until the learner is between steps.
   std::lock_guard<std::mutex> lock(agent_mutex_);
-  res.path = req.path.empty() ? checkpoint_path_ : req.path;
   res.success = run_->save(res.path, &res.message);
   return true;
 }

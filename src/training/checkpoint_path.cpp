@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,11 +12,46 @@
 namespace ppos::training {
 
 std::string default_checkpoint_path(const std::string& task, const std::string& method,
-                                    std::uint64_t seed) {
+                                    std::uint64_t seed, const std::string& preset,
+                                    const std::string& alpha) {
   const char* ros_home = std::getenv("ROS_HOME");
   const char* home = std::getenv("HOME");
-  const std::string dir = ros_home ? ros_home : std::string(home ? home : ".") + "/.ros";
-  return dir + "/ppos_" + task + "_" + method + "_" + std::to_string(seed) + ".ckpt";
+  const std::string dir =
+      ros_home && *ros_home ? ros_home : std::string(home ? home : ".") + "/.ros";
+  std::string name = "ppos_" + task + "_" + method + "_" + std::to_string(seed);
+  if (preset != "default") name += "_" + preset;
+  if (alpha != "default" && method != "ppo") name += "_a" + alpha;
+  return dir + "/" + name + ".ckpt";
+}
+
+std::string outside_directory(const std::string& path, const std::string& directory) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = fs::weakly_canonical(fs::absolute(directory), ec);
+  if (ec) return "the directory '" + directory + "' cannot be resolved (" + ec.message() + ")";
+  // The file's directory resolved, then its name: a link at the name itself is replaced by the
+  // rename, not followed.
+  const fs::path target = fs::absolute(path);
+  const fs::path parent = fs::weakly_canonical(target.parent_path(), ec);
+  if (ec) return "its directory cannot be resolved (" + ec.message() + ")";
+  if (target.filename().empty() || target.filename() == "." || target.filename() == "..") {
+    return "it names no file";
+  }
+  const auto mismatch = std::mismatch(dir.begin(), dir.end(), parent.begin(), parent.end());
+  if (mismatch.first != dir.end()) {
+    return "it is outside the checkpoint directory '" + dir.string() + "'";
+  }
+  return "";
+}
+
+std::string progress_path_beside(const std::string& checkpoint_path) {
+  const std::string suffix = ".ckpt";
+  const bool has_suffix =
+      checkpoint_path.size() > suffix.size() &&
+      checkpoint_path.compare(checkpoint_path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return (has_suffix ? checkpoint_path.substr(0, checkpoint_path.size() - suffix.size())
+                     : checkpoint_path) +
+         ".progress.csv";
 }
 
 void check_writable_file(const std::string& path, const std::string& what) {

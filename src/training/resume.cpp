@@ -39,7 +39,13 @@ ResumedAgent resume_agent(const std::string& path, const std::string& task, int 
                           int act_dim, int num_envs,
                           const std::map<std::string, std::string>& given, const LogSink& log,
                           const std::string& log_name) {
-  core::LoadedCheckpoint loaded = core::load_checkpoint(path);  // throws, naming it
+  core::LoadedCheckpoint loaded = [&] {
+    try {
+      return core::load_checkpoint(path);
+    } catch (const std::runtime_error& e) {
+      throw UnreadableCheckpoint(e.what());  // names the file and what is wrong
+    }
+  }();
   const auto saved_task = loaded.metadata.find("task");
   if (saved_task == loaded.metadata.end() || saved_task->second != task) {
     throw std::runtime_error("checkpoint '" + path + "' is for task '" +
@@ -89,6 +95,14 @@ ResumedAgent resume_agent(const std::string& path, const std::string& task, int 
   ResumedAgent out{std::move(loaded.agent), ""};
   out.alpha_setting = loaded.metadata.count("alpha_setting") ? loaded.metadata["alpha_setting"]
                                                              : out.agent.config().alpha;
+  if (loaded.metadata.count("evaluated_epoch")) {
+    try {
+      out.evaluated_epoch = std::stol(loaded.metadata["evaluated_epoch"]);
+    } catch (const std::exception&) {
+      throw std::runtime_error("checkpoint '" + path + "': metadata evaluated_epoch '" +
+                               loaded.metadata["evaluated_epoch"] + "' is not a number");
+    }
+  }
   log(LogLevel::kInfo, log_name + ": resuming '" + path + "' at " +
                            std::to_string(out.agent.env_steps()) + " steps, " +
                            std::to_string(out.agent.updates()) + " updates");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 
 #include "ppos/core/checkpoint.hpp"
@@ -69,15 +70,54 @@ TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log
   trainer_.agent().set_update_threads(settings_.update_threads);
   if (!log_) log_ = [](LogLevel, const std::string&) {};
   if (settings_.schedule.enabled()) {
-    // Default sized to the budget: 10 episodes for the paper's 250k steps, up to the paper's
-    // 100 for 2.5M, at least 5.
-    const long budget = trainer_.agent().config().total_steps;
-    const int sized = static_cast<int>(std::clamp(budget / 25000, 5L, 100L));
-    const int episodes = settings_.test_episodes > 0 ? settings_.test_episodes : sized;
+    const int episodes =
+        settings_.test_episodes > 0 ? settings_.test_episodes : kDefaultTestEpisodes;
     evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
         settings_.task, episodes, settings_.test_threads,
-        trainer_.agent().config().seed + 1000003ULL, settings_.model_dir);
+        trainer_.agent().config().seed + 1000003ULL, settings_.model_dir, settings_.task_options,
+        settings_.test_policy);
   }
+  evaluated_epoch_ =
+      settings_.evaluated_epoch >= 0 ? settings_.evaluated_epoch : trainer_.last_epoch();
+  if (!settings_.progress_path.empty()) {
+    progress_ = std::make_unique<ProgressFile>(settings_.progress_path, progress_identity(*this),
+                                               trainer_.agent().updates(), evaluated_epoch_);
+  }
+}
+
+std::vector<std::string> progress_identity(const TrainingRun& run) {
+  const core::PpoAgent& agent = run.agent();
+  const core::PpoConfig& config = agent.config();
+  const RunSettings& settings = run.settings();
+  char alpha[32];
+  std::snprintf(alpha, sizeof(alpha), "%.17g", agent.alpha());
+  std::vector<std::string> lines = {
+      "task: " + settings.task,
+      "method: " + core::to_string(config.method),
+      std::string("alpha: ") + alpha,
+      "alpha_setting: " + settings.alpha_setting,
+      "seed: " + std::to_string(config.seed),
+      "total_steps: " + std::to_string(config.total_steps),
+      "budget_unit: " + budget_unit_name(config),
+      "obs_dim: " + std::to_string(agent.obs_dim()),
+      "act_dim: " + std::to_string(agent.act_dim()),
+      "num_envs: " + std::to_string(agent.num_envs()),
+      "ppos_version: " + std::string(PPOS_VERSION),
+      "test_policy: " + evaluation::to_string(settings.test_policy),
+      "test_episodes: " + std::to_string(run.evaluator() ? run.evaluator()->episodes() : 0),
+      "epochs: " + std::to_string(run.epochs()),
+  };
+  std::stringstream options(envs::to_text(settings.task_options));
+  for (std::string line; std::getline(options, line);) {
+    const auto eq = line.find(" = ");
+    lines.push_back("task." + line.substr(0, eq) + ": " + line.substr(eq + 3));
+  }
+  std::stringstream text(config.to_text());
+  for (std::string line; std::getline(text, line);) {
+    const auto eq = line.find(" = ");
+    lines.push_back("config." + line.substr(0, eq) + ": " + line.substr(eq + 3));
+  }
+  return lines;
 }
 
 long TrainingRun::epochs() const {
@@ -117,6 +157,9 @@ const core::StepOutcome& TrainingRun::step_stream(int block, const core::EnvStep
 
   const core::StepOutcome& out = block < 0 ? trainer_.step(view) : trainer_.step(block, view);
   for (const core::EpisodeSummary& e : out) {
+    ++episodes_since_update_.count;
+    episodes_since_update_.return_sum += e.episode_return;
+    episodes_since_update_.length_sum += static_cast<double>(e.length);
     recent_[recent_next_] = e.episode_return;
     recent_next_ = (recent_next_ + 1) % kRecent;
     recent_count_ = std::min(recent_count_ + 1, kRecent);
@@ -124,6 +167,11 @@ const core::StepOutcome& TrainingRun::step_stream(int block, const core::EnvStep
   if (out.update) {
     account.update_seconds = out.update_seconds;
     log_update(*out.update);
+    if (progress_) {
+      progress_->add_update(*out.update, out.steps_per_second, out.update_seconds, times_,
+                            episodes_since_update_);
+    }
+    episodes_since_update_ = EpisodeWindow{};
     if (settings_.checkpoint_every > 0 &&
         out.update->update_index % settings_.checkpoint_every == 0)
       save(settings_.checkpoint_path);
@@ -164,7 +212,8 @@ void TrainingRun::log_update(const core::UpdateStats& s) {
 }
 
 evaluation::EvaluationResult TrainingRun::evaluate(long epoch,
-                                                   const evaluation::StepObserver& observer) {
+                                                   const evaluation::StepObserver& observer,
+                                                   const std::function<bool()>& should_stop) {
   if (!evaluator_) throw std::logic_error("TrainingRun::evaluate: the schedule has no epochs");
   const Clock::time_point begin = Clock::now();
   struct Account {
@@ -178,7 +227,9 @@ evaluation::EvaluationResult TrainingRun::evaluate(long epoch,
   if (started_) times_.simulator += std::chrono::duration<double>(begin - outside_since_).count();
   const core::PpoAgent& agent = trainer_.agent();
   core::DeterministicPolicy policy(agent);  // normaliser statistics frozen as they are now
-  evaluation::EvaluationResult r = evaluator_->evaluate(policy, observer);
+  evaluation::EvaluationResult r = evaluator_->evaluate(policy, observer, should_stop);
+  evaluated_epoch_ = std::max(evaluated_epoch_, epoch);
+  if (progress_) progress_->add_evaluation(epoch, agent.env_steps(), agent.gradient_steps(), r);
   log_(
       LogLevel::kInfo,
       format("%s: epoch %ld/%ld at %ld steps, %ld gradient steps: test return %.2f +- %.2f over "
@@ -212,7 +263,8 @@ bool TrainingRun::save(const std::string& path, std::string* message) const {
                           {{"task", settings_.task},
                            {"method", core::to_string(agent.config().method)},
                            {"alpha_setting", settings_.alpha_setting},
-                           {"reward_term_names", names}});
+                           {"reward_term_names", names},
+                           {"evaluated_epoch", std::to_string(evaluated_epoch_)}});
     if (message)
       *message =
           "checkpoint written to " + path + " at " + std::to_string(agent.env_steps()) + " steps";

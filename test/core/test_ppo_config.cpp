@@ -42,7 +42,13 @@ const char* const kDefaultText =
     "reward_scale = true\n"
     "seed = 0\n"
     "budget_unit = env_steps\n"
-    "rollout_episodes = 0\n";
+    "rollout_episodes = 0\n"
+    "weight_init = scaled\n"
+    "mean_squash = false\n"
+    "clip_actions = true\n"
+    "rew_norm = false\n"
+    "merge_last_minibatch = false\n"
+    "bootstrap_truncated = true\n";
 
 // A value other than the default for every field (valid together).
 const std::vector<std::pair<std::string, std::string>> kOtherValues = {
@@ -75,6 +81,12 @@ const std::vector<std::pair<std::string, std::string>> kOtherValues = {
     {"seed", "18446744073709551615"},
     {"budget_unit", "gradient_steps"},
     {"rollout_episodes", "10"},
+    {"weight_init", "unit"},
+    {"mean_squash", "true"},
+    {"clip_actions", "false"},
+    {"rew_norm", "true"},
+    {"merge_last_minibatch", "true"},
+    {"bootstrap_truncated", "false"},
 };
 
 std::string value_in(const std::string& text, const std::string& key) {
@@ -95,7 +107,7 @@ TEST(PpoConfig, ToTextOfTheDefaultsIsTheStoredFormat) {
 TEST(PpoConfig, EveryFieldHasAKeyADefaultAndADocumentationLine) {
   const std::vector<std::string> keys = PpoConfig::keys();
   const std::vector<PpoConfigField> fields = PpoConfig::fields();
-  ASSERT_EQ(keys.size(), 29u);
+  ASSERT_EQ(keys.size(), 35u);
   ASSERT_EQ(fields.size(), keys.size());
   EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size());
   const std::string text = PpoConfig().to_text();
@@ -165,6 +177,40 @@ TEST(PpoConfig, TotalUpdatesCountsTheBudgetInItsUnit) {
   EXPECT_EQ(c.total_updates(), 0);
   c.rollout_episodes = -1;
   EXPECT_THROW(c.validate(), std::invalid_argument);
+}
+
+TEST(PpoConfig, MergingTheLastMinibatchCountsOneGradientStepLess) {
+  PpoConfig c;
+  c.minibatch_size = 128;
+  EXPECT_EQ(c.minibatches_per_pass(800), 7);  // 6 x 128 + 32
+  EXPECT_EQ(c.minibatches_per_pass(768), 6);
+  EXPECT_EQ(c.minibatches_per_pass(100), 1);
+  c.merge_last_minibatch = true;
+  EXPECT_EQ(c.minibatches_per_pass(800), 6);  // the last one has 160 samples
+  EXPECT_EQ(c.minibatches_per_pass(768), 6);
+  EXPECT_EQ(c.minibatches_per_pass(100), 1);  // nothing to merge into
+}
+
+TEST(PpoConfig, SizesBeyondTheBoundsAreRefusedNamingTheField) {
+  const auto refused = [](const std::string& key, const std::string& value,
+                          const std::string& named) {
+    PpoConfig c;
+    c.set(key, value);
+    try {
+      c.validate();
+      ADD_FAILURE() << key << " = " << value << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+    }
+  };
+  refused("actor_hidden", "1000000", "actor_hidden");
+  std::string many_layers = "8";
+  for (int k = 1; k < 65; ++k) many_layers += ",8";
+  refused("critic_hidden", many_layers, "critic_hidden (layers)");
+  refused("num_envs", "100000", "num_envs");
+  refused("rollout_steps", "100000000", "rollout_steps x num_envs");
+  refused("repeat", "1000000", "repeat");
+  refused("mean_squash", "true", "mean_squash");  // with action_scaling true
 }
 
 // A text without budget_unit (every checkpoint and bag written before the field existed) means

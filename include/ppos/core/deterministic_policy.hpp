@@ -38,8 +38,23 @@ class DeterministicPolicy {
   /// NaN/Inf.
   void act_batch(const double* obs, int count, double* actions_out);
 
+  /// As act_batch(), with actions drawn from the policy's Gaussian (noise from `rng`, column by
+  /// column as the learner draws its own) instead of its mean: the test episodes of the paper's
+  /// trainer, whose policy samples in testing too. The samples are mapped into the bounds as
+  /// the learner maps its own (with clip_actions false, not at all).
+  void sample_batch(const double* obs, int count, Rng& rng, double* actions_out);
+
  private:
+  /// Normalises obs [count x obs_dim] into x_ and computes the means into mean_.
+  void compute_means(const double* obs, int count);
+  /// Policy outputs [act_dim x count] -> actions in the bounds; `clip` as clip_actions.
+  void to_actions(const Matrix& policy_actions, int count, bool clip, double* actions_out) const;
+
   Mlp mean_net_;
+  Vector mean_bound_;  ///< GaussianPolicy::mean_bound(): empty, or the tanh squash's bound
+  Vector std_;         ///< exp(log_std) [act_dim], for sample_batch()
+  bool clip_actions_ = true;
+  Matrix sampled_;  ///< sample_batch() scratch [act_dim x count]
   bool normalize_ = false;
   double clip_ = 10.0;
   Vector obs_mean_, obs_inv_std_;

@@ -12,7 +12,8 @@ namespace ppos::core {
 
 /// Steps of N environments kept per environment until their episode ends. An episode that has
 /// ended (terminated or truncated) is "finished": its steps wait for the next learner batch.
-/// take_finished() moves every finished episode's steps, whole, into one batch and keeps the
+/// take_finished() moves every finished episode's steps, whole and in the order the episodes
+/// ended (environment order within one step), into one batch and keeps the
 /// steps of the episodes still running for a later batch, where they are learned from once
 /// their episode ends (with the log-probabilities of the policy that chose them).
 ///
@@ -47,7 +48,7 @@ class EpisodeRolloutBuffer {
   void truncate_last();
 
   /// Empties `batch` (a one-environment RolloutBuffer) and fills it with the steps of every
-  /// finished or cut episode, environment by environment, each episode whole and in order (its
+  /// finished or cut episode in the order they ended (cut ones at their cut), each whole (its
   /// last step terminated or truncated, so that GAE over the batch as one environment is GAE
   /// per episode); the steps of running episodes stay. Resets finished_episodes() to 0.
   void take_finished(RolloutBuffer& batch);
@@ -61,6 +62,13 @@ class EpisodeRolloutBuffer {
  private:
   std::vector<RolloutBuffer> caches_;  ///< one environment each
   std::vector<int> finished_length_;   ///< per env: length of the cache's finished prefix
+  /// Every finished episode not yet taken, in the order it ended: its env and where it ends in
+  /// that env's cache.
+  struct End {
+    int env;
+    int end;
+  };
+  std::vector<End> ends_;
   int finished_episodes_ = 0;
 };
 

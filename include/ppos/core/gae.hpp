@@ -28,6 +28,31 @@ void compute_gae(const Eigen::Ref<const Vector>& rewards, const Eigen::Ref<const
                  const Eigen::Ref<const Vector>& truncated, int num_envs, double gamma,
                  double lambda, Vector& advantages, Vector& returns);
 
+/// The advantages and value targets of Tianshou 0.3.0's PPOPolicy.process_fn, the paper's
+/// trainer, over a batch of whole episodes, each switch one of its behaviours:
+/// - `rew_norm`: rewards standardised over the batch before GAE (numpy's population std), the
+///   returns after it likewise, and the advantages returns - V(s_t) over the batch (torch's
+///   sample std); a std of at most 1e-8 leaves its vector as it is (numpy.isclose(std, 0));
+/// - `bootstrap_truncated` false: a truncated step (Gym's TimeLimit done) ends its episode as a
+///   terminal one does, with no bootstrap.
+/// Its GAE (base.py _episodic_return) takes V(s_t) as np.roll of V(s'), the previous stored
+/// step's next value: at an episode's first step the previous episode's last next state. That
+/// changes nothing: returns[i] = r_i + gamma (1 - d_i) V(s'_i) + gamma lambda (1 - d_i) A_{i+1},
+/// where V(s_t) cancels, and A_{i+1} is multiplied by 0 at an episode's last step, so the value
+/// read at the next episode's first step never reaches another step's target (the test
+/// compares with a transcription of that code, roll included). With rew_norm false and
+/// bootstrap_truncated true this is compute_gae().
+struct BatchTargetRules {
+  bool rew_norm = false;
+  bool bootstrap_truncated = true;
+};
+void compute_batch_targets(const BatchTargetRules& rules, const Eigen::Ref<const Vector>& rewards,
+                           const Eigen::Ref<const Vector>& values,
+                           const Eigen::Ref<const Vector>& next_values,
+                           const Eigen::Ref<const Vector>& terminated,
+                           const Eigen::Ref<const Vector>& truncated, int num_envs, double gamma,
+                           double lambda, Vector& advantages, Vector& returns);
+
 /// Shifts and scales `x` to mean 0 and standard deviation 1 (population std, plus 1e-8).
 void normalize_advantages(Eigen::Ref<Vector> x);
 

@@ -17,12 +17,14 @@ struct PolicyScratch {
   Eigen::ArrayXXd z;       ///< (a - mu) / std [act_dim x batch]
 };
 
-/// pi(a|s) = N(a; mu(s), diag(exp(log_std))^2).
+/// pi(a|s) = N(a; mu(s), diag(exp(log_std))^2), mu(s) the network's output, or, with a mean
+/// bound b, b * tanh(network output) (Tianshou 0.3's ActorProb).
 class GaussianPolicy {
  public:
   GaussianPolicy() = default;
-  /// `mean_net` maps observations to means; `initial_log_std` fills the log std vector.
-  GaussianPolicy(Mlp mean_net, double initial_log_std);
+  /// `mean_net` maps observations to means; `initial_log_std` fills the log std vector;
+  /// `mean_bound` [act_dim], when not empty, squashes the means into (-bound, bound).
+  GaussianPolicy(Mlp mean_net, double initial_log_std, Vector mean_bound = Vector());
 
   int obs_dim() const { return mean_net_.input_size(); }
   int act_dim() const { return mean_net_.output_size(); }
@@ -34,6 +36,13 @@ class GaussianPolicy {
 
   /// Means of a batch: obs [obs_dim x batch] -> mean [act_dim x batch].
   void mean(const Matrix& obs, Matrix& mean, MlpCache& cache) const;
+  /// The mean bound [act_dim] (empty: the means are the network's outputs).
+  const Vector& mean_bound() const { return mean_bound_; }
+  /// Network outputs [act_dim x batch] -> means, in place (nothing without a mean bound).
+  void squash(Eigen::Ref<Matrix> outputs) const;
+  /// Given the squashed means [act_dim x batch] and dLoss/dmean, dLoss/d(network output) in
+  /// place: b tanh(z)' = b - mean^2 / b (nothing without a mean bound).
+  void squash_backward(const ConstMatrixRef& mean, Eigen::Ref<Matrix> d_mean) const;
 
   /// actions = mean + exp(log_std) .* noise, noise ~ N(0, I) drawn column by column.
   void sample(const Matrix& mean, Rng& rng, Matrix& actions, PolicyScratch& scratch) const;
@@ -57,6 +66,7 @@ class GaussianPolicy {
  private:
   Mlp mean_net_;
   Vector log_std_;
+  Vector mean_bound_;
 };
 
 }  // namespace ppos::core

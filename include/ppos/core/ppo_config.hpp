@@ -18,6 +18,16 @@ enum class BudgetUnit {
 };
 /// "env_steps" or "gradient_steps".
 std::string to_string(BudgetUnit unit);
+
+/// How PpoAgent initialises its networks' weights (orthogonal, biases 0).
+enum class WeightInit {
+  kScaled,  ///< gains sqrt 2 on hidden layers, 0.01 on the actor's output, 1 on the critic's
+  kUnit,    ///< gain 1 on every layer (torch.nn.init.orthogonal_'s default)
+};
+/// "scaled" or "unit".
+std::string to_string(WeightInit init);
+/// Parses to_string()'s output; throws std::invalid_argument naming the value otherwise.
+WeightInit parse_weight_init(const std::string& text);
 /// Parses to_string()'s output; throws std::invalid_argument naming the value otherwise.
 BudgetUnit parse_budget_unit(const std::string& text);
 
@@ -80,7 +90,26 @@ BudgetUnit parse_budget_unit(const std::string& text);
   X(int, rollout_episodes, 0, integer,                                                             \
     "0: rollouts of rollout_steps per environment; N > 0: update once N episodes have ended, "     \
     "learning from whole episodes (running ones carry over; rollout_steps is then the initial "    \
-    "capacity per environment)")
+    "capacity per environment)")                                                                   \
+  /* --- added for the paper's trainer (Tianshou 0.3.0, docs/reproduction.md): the defaults        \
+     keep every earlier configuration's numbers */                                                 \
+  X(WeightInit, weight_init, WeightInit::kScaled, weight_init,                                     \
+    "orthogonal initialisation gains: scaled (hidden sqrt 2, actor output 0.01, critic output "    \
+    "1: Tianshou's MuJoCo PPO) or unit (1 everywhere: Tianshou 0.3 test_ppo.py); biases 0")        \
+  X(bool, mean_squash, false, boolean,                                                             \
+    "policy mean = high * tanh(network output) per action (Tianshou 0.3 ActorProb); needs "        \
+    "action_scaling false")                                                                        \
+  X(bool, clip_actions, true, boolean,                                                             \
+    "with action_scaling false: clip the sampled actions to the bounds before sending them; "      \
+    "false: send the raw samples (the simulator's clamp_actions decides, as Gym's MuJoCo does)")   \
+  X(bool, rew_norm, false, boolean,                                                                \
+    "Tianshou 0.3's reward_normalization: standardise each batch's rewards before GAE, its "       \
+    "returns after, and its advantages (returns - V) over the whole batch")                        \
+  X(bool, merge_last_minibatch, false, boolean,                                                    \
+    "merge a short last minibatch into the one before it (Tianshou's split(merge_last=True))")     \
+  X(bool, bootstrap_truncated, true, boolean,                                                      \
+    "bootstrap the value of time-limit ends; false: treat them as terminal (Gym's TimeLimit "      \
+    "done under Tianshou 0.3)")
 
 /// One field of PpoConfig as the documentation shows it.
 struct PpoConfigField {
@@ -97,10 +126,21 @@ struct PpoConfig {
   PPOS_CORE_PPO_CONFIG_FIELDS(PPOS_CORE_PPO_CONFIG_MEMBER)
 #undef PPOS_CORE_PPO_CONFIG_MEMBER
 
-  /// Throws std::invalid_argument naming the first field with an invalid value.
+  /// Throws std::invalid_argument naming the first field with an invalid value (out of its
+  /// range, or above the bounds below), or two fields that do not go together.
   void validate() const;
   /// alpha as a number for observations of `obs_dim` values.
   double resolved_alpha(int obs_dim) const;
+  /// Upper bounds that validate() enforces (see there).
+  static constexpr long kMaxHiddenLayers = 64;
+  static constexpr long kMaxLayerWidth = 65536;
+  static constexpr long kMaxEnvs = 65536;
+  static constexpr long kMaxRolloutSamples = 1L << 24;
+  static constexpr long kMaxRepeat = 10000;
+
+  /// Gradient steps of one pass over `samples` (minibatch_size each; a short last one counts
+  /// as one, or not at all with merge_last_minibatch).
+  long minibatches_per_pass(long samples) const;
   /// Number of updates the budget allows (the learning-rate schedule's horizon), for
   /// fixed-length rollouts; 0 with rollout_episodes > 0, where it is not known in advance (the
   /// learning rate then decays with the budget used: initial * (1 - used / total_steps)).

@@ -63,6 +63,9 @@ class EnvPool {
   /// Resets all environments; env i is first re-seeded with env_seed(seed, i) (SplitMix64), so
   /// each reset() restarts the pool's reproducible sequence. obs_out: [num_envs x obs_dim].
   void reset(double* obs_out);
+  /// Resets all environments from their random streams where they are (no re-seeding): each
+  /// call starts new initial states, as a Gym vector env's reset() does.
+  void reset_continuing(double* obs_out);
 
   /// Steps every environment with its row of `actions` [num_envs x act_dim] and fills `out`
   /// (resized as needed). Finished environments (terminated or truncated) are reset at once:
@@ -76,7 +79,7 @@ class EnvPool {
   /// blocking on a condition variable.
   static constexpr int kSpinMicroseconds = 200;
 
-  enum class Job { kReset, kStep };
+  enum class Job { kReset, kResetContinuing, kStep };
 
   void run_job(Job job);      // runs `job` on all slices and waits for them
   void run_slice(int slice);  // the envs of one slice; records the first failure

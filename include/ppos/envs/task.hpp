@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ppos/envs/random.hpp"
+#include "ppos/envs/task_options.hpp"
 
 namespace ppos::envs {
 
@@ -21,16 +22,6 @@ struct StepOutcome {
   double reward = 0;        ///< sum of Task::reward_terms()
   bool terminated = false;  ///< the task's health rule failed (never set by the time limit)
   bool truncated = false;   ///< elapsed_steps() reached max_episode_steps()
-};
-
-/// Options common to all tasks; a task ignores the ones that do not concern it.
-struct TaskOptions {
-  /// Ant, Humanoid: report the external contact forces `cfrc_ext` as zeros (in the observation
-  /// and the contact cost), as mujoco-py 2.x did under the paper's "-v2" stack. The default
-  /// (false) computes them with mj_rnePostConstraint after the substeps, as Gymnasium v4 does.
-  bool zero_contact_forces = false;
-  /// Time limit in steps; 0 keeps the task's default (1000; Reacher 50).
-  int max_episode_steps = 0;
 };
 
 /// A compiled MJCF model, shared read-only by every Task built from it, with the file it was

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,24 +36,52 @@ using StepObserver =
     std::function<void(int t, const envs::Task& task, const double* obs, const double* action,
                        double reward, bool terminated, bool truncated)>;
 
-/// Runs `episodes` deterministic episodes at once, one per test environment. Every
-/// evaluation starts the environments from the same seeded states, so successive evaluations
-/// differ only by the policy.
+/// How the test episodes act.
+enum class TestPolicy {
+  kDeterministic,  ///< the mean action; every evaluation starts from the same seeded states
+  /// Gaussian samples, and every evaluation's initial states drawn afresh from the test
+  /// environments' streams: the paper's trainer (Tianshou 0.3 samples in testing too, and its
+  /// test_episode() resets the test environments without re-seeding them).
+  kStochastic,
+};
+/// "deterministic" or "stochastic".
+std::string to_string(TestPolicy policy);
+/// Parses to_string()'s output; throws std::invalid_argument naming the value otherwise.
+TestPolicy parse_test_policy(const std::string& text);
+
+/// Thrown by PolicyEvaluator::evaluate() when its `should_stop` said so: the evaluation was
+/// abandoned and has no result.
+struct EvaluationInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs `episodes` episodes at once, one per test environment. Deterministic (the default):
+/// every evaluation starts the environments from the same seeded states, so successive
+/// evaluations differ only by the policy.
 class PolicyEvaluator {
  public:
-  /// Test environments of `task`, seeded from `seed` (use a seed distinct from training).
+  /// Test environments of `task`, seeded from `seed` (use a seed distinct from training); with
+  /// TestPolicy::kStochastic the action noise comes from a stream of its own, seeded from
+  /// `seed` too.
   PolicyEvaluator(const std::string& task, int episodes, int num_threads, std::uint64_t seed,
-                  const std::string& model_dir = "", const envs::TaskOptions& options = {});
+                  const std::string& model_dir = "", const envs::TaskOptions& options = {},
+                  TestPolicy test_policy = TestPolicy::kDeterministic);
 
   int episodes() const { return pool_->num_envs(); }
+  TestPolicy test_policy() const { return test_policy_; }
   const envs::EnvPool& pool() const { return *pool_; }
 
-  /// Plays every test environment's episode to its end with `policy`'s mean actions.
-  /// Throws std::invalid_argument when the policy's dimensions do not match the task.
-  EvaluationResult evaluate(core::DeterministicPolicy& policy, const StepObserver& observer = {});
+  /// Plays every test environment's episode to its end with `policy` (its mean actions, or its
+  /// samples). `should_stop`, when given, is asked before every step; when it answers true the
+  /// evaluation is abandoned with EvaluationInterrupted (a run being stopped need not wait for
+  /// it). Throws std::invalid_argument when the policy's dimensions do not match the task.
+  EvaluationResult evaluate(core::DeterministicPolicy& policy, const StepObserver& observer = {},
+                            const std::function<bool()>& should_stop = {});
 
  private:
   std::unique_ptr<envs::EnvPool> pool_;
+  TestPolicy test_policy_;
+  core::Rng rng_;  ///< action noise of kStochastic
   std::vector<double> obs_, actions_;
   envs::StepBatch batch_;
 };

@@ -5,14 +5,30 @@
 
 #include <ros/ros.h>
 
+#include <csignal>
 #include <exception>
 
 namespace ppos::nodes {
+
+/// SIGTERM (Slurm's time limit, `docker stop`, systemd, roslaunch's escalation) ends the node
+/// as SIGINT does, through its shutdown path (the trainer's shutdown checkpoint): roscpp traps
+/// SIGINT only, and SIGTERM would otherwise end the process on the spot. Installed only where
+/// SIGTERM has its default action (a host program's own handler is kept).
+inline void shut_down_on_sigterm() {
+  struct sigaction current {};
+  if (::sigaction(SIGTERM, nullptr, &current) != 0 || current.sa_handler != SIG_DFL) return;
+  struct sigaction action {};
+  // ros::requestShutdown() only sets a flag (it is what roscpp's own SIGINT handler calls).
+  action.sa_handler = [](int) { ros::requestShutdown(); };
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGTERM, &action, nullptr);
+}
 
 /// `args` follow the node handles into Node's constructor.
 template <typename Node, typename... Args>
 int run_node(int argc, char** argv, const char* name, Args... args) {
   ros::init(argc, argv, name);
+  shut_down_on_sigterm();
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   try {

@@ -38,6 +38,9 @@ namespace ppos::nodes {
 ///   published again (so a late or restarted subscriber still gets it; 0: never).
 /// - `zero_contact_forces` [false]: Ant/Humanoid contact forces read as zeros (mujoco-py
 ///   parity).
+/// - `clamp_actions` [true]: clamp actions into the control ranges before the physics and the
+///   rewards see them; false: Gym's MuJoCo semantics (raw actions, clamped by MuJoCo for the
+///   forces only, the control cost of the raw value), the paper's (config/paper/sim.yaml).
 /// - `model_dir` [the package's models/]: directory of the MJCF files.
 /// - `publish_clock` [the value of /use_sim_time]: publish `/clock` from the simulation (one
 ///   simulator per system should).
@@ -96,6 +99,7 @@ class SimNode {
   std::unique_ptr<envs::EnvPool> pool_;
   std::uint64_t seed_ = 0;
   std::string model_dir_;         ///< "": the package's models/
+  std::string task_options_;      ///< envs::to_text() of its TaskOptions, for env_info
   std::vector<int> worker_cpus_;  ///< CPUs of the pool's worker threads (empty: not pinned)
   bool lockstep_ = true;
   bool use_sim_time_ = false;

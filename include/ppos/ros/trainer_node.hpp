@@ -45,8 +45,14 @@ namespace ppos::nodes {
 ///   it publishes again.
 /// - `alpha` [default]: `default` (alpha_ppos or alpha_pporb of the task config), `auto`
 ///   (alpha(|O|) = 0.3333 exp(-0.0048 |O|)) or a number.
-/// - `checkpoint` [~/.ros/ppos_<task>_<method>_<seed>.ckpt]; `checkpoint_every` [10]: updates
-///   between periodic checkpoints (0: none); the path is checked writable at start.
+/// - `checkpoint` [$ROS_HOME (~/.ros)/ppos_<task>_<method>_<seed>[_a<alpha>].ckpt];
+///   `checkpoint_every` [10]: updates between periodic checkpoints (0: none); the path is
+///   checked writable at start. An existing checkpoint is an error unless `resume` or
+///   `overwrite` [false] is set. `checkpoint_dir` [the checkpoint's directory]: the only
+///   directory `~save_checkpoint` writes into. `progress` [beside the checkpoint,
+///   .progress.csv]: the progress file (training::ProgressFile).
+/// - `test_policy` [deterministic]: the evaluations' actions, deterministic or stochastic (the
+///   paper's; PolicyEvaluator); the test environments take the simulator's task options.
 ///   `resume` [false]: continue from `checkpoint`, steps and all, with its configuration: a
 ///   PpoConfig parameter of another value (method, seed, alpha unless `default`, ...) is an
 ///   error; `total_steps`, when set, replaces the checkpoint's budget (with a warning). Any
@@ -123,7 +129,12 @@ class TrainerNode {
     bool dropped = false;               ///< dropped for its silence, not yet back
   };
 
+  /// handle_observation(), with any exception turned into abort_run().
   void on_observation(Simulator& sim, const ros::MessageEvent<const EnvObservation>& event);
+  void handle_observation(Simulator& sim, const ros::MessageEvent<const EnvObservation>& event);
+  /// Saves the checkpoint, closes the episode bag and shuts the node down (a step failed in a
+  /// way the stream cannot go on from).
+  void abort_run(const std::string& why);
   /// Subscribes to and advertises `sim`'s topics (its env_info known); with blocks, adds its
   /// block first (agent_mutex_ not held).
   void connect(Simulator& sim, LockstepThread lockstep_thread);
@@ -174,6 +185,7 @@ class TrainerNode {
   /// the lock, goes on reading messages and service calls (get_action) meanwhile.
   std::atomic<bool> long_step_running_{false};
   std::string checkpoint_path_;
+  std::string checkpoint_dir_;  ///< where ~save_checkpoint may write
   bool shutdown_when_done_ = true;
   std::string alpha_setting_;
 

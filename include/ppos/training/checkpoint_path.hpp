@@ -7,10 +7,21 @@
 
 namespace ppos::training {
 
-/// $ROS_HOME (else $HOME/.ros, else ./.ros) /ppos_<task>_<method>_<seed>.ckpt: the default of
-/// the trainer node and of ppos_train, and train.launch's.
+/// $ROS_HOME (else $HOME/.ros, else ./.ros) /ppos_<task>_<method>_<seed>[_<preset>][_a<alpha>]
+/// .ckpt: the default of the trainer node and of ppos_train, and train.launch's. The preset
+/// (unless "default") and the alpha setting (unless "default", and not for ppo, which has none)
+/// are part of the name, so that runs of one task, method and seed under other settings do not
+/// share a checkpoint.
 std::string default_checkpoint_path(const std::string& task, const std::string& method,
-                                    std::uint64_t seed);
+                                    std::uint64_t seed, const std::string& preset = "default",
+                                    const std::string& alpha = "default");
+
+/// Why `path` is not a file directly or indirectly inside `directory` ("" when it is): both are
+/// resolved (symbolic links, "..") as far as they exist, so that neither can lead outside.
+std::string outside_directory(const std::string& path, const std::string& directory);
+
+/// The progress file beside checkpoint `path`: `path` without its `.ckpt` + `.progress.csv`.
+std::string progress_path_beside(const std::string& checkpoint_path);
 
 /// Checks, before a run relies on it, that a file can be written at `path`: it is not a
 /// directory or another non-regular file, its directory exists (it is created if missing), and a

@@ -4,6 +4,7 @@
 /// that no setting given asks for another value than it holds.
 
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,19 @@ std::vector<std::string> resume_conflicts(const core::PpoConfig& saved,
 struct ResumedAgent {
   core::PpoAgent agent;
   std::string alpha_setting;  ///< as the run was first given it (metadata "alpha_setting")
+  /// The last epoch evaluated before the checkpoint was written (metadata "evaluated_epoch");
+  /// -1 when the checkpoint does not say (older files): then every epoch so far was.
+  long evaluated_epoch = -1;
 };
+
+/// The checkpoint to resume cannot be read at all (missing, truncated, corrupted, not a
+/// checkpoint): unlike a checkpoint of another run, no setting makes it usable. ppos_train
+/// exits with kUnreadableCheckpointStatus for it, so that a sweep can set the file aside.
+struct UnreadableCheckpoint : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+/// ppos_train's exit status when the checkpoint given to --resume cannot be read.
+inline constexpr int kUnreadableCheckpointStatus = 3;
 
 /// The learner of checkpoint `path`, to go on training `task` with `obs_dim` observations,
 /// `act_dim` actions and `num_envs` environments (<= 0: the checkpoint's, whatever it is: a

@@ -17,6 +17,7 @@
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,12 +25,19 @@
 #include "ppos/core/online_trainer.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
 #include "ppos/training/log_sink.hpp"
+#include "ppos/training/progress_file.hpp"
 
 namespace ppos::training {
 
 /// The budget's unit of `config` as RunInfo and the progress log name it: "env_steps" or
 /// "gradient_steps".
 std::string budget_unit_name(const core::PpoConfig& config);
+
+/// Test episodes per evaluation when none are asked for: two (one per test thread). The
+/// Table 1 statistic averages 50 evaluations, so its noise from the episodes' starting states is
+/// small beside the spread over seeds, and evaluations stay a small share of a run's time
+/// (docs/benchmarks.md); the paper's protocol asks for its 100 (config/paper/base.yaml).
+inline constexpr int kDefaultTestEpisodes = 2;
 
 /// What a run does besides learning. Defaults are the trainer node's and train.launch's.
 struct RunSettings {
@@ -40,8 +48,17 @@ struct RunSettings {
   int checkpoint_every = 10;                   ///< updates between periodic checkpoints (0: none)
   /// Evaluations: `epochs` over the budget, or epochs of `steps_per_epoch` in its unit.
   core::EpochSchedule schedule{100, 0};
-  int test_episodes = 0;  ///< per evaluation; 0: total_steps / 25,000 within 5..100
+  int test_episodes = 0;  ///< per evaluation; 0: kDefaultTestEpisodes
   int test_threads = 2;   ///< threads stepping the test episodes
+  /// Mean actions from fixed initial states, or the paper's sampled ones (PolicyEvaluator).
+  evaluation::TestPolicy test_policy = evaluation::TestPolicy::kDeterministic;
+  /// Of the test environments: the simulator's (the same Gym semantics as training).
+  envs::TaskOptions task_options;
+  /// The last epoch whose evaluation was done, as a resumed checkpoint says (metadata
+  /// "evaluated_epoch"); -1: every epoch so far (a new run, or an older checkpoint).
+  long evaluated_epoch = -1;
+  /// The run's progress file (ProgressFile); "" : none.
+  std::string progress_path;
   /// Threads computing an update's gradients (core::PpoAgent::set_update_threads): results are
   /// bit-identical for any count, so it is not part of the learner's configuration.
   int update_threads = 1;
@@ -82,7 +99,16 @@ class TrainingRun {
   /// Runs the evaluation of `epoch` (StepOutcome::epoch, when evaluation_due) with the
   /// current policy, its normaliser statistics frozen, and logs its line. `observer` sees the
   /// steps of test episode 0 (see evaluation::StepObserver). Throws what the evaluator throws.
-  evaluation::EvaluationResult evaluate(long epoch, const evaluation::StepObserver& observer = {});
+  /// `should_stop` is PolicyEvaluator::evaluate()'s: a run being stopped abandons the
+  /// evaluation (EvaluationInterrupted); its checkpoint then says that the epoch still needs
+  /// one (pending_evaluation()).
+  evaluation::EvaluationResult evaluate(long epoch, const evaluation::StepObserver& observer = {},
+                                        const std::function<bool()>& should_stop = {});
+  /// The epoch that ended without its evaluation (a run stopped or killed between an epoch's
+  /// end and its evaluation's): the caller runs it first when the run goes on; 0 if none.
+  long pending_evaluation() const {
+    return evaluator_ && trainer_.last_epoch() > evaluated_epoch_ ? trainer_.last_epoch() : 0;
+  }
 
   /// Ends the run: logs its totals and time breakdown and writes the final checkpoint.
   /// Returns false if the checkpoint could not be written (the error is logged).
@@ -145,6 +171,12 @@ class TrainingRun {
   long start_used_ = 0;       ///< budget used when the run (or its resumption) took its first step
   long start_env_steps_ = 0;  ///< environment steps then
   RunTimes times_;
+  long evaluated_epoch_ = 0;  ///< the last epoch whose evaluation ran (saved in checkpoints)
+  std::unique_ptr<ProgressFile> progress_;
+  EpisodeWindow episodes_since_update_;
 };
+
+/// The identity lines of `run`'s progress file (RunInfo's fields, then the configuration).
+std::vector<std::string> progress_identity(const TrainingRun& run);
 
 }  // namespace ppos::training

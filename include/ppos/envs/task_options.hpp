@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// Options of the task suite that change what an environment computes, and their text form
+/// (a simulator reports its options so that a trainer's test environments are the same kind).
+
+#include <string>
+
+namespace ppos::envs {
+
+/// Options common to all tasks; a task ignores the ones that do not concern it.
+struct TaskOptions {
+  /// Ant, Humanoid: report the external contact forces `cfrc_ext` as zeros (in the observation
+  /// and the contact cost), as mujoco-py 2.x did under the paper's "-v2" stack. The default
+  /// (false) computes them with mj_rnePostConstraint after the substeps, as Gymnasium v4 does.
+  bool zero_contact_forces = false;
+  /// Time limit in steps; 0 keeps the task's default (1000; Reacher 50).
+  int max_episode_steps = 0;
+  /// Clamp each action into the actuator's control range before writing it to mjData::ctrl
+  /// (the default: rewards see the clamped value). false: write the raw action, as Gym's MuJoCo
+  /// environments do: MuJoCo clamps it for the forces of ctrllimited actuators, and the control
+  /// cost is taken of the raw value (the paper's trainer sent unclipped samples).
+  bool clamp_actions = true;
+};
+
+/// `key = value` lines, one per option (zero_contact_forces, max_episode_steps, clamp_actions).
+std::string to_text(const TaskOptions& options);
+/// Parses to_text()'s output; an empty text gives the defaults, and a missing key keeps its
+/// default. Throws std::invalid_argument naming an unknown key or a bad value.
+TaskOptions parse_task_options(const std::string& text);
+
+}  // namespace ppos::envs
