@@ -12,6 +12,7 @@
 budget_unit: gradient_steps
 total_steps: 250000        # epoch 100 x step per epoch 2500
 epochs: 100                # a test after every epoch
+epoch_counting: per_epoch  # each epoch counts its own 2,500 from 0, an update's overshoot dropped
 rollout_episodes: 10       # collect per step 10: an update once 10 episodes have ended, each whole
 rollout_steps: 1250        # each environment's starting cache capacity (they grow)
 num_envs: 8                # training num 8 (Table 3)

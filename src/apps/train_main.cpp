@@ -55,6 +55,9 @@ const char* kUsage =
   --total-steps N        the budget (default: the config's; on --resume the checkpoint's)
   --epochs N             evaluations over the budget (100, or the config's `epochs`)
   --steps-per-epoch N    an evaluation every N units of the budget instead (0: use --epochs)
+  --epoch-counting C     run (epochs divide the budget; default) or per_epoch (each epoch counts
+                         its own total_steps / epochs from 0 and the run ends after the epochs:
+                         the paper's Tianshou trainer; config key `epoch_counting`)
   --test-episodes N      per evaluation (the config's `test_episodes`, else 2)
   --test-policy P        deterministic (mean actions; default) or stochastic (sampled, as the
                          paper's trainer; config key `test_policy`)
@@ -83,7 +86,7 @@ struct Options {
   // Unset: the config files' values (the trainer's own keys there), else the defaults.
   std::optional<int> epochs, test_episodes;
   std::optional<long> steps_per_epoch;
-  std::optional<std::string> test_policy;
+  std::optional<std::string> test_policy, epoch_counting;
   int test_threads = 2, num_envs = 8, threads = 2;
   int checkpoint_every = 10;
   std::string bag, checkpoint, model_dir, progress;
@@ -108,11 +111,11 @@ long parse_integer(const std::string& flag, const std::string& text, long minimu
 /// Returns nullopt for --help.
 std::optional<Options> parse_flags(int argc, char** argv) {
   const std::vector<std::string> flags = {
-      "--task",        "--method",      "--seed",       "--preset",           "--config",
-      "--alpha",       "--total-steps", "--epochs",     "--steps-per-epoch",  "--test-episodes",
-      "--test-policy", "--overwrite",   "--progress",   "--test-threads",     "--num-envs",
-      "--threads",     "--bag",         "--checkpoint", "--checkpoint-every", "--resume",
-      "--model-dir",   "--help"};
+      "--task",        "--method",         "--seed",      "--preset",          "--config",
+      "--alpha",       "--total-steps",    "--epochs",    "--steps-per-epoch", "--test-episodes",
+      "--test-policy", "--epoch-counting", "--overwrite", "--progress",        "--test-threads",
+      "--num-envs",    "--threads",        "--bag",       "--checkpoint",      "--checkpoint-every",
+      "--resume",      "--model-dir",      "--help"};
   Options o;
   for (int i = 1; i < argc; ++i) {
     std::string flag = argv[i], value;
@@ -158,6 +161,8 @@ std::optional<Options> parse_flags(int argc, char** argv) {
       o.test_episodes = static_cast<int>(parse_integer(flag, value, 0));
     else if (flag == "--test-policy")
       o.test_policy = value;
+    else if (flag == "--epoch-counting")
+      o.epoch_counting = value;
     else if (flag == "--progress")
       o.progress = value;
     else if (flag == "--test-threads")
@@ -269,8 +274,16 @@ class RunBag {
 
 /// The trainer's own keys that a config file may hold besides PpoConfig's fields (as in the
 /// trainer node's namespace): the per-task alphas and the evaluation protocol.
-const std::vector<std::string> kRunKeys = {"alpha_ppos",      "alpha_pporb",   "epochs",
-                                           "steps_per_epoch", "test_episodes", "test_policy"};
+const std::vector<std::string> kRunKeys = {"alpha_ppos",      "alpha_pporb",    "epochs",
+                                           "steps_per_epoch", "epoch_counting", "test_episodes",
+                                           "test_policy"};
+
+/// "run" (epochs divide the budget) or "per_epoch" (each counts its own: Tianshou's trainer).
+bool parse_epoch_counting(const std::string& text) {
+  if (text == "run") return false;
+  if (text == "per_epoch") return true;
+  throw std::invalid_argument("epoch_counting '" + text + "': expected run or per_epoch");
+}
 
 /// The preset's files and the user's, merged in order (later keys win).
 std::map<std::string, std::string> read_config_files(const Options& o) {
@@ -327,6 +340,9 @@ int run(const Options& o) {
       static_cast<int>(
           setting(o.epochs ? std::optional<long>(*o.epochs) : std::nullopt, values, "epochs", 100)),
       setting(o.steps_per_epoch, values, "steps_per_epoch", 0)};
+  const auto counting = values.find("epoch_counting");
+  settings.schedule.per_epoch = parse_epoch_counting(
+      o.epoch_counting ? *o.epoch_counting : (counting == values.end() ? "run" : counting->second));
   settings.test_episodes = static_cast<int>(
       setting(o.test_episodes ? std::optional<long>(*o.test_episodes) : std::nullopt, values,
               "test_episodes", 0));
@@ -360,7 +376,7 @@ int run(const Options& o) {
         training::resume_agent(settings.checkpoint_path, o.task, pool.obs_dim(), pool.act_dim(),
                                pool.num_envs(), given, log, "ppos_train");
     settings.alpha_setting = resumed.alpha_setting;
-    settings.evaluated_epoch = resumed.evaluated_epoch;
+    settings.resumed_metadata = resumed.metadata;
     run = std::make_unique<training::TrainingRun>(settings, std::move(resumed.agent), log);
   } else {
     std::vector<std::string> known = core::PpoConfig::keys();

@@ -27,9 +27,35 @@ OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms, EpochSchedule
     e.reward_terms.reserve(static_cast<std::size_t>(num_terms_));
   last_update_time_ = std::chrono::steady_clock::now();
   last_update_steps_ = agent_.env_steps();
-  finished_ = agent_.budget_spent();
-  last_epoch_ = epoch_now();
+  if (schedule_.per_epoch) {
+    if (!schedule_.enabled()) {
+      throw std::invalid_argument(
+          "OnlineTrainer: per-epoch counting needs epochs or steps per epoch");
+    }
+    epoch_start_ = agent_.budget_used();  // a resumed run's come from restore_epochs()
+  } else {
+    last_epoch_ = epoch_now();
+  }
+  finished_ = run_complete();
   refresh_snapshot();
+}
+
+bool OnlineTrainer::run_complete() const {
+  if (schedule_.per_epoch) return last_epoch_ >= schedule_.epochs_in(agent_.config().total_steps);
+  return agent_.budget_spent();
+}
+
+void OnlineTrainer::restore_epochs(long last_epoch, long epoch_start) {
+  if (!schedule_.per_epoch) return;
+  if (last_epoch < 0 || epoch_start < 0 || epoch_start > agent_.budget_used()) {
+    throw std::invalid_argument("OnlineTrainer: epoch " + std::to_string(last_epoch) +
+                                " begun at " + std::to_string(epoch_start) +
+                                " does not fit a learner that has used " +
+                                std::to_string(agent_.budget_used()));
+  }
+  last_epoch_ = last_epoch;
+  epoch_start_ = epoch_start;
+  finished_ = run_complete();
 }
 
 long OnlineTrainer::epoch_now() const {
@@ -154,7 +180,8 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
 
   // An environment-step budget is spent by this step (the rollout so far is learned from); a
   // gradient-step budget by the update that reaches it.
-  if (agent_.ready_to_update() || (agent_.budget_spent() && agent_.learnable_samples() > 0)) {
+  const bool budget_end = !schedule_.per_epoch && agent_.budget_spent();
+  if (agent_.ready_to_update() || (budget_end && agent_.learnable_samples() > 0)) {
     const auto start = std::chrono::steady_clock::now();
     const double collect_seconds = std::chrono::duration<double>(start - last_update_time_).count();
     const long collected = agent_.env_steps() - last_update_steps_;
@@ -169,13 +196,22 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
   }
   // An epoch ends when the budget used passes its end (with a gradient-step budget, only at
   // an update); the last one may end with the budget.
-  const long epoch = epoch_now();
-  if (schedule_.enabled() && epoch > last_epoch_) {
-    last_epoch_ = epoch;
-    out.evaluation_due = true;
-    out.epoch = epoch;
+  if (schedule_.per_epoch) {
+    const long used = agent_.budget_used();
+    if (used - epoch_start_ >= schedule_.epoch_length(agent_.config().total_steps)) {
+      epoch_start_ = used;
+      out.evaluation_due = true;
+      out.epoch = ++last_epoch_;
+    }
+  } else {
+    const long epoch = epoch_now();
+    if (schedule_.enabled() && epoch > last_epoch_) {
+      last_epoch_ = epoch;
+      out.evaluation_due = true;
+      out.epoch = epoch;
+    }
   }
-  if (agent_.budget_spent()) {
+  if (run_complete()) {
     finished_ = true;
     out.finished = true;
     return out;
@@ -207,7 +243,7 @@ bool OnlineTrainer::next_step_updates_of(long envs, bool blocks) const {
   // is spent (with anything stored; the next step stores something).
   // A gradient-step budget is spent only by an update, which the rollout clause predicts.
   const PpoConfig& c = agent_.config();
-  const bool env_budget = c.budget_unit == BudgetUnit::kEnvSteps;
+  const bool env_budget = c.budget_unit == BudgetUnit::kEnvSteps && !schedule_.per_epoch;
   const bool budget = env_budget && agent_.env_steps() + envs >= c.total_steps;
   if (blocks) {
     // The step stores `envs` samples; the rollout is complete at its sample count.
@@ -228,6 +264,9 @@ bool OnlineTrainer::next_step_ends_epoch_of(long envs, bool blocks) const {
   if (next_step_updates_of(envs, blocks)) return true;
   if (agent_.config().budget_unit != BudgetUnit::kEnvSteps) return false;
   const long next = agent_.budget_used() + envs;
+  if (schedule_.per_epoch) {
+    return next - epoch_start_ >= schedule_.epoch_length(agent_.config().total_steps);
+  }
   return schedule_.epoch_at(next, agent_.config().total_steps) > last_epoch_;
 }
 

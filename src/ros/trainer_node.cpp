@@ -65,6 +65,12 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   settings.checkpoint_every = read_at_least("checkpoint_every", 10, 0);
   settings.schedule.epochs = read_at_least("epochs", 100, 0);
   settings.schedule.steps_per_epoch = read_at_least("steps_per_epoch", 0, 0);
+  const std::string counting = pnh_.param<std::string>("epoch_counting", "run");
+  if (counting != "run" && counting != "per_epoch") {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("epoch_counting") +
+                                "' must be run or per_epoch, got '" + counting + "'");
+  }
+  settings.schedule.per_epoch = counting == "per_epoch";
   settings.test_episodes = read_at_least("test_episodes", 0, 0);
   settings.test_threads = read_at_least("test_threads", 2, 1);
   settings.update_threads = read_at_least(
@@ -193,7 +199,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     if (env_.num_envs != first->env.num_envs) blocks_ = true;
     alpha_setting_ = resumed.alpha_setting;
     settings.alpha_setting = alpha_setting_;
-    settings.evaluated_epoch = resumed.evaluated_epoch;
+    settings.resumed_metadata = resumed.metadata;
     run_ = std::make_unique<training::TrainingRun>(settings, std::move(resumed.agent), log);
   } else {
     const Eigen::Map<const core::Vector> low(env_.action_low.data(), env_.act_dim);
@@ -301,6 +307,7 @@ std::set<std::string> TrainerNode::known_parameters() {
                           "steps_per_epoch",
                           "diagnostic_period",
                           "test_policy",
+                          "epoch_counting",
                           "overwrite",
                           "progress",
                           "checkpoint_dir"}) {

@@ -92,17 +92,10 @@ ResumedAgent resume_agent(const std::string& path, const std::string& task, int 
     log(LogLevel::kInfo, log_name + ": resuming with the checkpoint's budget of " +
                              std::to_string(saved_budget) + " steps");
   }
-  ResumedAgent out{std::move(loaded.agent), ""};
+  ResumedAgent out{std::move(loaded.agent), "", {}};
   out.alpha_setting = loaded.metadata.count("alpha_setting") ? loaded.metadata["alpha_setting"]
                                                              : out.agent.config().alpha;
-  if (loaded.metadata.count("evaluated_epoch")) {
-    try {
-      out.evaluated_epoch = std::stol(loaded.metadata["evaluated_epoch"]);
-    } catch (const std::exception&) {
-      throw std::runtime_error("checkpoint '" + path + "': metadata evaluated_epoch '" +
-                               loaded.metadata["evaluated_epoch"] + "' is not a number");
-    }
-  }
+  out.metadata = loaded.metadata;
   log(LogLevel::kInfo, log_name + ": resuming '" + path + "' at " +
                            std::to_string(out.agent.env_steps()) + " steps, " +
                            std::to_string(out.agent.updates()) + " updates");

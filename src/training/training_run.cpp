@@ -77,8 +77,33 @@ TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log
         trainer_.agent().config().seed + 1000003ULL, settings_.model_dir, settings_.task_options,
         settings_.test_policy);
   }
-  evaluated_epoch_ =
-      settings_.evaluated_epoch >= 0 ? settings_.evaluated_epoch : trainer_.last_epoch();
+  const auto metadata = [&](const char* key) -> long {
+    const auto it = settings_.resumed_metadata.find(key);
+    if (it == settings_.resumed_metadata.end()) return -1;
+    try {
+      return std::stol(it->second);
+    } catch (const std::exception&) {
+      throw std::invalid_argument(std::string("TrainingRun: checkpoint metadata ") + key + " '" +
+                                  it->second + "' is not a number");
+    }
+  };
+  if (settings_.schedule.per_epoch &&
+      trainer_.agent().config().budget_unit != core::BudgetUnit::kGradientSteps) {
+    // Epochs then end at updates only, where the learner's rollout is empty.
+    throw std::invalid_argument(
+        "TrainingRun: per-epoch counting (epoch_counting per_epoch) counts gradient steps, as "
+        "Tianshou's trainer did: it needs budget_unit gradient_steps");
+  }
+  if (settings_.schedule.per_epoch && trainer_.agent().budget_used() > 0) {
+    if (metadata("epoch") < 0 || metadata("epoch_start") < 0) {
+      throw std::invalid_argument(
+          "TrainingRun: the checkpoint does not say which epoch it is in (metadata epoch and "
+          "epoch_start), which per-epoch counting needs to go on");
+    }
+    trainer_.restore_epochs(metadata("epoch"), metadata("epoch_start"));
+  }
+  const long evaluated = metadata("evaluated_epoch");
+  evaluated_epoch_ = evaluated >= 0 ? evaluated : trainer_.last_epoch();
   if (!settings_.progress_path.empty()) {
     progress_ = std::make_unique<ProgressFile>(settings_.progress_path, progress_identity(*this),
                                                trainer_.agent().updates(), evaluated_epoch_);
@@ -264,7 +289,9 @@ bool TrainingRun::save(const std::string& path, std::string* message) const {
                            {"method", core::to_string(agent.config().method)},
                            {"alpha_setting", settings_.alpha_setting},
                            {"reward_term_names", names},
-                           {"evaluated_epoch", std::to_string(evaluated_epoch_)}});
+                           {"evaluated_epoch", std::to_string(evaluated_epoch_)},
+                           {"epoch", std::to_string(trainer_.last_epoch())},
+                           {"epoch_start", std::to_string(trainer_.epoch_start())}});
     if (message)
       *message =
           "checkpoint written to " + path + " at " + std::to_string(agent.env_steps()) + " steps";

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -116,13 +117,13 @@ TEST(TrainingRun, EvaluatesEachEpochCheckpointsAndAccountsForItsTime) {
   std::remove(s.checkpoint_path.c_str());
 }
 
-TEST(TrainingRun, EpochsOfAFixedLengthAndSizedTestEpisodes) {
+TEST(TrainingRun, EpochsOfAFixedLengthAndTheDefaultTestEpisodes) {
   training::RunSettings s;
   s.schedule = core::EpochSchedule{100, 150};  // steps_per_epoch wins: 2 epochs in 400 steps
   s.test_threads = 1;
   envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
   PoolRun r(s, PoolRun::agent(probe, 400));
-  EXPECT_EQ(r.run->evaluator()->episodes(), 5);  // 400 / 25,000 clamped to 5..100
+  EXPECT_EQ(r.run->evaluator()->episodes(), training::kDefaultTestEpisodes);
   EXPECT_EQ(r.run->epochs(), 2);
   r.train();
   EXPECT_EQ(r.evaluations, 2);
@@ -212,4 +213,177 @@ TEST(TrainingRun, UpdateThreadsAreTheRunsAndDoNotChangeItsCheckpoint) {
   bad.update_threads = 0;
   envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
   EXPECT_THROW(PoolRun(bad, PoolRun::agent(probe, 300)), std::invalid_argument);
+}
+
+core::PpoAgent gradient_budget_agent(const envs::EnvPool& pool, long total_steps) {
+  core::PpoAgent a = PoolRun::agent(pool, 1);
+  core::PpoConfig c = a.config();
+  c.budget_unit = core::BudgetUnit::kGradientSteps;
+  c.total_steps = total_steps;
+  const envs::Task& t = pool.task(0);
+  return core::PpoAgent(c, t.obs_dim(), t.act_dim(),
+                        Eigen::Map<const core::Vector>(t.action_low().data(), t.act_dim()),
+                        Eigen::Map<const core::Vector>(t.action_high().data(), t.act_dim()));
+}
+
+TEST(TrainingRun, PerEpochCountingEndsEachEpochOnItsOwnCountAndTheRunAfterItsEpochs) {
+  // Tianshou's trainer: epochs of 3 gradient steps counted from 0 each; an update takes 2 (two
+  // minibatches of 50), so an epoch takes 2 updates, its overshoot dropped: 3 epochs are 6
+  // updates (12 gradient steps), where epochs dividing the budget of 9 would take 5.
+  training::RunSettings s;
+  s.schedule = core::EpochSchedule{3, 0};
+  s.schedule.per_epoch = true;
+  s.test_episodes = 1;
+  s.test_threads = 1;
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  PoolRun r(s, gradient_budget_agent(probe, 9));
+  EXPECT_EQ(r.run->epochs(), 3);
+  r.train();
+  EXPECT_EQ(r.evaluations, 3);
+  EXPECT_EQ(r.updates, 6);
+  EXPECT_EQ(r.run->agent().gradient_steps(), 12);
+  EXPECT_EQ(r.run->trainer().epoch_start(), 12);
+  s.schedule.per_epoch = false;
+  PoolRun shared(s, gradient_budget_agent(probe, 9));
+  shared.train();
+  EXPECT_EQ(shared.updates, 5);
+  // An environment-step budget: refused (Tianshou counted gradient steps).
+  s.schedule.per_epoch = true;
+  EXPECT_THROW(PoolRun(s, PoolRun::agent(probe, 400)), std::invalid_argument);
+}
+
+TEST(TrainingRun, AResumedPerEpochRunGoesOnInTheEpochItWasIn) {
+  const std::string path = temp_path("per_epoch.ckpt");
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  training::RunSettings s;
+  s.schedule = core::EpochSchedule{3, 0};
+  s.schedule.per_epoch = true;
+  s.test_episodes = 1;
+  s.test_threads = 1;
+  PoolRun whole(s, gradient_budget_agent(probe, 9));
+  whole.train();
+  PoolRun first(s, gradient_budget_agent(probe, 9));
+  {
+    // 3 updates: epoch 1 ended at gradient step 4, epoch 2 began there.
+    training::EnvPoolStream stream(first.pool);
+    const core::EnvStepView* view = &stream.reset();
+    while (first.run->agent().updates() < 3) view = &stream.step(*first.run->step(*view).actions);
+  }
+  ASSERT_TRUE(first.run->save(path));
+  core::LoadedCheckpoint saved = core::load_checkpoint(path);
+  EXPECT_EQ(saved.metadata["epoch"], "1");
+  EXPECT_EQ(saved.metadata["epoch_start"], "4");
+  s.resumed_metadata = saved.metadata;
+  PoolRun resumed(s, std::move(saved.agent));
+  EXPECT_EQ(resumed.run->trainer().last_epoch(), 1);
+  resumed.train();
+  EXPECT_EQ(resumed.run->agent().gradient_steps(), whole.run->agent().gradient_steps());
+  EXPECT_EQ(resumed.run->trainer().last_epoch(), 3);
+  s.resumed_metadata.erase("epoch");  // a checkpoint that does not say: refused, not guessed
+  EXPECT_THROW(PoolRun(s, core::load_checkpoint(path).agent), std::invalid_argument);
+  std::remove(path.c_str());
+}
+
+TEST(TrainingRun, AnInterruptedEvaluationIsPendingInTheCheckpointAndRunsFirstOnResume) {
+  const std::string path = temp_path("pending.ckpt");
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  training::RunSettings s;
+  s.schedule = core::EpochSchedule{4, 0};
+  s.test_episodes = 2;
+  s.test_threads = 1;
+  s.checkpoint_path = path;
+  PoolRun r(s, PoolRun::agent(probe, 400));
+  training::EnvPoolStream stream(r.pool);
+  const core::EnvStepView* view = &stream.reset();
+  for (;;) {
+    const core::StepOutcome& out = r.run->step(*view);
+    if (out.evaluation_due) {
+      EXPECT_THROW(r.run->evaluate(out.epoch, {}, [] { return true; }),
+                   evaluation::EvaluationInterrupted);
+      break;
+    }
+    view = &stream.step(*out.actions);
+  }
+  EXPECT_EQ(r.run->pending_evaluation(), 1);
+  ASSERT_TRUE(r.run->save(path));
+  core::LoadedCheckpoint saved = core::load_checkpoint(path);
+  EXPECT_EQ(saved.metadata["evaluated_epoch"], "0");
+  s.resumed_metadata = saved.metadata;
+  PoolRun resumed(s, std::move(saved.agent));
+  EXPECT_EQ(resumed.run->pending_evaluation(), 1);
+  resumed.run->evaluate(1);
+  EXPECT_EQ(resumed.run->pending_evaluation(), 0);
+  std::remove(path.c_str());
+}
+
+TEST(TrainingRun, TheProgressFileHasARowPerUpdateAndEvaluationAndAResumeKeepsItsRows) {
+  const std::string path = temp_path("progress.csv");
+  envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+  training::RunSettings s;
+  s.schedule = core::EpochSchedule{2, 0};
+  s.test_episodes = 2;
+  s.test_threads = 1;
+  s.progress_path = path;
+  const auto read_lines = [&] {
+    std::ifstream in(path);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    return lines;
+  };
+  const auto rows = [](const std::vector<std::string>& lines, const std::string& kind) {
+    long n = 0;
+    for (const std::string& l : lines) n += l.rfind(kind + ",", 0) == 0 ? 1 : 0;
+    return n;
+  };
+  {
+    PoolRun r(s, PoolRun::agent(probe, 400));
+    r.train();
+  }
+  std::vector<std::string> lines = read_lines();
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0], training::kProgressFormatLine);
+  EXPECT_EQ(rows(lines, "update"), 4);
+  EXPECT_EQ(rows(lines, "evaluation"), 2);
+  const auto header = std::find_if(lines.begin(), lines.end(),
+                                   [](const std::string& l) { return l.rfind("kind,", 0) == 0; });
+  ASSERT_NE(header, lines.end());
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "# task: InvertedPendulum"), lines.end());
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "# config.seed: 5"), lines.end());
+  // Every row has every column (the returns of an evaluation are ';'-separated, in its cell).
+  for (auto it = header + 1; it != lines.end(); ++it)
+    EXPECT_EQ(std::count(it->begin(), it->end(), ','),
+              std::count(header->begin(), header->end(), ','))
+        << *it;
+
+  // A resumed run from update 2 keeps rows up to it and epoch 1's evaluation (written at update
+  // 2), drops the rest, which it trains again; a cut last line is not a row.
+  {
+    std::ofstream cut(path, std::ios::app);
+    cut << "update,99,,";
+  }
+  core::PpoAgent agent = PoolRun::agent(probe, 400);
+  {
+    PoolRun two(s, PoolRun::agent(probe, 400));
+    training::EnvPoolStream stream(two.pool);
+    const core::EnvStepView* view = &stream.reset();
+    while (two.run->agent().updates() < 2) view = &stream.step(*two.run->step(*view).actions);
+    agent = two.run->agent();
+  }
+  // (the run above started the file afresh: a new run) -- write the whole run again, then resume
+  {
+    PoolRun again(s, PoolRun::agent(probe, 400));
+    again.train();
+  }
+  s.resumed_metadata = {{"evaluated_epoch", "1"}};
+  {
+    PoolRun resumed(s, std::move(agent));
+    lines = read_lines();
+    EXPECT_EQ(rows(lines, "update"), 2);
+    EXPECT_EQ(rows(lines, "evaluation"), 1);
+    resumed.train();
+  }
+  lines = read_lines();
+  EXPECT_EQ(rows(lines, "update"), 4);
+  EXPECT_EQ(rows(lines, "evaluation"), 2);
+  std::remove(path.c_str());
 }

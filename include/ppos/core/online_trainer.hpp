@@ -46,7 +46,16 @@ struct EpisodeSummary : EpisodeTotals {
 struct EpochSchedule {
   int epochs = 0;            ///< evaluations over the budget (0 and steps_per_epoch 0: none)
   long steps_per_epoch = 0;  ///< > 0: epoch length in the budget's unit; overrides `epochs`
+  /// Tianshou's on-policy trainer (the paper's): each epoch counts its own budget from 0 and
+  /// ends at the first step that brings it to epoch_length() (what an update overshoots is not
+  /// carried into the next epoch), and the run ends after `epochs` epochs, having used at least
+  /// total_steps. false: the epochs divide the run's budget (epoch_at()).
+  bool per_epoch = false;
   bool enabled() const { return epochs > 0 || steps_per_epoch > 0; }
+  /// With per_epoch: an epoch's own budget (steps_per_epoch, else total_steps / epochs).
+  long epoch_length(long budget) const {
+    return steps_per_epoch > 0 ? steps_per_epoch : (epochs > 0 ? budget / epochs : budget);
+  }
   /// Index of the epoch that `used` units of a budget of `budget` fall in (0 before the end of
   /// the first one).
   /// A budget overshot (the last rollout of an env-step budget, a whole update of a
@@ -56,8 +65,10 @@ struct EpochSchedule {
     if (steps_per_epoch > 0) return used / steps_per_epoch;
     return budget > 0 ? used * epochs / budget : 0;
   }
-  /// Epochs in a budget of `budget` units.
+  /// Epochs in a budget of `budget` units (per_epoch: `epochs` when given, as Tianshou's
+  /// max_epoch).
   long epochs_in(long budget) const {
+    if (per_epoch && epochs > 0) return epochs;
     return steps_per_epoch > 0 ? budget / steps_per_epoch : epochs;
   }
 };
@@ -141,6 +152,12 @@ class OnlineTrainer {
   const EpochSchedule& schedule() const { return schedule_; }
   /// Index of the last epoch that ended (0 before the first).
   long last_epoch() const { return last_epoch_; }
+  /// With EpochSchedule::per_epoch: the budget used when the current epoch began.
+  long epoch_start() const { return epoch_start_; }
+  /// With EpochSchedule::per_epoch, a resumed run's epoch count and the budget used when its
+  /// current epoch began (a checkpoint's; they cannot be told from the budget used alone).
+  /// Throws std::invalid_argument for values the learner's budget cannot have reached.
+  void restore_epochs(long last_epoch, long epoch_start);
 
   /// The current deterministic policy; safe to call from any thread.
   std::shared_ptr<const DeterministicPolicy> policy_snapshot() const;
@@ -177,6 +194,9 @@ class OnlineTrainer {
   int num_terms_;
   EpochSchedule schedule_;
   long last_epoch_ = 0;
+  long epoch_start_ = 0;  ///< per_epoch: budget used when the current epoch began
+  /// True once the run's end is reached: the budget spent, or (per_epoch) every epoch run.
+  bool run_complete() const;
   bool finished_ = false;
   long episodes_ = 0;
 

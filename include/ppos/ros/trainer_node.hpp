@@ -51,6 +51,8 @@ namespace ppos::nodes {
 ///   `overwrite` [false] is set. `checkpoint_dir` [the checkpoint's directory]: the only
 ///   directory `~save_checkpoint` writes into. `progress` [beside the checkpoint,
 ///   .progress.csv]: the progress file (training::ProgressFile).
+/// - `epoch_counting` [run]: run (the epochs divide the budget) or per_epoch (each epoch counts
+///   its own total_steps / epochs and the run ends after `epochs`: the paper's trainer).
 /// - `test_policy` [deterministic]: the evaluations' actions, deterministic or stochastic (the
 ///   paper's; PolicyEvaluator); the test environments take the simulator's task options.
 ///   `resume` [false]: continue from `checkpoint`, steps and all, with its configuration: a

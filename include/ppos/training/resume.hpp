@@ -27,9 +27,8 @@ std::vector<std::string> resume_conflicts(const core::PpoConfig& saved,
 struct ResumedAgent {
   core::PpoAgent agent;
   std::string alpha_setting;  ///< as the run was first given it (metadata "alpha_setting")
-  /// The last epoch evaluated before the checkpoint was written (metadata "evaluated_epoch");
-  /// -1 when the checkpoint does not say (older files): then every epoch so far was.
-  long evaluated_epoch = -1;
+  /// The checkpoint's metadata (RunSettings::resumed_metadata takes it).
+  std::map<std::string, std::string> metadata;
 };
 
 /// The checkpoint to resume cannot be read at all (missing, truncated, corrupted, not a

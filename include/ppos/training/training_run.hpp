@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstddef>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,7 +47,8 @@ struct RunSettings {
   std::string alpha_setting = "default";       ///< alpha as given (checkpoint metadata, log)
   std::string checkpoint_path;                 ///< "" : no checkpoint is written
   int checkpoint_every = 10;                   ///< updates between periodic checkpoints (0: none)
-  /// Evaluations: `epochs` over the budget, or epochs of `steps_per_epoch` in its unit.
+  /// Evaluations: `epochs` over the budget, or epochs of `steps_per_epoch` in its unit, each
+  /// counting its own budget with per_epoch (the paper's trainer).
   core::EpochSchedule schedule{100, 0};
   int test_episodes = 0;  ///< per evaluation; 0: kDefaultTestEpisodes
   int test_threads = 2;   ///< threads stepping the test episodes
@@ -54,9 +56,10 @@ struct RunSettings {
   evaluation::TestPolicy test_policy = evaluation::TestPolicy::kDeterministic;
   /// Of the test environments: the simulator's (the same Gym semantics as training).
   envs::TaskOptions task_options;
-  /// The last epoch whose evaluation was done, as a resumed checkpoint says (metadata
-  /// "evaluated_epoch"); -1: every epoch so far (a new run, or an older checkpoint).
-  long evaluated_epoch = -1;
+  /// A resumed run's checkpoint metadata (ResumedAgent::metadata): the epochs it had run and
+  /// evaluated (keys "evaluated_epoch", "epoch", "epoch_start", which save() writes; a
+  /// checkpoint without them had every epoch so far evaluated). Empty for a new run.
+  std::map<std::string, std::string> resumed_metadata;
   /// The run's progress file (ProgressFile); "" : none.
   std::string progress_path;
   /// Threads computing an update's gradients (core::PpoAgent::set_update_threads): results are
