@@ -211,6 +211,7 @@ add_library(ppos_analysis
   src/analysis/curves.cpp
   src/analysis/bag_recovery.cpp
   src/analysis/bag_reader.cpp
+  src/analysis/progress_reader.cpp
   src/analysis/gnuplot_figures.cpp
   src/analysis/analysis_options.cpp
   src/analysis/analysis_pipeline.cpp
@@ -238,8 +239,9 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_bag_reader.cpp
     test/analysis/test_pipeline.cpp
     test/analysis/test_gnuplot_figures.cpp
+    test/analysis/test_progress_reader.cpp
   )
-  target_link_libraries(test_analysis ppos_analysis)
+  target_link_libraries(test_analysis ppos_analysis ppos_training)
   ppos_strict_warnings(test_analysis)
 endif()
 
@@ -309,6 +311,14 @@ if(CATKIN_ENABLE_TESTING)
     test/training/test_training_run.cpp)
   target_link_libraries(test_training ppos_training)
   ppos_strict_warnings(test_training)
+
+  # ppos_train as a process: signals, exit statuses, checkpoints it must not overwrite.
+  catkin_add_gtest(test_ppos_train test/apps/test_ppos_train.cpp)
+  target_link_libraries(test_ppos_train ppos_core)
+  target_compile_definitions(test_ppos_train PRIVATE
+    PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train")
+  add_dependencies(test_ppos_train ppos_train)
+  ppos_strict_warnings(test_ppos_train)
 
   catkin_add_gtest(test_envs
     test/envs/test_envs_main.cpp

@@ -21,10 +21,12 @@ std::size_t positive_integer(const std::string& option, const std::string& text)
 }  // namespace
 
 std::string usage_text() {
-  return "Usage: ppos_analyze [options] BAG...\n"
-         "Reads ppos training bags (any mix of tasks, methods, alpha values and seeds; each\n"
-         "bag says what it is in its run_info), prints the paper's Table 1 as Markdown and\n"
-         "writes the curves (CSV) and figures (PNG, with gnuplot) below the output directory.\n"
+  return "Usage: ppos_analyze [options] RUN...\n"
+         "Reads ppos training runs, each a bag or a progress file (FILE.csv, the progress CSV\n"
+         "of ppos_train and the trainer node: the run without its individual training\n"
+         "episodes), any mix of tasks, methods, alpha values and seeds (each says what it is),\n"
+         "prints the paper's Table 1 as Markdown and writes the curves (CSV) and figures (PNG,\n"
+         "with gnuplot) below the output directory.\n"
          "\n"
          "Options:\n"
          "  --out DIR        output directory (default ./ppos_analysis)\n"

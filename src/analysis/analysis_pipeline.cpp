@@ -8,6 +8,7 @@
 #include "ppos/analysis/gnuplot_figures.hpp"
 #include "ppos/analysis/method_comparison.hpp"
 #include "ppos/analysis/output_files.hpp"
+#include "ppos/analysis/progress_reader.hpp"
 #include "ppos/analysis/run_grouping.hpp"
 #include "ppos/analysis/table1.hpp"
 
@@ -22,7 +23,7 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
   std::vector<RunRecord> runs;
   for (const std::string& bag : options.bags) {
     try {
-      runs.push_back(read_run_record(bag));
+      runs.push_back(is_progress_file(bag) ? read_progress_record(bag) : read_run_record(bag));
       for (const std::string& warning : runs.back().warnings) {
         err << kTool << ": warning: " << bag << ": " << warning << "\n";
       }

@@ -32,12 +32,28 @@ Mlp::Mlp(int input_size, std::vector<int> hidden_sizes, int output_size, Activat
     sizes_.push_back(h);
   }
   sizes_.push_back(output_size);
+  const std::int64_t count = parameter_count(input_size, hidden_sizes, output_size);
+  if (count > kMaxParams) {
+    throw std::invalid_argument("Mlp: " + std::to_string(count) + " parameters, more than the " +
+                                std::to_string(kMaxParams) + " a network may have");
+  }
   int offset = 0;
   for (int l = 0; l < num_layers(); ++l) {
     offsets_.push_back(offset);
     offset += sizes_[l + 1] * sizes_[l] + sizes_[l + 1];
   }
   params_ = Vector::Zero(offset);
+}
+
+std::int64_t Mlp::parameter_count(int input_size, const std::vector<int>& hidden_sizes,
+                                  int output_size) {
+  std::int64_t count = 0;
+  std::int64_t in = input_size;
+  for (int h : hidden_sizes) {
+    count += (in + 1) * h;
+    in = h;
+  }
+  return count + (in + 1) * output_size;
 }
 
 ConstMatrixMap Mlp::weight(int l) const {

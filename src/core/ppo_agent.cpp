@@ -566,6 +566,29 @@ PpoAgent PpoAgent::deserialize(BinaryReader& in, std::uint32_t format_version) {
     constants.adam.beta2 = in.f64();
     constants.adam.epsilon = in.f64();
   }
+  // The rollout buffers are not in the file: a checkpoint may not ask for more than
+  // kMaxRestoredRolloutBytes of them (train such a learner anew, not from a file).
+  const std::int64_t rollout_bytes = static_cast<std::int64_t>(config.num_envs) *
+                                     config.rollout_steps * (2 * obs_dim + act_dim + 6) * 8;
+  if (rollout_bytes > kMaxRestoredRolloutBytes) {
+    throw fail("the configuration asks for rollout buffers of " + std::to_string(rollout_bytes) +
+               " bytes, more than the " + std::to_string(kMaxRestoredRolloutBytes) +
+               " a checkpoint may ask for");
+  }
+  // The configuration sizes the networks: check that the file holds them before building
+  // them, so that a crafted file of a few bytes cannot ask for gigabytes. Each network's
+  // parameters and Adam's two moments of them follow, 8 bytes each.
+  const std::int64_t actor_params = Mlp::parameter_count(
+      static_cast<int>(obs_dim), config.actor_hidden, static_cast<int>(act_dim));
+  const std::int64_t critic_params =
+      Mlp::parameter_count(static_cast<int>(obs_dim), config.critic_hidden, 1);
+  const std::int64_t needed = 3 * 8 * (actor_params + act_dim + critic_params) + 8 * 2 * obs_dim;
+  if (static_cast<std::uint64_t>(needed) > in.remaining()) {
+    throw fail("the configuration asks for networks of " + std::to_string(actor_params) + " and " +
+               std::to_string(critic_params) + " parameters (" + std::to_string(needed) +
+               " bytes with their optimiser state), the file holds " +
+               std::to_string(in.remaining()) + " more bytes");
+  }
   PpoAgent agent = [&] {
     try {
       return PpoAgent(config, static_cast<int>(obs_dim), static_cast<int>(act_dim), low, high,

@@ -131,6 +131,7 @@ std::vector<std::string> progress_identity(const TrainingRun& run) {
       "test_policy: " + evaluation::to_string(settings.test_policy),
       "test_episodes: " + std::to_string(run.evaluator() ? run.evaluator()->episodes() : 0),
       "epochs: " + std::to_string(run.epochs()),
+      std::string("epoch_counting: ") + (settings.schedule.per_epoch ? "per_epoch" : "run"),
   };
   std::stringstream options(envs::to_text(settings.task_options));
   for (std::string line; std::getline(options, line);) {

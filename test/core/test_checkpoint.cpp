@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <array>
@@ -11,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "ppos/core/binary_io.hpp"
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/linear_quadratic_regulator.hpp"
@@ -216,6 +218,79 @@ TEST_F(Checkpoint, EveryCorruptionFailsWithTheFileNameAndLeavesTheAgentUntouched
     expect_same_state(before, other);
   }
   EXPECT_THROW(load_checkpoint((dir_ / "missing.ckpt").string()), std::runtime_error);
+}
+
+namespace {
+
+/// A checkpoint file of a few hundred bytes whose configuration is `config_text`: a valid header
+/// and hash, dimensions and bounds, and nothing of the learner's state after them.
+std::string crafted_checkpoint(const std::string& config_text) {
+  BinaryWriter payload;
+  payload.str(PPOS_VERSION);
+  payload.u64(0);  // no metadata
+  payload.str(config_text);
+  payload.i64(17);
+  payload.i64(6);
+  payload.vec(Vector::Constant(6, -1.0));
+  payload.vec(Vector::Constant(6, 1.0));
+  for (double constant : {1e-8, 1e-8, 0.9, 0.999, 1e-8}) payload.f64(constant);
+  BinaryWriter header;
+  header.u32(kCheckpointFormatVersion);
+  header.u64(payload.bytes().size());
+  header.u64(fnv1a64(payload.bytes()));
+  return std::string("PPOSCKPT") + header.bytes() + payload.bytes();
+}
+
+}  // namespace
+
+TEST_F(Checkpoint, ACraftedSmallFileAskingForHugeNetworksIsRefusedWithoutBuildingThem) {
+  // 2 x 60,000 hidden units: 3.6e9 parameters (86 GB with Adam's moments) in a 600-byte file.
+  PpoConfig huge;
+  huge.actor_hidden = {60000, 60000};
+  const std::string bytes = crafted_checkpoint(huge.to_text());
+  ASSERT_LT(bytes.size(), 1024u);
+  write(path_, bytes);
+  // In a child whose address space is capped far below the networks' size: the old reader
+  // allocated them before it read the payload, and died there.
+  EXPECT_EXIT(
+      {
+        struct rlimit limit {
+          std::size_t{1} << 31, std::size_t{1} << 31
+        };
+        setrlimit(RLIMIT_AS, &limit);
+        try {
+          load_checkpoint(path_);
+        } catch (const std::runtime_error& e) {
+          const std::string what = e.what();
+          std::exit(what.find(path_) != std::string::npos &&
+                            what.find("asks for networks of") != std::string::npos
+                        ? 0
+                        : 2);
+        }
+        std::exit(3);
+      },
+      ::testing::ExitedWithCode(0), "");
+  // Sizes beyond the configuration's bounds are refused by them, naming the field.
+  PpoConfig wide;
+  wide.critic_hidden = {1 << 20};
+  write(path_, crafted_checkpoint(wide.to_text()));
+  try {
+    load_checkpoint(path_);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("critic_hidden"), std::string::npos) << e.what();
+  }
+  // A rollout of 2^24 samples of 17 + 17 + 6 values is 5 GB that no file holds.
+  PpoConfig long_rollout;
+  long_rollout.num_envs = 4096;
+  long_rollout.rollout_steps = 4096;
+  write(path_, crafted_checkpoint(long_rollout.to_text()));
+  try {
+    load_checkpoint(path_);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("rollout buffers"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(Checkpoint, MismatchedDimensionsAreRefused) {

@@ -44,6 +44,8 @@ class BinaryReader {
   /// A vector that must have `size` values; throws naming `what` otherwise.
   Vector vec(Eigen::Index size, const std::string& what);
   std::size_t offset() const { return offset_; }
+  /// Bytes not read yet.
+  std::size_t remaining() const { return bytes_.size() - offset_; }
   bool at_end() const { return offset_ == bytes_.size(); }
   const std::string& source() const { return source_; }
 

@@ -3,6 +3,7 @@
 /// A multilayer perceptron whose parameters live in one flat vector, so that optimisers,
 /// gradient clipping and checkpoints treat the whole network as one block.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,12 @@ class Mlp {
   Vector& params() { return params_; }
   const Vector& params() const { return params_; }
   int num_params() const { return static_cast<int>(params_.size()); }
+  /// Parameters of a network of these sizes, in 64 bits (checked before building one from a
+  /// file's sizes).
+  static std::int64_t parameter_count(int input_size, const std::vector<int>& hidden_sizes,
+                                      int output_size);
+  /// The most parameters a network may have (its offsets are ints).
+  static constexpr std::int64_t kMaxParams = 1LL << 30;
 
   /// View of W_l, [out_l x in_l].
   ConstMatrixMap weight(int layer) const;

@@ -250,6 +250,9 @@ class PpoAgent {
   /// without the constants, which then take LearnerConstants' defaults, the values that format's
   /// code used); throws std::runtime_error naming the reader's source and the field at fault.
   static PpoAgent deserialize(BinaryReader& in, std::uint32_t format_version);
+  /// The largest rollout buffers deserialize() builds (they are not in the file, so a few
+  /// bytes could ask for any size): 1 GiB, 50 times Humanoid's under the paper's protocol.
+  static constexpr std::int64_t kMaxRestoredRolloutBytes = std::int64_t{1} << 30;
 
  private:
   bool by_episodes() const { return config_.rollout_episodes > 0; }

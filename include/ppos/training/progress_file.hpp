@@ -24,13 +24,11 @@
 
 #include "ppos/core/online_trainer.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
+#include "ppos/training/progress_format.hpp"
 
 namespace ppos::training {
 
 struct RunTimes;
-
-/// First line of every progress file (its format).
-inline constexpr const char* kProgressFormatLine = "# ppos progress 1";
 
 /// The columns of a progress file, in order.
 const std::vector<std::string>& progress_columns();

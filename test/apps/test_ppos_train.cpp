@@ -1,0 +1,143 @@
+// ppos_train as a process: a signal in the middle of an evaluation leaves a checkpoint from
+// which the run goes on with that evaluation first; a checkpoint that cannot be read is exit
+// status 3 (a sweep sets it aside); an existing checkpoint is not overwritten by a new run.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ppos/core/checkpoint.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A fresh directory, removed at destruction.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "ppos_train_test_XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+/// ppos_train with `args`, its output into `log`; returns its pid.
+pid_t start(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    std::vector<char*> argv{const_cast<char*>(PPOS_TRAIN_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(PPOS_TRAIN_BINARY, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_status(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+long count_rows(const std::string& text, const std::string& prefix) {
+  long n = 0;
+  std::stringstream in(text);
+  for (std::string line; std::getline(in, line);) n += line.rfind(prefix, 0) == 0 ? 1 : 0;
+  return n;
+}
+
+/// One update of 8 x 256 steps, then the epoch's evaluation: 200 HalfCheetah test episodes
+/// (200,000 steps on one thread, seconds) for the signal to arrive in.
+std::vector<std::string> run_args(const TempDir& dir) {
+  return {"--task",          "HalfCheetah",
+          "--total-steps",   "4096",
+          "--epochs",        "2",
+          "--test-episodes", "200",
+          "--test-threads",  "1",
+          "--threads",       "1",
+          "--checkpoint",    (dir.path / "run.ckpt").string()};
+}
+
+}  // namespace
+
+TEST(PposTrain, ASignalDuringAnEvaluationLeavesACheckpointThatRunsItFirstOnResume) {
+  TempDir dir;
+  const fs::path progress = dir.path / "run.progress.csv";
+  const pid_t pid = start(run_args(dir), dir.path / "first.log");
+  // The first update is the first epoch's end: its evaluation starts right after the row.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (count_rows(read(progress), "update,") == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(count_rows(read(progress), "update,"), 1) << read(dir.path / "first.log");
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_status(pid), 128 + SIGTERM) << read(dir.path / "first.log");
+  EXPECT_NE(read(dir.path / "first.log").find("the resumed run runs it first"), std::string::npos)
+      << read(dir.path / "first.log");
+  EXPECT_EQ(count_rows(read(progress), "evaluation,"), 0);
+  ppos::core::LoadedCheckpoint saved =
+      ppos::core::load_checkpoint((dir.path / "run.ckpt").string());
+  EXPECT_EQ(saved.agent.updates(), 1);
+  EXPECT_EQ(saved.metadata["evaluated_epoch"], "0");
+
+  std::vector<std::string> resume = run_args(dir);
+  resume.push_back("--resume");
+  EXPECT_EQ(wait_status(start(resume, dir.path / "second.log")), 0)
+      << read(dir.path / "second.log");
+  const std::string rows = read(progress);
+  EXPECT_EQ(count_rows(rows, "update,"), 2);
+  EXPECT_EQ(count_rows(rows, "evaluation,,1,"), 1) << rows;  // epoch 1, once
+  EXPECT_EQ(count_rows(rows, "evaluation,,2,"), 1) << rows;
+}
+
+TEST(PposTrain, AnUnreadableCheckpointToResumeIsExitStatusThree) {
+  TempDir dir;
+  std::ofstream(dir.path / "run.ckpt") << std::string(64, 'x');  // a header's length of garbage
+  std::vector<std::string> args = run_args(dir);
+  args.push_back("--resume");
+  EXPECT_EQ(wait_status(start(args, dir.path / "log")), 3) << read(dir.path / "log");
+  EXPECT_NE(read(dir.path / "log").find("bad magic"), std::string::npos);
+}
+
+TEST(PposTrain, ANewRunDoesNotOverwriteAnExistingCheckpointUnlessTold) {
+  TempDir dir;
+  std::ofstream(dir.path / "run.ckpt") << "an earlier run's";
+  EXPECT_EQ(wait_status(start(run_args(dir), dir.path / "log")), 1);
+  EXPECT_NE(read(dir.path / "log").find("--overwrite replaces it"), std::string::npos)
+      << read(dir.path / "log");
+  EXPECT_EQ(read(dir.path / "run.ckpt"), "an earlier run's");
+  std::vector<std::string> args = {
+      "--task",      "InvertedPendulum", "--total-steps",
+      "2048",        "--epochs",         "1",
+      "--overwrite", "--checkpoint",     (dir.path / "run.ckpt").string()};
+  EXPECT_EQ(wait_status(start(args, dir.path / "log")), 0) << read(dir.path / "log");
+  EXPECT_NO_THROW(ppos::core::load_checkpoint((dir.path / "run.ckpt").string()));
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
