@@ -14,8 +14,8 @@ from ppos.sweep.analysis import run_analysis
 from ppos.sweep.archive import source_commit
 from ppos.sweep.binaries import sha256_of, trainer_writes_progress
 from ppos.sweep.cells import (
-    CellFiles, CellLock, LOCK_RETRY_SECONDS, check_directory, decision, lock_held, log_tail,
-    next_action, read_json, remove, write_json)
+    CellFiles, CellLock, LOCK_RETRY_SECONDS, cell_state, check_directory, decision, lock_held,
+    log_tail, next_action, read_json, remove, write_json)
 from ppos.sweep.grid import GridError
 from ppos.sweep.join import join_resumed, set_aside
 from ppos.sweep.progress import ProgressBar, grid_progress, progress_line
@@ -338,7 +338,9 @@ def run_local(grid, out, binary, jobs, analyze_binary, analyze=True, cells=None,
             bar.message("cell %s is running in another process: left to it, and waited for"
                         % cell.name)
             elsewhere.append(cell)
-        elif action != "skip":
+        elif action != "skip" or (archive is not None and cell_state(out, cell) == "done"
+                                  and not archive.holds(cell)):
+            # A cell done before --archive was given goes through the queue to be archived.
             queue.append(cell)
     bar.message("ppos_sweep %s: %d cells%s, %d already finished, %d running elsewhere, %d to run, "
                 "%d at a time, results in %s" % (

@@ -94,6 +94,8 @@ def sbatch_scripts(grid, out, grid_file, binary, analyze_binary, indices, partit
         "#SBATCH --ntasks=1",
         "#SBATCH --cpus-per-task=%d" % grid.settings["threads"],
         sbatch_line("--output", slurm_file_name(slurm_dir) + "/cell-%a.out", "--out"),
+        # A requeued or resubmitted task adds to its cell's output instead of replacing it.
+        "#SBATCH --open-mode=append",
         # SIGTERM to the task (python, exec'd below) GRACE seconds before the time limit: it
         # passes it on to ppos_train, which writes its checkpoint; the cell resumes later.
         "#SBATCH --signal=B:TERM@%d" % grace,
