@@ -1,18 +1,38 @@
-"""The smoke grid end to end on this machine with the real ppos_train and ppos_analyze: the
-sweep is SIGKILLed (with its trainings) while cells run, and a second run finishes only the
-cells that were missing, the cut ones resumed from their checkpoints, then analyses every bag."""
+"""The sweep here with the real ppos_train and ppos_analyze: a sweep SIGKILLed with its
+trainings and finished by a rerun; two sweeps on one results directory; a SIGTERM that leaves a
+checkpoint to resume; a checkpoint ppos_train cannot read (exit status 3) moved aside."""
 
 import json
 import os
 import signal
 import subprocess
-import tempfile
 import time
-import unittest
 
-from sweep_test_support import load_sweep, missing_binaries, run_sweep, sweep_command
+import pytest
 
-sweep = load_sweep()
+from ppos.sweep.cells import CellFiles, cell_state, lock_held, read_json
+from ppos.sweep.grid import load_grid, preset_grid_path
+from sweep_support import read_bag, require_binaries, run_sweep, sweep_command, wait_for, \
+    write_grid
+
+# The smoke grid with cells long enough (10 updates, about a second) to be caught running.
+LONGER_SMOKE = """\
+    name: smoke10
+    tasks: [InvertedPendulum]
+    methods: [ppo, ppos]
+    seeds: [0, 1]
+    budget: 20480
+    num_envs: 8
+    threads: 1
+    epochs: 2
+    test_episodes: 2
+    checkpoint_every: 1
+    """
+
+
+@pytest.fixture(autouse=True)
+def binaries_built():
+    require_binaries()
 
 
 def pid_gone(pid, timeout):
@@ -28,97 +48,137 @@ def pid_gone(pid, timeout):
     return False
 
 
-class LocalSmokeSweep(unittest.TestCase):
-    def check_joined_bag(self, path, grid):
-        """A resumed cell's bag holds its run once, in order: what followed the checkpoint was
-        trained again, so the interrupted attempt's messages after it are left out (what a
-        SIGKILL kept of that attempt's bag is its messages but the last unwritten chunk)."""
-        import rosbag
-        updates, epochs, infos = [], [], 0
-        with rosbag.Bag(path) as bag:
-            for topic, msg, _ in bag.read_messages():
-                if topic == "/ppos_trainer/updates":
-                    updates.append((msg.update, msg.env_steps))
-                elif topic == "/ppos_trainer/evaluations":
-                    epochs.append(msg.epoch)
-                elif topic == "/ppos_trainer/run_info":
-                    infos += 1
-        self.assertEqual(infos, 1, path)
-        numbers = [u for u, _ in updates]
-        self.assertEqual(numbers, sorted(set(numbers)), path)        # none twice, in order
-        self.assertEqual([s for _, s in updates], sorted(s for _, s in updates), path)
-        self.assertEqual(updates[-1][1], grid.cells[0].budget, path)
-        self.assertEqual(epochs, sorted(set(epochs)), path)
-        self.assertEqual(epochs[-1], grid.settings["epochs"], path)
-
-    def test_killed_sweep_is_finished_by_a_rerun_that_resumes_the_cut_cells(self):
-        why = missing_binaries()
-        if why:
-            self.fail(why)
-        grid = sweep.load_grid(sweep.preset_grid_path("smoke"))
-        with tempfile.TemporaryDirectory() as tmp:
-            out = os.path.join(tmp, "out")
-            files = {c.name: sweep.CellFiles(out, c) for c in grid.cells}
-            with open(os.path.join(tmp, "first.log"), "wb") as log:
-                first = subprocess.Popen(
-                    sweep_command("--preset", "smoke", "--out", out, "--jobs", "2"),
-                    stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-            # Kill once a cell has written a checkpoint and is still running.
-            cut = None
-            deadline = time.time() + 90
-            while cut is None and time.time() < deadline and first.poll() is None:
-                for name, f in files.items():
-                    running = sweep.read_json(f.running)
-                    if running and os.path.isfile(f.checkpoint) and not os.path.isfile(f.done):
-                        cut = (name, running["pid"])
-                        break
-                time.sleep(0.02)
-            first_log = open(os.path.join(tmp, "first.log")).read()
-            self.assertIsNotNone(cut, "no cell was caught running with a checkpoint; first run:\n"
-                                 + first_log)
-            os.killpg(first.pid, signal.SIGKILL)
-            first.wait()
-            # No training outlives the sweep.
-            for name, f in files.items():
-                running = sweep.read_json(f.running)
-                if running:
-                    self.assertTrue(pid_gone(running["pid"], 10), "%s's ppos_train survived" % name)
-            done_before = {n: os.path.getmtime(f.done) for n, f in files.items()
-                           if os.path.isfile(f.done)}
-            interrupted = [n for n, f in files.items()
-                           if not os.path.isfile(f.done) and os.path.isfile(f.checkpoint)]
-            self.assertIn(cut[0], interrupted)
-            self.assertLess(len(done_before), len(grid.cells))
-
-            status = run_sweep("--preset", "smoke", "--out", out, "--status")
-            self.assertNotEqual(status.returncode, 0)
-            self.assertIn("interrupted", status.stdout)
-
-            second = run_sweep("--preset", "smoke", "--out", out, "--jobs", "2", timeout=110)
-            self.assertEqual(second.returncode, 0, second.stdout)
-            for name in interrupted:
-                self.assertIn("cell %s: resumed from its checkpoint" % name, second.stdout)
-                attempts = json.load(open(files[name].spec))["attempts"]
-                self.assertTrue(attempts[-1]["resume"], name)
-                self.assertIn("--resume", open(files[name].log).read())
-                self.check_joined_bag(files[name].bag, grid)
-            for name, mtime in done_before.items():
-                # Finished in the first run: not run again.
-                self.assertEqual(os.path.getmtime(files[name].done), mtime, name)
-                self.assertEqual(len(json.load(open(files[name].spec))["attempts"]), 1, name)
-            for name, f in files.items():
-                self.assertTrue(os.path.isfile(f.done), name)
-                self.assertGreater(os.path.getsize(f.bag), 0, name)
-            table = os.path.join(out, "analysis", "table1.md")
-            self.assertTrue(os.path.isfile(table), second.stdout)
-            text = open(table).read()
-            self.assertIn("InvertedPendulum", text)
-            self.assertIn("n=2", text)
-
-            status = run_sweep("--preset", "smoke", "--out", out, "--status")
-            self.assertEqual(status.returncode, 0, status.stdout)
-            self.assertIn("4/4 done", status.stdout)
+def check_whole_bag(path, budget, epochs):
+    """A cell's bag holds its run once, in order (a resumed cell's joined bag too): one run_info,
+    each update once, the last at the budget, each evaluation once, the last the last epoch."""
+    import rosbag
+    updates, evaluations, infos = [], [], 0
+    with rosbag.Bag(path) as bag:
+        for topic, msg, _ in bag.read_messages():
+            if topic == "/ppos_trainer/updates":
+                updates.append((msg.update, msg.env_steps))
+            elif topic == "/ppos_trainer/evaluations":
+                evaluations.append(msg.epoch)
+            elif topic == "/ppos_trainer/run_info":
+                infos += 1
+    assert infos == 1, path
+    numbers = [u for u, _ in updates]
+    assert numbers == sorted(set(numbers)), path
+    assert [s for _, s in updates] == sorted(s for _, s in updates), path
+    assert updates[-1][1] == budget, path
+    assert evaluations == sorted(set(evaluations)) and evaluations[-1] == epochs, path
 
 
-if __name__ == "__main__":
-    unittest.main()
+def test_killed_sweep_is_finished_by_a_rerun_that_resumes_the_cut_cells(tmp_path):
+    grid = write_grid(str(tmp_path), LONGER_SMOKE)
+    grid_file = str(tmp_path / "g.yaml")
+    out = str(tmp_path / "out")
+    files = {c.name: CellFiles(out, c) for c in grid.cells}
+    with open(str(tmp_path / "first.log"), "wb") as log:
+        first = subprocess.Popen(sweep_command(grid_file, "--out", out, "--jobs", "2"),
+                                 stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    # Kill once a cell has written a checkpoint and is still running.
+    cut = wait_for(lambda: next((n for n, f in files.items() if os.path.isfile(f.checkpoint)
+                                 and lock_held(f.lock) and not os.path.isfile(f.done)), None),
+                   90, "a cell running with a checkpoint", interval=0.01)
+    os.killpg(first.pid, signal.SIGKILL)
+    first.wait()
+    # No training outlives the sweep, and none keeps a lock.
+    for name, f in files.items():
+        running = read_json(f.running)
+        if running:
+            assert pid_gone(running["pid"], 10), "%s's ppos_train survived" % name
+        wait_for(lambda: not lock_held(f.lock), 10, "%s's lock to go" % name)
+    done_before = {n: os.path.getmtime(f.done) for n, f in files.items() if os.path.isfile(f.done)}
+    interrupted = [n for n, f in files.items()
+                   if not os.path.isfile(f.done) and os.path.isfile(f.checkpoint)]
+    assert cut in interrupted
+    assert len(done_before) < len(grid.cells)
+
+    status = run_sweep(grid_file, "--out", out, "--status")
+    assert status.returncode != 0
+    assert "interrupted" in status.stdout
+
+    second = run_sweep(grid_file, "--out", out, "--jobs", "2", timeout=110)
+    assert second.returncode == 0, second.stdout
+    for name in interrupted:
+        assert "cell %s: resumed from its checkpoint" % name in second.stdout
+        attempts = json.load(open(files[name].spec))["attempts"]
+        assert attempts[-1]["resume"], name
+        assert "--resume" in open(files[name].log).read()
+        check_whole_bag(files[name].bag, grid.cells[0].budget, grid.settings["epochs"])
+    for name, mtime in done_before.items():
+        # Finished in the first run: not run again.
+        assert os.path.getmtime(files[name].done) == mtime, name
+        assert len(json.load(open(files[name].spec))["attempts"]) == 1, name
+    for name, f in files.items():
+        assert os.path.isfile(f.done), name
+        assert os.path.getsize(f.bag) > 0, name
+    table = open(os.path.join(out, "analysis", "table1.md")).read()
+    assert "InvertedPendulum" in table and "n=2" in table
+    status = run_sweep(grid_file, "--out", out, "--status")
+    assert status.returncode == 0, status.stdout
+    assert "4/4 done" in status.stdout
+
+
+def test_two_sweeps_on_one_directory_run_every_cell_exactly_once(tmp_path):
+    """Today each sweep builds its queue once and starts every cell it saw unfinished: both
+    start cell 0 together, and a cell the other finished is started afresh (its bag deleted)."""
+    grid = load_grid(preset_grid_path("smoke"))
+    out = str(tmp_path / "out")
+    logs = [str(tmp_path / ("sweep%d.log" % i)) for i in (1, 2)]
+    sweeps = []
+    for log in logs:
+        with open(log, "wb") as f:
+            sweeps.append(subprocess.Popen(
+                sweep_command("--preset", "smoke", "--out", out, "--jobs", "1"),
+                stdout=f, stderr=subprocess.STDOUT))
+    for sweep, log in zip(sweeps, logs):
+        assert sweep.wait(timeout=120) == 0, open(log).read()
+    for cell in grid.cells:
+        files = CellFiles(out, cell)
+        attempts = read_json(files.spec)["attempts"]
+        assert len(attempts) == 1, (cell.name, attempts)
+        assert open(files.log).read().count("=== ppos_sweep") == 1, cell.name
+        check_whole_bag(files.bag, cell.budget, grid.settings["epochs"])
+    assert "InvertedPendulum" in open(os.path.join(out, "analysis", "table1.md")).read()
+
+
+def test_sigterm_during_a_cell_leaves_a_checkpoint_and_the_next_run_resumes(tmp_path):
+    grid = write_grid(str(tmp_path), LONGER_SMOKE.replace("budget: 20480", "budget: 81920")
+                      .replace("methods: [ppo, ppos]", "methods: [ppos]")
+                      .replace("seeds: [0, 1]", "seeds: [0]"))
+    grid_file = str(tmp_path / "g.yaml")
+    out = str(tmp_path / "out")
+    files = CellFiles(out, grid.cells[0])
+    with open(str(tmp_path / "first.log"), "wb") as log:
+        sweep = subprocess.Popen(sweep_command(grid_file, "--out", out, "--no-analyze"),
+                                 stdout=log, stderr=subprocess.STDOUT)
+    wait_for(lambda: os.path.isfile(files.checkpoint), 60, "the first checkpoint")
+    sweep.send_signal(signal.SIGTERM)
+    assert sweep.wait(timeout=60) == 143, open(str(tmp_path / "first.log")).read()
+    assert cell_state(out, grid.cells[0]) == "interrupted"
+    attempt = read_json(files.spec)["attempts"][-1]
+    assert attempt["interrupted"] is True and attempt["exit_status"] == 143
+    assert "interrupted (SIGTERM)" in open(files.log).read()
+    second = run_sweep(grid_file, "--out", out, "--no-analyze", timeout=110)
+    assert second.returncode == 0, second.stdout
+    assert "resumed from its checkpoint" in second.stdout
+    check_whole_bag(files.bag, grid.cells[0].budget, grid.settings["epochs"])
+
+
+def test_a_corrupt_checkpoint_is_moved_aside_and_the_cell_trained_afresh(tmp_path):
+    grid = write_grid(str(tmp_path), LONGER_SMOKE.replace("methods: [ppo, ppos]", "methods: [ppo]")
+                      .replace("seeds: [0, 1]", "seeds: [0]"))
+    out = str(tmp_path / "out")
+    files = CellFiles(out, grid.cells[0])
+    os.makedirs(files.dir)
+    with open(files.checkpoint, "wb") as f:
+        f.write(b"PPOSCKPT but cut short")
+    result = run_sweep(str(tmp_path / "g.yaml"), "--out", out, "--no-analyze")
+    assert result.returncode == 0, result.stdout
+    assert "could not read the checkpoint (exit status 3)" in result.stdout
+    assert open(files.checkpoint + ".corrupt-1", "rb").read() == b"PPOSCKPT but cut short"
+    attempts = read_json(files.spec)["attempts"]
+    assert [(a["resume"], a["exit_status"]) for a in attempts] == [(True, 3), (False, 0)]
+    check_whole_bag(files.bag, grid.cells[0].budget, grid.settings["epochs"])

@@ -8,7 +8,10 @@ import sys
 import tempfile
 
 from ppos.sweep.binaries import analyzer_reads_progress
-from ppos.sweep.cells import CellFiles, log_tail
+from ppos.sweep.cells import CellFiles, CellLock, log_tail
+
+# How long an analysis waits for another one of the same results directory.
+ANALYSIS_LOCK_WAIT = 3600
 
 
 def grid_inputs(out, grid, archive=None, extract_dir=None):
@@ -46,12 +49,19 @@ def run_analysis(grid, out, analyze_binary, archive=None):
         archived = sum(1 for i in inputs if i.startswith(extracted))
         print("ppos_sweep: analysing %d cells (%d bags, %d archived progress files) into %s"
               % (len(inputs), len(inputs) - archived, archived, analysis), flush=True)
-        try:
-            with open(log_path, "wb") as log:
-                rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
-        except OSError as e:
-            print("ppos_sweep: cannot run %s: %s" % (analyze_binary, e.strerror), file=sys.stderr)
-            return 1
+        # Two sweeps that end together (or a sweep and the Slurm analysis job) take turns.
+        with CellLock(os.path.join(out, "analysis.lock")) as lock:
+            if not lock.acquire(wait=ANALYSIS_LOCK_WAIT):
+                print("ppos_sweep: another analysis of %s has held %s for %d s"
+                      % (out, lock.path, ANALYSIS_LOCK_WAIT), file=sys.stderr)
+                return 1
+            try:
+                with open(log_path, "wb") as log:
+                    rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+            except OSError as e:
+                print("ppos_sweep: cannot run %s: %s" % (analyze_binary, e.strerror),
+                      file=sys.stderr)
+                return 1
     print(log_tail(log_path, 60))
     if rc != 0:
         print("ppos_sweep: ppos_analyze exited %d (log: %s)" % (rc, log_path), file=sys.stderr)
