@@ -54,6 +54,11 @@ add_message_files(FILES
   EnvObservation.msg EnvAction.msg Episode.msg UpdateStats.msg Evaluation.msg RunInfo.msg
   EnvState.msg)
 add_service_files(FILES GetAction.srv EnvInfo.srv Reset.srv SaveCheckpoint.srv)
+# The Python package ppos (src/ppos: ppos.sweep), set up by setup.py. Before generate_messages():
+# catkin then makes devel space's ppos/__init__.py a relay that adds src/ppos to the package's
+# path, so that `import ppos.msg` (generated there) and `import ppos.sweep` (the source tree) both
+# work after `source devel/setup.bash`, and genpy installs no __init__.py of its own.
+catkin_python_setup()
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
@@ -443,31 +448,36 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # ---------------------------------------------------------------------------------------------------
-# ppos_sweep: a grid of ppos_train runs, here K at a time or as a Slurm job array (Python 3 with
-# python3-yaml). `rosrun ppos ppos_sweep` runs it from devel or install space, and
+# ppos_sweep: a grid of ppos_train runs, here K at a time or as a Slurm job array: the Python
+# package ppos.sweep (src/ppos/sweep; python3-yaml, python3-tqdm) behind the thin script
+# scripts/ppos_sweep. `rosrun ppos ppos_sweep` runs it from devel or install space, and
 # scripts/ppos_sweep from the source tree.
 # ---------------------------------------------------------------------------------------------------
 catkin_install_python(PROGRAMS scripts/ppos_sweep DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  # Python unittest modules, each run by test/sweep/junit_runner.py, which writes its JUnit
-  # file (catkin_add_nosetests would need python3-nose, unmaintained and gone after Debian 12).
-  #   unit: grid expansion, skip/resume decisions, sbatch scripts (no training);
-  #   local: the smoke grid with the real ppos_train, SIGKILLed mid-way and finished by a rerun;
-  #   slurm: the smoke grid through a private single-node Slurm cluster (root; slurm-wlm, munge).
+  # pytest (python3-pytest) per suite, each writing its JUnit file (pytest's xunit2, which
+  # scripts/count_test_results.py reads case by case; no cache written into the source tree):
+  #   unit: grids, names, the cell lock, decisions, signals, corrupt checkpoints, the archive and
+  #         the sbatch scripts, with a fake ppos_train (test/sweep/fake_train.py);
+  #   local: the real ppos_train and ppos_analyze: a SIGKILLed sweep finished by a rerun, two
+  #         sweeps on one directory, SIGTERM then resume, a corrupt checkpoint;
+  #   slurm: a private single-node Slurm cluster (root; slurm-wlm, munge): the smoke grid as an
+  #         array, a local sweep beside an array, a requeued task.
   set(ppos_sweep_test_deps ppos_analyze)
   if(TARGET ppos_train)
     list(APPEND ppos_sweep_test_deps ppos_train)
   endif()
   foreach(suite unit local slurm)
     catkin_run_tests_target(python sweep_${suite} python-sweep_${suite}.xml
-      COMMAND "PPOS_BIN_DIR=${CATKIN_DEVEL_PREFIX}/lib/ppos /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-sweep_${suite}.xml ${PROJECT_SOURCE_DIR}/test/sweep/test_sweep_${suite}.py"
+      COMMAND "PPOS_BIN_DIR=${CATKIN_DEVEL_PREFIX}/lib/ppos /usr/bin/python3 -m pytest -p no:cacheprovider -q --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-sweep_${suite}.xml ${PROJECT_SOURCE_DIR}/test/sweep/test_sweep_${suite}.py"
       DEPENDENCIES ${ppos_sweep_test_deps})
   endforeach()
   # Two network hosts on this machine: network namespaces joined by a veth pair, made by the
   # test (root; iproute2, util-linux's nsenter), train.launch local_sim:=false in one and
   # sim.launch in the other, training through the veth. It fails, saying why, where namespaces
-  # cannot be made. Run by the same junit_runner.py as the sweep's tests.
+  # cannot be made. A unittest module run by test/sweep/junit_runner.py, which writes its JUnit
+  # file.
   catkin_run_tests_target(python network_two_hosts python-network_two_hosts.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-network_two_hosts.xml ${PROJECT_SOURCE_DIR}/test/network/test_two_hosts.py"
     DEPENDENCIES ppos_sim ppos_trainer ppos_loopback_bind)

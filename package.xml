@@ -11,6 +11,8 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- setup.py of the Python package ppos (ppos.sweep), for catkin_python_setup() -->
+  <buildtool_depend>python3-setuptools</buildtool_depend>
   <build_depend>message_generation</build_depend>
 
   <depend>roscpp</depend>
@@ -29,10 +31,14 @@
   <depend>mujoco</depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <!-- ppos_sweep: grid files, the progress bar on a terminal -->
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
   <build_export_depend>message_runtime</build_export_depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

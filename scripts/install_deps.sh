@@ -25,8 +25,9 @@ packages=(
   libvisualization-msgs-dev rviz
   libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri ffmpeg
   xvfb imagemagick
-  # Sweeps (scripts/ppos_sweep): its grid files, and Slurm with munge for the cluster test
-  python3-yaml slurm-wlm munge
+  # Sweeps (scripts/ppos_sweep, the Python package ppos.sweep set up by setup.py): its grid
+  # files, the progress bar, its tests (pytest), and Slurm with munge for the cluster test
+  python3-yaml python3-tqdm python3-setuptools python3-pytest slurm-wlm munge
   # rosrun (rosrun ppos ppos_sweep)
   rosbash
 )

@@ -72,3 +72,24 @@ def read_bag(path):
             else:
                 messages.append((topic.rsplit("/", 1)[-1], getattr(msg, "env_steps", None)))
     return infos, messages
+
+
+def check_whole_bag(path, budget, epochs):
+    """A cell's bag holds its run once, in order (a resumed cell's joined bag too): one run_info,
+    each update once, the last at the budget, each evaluation once, the last the last epoch."""
+    import rosbag
+    updates, evaluations, infos = [], [], 0
+    with rosbag.Bag(path) as bag:
+        for topic, msg, _ in bag.read_messages():
+            if topic == "/ppos_trainer/updates":
+                updates.append((msg.update, msg.env_steps))
+            elif topic == "/ppos_trainer/evaluations":
+                evaluations.append(msg.epoch)
+            elif topic == "/ppos_trainer/run_info":
+                infos += 1
+    assert infos == 1, path
+    numbers = [u for u, _ in updates]
+    assert numbers == sorted(set(numbers)), path
+    assert [s for _, s in updates] == sorted(s for _, s in updates), path
+    assert updates[-1][1] == budget, path
+    assert evaluations == sorted(set(evaluations)) and evaluations[-1] == epochs, path

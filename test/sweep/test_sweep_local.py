@@ -12,8 +12,8 @@ import pytest
 
 from ppos.sweep.cells import CellFiles, cell_state, lock_held, read_json
 from ppos.sweep.grid import load_grid, preset_grid_path
-from sweep_support import read_bag, require_binaries, run_sweep, sweep_command, wait_for, \
-    write_grid
+from sweep_support import check_whole_bag, require_binaries, run_sweep, \
+    sweep_command, wait_for, write_grid
 
 # The smoke grid with cells long enough (10 updates, about a second) to be caught running.
 LONGER_SMOKE = """\
@@ -46,27 +46,6 @@ def pid_gone(pid, timeout):
             return True
         time.sleep(0.1)
     return False
-
-
-def check_whole_bag(path, budget, epochs):
-    """A cell's bag holds its run once, in order (a resumed cell's joined bag too): one run_info,
-    each update once, the last at the budget, each evaluation once, the last the last epoch."""
-    import rosbag
-    updates, evaluations, infos = [], [], 0
-    with rosbag.Bag(path) as bag:
-        for topic, msg, _ in bag.read_messages():
-            if topic == "/ppos_trainer/updates":
-                updates.append((msg.update, msg.env_steps))
-            elif topic == "/ppos_trainer/evaluations":
-                evaluations.append(msg.epoch)
-            elif topic == "/ppos_trainer/run_info":
-                infos += 1
-    assert infos == 1, path
-    numbers = [u for u, _ in updates]
-    assert numbers == sorted(set(numbers)), path
-    assert [s for _, s in updates] == sorted(s for _, s in updates), path
-    assert updates[-1][1] == budget, path
-    assert evaluations == sorted(set(evaluations)) and evaluations[-1] == epochs, path
 
 
 def test_killed_sweep_is_finished_by_a_rerun_that_resumes_the_cut_cells(tmp_path):

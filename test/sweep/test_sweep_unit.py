@@ -23,9 +23,9 @@ from ppos.sweep.cli import default_out, main
 from ppos.sweep.grid import GridError, load_grid, parse_only, prepare_out, preset_grid_path, \
     selected_cells
 from ppos.sweep.progress import grid_progress, progress_line
-from ppos.sweep.run import CellRun, StopSignals, run_local, run_one_cell, train_command
+from ppos.sweep.run import CellRun, run_local, run_one_cell, train_command
 from ppos.sweep.slurm import sbatch_scripts
-from sweep_support import FAKE_TRAIN, ROOT, SWEEP, fake_env, read_bag, sweep_command, \
+from sweep_support import FAKE_TRAIN, SWEEP, fake_env, read_bag, sweep_command, \
     wait_for, write_grid
 
 
