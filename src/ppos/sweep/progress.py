@@ -121,13 +121,15 @@ class ProgressBar:
             # No monitor thread: the trainings are started with a preexec_fn, which is safe
             # only while this process has one thread.
             tqdm.tqdm.monitor_interval = 0
-            self.bar = tqdm.tqdm(total=total, file=self.stream, unit="cell", dynamic_ncols=True,
-                                 bar_format="{l_bar}{bar}| {postfix}")
+            # The summary says the counts and the time left (from the cells' rate per task,
+            # which tqdm's own rate and ETA over cells of all tasks would contradict).
+            self.bar = tqdm.tqdm(total=total, file=self.stream, dynamic_ncols=True, leave=False,
+                                 bar_format="{percentage:3.0f}%|{bar:30}| {desc}")
 
     def show(self, line, counts):
         if self.bar is not None:
             self.bar.n = counts["done"] + counts["archived"]
-            self.bar.set_postfix_str(line.split("] ", 1)[-1], refresh=False)
+            self.bar.set_description_str(line.split("] ", 1)[-1], refresh=False)
             self.bar.refresh()
         elif counts != self.last:
             self.stream.write(line + "\n")
