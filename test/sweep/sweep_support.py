@@ -93,3 +93,15 @@ def check_whole_bag(path, budget, epochs):
     assert [s for _, s in updates] == sorted(s for _, s in updates), path
     assert updates[-1][1] == budget, path
     assert evaluations == sorted(set(evaluations)) and evaluations[-1] == epochs, path
+
+
+def check_each_cell_ran_once(out, grid):
+    """Every cell of the grid was trained by one attempt, whose log is the only one in its
+    log.txt, and its bag holds its whole run."""
+    from ppos.sweep.cells import CellFiles, read_json
+    for cell in grid.cells:
+        files = CellFiles(out, cell)
+        attempts = read_json(files.spec)["attempts"]
+        assert len(attempts) == 1, (cell.name, attempts)
+        assert open(files.log).read().count("=== ppos_sweep") == 1, cell.name
+        check_whole_bag(files.bag, cell.budget, grid.settings["epochs"])

@@ -12,8 +12,8 @@ import pytest
 
 from ppos.sweep.cells import CellFiles, cell_state, lock_held, read_json
 from ppos.sweep.grid import load_grid, preset_grid_path
-from sweep_support import check_whole_bag, require_binaries, run_sweep, \
-    sweep_command, wait_for, write_grid
+from sweep_support import check_each_cell_ran_once, check_whole_bag, require_binaries, \
+    run_sweep, sweep_command, wait_for, write_grid
 
 # The smoke grid with cells long enough (10 updates, about a second) to be caught running.
 LONGER_SMOKE = """\
@@ -114,12 +114,7 @@ def test_two_sweeps_on_one_directory_run_every_cell_exactly_once(tmp_path):
                 stdout=f, stderr=subprocess.STDOUT))
     for sweep, log in zip(sweeps, logs):
         assert sweep.wait(timeout=120) == 0, open(log).read()
-    for cell in grid.cells:
-        files = CellFiles(out, cell)
-        attempts = read_json(files.spec)["attempts"]
-        assert len(attempts) == 1, (cell.name, attempts)
-        assert open(files.log).read().count("=== ppos_sweep") == 1, cell.name
-        check_whole_bag(files.bag, cell.budget, grid.settings["epochs"])
+    check_each_cell_ran_once(out, grid)
     assert "InvertedPendulum" in open(os.path.join(out, "analysis", "table1.md")).read()
 
 

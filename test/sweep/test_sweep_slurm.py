@@ -14,8 +14,8 @@ import pytest
 from ppos.sweep.cells import CellFiles, lock_held, read_json, write_json
 from ppos.sweep.grid import load_grid, preset_grid_path
 from slurm_cluster import SlurmCluster, missing_requirements
-from sweep_support import FAKE_TRAIN, check_whole_bag, read_bag, require_binaries, \
-    run_sweep, sweep_command, wait_for, write_grid
+from sweep_support import FAKE_TRAIN, check_each_cell_ran_once, check_whole_bag, read_bag, \
+    require_binaries, run_sweep, sweep_command, wait_for, write_grid
 
 
 @pytest.fixture(scope="module")
@@ -90,12 +90,7 @@ def test_a_sweep_beside_an_array_and_its_resubmission_run_every_cell_once(cluste
                       timeout=150)
     assert local.returncode == 0, local.stdout
     wait_for_empty_queue(cluster, 110, out)
-    for cell in grid.cells:
-        f = CellFiles(out, cell)
-        attempts = read_json(f.spec)["attempts"]
-        assert len(attempts) == 1, (cell.name, attempts)
-        assert open(f.log).read().count("=== ppos_sweep") == 1, cell.name
-        check_whole_bag(f.bag, cell.budget, grid.settings["epochs"])
+    check_each_cell_ran_once(out, grid)
     outputs = "".join(open(os.path.join(out, "slurm", "cell-%d.out" % c.index)).read()
                       for c in grid.cells if os.path.isfile(os.path.join(out, "slurm",
                                                                          "cell-%d.out" % c.index)))

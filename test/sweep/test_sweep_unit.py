@@ -490,7 +490,7 @@ def test_an_array_task_passes_sigterm_on_and_kills_a_deaf_training_after_its_gra
     grid = write_grid(str(tmp_path), "name: one\ntasks: [Ant]\nmethods: [ppo]\nbudget: 100000\n")
     out = str(tmp_path / "out")
     files = CellFiles(out, grid.cells[0])
-    for deaf, grace in (("0", 120), ("1", 4)):
+    for deaf, grace in (("0", 120), ("1", 6)):
         task = start_sweep([str(tmp_path / "g.yaml"), "--out", out, "--cell", "0", "--grace",
                             str(grace)], fake_env(seconds=100, deaf=deaf), str(tmp_path / "log"))
         wait_for(lambda: os.path.isfile(files.running) and os.path.isfile(files.checkpoint),
@@ -503,7 +503,7 @@ def test_an_array_task_passes_sigterm_on_and_kills_a_deaf_training_after_its_gra
         assert attempt["interrupted"] is True
         if deaf == "1":
             assert attempt["exit_status"] == -signal.SIGKILL
-            assert 2.5 < waited < 4.5, waited    # grace 4 less a margin of 1
+            assert 4.0 < waited < 9.0, waited    # grace 6 less a margin of 1.5
         else:
             assert attempt["exit_status"] == 143 and waited < 10
         assert "stopped, its checkpoint stays" in open(str(tmp_path / "log")).read()

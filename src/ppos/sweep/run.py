@@ -29,6 +29,8 @@ CHECKPOINT_UNREADABLE = 3
 DEFAULT_GRACE = 120
 # What is kept of the grace for the markers after the training's SIGKILL.
 GRACE_MARGIN = 10
+# ppos_train's exit statuses after SIGINT and SIGTERM, its checkpoint written.
+STOPPED_BY_SIGNAL = (128 + signal.SIGINT, 128 + signal.SIGTERM)
 
 
 def kill_wait(grace):
@@ -169,8 +171,9 @@ class CellRun:
         meta = read_json(self.files.spec) or {}
         attempts = meta.get("attempts", [])
         if resume:
-            # ppos_train writes a new bag and progress file from the checkpoint on: the
-            # interrupted attempt's go to parts/, to be joined when the cell is done.
+            # ppos_train writes a new bag from the checkpoint on: the interrupted attempt's
+            # goes to parts/, to be joined when the cell is done. The progress file stays: a
+            # resumed ppos_train keeps its rows up to the checkpoint and appends.
             set_aside(self.files, max(len(attempts) - 1, 0))
         else:
             # Nothing to continue from: an earlier attempt's records would mix two runs.
@@ -242,7 +245,9 @@ class CellRun:
     def _ended(self, rc):
         self.process = None
         seconds = time.time() - self.started
-        if self.stopping is not None and rc != 0:
+        # 130 / 143: ppos_train stopped by SIGINT / SIGTERM after writing its checkpoint, whoever
+        # sent it (Slurm signals the training itself too, maybe before this process hears of it).
+        if rc != 0 and (self.stopping is not None or rc in STOPPED_BY_SIGNAL):
             self.interrupted = True
             self._update_attempt(seconds=seconds, exit_status=rc, interrupted=True)
             self.log("stopped (exit status %d); the checkpoint stays for a resume" % rc)
