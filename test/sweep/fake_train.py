@@ -128,4 +128,8 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    status = main(sys.argv[1:])
+    sys.stdout.flush()
+    # Without the interpreter's shutdown, which puts the default handlers back: a second SIGTERM
+    # then would kill the process, which ppos_train's never does.
+    os._exit(status)

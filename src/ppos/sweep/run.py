@@ -29,8 +29,9 @@ CHECKPOINT_UNREADABLE = 3
 DEFAULT_GRACE = 120
 # What is kept of the grace for the markers after the training's SIGKILL.
 GRACE_MARGIN = 10
-# ppos_train's exit statuses after SIGINT and SIGTERM, its checkpoint written.
-STOPPED_BY_SIGNAL = (128 + signal.SIGINT, 128 + signal.SIGTERM)
+# A training stopped by SIGINT or SIGTERM: ppos_train's exit statuses after them (its checkpoint
+# written), or killed by one before its handlers were in place.
+STOPPED_BY_SIGNAL = (128 + signal.SIGINT, 128 + signal.SIGTERM, -signal.SIGINT, -signal.SIGTERM)
 
 
 def kill_wait(grace):
@@ -245,8 +246,8 @@ class CellRun:
     def _ended(self, rc):
         self.process = None
         seconds = time.time() - self.started
-        # 130 / 143: ppos_train stopped by SIGINT / SIGTERM after writing its checkpoint, whoever
-        # sent it (Slurm signals the training itself too, maybe before this process hears of it).
+        # Stopped by SIGINT or SIGTERM, whoever sent it (Slurm signals the training itself too,
+        # maybe before this process hears of it): interrupted, to resume, not failed.
         if rc != 0 and (self.stopping is not None or rc in STOPPED_BY_SIGNAL):
             self.interrupted = True
             self._update_attempt(seconds=seconds, exit_status=rc, interrupted=True)
