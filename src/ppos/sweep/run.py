@@ -338,12 +338,16 @@ def run_local(grid, out, binary, jobs, analyze_binary, analyze=True, cells=None,
     stop = stop or StopSignals()
     bar = ProgressBar(len(grid.cells))
     queue, elsewhere = [], []
+
+    def leave_to_other_process(cell):
+        bar.message("cell %s is running in another process: left to it, and waited for"
+                    % cell.name)
+        elsewhere.append(cell)
+
     for cell in cells:
         action = next_action(out, cell, archive)
         if action == "busy":
-            bar.message("cell %s is running in another process: left to it, and waited for"
-                        % cell.name)
-            elsewhere.append(cell)
+            leave_to_other_process(cell)
         elif action != "skip" or (archive is not None and cell_state(out, cell) == "done"
                                   and not archive.holds(cell)):
             # A cell done before --archive was given goes through the queue to be archived.
@@ -380,7 +384,7 @@ def run_local(grid, out, binary, jobs, analyze_binary, analyze=True, cells=None,
                 bar.message("ppos_sweep: cell %s: %s" % (cell.name, e))
                 continue
             if action == "busy":
-                elsewhere.append(cell)
+                leave_to_other_process(cell)
             elif action == "skip":
                 if run.problem:
                     failures.append(cell.name)
@@ -448,9 +452,9 @@ def run_one_cell(grid, out, index, binary, archive=None, grace=DEFAULT_GRACE, st
     files = CellFiles(out, cell)
     run = CellRun(out, cell, binary, archive, grace, lock_wait_for_task(files, grace))
     action = run.begin()
-    for note in run.notes:
-        print(note, flush=True)
     if action == "skip":
+        for note in run.notes:
+            print(note, flush=True)
         if run.problem:
             print("ppos_sweep: " + run.problem, flush=True)
             return 1
