@@ -176,7 +176,17 @@ class SlurmCluster:
         return "\n".join(text)
 
     def stop(self):
-        """SIGTERM to each daemon by its pid file, then SIGKILL to what is left after 10 s."""
+        """The jobs cancelled (10 s for the queue to empty), SIGTERM to each daemon by its pid
+        file, SIGKILL to what is left after 10 s, and to any slurmstepd of this cluster (by
+        SLURM_CONF in its environment) that outlived slurmd."""
+        try:
+            jobs = [line.split()[0] for line in self.queue()]
+            if jobs:
+                subprocess.run(["scancel"] + jobs, env=self.env(), stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+                self._wait_for(lambda: not self.queue(), 10, "the cancelled jobs to end")
+        except (ClusterError, OSError):
+            pass   # the daemons go all the same
         pids = []
         for name in ("slurmd", "slurmctld", "munged"):
             try:
@@ -205,3 +215,26 @@ class SlurmCluster:
                     os.kill(pid, signal.SIGKILL)
                 except ProcessLookupError:
                     pass
+        for pid in self._job_steps():
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+
+    def _job_steps(self):
+        """The pids of the slurmstepd processes of this cluster."""
+        mine = ("SLURM_CONF=%s" % self.conf).encode()
+        pids = []
+        for entry in os.listdir("/proc"):
+            if not entry.isdigit():
+                continue
+            try:
+                with open("/proc/%s/comm" % entry) as f:
+                    if f.read().strip() != "slurmstepd":
+                        continue
+                with open("/proc/%s/environ" % entry, "rb") as f:
+                    if mine in f.read().split(b"\0"):
+                        pids.append(int(entry))
+            except OSError:
+                continue
+        return pids
