@@ -1,6 +1,7 @@
 """The sweep here with the real ppos_train and ppos_analyze: a sweep SIGKILLed with its
 trainings and finished by a rerun; two sweeps on one results directory; a SIGTERM that leaves a
-checkpoint to resume; a checkpoint ppos_train cannot read (exit status 3) moved aside."""
+checkpoint to resume; a checkpoint ppos_train cannot read (exit status 3) moved aside; an
+archive that makes the cells done in an empty results directory and is analysed."""
 
 import json
 import os
@@ -10,10 +11,11 @@ import time
 
 import pytest
 
+from ppos.sweep.binaries import analyzer_reads_progress, trainer_writes_progress
 from ppos.sweep.cells import CellFiles, cell_state, lock_held, read_json
 from ppos.sweep.grid import load_grid, preset_grid_path
-from sweep_support import check_each_cell_ran_once, check_whole_bag, require_binaries, \
-    run_sweep, sweep_command, wait_for, write_grid
+from sweep_support import ANALYZE, TRAIN, check_each_cell_ran_once, check_whole_bag, \
+    require_binaries, run_sweep, sweep_command, wait_for, write_grid
 
 # The smoke grid with cells long enough (10 updates, about a second) to be caught running.
 LONGER_SMOKE = """\
@@ -156,3 +158,35 @@ def test_a_corrupt_checkpoint_is_moved_aside_and_the_cell_trained_afresh(tmp_pat
     attempts = read_json(files.spec)["attempts"]
     assert [(a["resume"], a["exit_status"]) for a in attempts] == [(True, 3), (False, 0)]
     check_whole_bag(files.bag, grid.cells[0].budget, grid.settings["epochs"])
+
+
+def test_an_archive_outlives_the_results_directory_and_is_analysed_like_the_bags(tmp_path):
+    """The smoke grid with --archive, then a new, empty results directory with the same archive:
+    nothing is trained again, --status says done, and --analyze reads the archived progress
+    files (where ppos_analyze reads them; else it has no bag to analyse)."""
+    archive = str(tmp_path / "archive")
+    first = run_sweep("--preset", "smoke", "--out", str(tmp_path / "out1"), "--archive", archive)
+    if not trainer_writes_progress(TRAIN):
+        # A ppos_train from before --progress: refused, nothing archived.
+        assert first.returncode == 2 and "has no --progress flag" in first.stdout, first.stdout
+        assert not os.path.exists(archive)
+        return
+    assert first.returncode == 0, first.stdout
+    again = str(tmp_path / "out2")
+    rerun = run_sweep("--preset", "smoke", "--out", again, "--archive", archive, "--no-analyze")
+    assert rerun.returncode == 0, rerun.stdout
+    assert "4 already finished, 0 running elsewhere, 0 to run" in rerun.stdout
+    assert not [d for d in os.listdir(again) if d.startswith("InvertedPendulum")]
+    status = run_sweep("--preset", "smoke", "--out", again, "--archive", archive, "--status")
+    assert status.returncode == 0 and "4/4 done (4 archived)" in status.stdout, status.stdout
+    analysis = run_sweep("--preset", "smoke", "--out", again, "--archive", archive, "--analyze")
+    if analyzer_reads_progress(ANALYZE):
+        assert analysis.returncode == 0, analysis.stdout
+        assert "0 bags, 4 archived progress files" in analysis.stdout
+        row = [l for l in open(os.path.join(again, "analysis", "table1.md"))
+               if l.startswith("| InvertedPendulum")]
+        assert row and row == [l for l in open(str(tmp_path / "out1" / "analysis" / "table1.md"))
+                               if l.startswith("| InvertedPendulum")]
+    else:
+        assert analysis.returncode == 1
+        assert "4 cell(s) without a bag" in analysis.stdout
