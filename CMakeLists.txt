@@ -352,7 +352,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)
-  foreach(suite sim_node trainer resume_restart bag_record launch_files)
+  foreach(suite sim_node trainer trainer_lifecycle resume_restart bag_record launch_files)
     add_rostest_gtest(test_${suite} test/ros/${suite}.test test/ros/test_${suite}.cpp)
     target_link_libraries(test_${suite} ppos_nodes)
     ppos_strict_warnings(test_${suite})
