@@ -61,6 +61,11 @@ add_service_files(FILES GetAction.srv EnvInfo.srv Reset.srv SaveCheckpoint.srv)
 catkin_python_setup()
 generate_messages(DEPENDENCIES std_msgs)
 
+# Sourcing the workspace keeps the master, roslaunch and every node on loopback by default
+# (README, docs/security.md): ROS_HOSTNAME=localhost unless the user set an address, and the
+# loopback shim preloaded for the processes that are not the package's.
+catkin_add_env_hooks(50.ppos_loopback SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes
@@ -170,6 +175,7 @@ add_library(ppos_nodes
   src/ros/policy_node.cpp
   src/ros/immediate_callback_queue.cpp
   src/ros/robot_markers.cpp
+  src/ros/loopback_guard.cpp
 )
 target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -179,9 +185,13 @@ target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_evaluation ppos
 add_dependencies(ppos_nodes ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_nodes)
 
+# The node executables carry the loopback bind() themselves (an executable's definition of a
+# libc function comes first for every library of the process, xmlrpcpp's included): no preload
+# they could lose. Exported explicitly, so that the libraries see it.
 foreach(node sim trainer policy)
-  add_executable(ppos_${node} src/ros/${node}_main.cpp)
-  target_link_libraries(ppos_${node} ppos_nodes)
+  add_executable(ppos_${node} src/ros/${node}_main.cpp src/net/loopback_bind.cpp)
+  target_link_libraries(ppos_${node} ppos_nodes ${CMAKE_DL_LIBS})
+  target_link_options(ppos_${node} PRIVATE "LINKER:--export-dynamic-symbol=bind")
   ppos_strict_warnings(ppos_${node})
 endforeach()
 
@@ -199,6 +209,7 @@ ppos_strict_warnings(ppos_nodelets)
 # ppos_loopback_bind: preloaded by the launch files (LD_PRELOAD) so that roscpp's XML-RPC server
 # listens on loopback, like its TCPROS listener, when ROS_HOSTNAME/ROS_IP say loopback (see the file).
 add_library(ppos_loopback_bind SHARED src/net/loopback_bind.cpp)
+target_include_directories(ppos_loopback_bind PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ppos_loopback_bind PRIVATE ${CMAKE_DL_LIBS})
 ppos_strict_warnings(ppos_loopback_bind)
 

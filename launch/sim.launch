@@ -38,7 +38,7 @@
        not optenv alone: a launch that starts this on another machine evaluates optenv on its
        own host, whose address the remote node must not advertise.) -->
   <env name="ROS_HOSTNAME" value="$(arg address)"/>
-  <env name="LD_PRELOAD" value="$(eval ('libppos_loopback_bind.so ' + optenv('LD_PRELOAD', '')).strip())"/>
+  <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
 
   <node pkg="ppos" type="ppos_sim" name="$(arg ns)" output="$(arg output)" required="true" clear_params="true">
     <!-- One of several: its own topics, named after it, which its env_info tells the trainer. -->

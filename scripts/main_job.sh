@@ -24,10 +24,6 @@ set +u
 source "$build/devel/setup.bash"
 set -u
 export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}" ROS_HOME="${ROS_HOME:-$out/ros_home}"
-# Loopback only (README "Security"): ROS_HOSTNAME=localhost puts the master, roslaunch and the
-# TCPROS listeners on 127.0.0.1; the preloaded library does it for roscpp's XML-RPC servers
-# (rosout's too, which roslaunch starts from this environment).
-export LD_PRELOAD="libppos_loopback_bind.so${LD_PRELOAD:+ $LD_PRELOAD}"
 mkdir -p "$out" "$ROS_HOME"
 bag="$out/${task}_${method}_${seed}.bag"
 checkpoint="$out/${task}_${method}_${seed}.ckpt"

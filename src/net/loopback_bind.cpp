@@ -1,6 +1,8 @@
-// libppos_loopback_bind.so: preloaded (LD_PRELOAD) into the processes of the package's launch
-// files, it makes a TCP listener that asks for "any address" listen on loopback instead, when
-// ROS_IP or ROS_HOSTNAME says that the node is reachable on loopback only.
+// libppos_loopback_bind.so: preloaded (LD_PRELOAD: by the package's environment hook and launch
+// files) into ROS processes that are not the package's own (rosout, rosbag's recorder, the
+// nodelet manager), and linked into the package's node executables, it makes a TCP listener
+// that asks for "any address" listen on loopback instead, when ROS_HOSTNAME or ROS_IP says that
+// the node is reachable on loopback only (ppos::net::loopback_only()).
 //
 // Why: roscpp 1.15 binds its TCPROS listener to loopback when ROS_HOSTNAME is "localhost" or
 // ROS_IP is 127.x, but its XML-RPC server (xmlrpcpp's XmlRpcSocket::bind) always binds
@@ -15,31 +17,13 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
-#include <cstdlib>
 #include <cstring>
+
+#include "ppos/net/loopback_rule.hpp"
 
 namespace {
 
 using BindFunction = int (*)(int, const sockaddr*, socklen_t);
-
-bool starts_with(const char* text, const char* prefix) {
-  return std::strncmp(text, prefix, std::strlen(prefix)) == 0;
-}
-
-bool is_loopback_name(const char* name) {
-  return std::strcmp(name, "localhost") == 0 || starts_with(name, "127.") ||
-         std::strcmp(name, "::1") == 0;
-}
-
-/// roscpp's rule for its TCPROS listener (TransportTCP): loopback only when ROS_HOSTNAME is
-/// "localhost" or ROS_IP is 127.x (ROS_HOSTNAME, when set, is also the address the node
-/// advertises, so a loopback one means that no other host could use the node anyway).
-bool loopback_only() {
-  const char* hostname = std::getenv("ROS_HOSTNAME");
-  const char* ip = std::getenv("ROS_IP");
-  return (hostname != nullptr && is_loopback_name(hostname)) ||
-         (ip != nullptr && is_loopback_name(ip));
-}
 
 bool is_tcp(int fd) {
   int type = 0;
@@ -51,7 +35,7 @@ bool is_tcp(int fd) {
 
 extern "C" int bind(int fd, const sockaddr* address, socklen_t length) {
   static const auto real_bind = reinterpret_cast<BindFunction>(dlsym(RTLD_NEXT, "bind"));
-  if (address != nullptr && loopback_only() && is_tcp(fd)) {
+  if (address != nullptr && ppos::net::loopback_only() && is_tcp(fd)) {
     if (address->sa_family == AF_INET && length >= sizeof(sockaddr_in)) {
       sockaddr_in loopback;
       std::memcpy(&loopback, address, sizeof(loopback));

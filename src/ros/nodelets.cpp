@@ -7,6 +7,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <thread>
 
+#include "ppos/ros/loopback_guard.hpp"
 #include "ppos/ros/node_main.hpp"
 #include "ppos/ros/policy_node.hpp"
 #include "ppos/ros/sim_node.hpp"
@@ -24,6 +25,8 @@ class NodeletOf : public nodelet::Nodelet {
     // loading thread so that nodelets loaded into the same manager do not wait for each other.
     init_thread_ = std::thread([this] {
       try {
+        // The manager's listeners: its XML-RPC server needs the preloaded loopback bind.
+        require_loopback_listeners(getName());
         node_ = std::make_unique<Node>(getNodeHandle(), getPrivateNodeHandle(), NodeArgs...);
       } catch (const std::exception& e) {
         // As the executables exit: a node that cannot start ends the manager, and with it a

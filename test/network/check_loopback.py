@@ -3,15 +3,16 @@
 
 Usage: check_loopback.py BUILD_DIR  (writes BUILD_DIR/test_results/network/loopback.xml)
 
-It starts a short training (roslaunch starts the master) and reads `ss -ltnp` while it runs:
-  - nodes_readme: the way README.md says, `roslaunch ppos train.launch ...` with
-    ROS_HOSTNAME=localhost exported. One case for the master and one for each process that the
-    launch file starts (ppos_sim, ppos_trainer, rosbag's recorder); roslaunch's own server and
-    rosout, which roslaunch starts from the user's environment, are listed in the log only.
-  - nodelet_scripts: nodelet:=true, started as scripts/main_job.sh does (LD_PRELOAD exported
-    as well): one case for every process of the launch, rosout and roslaunch included.
-A case fails when one of the process's TCP sockets listens on an address other than
-127.0.0.0/8 or ::1.
+It starts short trainings (roslaunch starts the master) and reads `ss -ltnp` while they run,
+each from a plain shell (an environment with nothing but HOME and PATH) that sources the
+workspace's setup.bash, whose environment hook sets ROS_HOSTNAME=localhost and preloads
+libppos_loopback_bind: one case for every process of the launch with a listening socket (the
+master, roslaunch, rosout, ppos_sim, ppos_trainer, rosbag's recorder; the nodelet manager with
+nodelet:=true). A case fails when one of the process's TCP sockets listens on an address other
+than 127.0.0.0/8 or ::1.
+Failing closed: without the preload (PPOS_NO_LOOPBACK_BIND=1) the package's executables still
+listen on loopback (they carry the loopback bind themselves), and a nodelet manager that would
+listen openly is shut down by the package's nodelet, which refuses to run in it.
 A first group of cases checks libppos_loopback_bind on its own (bind() of a Python socket).
 """
 import ipaddress
@@ -146,24 +147,26 @@ def role(args):
     return None
 
 
-def check_training(build, env, nodelet, scripts_way, results, log):
+def plain_shell_env(port, tmp, extra=None):
+    """What a newcomer's shell has before sourcing anything, and the test's master and ROS_HOME."""
+    e = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin",
+         "ROS_MASTER_URI": f"http://localhost:{port}", "ROS_HOME": tmp}
+    e.update(extra or {})
+    return e
+
+
+def check_training(build, nodelet, results, log):
     port = free_port()
-    e = dict(env)
-    e.update(ROS_MASTER_URI=f"http://localhost:{port}", ROS_HOSTNAME="localhost")
-    e.pop("ROS_IP", None)
-    e.pop("LD_PRELOAD", None)
-    if scripts_way:  # as scripts/main_job.sh: the preload for roslaunch and rosout too
-        e["LD_PRELOAD"] = "libppos_loopback_bind.so"
     tmp = tempfile.mkdtemp(prefix="ppos_loopback_")
-    e["ROS_HOME"] = tmp
-    tag = ("nodelet" if nodelet else "nodes") + ("_scripts" if scripts_way else "_readme")
+    e = plain_shell_env(port, tmp)
+    tag = "nodelet" if nodelet else "nodes"
     command = (f"source {build}/devel/setup.bash && exec roslaunch -p {port} ppos train.launch "
                f"task:=InvertedPendulum total_steps:=200000 epochs:=2 num_envs:=2 "
                f"nodelet:={'true' if nodelet else 'false'} bag:={tmp}/run.bag "
                f"checkpoint:={tmp}/run.ckpt")
     launch = subprocess.Popen(["bash", "-c", command], env=e, stdout=log, stderr=subprocess.STDOUT,
                               start_new_session=True)
-    expected = {"master", "ppos_sim", "ppos_trainer", "ppos_record"} | (
+    expected = {"master", "rosout", "roslaunch", "ppos_sim", "ppos_trainer", "ppos_record"} | (
         {"ppos_manager"} if nodelet else set())
     seen = {}
     try:
@@ -183,29 +186,82 @@ def check_training(build, env, nodelet, scripts_way, results, log):
             if expected <= {k for k, v in seen.items() if v}:
                 break
             time.sleep(1)
-        if scripts_way:  # every process of the launch, rosout and roslaunch included
-            expected |= {k for k, v in seen.items() if v}
+        expected |= {k for k, v in seen.items() if v}  # every process of the launch
         for r in sorted(expected):
             socks = seen.get(r, [])
             if not socks:
-                results.add(f"training_{tag}", r, "no listening socket found within 120 s "
+                results.add(f"plain_shell_{tag}", r, "no listening socket found within 120 s "
                             f"(launch status {launch.poll()})")
                 continue
             wide = [f"{name}[{pid}] {addr}:{p}" for pid, name, addr, p in socks if not is_loopback(addr)]
-            results.add(f"training_{tag}", r,
+            results.add(f"plain_shell_{tag}", r,
                         f"listens beyond loopback: {', '.join(wide)}" if wide else None)
-        for r, socks in sorted(seen.items()):
-            if r not in expected and socks:
-                print(f"check_loopback: ({tag}, not the package's) {r}: "
-                      + ", ".join(f"{a}:{p}" for _, _, a, p in socks), flush=True)
     finally:
-        if launch.poll() is None:
-            os.killpg(launch.pid, signal.SIGINT)
+        stop(launch)
+
+
+def stop(process):
+    if process.poll() is None:
+        os.killpg(process.pid, signal.SIGINT)
+        try:
+            process.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
+
+
+def check_fail_closed(build, results, log):
+    """Without the preload: ppos_sim keeps itself on loopback; a nodelet manager does not, and
+    the package's nodelet shuts it down rather than run in it."""
+    port = free_port()
+    tmp = tempfile.mkdtemp(prefix="ppos_loopback_")
+    e = plain_shell_env(port, tmp, {"PPOS_NO_LOOPBACK_BIND": "1"})
+    source = f"source {build}/devel/setup.bash && test -z \"$LD_PRELOAD\""
+    master = subprocess.Popen(["bash", "-c", f"{source} && exec rosmaster --core -p {port}"],
+                              env=e, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    sim = manager = None
+    try:
+        time.sleep(2)
+        sim = subprocess.Popen(["bash", "-c", f"{source} && exec {build}/devel/lib/ppos/ppos_sim "
+                                "_task:=InvertedPendulum _num_envs:=1"],
+                               env=e, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        deadline = time.time() + 60
+        socks = []
+        while time.time() < deadline and sim.poll() is None and len(socks) < 2:
+            time.sleep(0.5)
+            table = children()
+            sockets = listeners()
+            socks = [s for pid in descendants(sim.pid, table) | {sim.pid} for s in sockets.get(pid, [])]
+        wide = [f"{addr}:{p}" for _, addr, p in socks if not is_loopback(addr)]
+        results.add("fail_closed", "ppos_sim_without_preload_listens_on_loopback",
+                    None if socks and not wide else
+                    f"listens on {', '.join(wide)}" if wide else f"no socket (status {sim.poll()})")
+        out = os.path.join(tmp, "manager.log")
+        with open(out, "w") as manager_log:
+            manager = subprocess.Popen(
+                ["bash", "-c", f"{source} && exec rosrun nodelet nodelet manager __name:=open_manager"],
+                env=e, stdout=manager_log, stderr=subprocess.STDOUT, start_new_session=True)
+            time.sleep(3)
+            loader = subprocess.run(
+                ["bash", "-c", f"{source} && timeout 60 rosrun nodelet nodelet load ppos/SimNodelet "
+                 "open_manager __name:=probe _task:=InvertedPendulum _num_envs:=1"],
+                env=e, stdout=log, stderr=subprocess.STDOUT, timeout=90)
             try:
-                launch.wait(timeout=30)
+                manager.wait(timeout=60)
             except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, signal.SIGKILL)
-                launch.wait()
+                pass
+        text = open(out).read()
+        problem = None
+        if manager.poll() is None:
+            problem = "the open nodelet manager still runs after loading ppos/SimNodelet"
+        elif "refusing to run" not in text:
+            problem = "the manager ended without the refusal: " + text[-400:]
+        results.add("fail_closed", "nodelet_in_an_open_manager_refuses_and_ends_it", problem)
+        del loader
+    finally:
+        for p in (manager, sim, master):
+            if p is not None:
+                stop(p)
 
 
 def main(build):
@@ -217,8 +273,9 @@ def main(build):
     env["LD_LIBRARY_PATH"] = f"{build}/devel/lib:" + env.get("LD_LIBRARY_PATH", "")
     check_preload(env, results)
     with open(out / "training.log", "w") as log:
-        check_training(build, env, False, False, results, log)
-        check_training(build, env, True, True, results, log)
+        check_training(build, False, results, log)
+        check_training(build, True, results, log)
+        check_fail_closed(build, results, log)
     results.write(out / "loopback.xml")
     return 0
 

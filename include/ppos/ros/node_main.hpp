@@ -8,6 +8,8 @@
 #include <csignal>
 #include <exception>
 
+#include "ppos/ros/loopback_guard.hpp"
+
 namespace ppos::nodes {
 
 /// SIGTERM (Slurm's time limit, `docker stop`, systemd, roslaunch's escalation) ends the node
@@ -32,6 +34,7 @@ int run_node(int argc, char** argv, const char* name, Args... args) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   try {
+    require_loopback_listeners(ros::this_node::getName());  // the servers run now
     Node node(nh, pnh, args...);
     ros::spin();
   } catch (const std::exception& e) {
