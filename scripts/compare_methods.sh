@@ -8,8 +8,7 @@
 # (e.g. preset:=paper, or config:=FILE) can be given in PPOS_LAUNCH_ARGS. Needs a build
 # (scripts/build.sh).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${PPOS_BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/paths.sh"
 task="${1:-HalfCheetah}"
 steps="${2:-250000}"
 methods="${3:-ppo ppos}"
@@ -17,7 +16,7 @@ seeds="${4:-0 1}"
 out="${PPOS_RUN_DIR:-$root/runs/compare_$task}"
 set +u
 # shellcheck disable=SC1091
-source "$build/devel/setup.bash"
+source "$devel/setup.bash"
 set -u
 export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}"
 export ROS_HOME="${ROS_HOME:-$out/ros_home}"
@@ -34,4 +33,4 @@ for method in $methods; do
     bags+=("$out/$name.bag")
   done
 done
-"$build/devel/lib/ppos/ppos_analyze" --out "$out/analysis" "${bags[@]}"
+"$devel/lib/ppos/ppos_analyze" --out "$out/analysis" "${bags[@]}"

@@ -8,8 +8,7 @@
 #   bash scripts/main_job.sh [task] [method] [total_steps]
 # Results go to runs/main_job/ (override with PPOS_RUN_DIR).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${PPOS_BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/paths.sh"
 task="${1:-HalfCheetah}"
 method="${2:-ppos}"
 steps="${3:-250000}"
@@ -21,7 +20,7 @@ bash "$root/scripts/build.sh"
 # setup.bash reads unset variables; relax -u while sourcing it.
 set +u
 # shellcheck disable=SC1091
-source "$build/devel/setup.bash"
+source "$devel/setup.bash"
 set -u
 export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}" ROS_HOME="${ROS_HOME:-$out/ros_home}"
 mkdir -p "$out" "$ROS_HOME"
@@ -39,8 +38,8 @@ echo "training took $(( $(date +%s) - start )) s; bag: $bag"
 [ -s "$checkpoint" ] || { echo "main_job: no checkpoint was written" >&2; exit 1; }
 
 echo "== 2/3 analysis: table and figures from the bag (ppos_analyze)"
-if [ -x "$build/devel/lib/ppos/ppos_analyze" ]; then
-  "$build/devel/lib/ppos/ppos_analyze" --out "$out/analysis" "$bag"
+if [ -x "$devel/lib/ppos/ppos_analyze" ]; then
+  "$devel/lib/ppos/ppos_analyze" --out "$out/analysis" "$bag"
   ls "$out/analysis"
 else
   echo "ppos_analyze is not built yet; bag contents:"

@@ -8,8 +8,7 @@
 #     and BUILD-tsan; PPOS_SANITIZERS=0 skips them);
 #   - no socket of a training listens beyond loopback (test/network/check_loopback.py).
 set -euo pipefail
-root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${PPOS_BUILD_DIR:-$root/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/paths.sh"
 
 bash "$root/scripts/install_deps.sh"
 bash "$root/scripts/build.sh"
@@ -21,7 +20,7 @@ bash "$root/scripts/check_format.sh" "$build/test_results"
 cmake --build "$build" --target tests -j"${PPOS_JOBS:-2}"
 # Run the tests one at a time: the machine has two cores and rostests start nodes.
 cmake --build "$build" --target run_tests -j1 || true
-/usr/bin/python3 "$root/test/network/check_loopback.py" "$build"
+/usr/bin/python3 "$root/test/network/check_loopback.py" "$build" "$devel"
 
 results=("$build/test_results")
 if [ "${PPOS_SANITIZERS:-1}" != 0 ]; then

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Network check: nothing of a training listens beyond loopback.
 
-Usage: check_loopback.py BUILD_DIR  (writes BUILD_DIR/test_results/network/loopback.xml)
+Usage: check_loopback.py BUILD_DIR DEVEL_DIR  (writes BUILD_DIR/test_results/network/loopback.xml)
 
 It starts short trainings (roslaunch starts the master) and reads `ss -ltnp` while they run,
 each from a plain shell (an environment with nothing but HOME and PATH) that sources the
@@ -155,12 +155,12 @@ def plain_shell_env(port, tmp, extra=None):
     return e
 
 
-def check_training(build, nodelet, results, log):
+def check_training(devel, nodelet, results, log):
     port = free_port()
     tmp = tempfile.mkdtemp(prefix="ppos_loopback_")
     e = plain_shell_env(port, tmp)
     tag = "nodelet" if nodelet else "nodes"
-    command = (f"source {build}/devel/setup.bash && exec roslaunch -p {port} ppos train.launch "
+    command = (f"source {devel}/setup.bash && exec roslaunch -p {port} ppos train.launch "
                f"task:=InvertedPendulum total_steps:=200000 epochs:=2 num_envs:=2 "
                f"nodelet:={'true' if nodelet else 'false'} bag:={tmp}/run.bag "
                f"checkpoint:={tmp}/run.ckpt")
@@ -210,19 +210,19 @@ def stop(process):
             process.wait()
 
 
-def check_fail_closed(build, results, log):
+def check_fail_closed(devel, results, log):
     """Without the preload: ppos_sim keeps itself on loopback; a nodelet manager does not, and
     the package's nodelet shuts it down rather than run in it."""
     port = free_port()
     tmp = tempfile.mkdtemp(prefix="ppos_loopback_")
     e = plain_shell_env(port, tmp, {"PPOS_NO_LOOPBACK_BIND": "1"})
-    source = f"source {build}/devel/setup.bash && test -z \"$LD_PRELOAD\""
+    source = f"source {devel}/setup.bash && test -z \"$LD_PRELOAD\""
     master = subprocess.Popen(["bash", "-c", f"{source} && exec rosmaster --core -p {port}"],
                               env=e, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     sim = manager = None
     try:
         time.sleep(2)
-        sim = subprocess.Popen(["bash", "-c", f"{source} && exec {build}/devel/lib/ppos/ppos_sim "
+        sim = subprocess.Popen(["bash", "-c", f"{source} && exec {devel}/lib/ppos/ppos_sim "
                                 "_task:=InvertedPendulum _num_envs:=1"],
                                env=e, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.time() + 60
@@ -264,21 +264,23 @@ def check_fail_closed(build, results, log):
                 stop(p)
 
 
-def main(build):
+def main(build, devel):
     build = pathlib.Path(build).resolve()
+    devel = pathlib.Path(devel).resolve()
     out = build / "test_results" / "network"
     out.mkdir(parents=True, exist_ok=True)
     results = Results()
     env = dict(os.environ)
-    env["LD_LIBRARY_PATH"] = f"{build}/devel/lib:" + env.get("LD_LIBRARY_PATH", "")
+    env["LD_LIBRARY_PATH"] = f"{devel}/lib:" + env.get("LD_LIBRARY_PATH", "")
     check_preload(env, results)
     with open(out / "training.log", "w") as log:
-        check_training(build, False, results, log)
-        check_training(build, True, results, log)
-        check_fail_closed(build, results, log)
+        check_training(devel, False, results, log)
+        check_training(devel, True, results, log)
+        check_fail_closed(devel, results, log)
     results.write(out / "loopback.xml")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "build"))
+    sys.exit(main(sys.argv[1] if len(sys.argv) > 1 else "build",
+                  sys.argv[2] if len(sys.argv) > 2 else "devel"))

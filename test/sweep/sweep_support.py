@@ -12,7 +12,7 @@ from ppos.sweep.grid import load_grid
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SWEEP = os.environ.get("PPOS_SWEEP", os.path.join(ROOT, "scripts", "ppos_sweep"))
-BIN_DIR = os.environ.get("PPOS_BIN_DIR", os.path.join(ROOT, "build", "devel", "lib", "ppos"))
+BIN_DIR = os.environ.get("PPOS_BIN_DIR", os.path.join(ROOT, "devel", "lib", "ppos"))
 TRAIN = os.path.join(BIN_DIR, "ppos_train")
 ANALYZE = os.path.join(BIN_DIR, "ppos_analyze")
 FAKE_TRAIN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fake_train.py")
@@ -22,7 +22,7 @@ def require_binaries():
     """Fails the test (never skips it) when the real binaries are not built."""
     for path in (TRAIN, ANALYZE):
         if not (os.path.isfile(path) and os.access(path, os.X_OK)):
-            pytest.fail("%s is missing: build the package (cmake --build build) first" % path)
+            pytest.fail("%s is missing: build the package (scripts/build.sh) first" % path)
 
 
 def write_grid(directory, text, name="g.yaml"):

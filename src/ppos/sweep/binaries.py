@@ -12,13 +12,13 @@ from ppos.sweep.grid import source_root
 
 def find_binary(name):
     """A ppos executable: next to the running script (devel or install lib/ppos, where catkin
-    puts both), in $PPOS_BUILD_DIR or the source tree's build/, on CMAKE_PREFIX_PATH, then PATH."""
+    puts both), in $PPOS_BUILD_DIR or the source tree's devel/ (scripts/paths.sh), on CMAKE_PREFIX_PATH, then PATH."""
     dirs = [os.path.dirname(os.path.abspath(sys.argv[0])),
             os.path.dirname(os.path.realpath(sys.argv[0]))]
     build = os.environ.get("PPOS_BUILD_DIR")
     if build:
         dirs.append(os.path.join(build, "devel", "lib", "ppos"))
-    dirs.append(os.path.join(source_root(), "build", "devel", "lib", "ppos"))
+    dirs.append(os.path.join(source_root(), "devel", "lib", "ppos"))  # scripts/build.sh's
     for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
         if prefix:
             dirs.append(os.path.join(prefix, "lib", "ppos"))
