@@ -479,6 +479,9 @@ endif()
 # scripts/ppos_sweep from the source tree.
 # ---------------------------------------------------------------------------------------------------
 catkin_install_python(PROGRAMS scripts/ppos_sweep DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# rospy examples (docs/interfaces.md): `rosrun ppos get_action_client.py`, `episode_listener.py`.
+catkin_install_python(PROGRAMS scripts/examples/get_action_client.py
+  scripts/examples/episode_listener.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # pytest (python3-pytest) per suite, each writing its JUnit file (pytest's xunit2, which
@@ -498,6 +501,10 @@ if(CATKIN_ENABLE_TESTING)
       COMMAND "PPOS_BIN_DIR=${CATKIN_DEVEL_PREFIX}/lib/ppos /usr/bin/python3 -m pytest -p no:cacheprovider -q --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-sweep_${suite}.xml ${PROJECT_SOURCE_DIR}/test/sweep/test_sweep_${suite}.py"
       DEPENDENCIES ${ppos_sweep_test_deps})
   endforeach()
+  # ppos.checkpoint and ppos.policy (NumPy) against ppos_policy's get_action.
+  catkin_run_tests_target(python python_policy python-policy.xml
+    COMMAND "PPOS_BIN_DIR=${CATKIN_DEVEL_PREFIX}/lib/ppos /usr/bin/python3 -m pytest -p no:cacheprovider -q --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-policy.xml ${PROJECT_SOURCE_DIR}/test/python/test_policy.py"
+    DEPENDENCIES ppos_train ppos_policy)
   # Two network hosts on this machine: network namespaces joined by a veth pair, made by the
   # test (root; iproute2, util-linux's nsenter), train.launch local_sim:=false in one and
   # sim.launch in the other, training through the veth. It fails, saying why, where namespaces

@@ -33,6 +33,7 @@
   <exec_depend>rviz</exec_depend>
   <!-- ppos_sweep: grid files, the progress bar on a terminal -->
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <build_export_depend>message_runtime</build_export_depend>
 

@@ -27,7 +27,7 @@ packages=(
   xvfb imagemagick
   # Sweeps (scripts/ppos_sweep, the Python package ppos.sweep set up by setup.py): its grid
   # files, the progress bar, its tests (pytest), and Slurm with munge for the cluster test
-  python3-yaml python3-tqdm python3-setuptools python3-pytest slurm-wlm munge
+  python3-yaml python3-numpy python3-tqdm python3-setuptools python3-pytest slurm-wlm munge
   # rosrun (rosrun ppos ppos_sweep)
   rosbash
 )

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ppos/core/checkpoint.hpp"
 #include "ppos/render/checkpoint_rollout.hpp"
 #include "ppos/render/episode_video.hpp"
 #include "ppos/ros/episode_bag.hpp"
@@ -23,14 +24,16 @@ const char* kUsage =
     "      or episode N (0 = first, -1 = last), to DIR/<bag>_episode<N>.mp4 and .gif\n"
     "  ppos_render --checkpoint CKPT --task TASK [--episodes N] [--seed S] --out DIR [options]\n"
     "      N deterministic episodes of a saved policy, played headless (no ROS master)\n"
-    "  ppos_render --side-by-side BAG_A BAG_B --out DIR [--labels A,B] [--episode N] [options]\n"
-    "      one episode of each bag (default: the last, the most trained) next to each other,\n"
-    "      labelled, on the same time axis, to DIR/<name>.mp4 and .gif (--name NAME)\n"
+    "  ppos_render --side-by-side A B --out DIR [--labels A,B] [--episode N] [options]\n"
+    "      one episode of each of two episode bags (default: the last, the most trained), or of\n"
+    "      two checkpoints (FILE.ckpt: played headless from one seed, labelled with their method,\n"
+    "      seed and training steps), next to each other on the same time axis, to\n"
+    "      DIR/<name>.mp4 and .gif (--name NAME)\n"
     "options:\n"
-    "  --width W --height H   size of one panel in pixels (640 x 480; even)\n"
+    "  --width W --height H   size of one panel in pixels (640 x 360; even)\n"
     "  --fps F                frames per second (default: 1 / the task's dt, real time)\n"
     "  --max-seconds S        stop after S seconds of episode time\n"
-    "  --gif-width W          width of the GIF in pixels per panel (320); --gif-fps F (8);\n"
+    "  --gif-width W          width of the GIF in pixels per panel (640); --gif-fps F (8);\n"
     "                         --gif-colours N (32); --gif-seconds S (6; 0: all)\n"
     "  --no-gif               MP4 only\n"
     "  --model-dir DIR        MJCF directory (the package's models/)\n"
@@ -140,7 +143,7 @@ Arguments parse(int argc, char** argv) {
     if (a.task.empty()) usage_error("--checkpoint needs --task");
     if (!a.bags.empty() || a.side_by_side) usage_error("--checkpoint takes no bag");
   } else if (a.side_by_side) {
-    if (a.bags.size() != 2) usage_error("--side-by-side needs two bags");
+    if (a.bags.size() != 2) usage_error("--side-by-side needs two episode bags or checkpoints");
   } else if (a.bags.size() != 1) {
     usage_error("give one episode bag (or --checkpoint, or --side-by-side with two bags)");
   }
@@ -158,6 +161,16 @@ ppos::render::RecordedEpisode pick(const std::vector<ppos::render::RecordedEpiso
                                 std::to_string(n - 1) + ")");
   }
   return episodes[static_cast<std::size_t>(k)];
+}
+
+/// The task a checkpoint was trained on (its metadata), or an error naming the file.
+std::string checkpoint_task(const std::string& path) {
+  const ppos::core::LoadedCheckpoint loaded = ppos::core::load_checkpoint(path);
+  const auto task = loaded.metadata.find("task");
+  if (task == loaded.metadata.end()) {
+    throw std::invalid_argument("'" + path + "' does not say its task: give --task");
+  }
+  return task->second;
 }
 
 std::string stem(const std::string& path) {
@@ -187,6 +200,14 @@ int run(int argc, char** argv) {
   } else if (a.side_by_side) {
     std::vector<ppos::render::RecordedEpisode> panels;
     for (std::size_t b = 0; b < 2; ++b) {
+      if (std::filesystem::path(a.bags[b]).extension() == ".ckpt") {
+        // The same start for both policies: the difference is theirs.
+        const std::string task = a.task.empty() ? checkpoint_task(a.bags[b]) : a.task;
+        panels.push_back(ppos::render::roll_out_checkpoint(
+            a.bags[b], task, 1, static_cast<std::uint64_t>(a.seed), a.video.model_dir)[0]);
+        if (b < a.labels.size()) panels.back().label = a.labels[b];
+        continue;
+      }
       const std::string label = b < a.labels.size() ? a.labels[b] : stem(a.bags[b]);
       panels.push_back(pick(ppos::nodes::read_episode_bag(a.bags[b], label),
                             a.episode_given ? a.episode : -1, a.bags[b]));

@@ -84,10 +84,19 @@ void EpisodeVideo::render(int k, Image& out) {
     Panel& panel = *panels_[p];
     panel.task->set_state(e.qpos[static_cast<std::size_t>(t)].data(),
                           e.qvel[static_cast<std::size_t>(t)].data());
-    char time[64];
-    std::snprintf(time, sizeof(time), "  t = %.2f s%s", k / fps_,
-                  t == e.steps() - 1 && k / (fps_ * dt_) > t + 1e-6 ? " (ended)" : "");
-    panel.renderer->render(panel.task->data(), e.label + time, panel_image_);
+    // Two lines: who (method, seed, training) and how it goes (time, return so far).
+    std::string text = e.label + (e.detail.empty() ? "" : (e.label.empty() ? "" : ", ") + e.detail);
+    char line[96];
+    std::snprintf(line, sizeof(line), "t = %.2f s", k / fps_);
+    text += (text.empty() ? "" : "\n") + std::string(line);
+    if (!e.rewards.empty()) {
+      double so_far = 0.0;
+      for (int s = 0; s <= t && s < static_cast<int>(e.rewards.size()); ++s) so_far += e.rewards[s];
+      std::snprintf(line, sizeof(line), "   return %.1f", so_far);
+      text += line;
+    }
+    if (t == e.steps() - 1 && k / (fps_ * dt_) > t + 1e-6) text += " (ended)";
+    panel.renderer->render(panel.task->data(), text, panel_image_);
     const std::size_t row = static_cast<std::size_t>(pw) * 3;
     for (int y = 0; y < h; ++y) {
       std::memcpy(out.rgb.data() + (static_cast<std::size_t>(y) * out.width + p * pw) * 3,

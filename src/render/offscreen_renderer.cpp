@@ -77,11 +77,11 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   mjv_defaultScene(&scene_);
   mjv_makeScene(model_, &scene_, kMaxSceneGeoms);
   mjr_defaultContext(&context_);
-  // Labels about 6% of the picture's height at every size, so that they stay legible in a
-  // GIF scaled down to half (MuJoCo's big font is ~30 px at scale 100, the normal one ~15).
+  // Labels of about 7% of the picture's height at every size (MuJoCo's big font is ~30 px at
+  // scale 100, the normal one ~15): two lines stay legible in the video and the GIF alike.
   font_ = height >= 240 ? mjFONT_BIG : mjFONT_NORMAL;
   const int scale =
-      height >= 600 ? mjFONTSCALE_150 : (height >= 400 ? mjFONTSCALE_100 : mjFONTSCALE_50);
+      height >= 700 ? mjFONTSCALE_200 : (height >= 500 ? mjFONTSCALE_150 : mjFONTSCALE_100);
   mjr_makeContext(model_, &context_, scale);
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) {

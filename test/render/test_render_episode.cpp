@@ -18,6 +18,7 @@
 #include "../ros/ros_test_support.hpp"
 #include "ppos/EnvObservation.h"
 #include "ppos/envs/task_registry.hpp"
+#include "ppos/render/checkpoint_rollout.hpp"
 #include "ppos/render/episode_video.hpp"
 #include "ppos/ros/episode_bag.hpp"
 
@@ -195,6 +196,43 @@ TEST(RenderEpisode, TheCommandRendersABagAndACheckpoint) {
       run("ffprobe -v error -show_entries stream=width -of csv=p=0 " + g_out + "/sbs.mp4", &output),
       0);
   EXPECT_EQ(output, "192\n");
+  // Two checkpoints side by side, played from one seed, labelled from the checkpoints.
+  ASSERT_EQ(run("env -u ROS_MASTER_URI " + bin + " --side-by-side " + g_checkpoint + " " +
+                    g_checkpoint + " --name policies --out " + g_out +
+                    " --width 96 --height 64 --no-gif --max-seconds 0.2",
+                &output),
+            0)
+      << output;
+  EXPECT_TRUE(fs::exists(g_out + "/policies.mp4")) << output;
+}
+
+TEST(RenderEpisode, LabelsAreTwoLinesLargeEnoughToReadAtTheDefaultSize) {
+  // A 640 x 360 panel: the label (method, seed and training; time and return so far) is drawn
+  // in MuJoCo's big font, light text on the overlay's dark box in the top-left corner. Its
+  // text rows must span two lines of at least 18 pixels each.
+  ASSERT_FALSE(wait_for_episodes().empty());  // the checkpoint is written
+  ppos::render::RecordedEpisode episode =
+      ppos::render::roll_out_checkpoint(g_checkpoint, "Hopper", 1, 1000)[0];
+  EXPECT_EQ(episode.label, "PPOS");
+  EXPECT_NE(episode.detail.find("seed "), std::string::npos) << episode.detail;
+  EXPECT_NE(episode.detail.find("training steps"), std::string::npos) << episode.detail;
+  ASSERT_EQ(episode.rewards.size(), static_cast<std::size_t>(episode.steps()));
+  ppos::render::VideoOptions options;  // the defaults
+  ASSERT_EQ(options.width, 640);
+  ASSERT_EQ(options.height, 360);
+  ppos::render::EpisodeVideo video({episode}, options);
+  Image frame;
+  video.render(video.frames() / 2, frame);
+  int text_rows = 0;
+  for (int y = 0; y < frame.height / 3; ++y) {
+    int light = 0;
+    for (int x = 0; x < frame.width / 2; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * frame.width + x) * 3;
+      light += frame.rgb[i] > 200 && frame.rgb[i + 1] > 200 && frame.rgb[i + 2] > 200;
+    }
+    text_rows += light >= 3;
+  }
+  EXPECT_GE(text_rows, 2 * 18) << "rows of label text in the top third";
 }
 
 TEST(RenderEpisode, BadInputGetsAClearError) {

@@ -17,14 +17,18 @@ namespace ppos::render {
 struct RecordedEpisode {
   std::string task;                       ///< registry name, e.g. "HalfCheetah"
   std::string label;                      ///< drawn in the panel's corner, e.g. "PPOS"
+  std::string detail;                     ///< after the label, e.g. "seed 0, 250,000 steps"
   std::vector<std::vector<double>> qpos;  ///< [steps][nq], step 0 = the reset state
   std::vector<std::vector<double>> qvel;  ///< [steps][nv]
+  /// [steps] the reward of the step that reached each state (0 for the reset state), for the
+  /// return so far in the label; empty: not known (no return shown).
+  std::vector<double> rewards;
   int steps() const { return static_cast<int>(qpos.size()); }
 };
 
 /// Size, rate and length of a video.
 struct VideoOptions {
-  int width = 640, height = 480;  ///< of one panel, pixels (even)
+  int width = 640, height = 360;  ///< of one panel, pixels (even)
   double fps = 0;  ///< 0: real time at one frame per step (1 / dt), or per k steps (the
                    ///< smallest k that gives <= 60 fps: Hopper's 125 steps/s become 41.7 fps)
   double max_seconds = 0;  ///< 0: the whole (longest) episode

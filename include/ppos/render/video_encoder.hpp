@@ -48,7 +48,7 @@ class Mp4Encoder {
 /// GIF settings: the defaults give ~600 KB for 6 s of one HalfCheetah (a floor grid that scrolls
 /// under the tracking camera is most of it).
 struct GifOptions {
-  int width = 320;         ///< pixels (height keeps the aspect ratio)
+  int width = 640;         ///< pixels per panel (height keeps the aspect ratio)
   double fps = 8;          ///< frames per second (the playback speed stays real time)
   int colours = 32;        ///< palette size (2..256)
   double max_seconds = 6;  ///< length of the clip, from the start (0: the whole video)
