@@ -243,6 +243,25 @@ std::string crafted_checkpoint(const std::string& config_text) {
 
 }  // namespace
 
+/// In a child (a death test): loads `path` with the address space capped at 2 GiB; exits 0 when
+/// it is refused as asking for networks the file does not hold, 2 for another error, 3 when it
+/// loads. The old reader allocated the networks before it read the payload, and died there.
+[[noreturn]] void load_with_capped_memory(const std::string& path) {
+  rlimit limit{};
+  limit.rlim_cur = limit.rlim_max = std::size_t{1} << 31;
+  setrlimit(RLIMIT_AS, &limit);
+  try {
+    load_checkpoint(path);
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    std::exit(what.find(path) != std::string::npos &&
+                      what.find("asks for networks of") != std::string::npos
+                  ? 0
+                  : 2);
+  }
+  std::exit(3);
+}
+
 TEST_F(Checkpoint, ACraftedSmallFileAskingForHugeNetworksIsRefusedWithoutBuildingThem) {
   // 2 x 60,000 hidden units: 3.6e9 parameters (86 GB with Adam's moments) in a 600-byte file.
   PpoConfig huge;
@@ -250,26 +269,7 @@ TEST_F(Checkpoint, ACraftedSmallFileAskingForHugeNetworksIsRefusedWithoutBuildin
   const std::string bytes = crafted_checkpoint(huge.to_text());
   ASSERT_LT(bytes.size(), 1024u);
   write(path_, bytes);
-  // In a child whose address space is capped far below the networks' size: the old reader
-  // allocated them before it read the payload, and died there.
-  EXPECT_EXIT(
-      {
-        struct rlimit limit {
-          std::size_t{1} << 31, std::size_t{1} << 31
-        };
-        setrlimit(RLIMIT_AS, &limit);
-        try {
-          load_checkpoint(path_);
-        } catch (const std::runtime_error& e) {
-          const std::string what = e.what();
-          std::exit(what.find(path_) != std::string::npos &&
-                            what.find("asks for networks of") != std::string::npos
-                        ? 0
-                        : 2);
-        }
-        std::exit(3);
-      },
-      ::testing::ExitedWithCode(0), "");
+  EXPECT_EXIT(load_with_capped_memory(path_), ::testing::ExitedWithCode(0), "");
   // Sizes beyond the configuration's bounds are refused by them, naming the field.
   PpoConfig wide;
   wide.critic_hidden = {1 << 20};
