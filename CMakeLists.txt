@@ -49,6 +49,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(benchmark QUIET)
+# Boost.Math (header-only, libboost-math-dev): the distributions of the analysis' statistics.
+find_package(Boost 1.71 REQUIRED)
 
 add_message_files(FILES
   EnvObservation.msg EnvAction.msg Episode.msg UpdateStats.msg Evaluation.msg RunInfo.msg
@@ -224,7 +226,7 @@ add_library(ppos_analysis
 target_include_directories(ppos_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ppos_analysis SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES})
+target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} Boost::headers)
 add_dependencies(ppos_analysis ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_analysis)
 

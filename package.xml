@@ -29,6 +29,8 @@
   <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
+  <!-- ppos_analyze: Student t and noncentral t distributions (Boost.Math, header-only) -->
+  <build_depend>libboost-math-dev</build_depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
   <!-- ppos_sweep: grid files, the progress bar on a terminal -->
@@ -39,6 +41,8 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <!-- test/analysis/reference_values.py: the statistics tests' reference values (SciPy) -->
+  <test_depend>python3-scipy</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

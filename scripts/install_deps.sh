@@ -19,6 +19,8 @@ packages=(
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
   # Maths, tests, benchmarks, figures
   libeigen3-dev libgtest-dev libbenchmark-dev gnuplot-nox libbz2-dev
+  # ppos_analyze's distributions (Boost.Math) and the reference values of its tests (SciPy)
+  libboost-math-dev python3-scipy
   # Watching the robot: RViz markers and RViz itself (watch.launch), MuJoCo rendering headless
   # on Mesa's EGL (ppos_render), FFmpeg with libx264 for its MP4 and GIF, and Xvfb and
   # ImageMagick's import for the RViz screenshot test

@@ -29,6 +29,23 @@ TEST(SeedStatistics, StudentQuantileMatchesClosedFormsAndTables) {
   EXPECT_NEAR(student_t_quantile(0.2, 9.0), -0.883404, 1e-5);
 }
 
+TEST(SeedStatistics, PopulationStdHasTheNDenominator) {
+  // numpy.std([2, 4, 4, 4, 5, 5, 7, 9]) = 2.0 (ddof 0): sqrt(32 / 8).
+  EXPECT_DOUBLE_EQ(population_std({2, 4, 4, 4, 5, 5, 7, 9}), 2.0);
+  EXPECT_DOUBLE_EQ(population_std({3.0}), 0.0);
+  EXPECT_THROW(population_std({}), std::invalid_argument);
+}
+
+TEST(SeedStatistics, UpperTailKeepsItsPrecisionFarOut) {
+  // test/analysis/reference_values.py, section t_tails (scipy.stats.t.sf):
+  //   sf(12, 3) = 0.000622507900394668, sf(40, 5) = 9.205981085886476e-08.
+  EXPECT_NEAR(student_t_upper_tail(12.0, 3.0) / 0.000622507900394668, 1.0, 1e-10);
+  EXPECT_NEAR(student_t_upper_tail(40.0, 5.0) / 9.205981085886476e-08, 1.0, 1e-10);
+  EXPECT_NEAR(student_t_upper_tail(-12.0, 3.0), 1.0 - 0.000622507900394668, 1e-14);
+  EXPECT_THROW(student_t_upper_tail(1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(student_t_upper_tail(1.0, -2.0), std::invalid_argument);
+}
+
 TEST(SeedStatistics, SixtyPercentBandOfTwoSeeds) {
   // Seeds 1 and 3: mean 2, s = sqrt(2), half width t_{0.8,1} * s / sqrt(2) = tan(0.3 pi).
   const SeedSummary s = summarize_seeds({1.0, 3.0});

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Statistics over the seeds (runs) of one experiment: mean, sample standard deviation and the
-/// paper's 60% confidence band.
+/// paper's 60% confidence band. The distributions are Boost.Math's.
 
 #include <cstddef>
 #include <vector>
@@ -16,11 +16,18 @@ double mean(const std::vector<double>& values);
 /// understate the spread noticeably (by 5% at ten seeds, 18% at three). NaN when n < 2.
 double sample_std(const std::vector<double>& values);
 
-/// P(T >= t) for Student's t with `dof` > 0 degrees of freedom and t >= 0 (the upper tail,
-/// computed directly rather than as 1 - CDF so that small p values keep their precision).
+/// Population standard deviation, with the n denominator (one of the readings of the paper's
+/// "standard deviation over ten random seeds", table1_readings.hpp). Throws
+/// std::invalid_argument on an empty sample; 0 for one value.
+double population_std(const std::vector<double>& values);
+
+/// P(T >= t) for Student's t with `dof` > 0 degrees of freedom (Boost.Math; the upper tail is
+/// computed as such rather than as 1 - CDF, so that small p values keep their precision).
+/// Throws std::invalid_argument for dof <= 0.
 double student_t_upper_tail(double t, double dof);
 
-/// Quantile `p` (0 < p < 1) of Student's t distribution with `dof` > 0 degrees of freedom.
+/// Quantile `p` (0 < p < 1) of Student's t distribution with `dof` > 0 degrees of freedom
+/// (Boost.Math). Throws std::invalid_argument outside those ranges.
 double student_t_quantile(double p, double dof);
 
 /// Mean over seeds with a two-sided confidence interval of that mean.
