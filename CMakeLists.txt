@@ -302,9 +302,11 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_update_threads.cpp
     test/core/test_deterministic_policy.cpp
     test/core/test_multi_block.cpp
+    test/core/test_seed_pairing.cpp
     test/concurrency/test_spin_until.cpp
   )
-  # ppos_envs: test_multi_block learns InvertedPendulum from two in-process pools.
+  # ppos_envs: test_multi_block learns InvertedPendulum from two in-process pools; test_seed_pairing
+  # runs the first rollout of each method on one HalfCheetah pool per seed.
   target_link_libraries(test_core ppos_core ppos_envs)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")
   ppos_strict_warnings(test_core)

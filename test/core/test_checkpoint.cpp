@@ -254,9 +254,9 @@ TEST_F(Checkpoint, ACraftedSmallFileAskingForHugeNetworksIsRefusedWithoutBuildin
   // allocated them before it read the payload, and died there.
   EXPECT_EXIT(
       {
-        struct rlimit limit {
-          std::size_t{1} << 31, std::size_t{1} << 31
-        };
+        // No braced initialiser here: its comma would split EXPECT_EXIT's arguments.
+        struct rlimit limit;
+        limit.rlim_cur = limit.rlim_max = std::size_t{1} << 31;
         setrlimit(RLIMIT_AS, &limit);
         try {
           load_checkpoint(path_);
