@@ -216,6 +216,8 @@ add_library(ppos_analysis
   src/analysis/table1.cpp
   src/analysis/method_comparison.cpp
   src/analysis/curves.cpp
+  src/analysis/message_definition.cpp
+  src/analysis/message_decoder.cpp
   src/analysis/bag_recovery.cpp
   src/analysis/bag_reader.cpp
   src/analysis/progress_reader.cpp
@@ -247,8 +249,12 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_pipeline.cpp
     test/analysis/test_gnuplot_figures.cpp
     test/analysis/test_progress_reader.cpp
+    test/analysis/test_message_decoder.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
+  # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).
+  target_compile_definitions(test_analysis PRIVATE
+    PPOS_ANALYSIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/analysis/data")
   ppos_strict_warnings(test_analysis)
 endif()
 

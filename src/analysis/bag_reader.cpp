@@ -7,38 +7,45 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
-#include <optional>
 
 #include "ppos/analysis/bag_recovery.hpp"
+#include "ppos/analysis/message_decoder.hpp"
 
 namespace ppos::analysis {
 
 namespace {
+
+/// One message as the bag holds it: where it was recorded and its bytes.
+struct RecordedMessage {
+  const std::string& topic;
+  const std::string& datatype;
+  const std::string& md5sum;
+  const std::string& definition;  ///< the connection header's message_definition (may be empty)
+  const std::uint8_t* data;
+  std::size_t size;
+};
 
 /// Collects the messages of one bag into a RunRecord.
 class RunRecordBuilder {
  public:
   explicit RunRecordBuilder(const std::string& path) { run_.source = path; }
 
-  /// Adds the message on `topic` that `read(message)` fills in (false: it cannot, and the
-  /// message is skipped); other topics are ignored. `read` is called with the message type of
-  /// the topic, once the type recorded for it is checked.
-  template <class Read>
-  void add(const std::string& topic, const std::string& datatype, const std::string& md5sum,
-           Read read) {
-    bool added = false;
-    if (topic == kRunInfoTopic) {
-      const std::optional<ppos::RunInfo> m = checked<ppos::RunInfo>(topic, datatype, md5sum, read);
-      if (m) add_identity(*m);
-      added = m.has_value();
-    } else if (topic == kEvaluationsTopic) {
-      added = append(run_.evaluations, checked<ppos::Evaluation>(topic, datatype, md5sum, read));
-    } else if (topic == kEpisodesTopic) {
-      added = append(run_.episodes, checked<ppos::Episode>(topic, datatype, md5sum, read));
-    } else if (topic == kUpdatesTopic) {
-      added = append(run_.updates, checked<ppos::UpdateStats>(topic, datatype, md5sum, read));
+  /// Adds a message on one of the training topics (others are ignored), read by the definition
+  /// it was recorded with.
+  void add(const RecordedMessage& m) {
+    bool added = true;
+    if (m.topic == kRunInfoTopic) {
+      add_identity(read<ppos::RunInfo>(m));
+    } else if (m.topic == kEvaluationsTopic) {
+      run_.evaluations.push_back(read<ppos::Evaluation>(m));
+    } else if (m.topic == kEpisodesTopic) {
+      run_.episodes.push_back(read<ppos::Episode>(m));
+    } else if (m.topic == kUpdatesTopic) {
+      run_.updates.push_back(read<ppos::UpdateStats>(m));
+    } else {
+      added = false;
     }
-    if (added) ++counts_[topic];
+    if (added) ++counts_[m.topic];
   }
 
   std::size_t count(const char* topic) const {
@@ -91,33 +98,60 @@ class RunRecordBuilder {
   }
 
  private:
-  /// The message `read` fills in, after checking that (datatype, md5sum) on `topic` is M.
-  template <class M, class Read>
-  std::optional<M> checked(const std::string& topic, const std::string& datatype,
-                           const std::string& md5sum, Read& read) const {
+  /// `m` as today's M: checked to be an M, then its bytes read by the definition it was
+  /// recorded with (every length checked) and rewritten as today's definition's.
+  template <class M>
+  M read(const RecordedMessage& m) {
     const std::string expected_type = ros::message_traits::datatype<M>();
-    const std::string expected_md5 = ros::message_traits::md5sum<M>();
-    if (datatype != expected_type) {
-      throw BagReadError(run_.source,
-                         "topic " + topic + " holds " + datatype + ", expected " + expected_type);
+    const std::string today_md5 = ros::message_traits::md5sum<M>();
+    if (m.datatype != expected_type) {
+      throw BagReadError(
+          run_.source, "topic " + m.topic + " holds " + m.datatype + ", expected " + expected_type);
     }
-    if (md5sum != "*" && md5sum != expected_md5) {
-      throw BagReadError(run_.source, "topic " + topic + " holds " + datatype +
-                                          " of another definition (md5 " + md5sum +
-                                          ", this tool reads md5 " + expected_md5 +
-                                          "): a bag recorded by an older or newer ppos, whose "
-                                          "message definitions differ; read it with that "
-                                          "version)");
+    const std::string& definition =
+        m.definition.empty() && (m.md5sum == today_md5 || m.md5sum == "*")
+            ? std::string(ros::message_traits::definition<M>())
+            : m.definition;
+    if (definition.empty()) {
+      throw BagReadError(run_.source, "topic " + m.topic + " holds " + m.datatype + " of md5 " +
+                                          m.md5sum + " (this tool's is " + today_md5 +
+                                          ") without its message_definition: its layout is "
+                                          "unknown");
     }
-    M message;
-    if (!read(message)) return std::nullopt;
-    return message;
+    const std::string key = m.topic + '\n' + definition;
+    auto transcoder = transcoders_.find(key);
+    try {
+      if (transcoder == transcoders_.end()) {
+        transcoder = transcoders_
+                         .emplace(key, MessageTranscoder(expected_type, definition,
+                                                         ros::message_traits::definition<M>()))
+                         .first;
+        note_definition(m, transcoder->second, today_md5);
+      }
+      const std::vector<std::uint8_t> bytes = transcoder->second.transcode(m.data, m.size);
+      M message;
+      ros::serialization::IStream stream(const_cast<std::uint8_t*>(bytes.data()),
+                                         static_cast<std::uint32_t>(bytes.size()));
+      ros::serialization::deserialize(stream, message);
+      return message;
+    } catch (const std::runtime_error& e) {  // DefinitionError, DecodeError
+      throw BagReadError(run_.source, "topic " + m.topic + ", message " +
+                                          std::to_string(count(m.topic.c_str()) + 1) + " (" +
+                                          m.datatype + "): " + e.what());
+    }
   }
 
-  template <class M>
-  static bool append(std::vector<M>& series, std::optional<M>&& message) {
-    if (message) series.push_back(std::move(*message));
-    return message.has_value();
+  /// A warning for a topic recorded by another definition than today's: what reads as default.
+  void note_definition(const RecordedMessage& m, const MessageTranscoder& transcoder,
+                       const std::string& today_md5) {
+    if (transcoder.same_layout()) return;
+    std::string missing;
+    for (const std::string& field : transcoder.missing_fields()) {
+      missing += (missing.empty() ? "" : ", ") + field;
+    }
+    warn("topic " + m.topic + ": recorded by another definition of " + m.datatype + " (md5 " +
+         m.md5sum + ", today's " + today_md5 + "), read field by field" +
+         (missing.empty() ? std::string() : "; not in it, read as empty or 0: " + missing));
   }
 
   void add_identity(const ppos::RunInfo& id) {
@@ -133,6 +167,7 @@ class RunRecordBuilder {
 
   RunRecord run_;
   std::map<std::string, std::size_t> counts_;
+  std::map<std::string, MessageTranscoder> transcoders_;
   bool different_identity_ = false;
 };
 
@@ -142,13 +177,15 @@ RunRecord read_indexed(const std::string& path) {
   RunRecordBuilder builder(path);
   const std::vector<std::string> topics = {kRunInfoTopic, kEpisodesTopic, kUpdatesTopic,
                                            kEvaluationsTopic};
+  std::vector<std::uint8_t> bytes;
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topics))) {
-    builder.add(m.getTopic(), m.getDataType(), m.getMD5Sum(), [&](auto& message) {
-      const auto read = m.instantiate<std::decay_t<decltype(message)>>();
-      if (!read) throw BagReadError(path, "cannot read a message on " + m.getTopic());
-      message = *read;
-      return true;
-    });
+    // The raw bytes: rosbag's instantiate() would deserialize them by today's definition,
+    // allocating whatever their length prefixes claim.
+    bytes.resize(m.size());
+    ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+    m.write(stream);
+    builder.add({m.getTopic(), m.getDataType(), m.getMD5Sum(), m.getMessageDefinition(),
+                 bytes.data(), bytes.size()});
   }
   return builder.finish();
 }
@@ -157,21 +194,11 @@ RunRecord read_indexed(const std::string& path) {
 RunRecord read_recovered(const std::string& path, const std::string& rosbag_error) {
   RunRecordBuilder builder(path);
   builder.set_recovered();
-  std::size_t undecodable = 0;
   BagScan scan;
   try {
     scan = scan_uncompressed_bag(
-        path, [&](const BagConnection& c, std::uint8_t* data, std::uint32_t size) {
-          builder.add(c.topic, c.datatype, c.md5sum, [&](auto& message) {
-            try {
-              ros::serialization::IStream stream(data, size);
-              ros::serialization::deserialize(stream, message);
-              return true;
-            } catch (const ros::Exception&) {
-              ++undecodable;
-              return false;
-            }
-          });
+        path, [&](const BagConnection& c, const std::uint8_t* data, std::uint32_t size) {
+          builder.add({c.topic, c.datatype, c.md5sum, c.message_definition, data, size});
         });
   } catch (const BagReadError&) {
     throw;
@@ -191,9 +218,6 @@ RunRecord read_recovered(const std::string& path, const std::string& rosbag_erro
       std::to_string(builder.count(kUpdatesTopic)) + " updates; " +
       (scan.stop_reason.empty() ? "the file ends after its last whole record" : scan.stop_reason);
   builder.warn(summary);
-  if (undecodable > 0) {
-    builder.warn(std::to_string(undecodable) + " recovered message(s) did not decode; skipped");
-  }
   try {
     return builder.finish();
   } catch (const BagReadError& e) {

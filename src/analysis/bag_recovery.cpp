@@ -162,13 +162,13 @@ class Scanner {
     while (const std::optional<Record> record = record_at(bytes_, pos, end)) {
       if (record->data_length > end - record->data_pos) break;
       const std::optional<std::uint32_t> conn = u32_field(record->header, "conn");
-      std::uint8_t* data = bytes_.data() + record->data_pos;
+      const std::uint8_t* data = bytes_.data() + record->data_pos;
       if (conn && op_of(*record) == kOpConnection) {
         Fields fields;
         if (!parse_fields(data, record->data_length, fields)) break;
         const auto topic = record->header.find("topic");
         connections_[*conn] = {topic != record->header.end() ? topic->second : fields["topic"],
-                               fields["type"], fields["md5sum"]};
+                               fields["type"], fields["md5sum"], fields["message_definition"]};
       } else if (conn && op_of(*record) == kOpMessageData) {
         const auto connection = connections_.find(*conn);
         if (connection != connections_.end()) {

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <std_msgs/String.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -236,7 +238,7 @@ TEST(BagRecovery, WholeBagScanFindsEveryMessage) {
   test_support::write_training_bag(bag, spec, 2048);
   std::map<std::string, int> count;
   const BagScan scan =
-      scan_uncompressed_bag(bag, [&](const BagConnection& c, std::uint8_t*, std::uint32_t) {
+      scan_uncompressed_bag(bag, [&](const BagConnection& c, const std::uint8_t*, std::uint32_t) {
         ++count[c.topic];
         if (c.topic == kEvaluationsTopic) {
           EXPECT_EQ(c.datatype, "ppos/Evaluation");
@@ -302,26 +304,155 @@ TEST(BagReader, WrongTypeOnATopicIsAnErrorNamingTheTopic) {
                     "topic /ppos_trainer/evaluations holds std_msgs/String");
 }
 
-TEST(BagReader, EpisodesOfAnOlderDefinitionAreAnErrorSayingSo) {
-  // A bag of a ppos before Episode.sim: the same type, another md5.
+TEST(BagReader, AnotherMd5WithTodaysDefinitionIsReadAsToday) {
+  // The md5 names a definition, the definition is the layout: the bytes are read by the text.
   TempDir dir;
-  const std::string bag_path = dir.file("old.bag");
+  const std::string bag_path = dir.file("other_md5.bag");
   {
     rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
     bag.write(kRunInfoTopic, ros::Time(1, 0), test_support::run_info_message(forty_epochs()));
     ppos::Episode episode;
-    const auto old = boost::make_shared<ros::M_string>(
+    episode.episode_return = 42.5;
+    const auto header = boost::make_shared<ros::M_string>(
         ros::M_string{{"callerid", "/ppos_trainer"},
                       {"topic", kEpisodesTopic},
                       {"type", ros::message_traits::datatype<ppos::Episode>()},
                       {"md5sum", "0123456789abcdef0123456789abcdef"},
                       {"message_definition", ros::message_traits::definition<ppos::Episode>()}});
-    bag.write(kEpisodesTopic, ros::Time(2, 0), episode, old);
+    bag.write(kEpisodesTopic, ros::Time(2, 0), episode, header);
+    bag.write(kEvaluationsTopic, ros::Time(3, 0), test_support::evaluation(1, 2500, 7.0));
   }
-  expect_read_error([&] { read_run_record(bag_path); }, bag_path,
-                    "md5 0123456789abcdef0123456789abcdef, this tool reads md5 " +
-                        std::string(ros::message_traits::md5sum<ppos::Episode>()) +
-                        "): a bag recorded by an older or newer ppos");
+  const RunRecord run = read_run_record(bag_path);
+  ASSERT_EQ(run.episodes.size(), 1u);
+  EXPECT_EQ(run.episodes[0].episode_return, 42.5);
+  EXPECT_TRUE(run.warnings.empty()) << ::testing::PrintToString(run.warnings);
+}
+
+std::string fixture(const std::string& name) {
+  return std::string(PPOS_ANALYSIS_TEST_DATA_DIR) + "/" + name;
+}
+
+/// The run test/analysis/data/make_old_definition_bags.py writes, as today's messages.
+void expect_old_fixture_run(const RunRecord& run, bool has_gradient_steps) {
+  EXPECT_EQ(run.identity.task, "HalfCheetah");
+  EXPECT_EQ(run.identity.method, "ppos");
+  EXPECT_EQ(run.identity.seed, 11u);
+  EXPECT_EQ(run.identity.total_steps, 7500u);
+  EXPECT_EQ(run.identity.budget_unit, has_gradient_steps ? "env_steps" : "");
+  ASSERT_EQ(run.evaluations.size(), 2u);
+  EXPECT_EQ(run.evaluations[1].mean_return, 250.5);
+  EXPECT_EQ(run.evaluations[1].returns, (std::vector<double>{249.0, 252.0}));
+  EXPECT_EQ(run.evaluations[1].gradient_steps, has_gradient_steps ? 120u : 0u);
+  ASSERT_EQ(run.episodes.size(), 4u);
+  for (const ppos::Episode& e : run.episodes) EXPECT_EQ(e.sim, "");
+  EXPECT_EQ(run.episodes[2].episode_return, 45.0);
+  EXPECT_EQ(run.episodes[2].env_steps, 4500u);
+  EXPECT_EQ(run.episodes[2].gradient_steps, has_gradient_steps ? 45u : 0u);
+  EXPECT_EQ(run.episodes[2].reward_term_names, (std::vector<std::string>{"forward", "ctrl_cost"}));
+  ASSERT_EQ(run.updates.size(), 3u);
+  EXPECT_NEAR(run.updates[2].max_ratio_deviation, 0.6, 1e-12);
+  EXPECT_EQ(run.updates[2].env_steps, 7500u);
+}
+
+TEST(OldDefinitions, EpisodesRecordedBeforeSimAreReadWithSimEmpty) {
+  const std::string bag = fixture("old_definitions_fbf4469.bag");
+  const RunRecord run = read_run_record(bag);
+  EXPECT_FALSE(run.recovered);
+  expect_old_fixture_run(run, true);
+  // One warning, for the one topic whose definition changed since.
+  ASSERT_EQ(run.warnings.size(), 1u) << ::testing::PrintToString(run.warnings);
+  EXPECT_NE(run.warnings[0].find("topic /ppos_trainer/episodes: recorded by another definition "
+                                 "of ppos/Episode"),
+            std::string::npos)
+      << run.warnings[0];
+  EXPECT_NE(run.warnings[0].find("not in it, read as empty or 0: sim"), std::string::npos)
+      << run.warnings[0];
+}
+
+TEST(OldDefinitions, TheFirstDefinitionsReadWithTheirNewerFieldsAtZero) {
+  const std::string bag = fixture("old_definitions_6d983e1.bag");
+  const RunRecord run = read_run_record(bag);
+  expect_old_fixture_run(run, false);
+  EXPECT_EQ(run.warnings.size(), 4u) << ::testing::PrintToString(run.warnings);
+  EXPECT_TRUE(mentions(run.warnings, "read as empty or 0: sim, gradient_steps"));
+  EXPECT_TRUE(mentions(run.warnings, "read as empty or 0: budget_unit, env_steps, gradient_steps"));
+  EXPECT_TRUE(mentions(run.warnings,
+                       "read as empty or 0: gradient_steps, simulator_seconds, acting_seconds, "
+                       "updating_seconds, evaluating_seconds"));
+}
+
+TEST(OldDefinitions, ACutOldBagIsRecoveredByItsDefinitionsToo) {
+  TempDir dir;
+  const std::string cut = dir.file("cut.bag");
+  test_support::copy_prefix(fixture("old_definitions_fbf4469.bag"), cut, 0.8);  // index lost
+  const RunRecord run = read_run_record(cut);
+  EXPECT_TRUE(run.recovered);
+  expect_old_fixture_run(run, true);
+  EXPECT_TRUE(mentions(run.warnings, "not in it, read as empty or 0: sim"));
+}
+
+/// A training bag whose first evaluation claims 2^31 returns (16 GiB of float64) in a message of
+/// about 200 bytes: written whole, then the length prefix patched in the file.
+std::string hostile_bag(const TempDir& dir) {
+  const std::string path = dir.file("hostile.bag");
+  ppos::Evaluation e = test_support::evaluation(1, 2500, 3.0);
+  e.header.frame_id = std::string(130, 'x');
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    bag.setChunkThreshold(1024);
+    bag.write(kRunInfoTopic, ros::Time(1, 0), test_support::run_info_message(forty_epochs()));
+    bag.write(kEvaluationsTopic, ros::Time(2, 0), e);
+    for (std::uint32_t epoch = 2; epoch <= 30; ++epoch) {
+      bag.write(kEvaluationsTopic, ros::Time(2, 0), test_support::evaluation(epoch, 2500, 3.0));
+    }
+  }
+  std::string bytes = test_support::read_file(path);
+  std::vector<std::uint8_t> message(ros::serialization::serializationLength(e));
+  ros::serialization::OStream stream(message.data(), static_cast<std::uint32_t>(message.size()));
+  ros::serialization::serialize(stream, e);
+  EXPECT_GT(message.size(), 190u);
+  const auto at = bytes.find(std::string(message.begin(), message.end()));
+  EXPECT_NE(at, std::string::npos);
+  bytes[at + message.size() - 1] = static_cast<char>(0x80);  // returns: 0x80000000 elements
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  return path;
+}
+
+TEST(HostileBag, AnEnormousArrayIsRefusedAtOnceNamingBagTopicAndField) {
+  TempDir dir;
+  const std::string bag = hostile_bag(dir);
+  const std::string cut = dir.file("hostile_cut.bag");
+  test_support::copy_prefix(bag, cut, 0.8);  // rosbag cannot open it: the recovery scan reads it
+  for (const std::string& path : {bag, cut}) {
+    const auto start = std::chrono::steady_clock::now();
+    expect_read_error([&] { read_run_record(path); }, path,
+                      "topic /ppos_trainer/evaluations, message 1 (ppos/Evaluation): field "
+                      "returns (float64[]): 2147483648 element(s) need(s) 17179869184 bytes");
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 0.5)
+        << path;
+  }
+  // Without allocating it: in a child whose address space is capped at 2 GiB the refusal is the
+  // same (rosbag's instantiate() resized the vector first, and failed there with bad_alloc).
+  EXPECT_EXIT(
+      {
+        struct rlimit limit;
+        limit.rlim_cur = limit.rlim_max = std::size_t{1} << 31;
+        setrlimit(RLIMIT_AS, &limit);
+        for (const std::string& path : {bag, cut}) {
+          try {
+            read_run_record(path);
+            std::exit(3);
+          } catch (const BagReadError& e) {
+            if (std::string(e.what()).find("field returns (float64[])") == std::string::npos) {
+              std::exit(2);
+            }
+          } catch (...) {
+            std::exit(4);
+          }
+        }
+        std::exit(0);
+      },
+      ::testing::ExitedWithCode(0), "");
 }
 
 TEST(BagReader, RepeatedEpochKeepsTheLastWithAWarning) {

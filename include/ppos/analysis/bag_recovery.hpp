@@ -29,13 +29,15 @@ namespace ppos::analysis {
 /// The connection (topic and message type) a recovered message was recorded on.
 struct BagConnection {
   std::string topic;
-  std::string datatype;  ///< e.g. "ppos/Evaluation"
-  std::string md5sum;    ///< of the message definition that wrote it
+  std::string datatype;            ///< e.g. "ppos/Evaluation"
+  std::string md5sum;              ///< of the message definition that wrote it
+  std::string message_definition;  ///< its full text (the layout of the message's bytes)
 };
 
-/// Called for every whole message record, in file order, with its ROS serialization.
-using RecoveredMessageHandler =
-    std::function<void(const BagConnection& connection, std::uint8_t* data, std::uint32_t size)>;
+/// Called for every whole message record, in file order, with its ROS serialization (untrusted
+/// bytes: read them with message_decoder.hpp, which checks every length).
+using RecoveredMessageHandler = std::function<void(const BagConnection& connection,
+                                                   const std::uint8_t* data, std::uint32_t size)>;
 
 /// How far a scan got.
 struct BagScan {
