@@ -209,6 +209,7 @@ ppos_strict_warnings(ppos_loopback_bind)
 # bag_recovery read the bags; the statistics and aggregation work on the message structs.
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_analysis
+  src/analysis/training_returns.cpp
   src/analysis/run_record.cpp
   src/analysis/run_grouping.cpp
   src/analysis/seed_statistics.cpp
@@ -250,6 +251,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_gnuplot_figures.cpp
     test/analysis/test_progress_reader.cpp
     test/analysis/test_message_decoder.cpp
+    test/analysis/test_training_returns.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
   # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).

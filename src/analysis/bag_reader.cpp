@@ -94,6 +94,7 @@ class RunRecordBuilder {
                      [](const auto& a, const auto& b) { return a.env_steps < b.env_steps; });
     std::stable_sort(run_.updates.begin(), run_.updates.end(),
                      [](const auto& a, const auto& b) { return a.update < b.update; });
+    run_.training_returns = training_returns_from_episodes(run_.episodes, run_.updates);
     return std::move(run_);
   }
 

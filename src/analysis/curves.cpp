@@ -40,7 +40,7 @@ std::string metric_label(CurveMetric metric) {
     case CurveMetric::kEvaluationReturn:
       return "evaluation return (deterministic test episodes)";
     case CurveMetric::kTrainingReturn:
-      return "training episode return";
+      return "training return (episodes ended since the previous update)";
     case CurveMetric::kEntropy:
       return "policy entropy (nats)";
     case CurveMetric::kClipFraction:
@@ -77,7 +77,7 @@ Series extract_series(const RunRecord& run, CurveMetric metric, XAxis x) {
       for (const ppos::Evaluation& e : run.evaluations) add(e, e.mean_return);
       break;
     case CurveMetric::kTrainingReturn:
-      for (const ppos::Episode& e : run.episodes) add(e, e.episode_return);
+      for (const TrainingReturn& r : run.training_returns) add(r, r.mean_return);
       break;
     case CurveMetric::kEntropy:
       for (const ppos::UpdateStats& u : run.updates) add(u, u.entropy);
@@ -208,13 +208,17 @@ RunCsv run_csv(const RunRecord& run) {
              << (e.terminated ? 1 : 0) << "," << csv_number(e.mean_entropy) << "\n";
   }
   updates << "update,env_steps,entropy,clip_fraction,max_ratio_deviation,approx_kl,"
-             "policy_loss,value_loss,learning_rate,steps_per_second\n";
-  for (const ppos::UpdateStats& u : run.updates) {
+             "policy_loss,value_loss,learning_rate,steps_per_second,train_episodes,train_return\n";
+  for (std::size_t k = 0; k < run.updates.size(); ++k) {
+    const ppos::UpdateStats& u = run.updates[k];
+    const bool trained = k < run.training_returns.size();
     updates << u.update << "," << u.env_steps << "," << csv_number(u.entropy) << ","
             << csv_number(u.clip_fraction) << "," << csv_number(u.max_ratio_deviation) << ","
             << csv_number(u.approx_kl) << "," << csv_number(u.policy_loss) << ","
             << csv_number(u.value_loss) << "," << csv_number(u.learning_rate) << ","
-            << csv_number(u.steps_per_second) << "\n";
+            << csv_number(u.steps_per_second) << ","
+            << (trained ? std::to_string(run.training_returns[k].episodes) : "") << ","
+            << (trained ? csv_number(run.training_returns[k].mean_return) : "") << "\n";
   }
   files.evaluations = evaluations.str();
   files.episodes = episodes.str();

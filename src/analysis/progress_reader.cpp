@@ -162,6 +162,18 @@ RunRecord read_progress_record(const std::string& path) {
       u.updating_seconds = real_or_zero("updating_seconds");
       u.evaluating_seconds = real_or_zero("evaluating_seconds");
       run.updates.push_back(u);
+      TrainingReturn r;
+      r.update = u.update;
+      r.env_steps = u.env_steps;
+      r.gradient_steps = u.gradient_steps;
+      const std::string& episodes = cell("train_episodes");
+      r.episodes =
+          episodes.empty() ? 0 : static_cast<std::uint32_t>(p.count(episodes, "train_episodes"));
+      if (r.episodes > 0) {
+        r.mean_return = p.real(cell("train_return"), "train_return");
+        r.mean_length = p.real(cell("train_length"), "train_length");
+      }
+      run.training_returns.push_back(r);
     } else if (kind == "evaluation") {
       ppos::Evaluation e;
       e.epoch = static_cast<std::uint32_t>(p.count(cell("epoch"), "epoch"));
@@ -210,9 +222,13 @@ RunRecord read_progress_record(const std::string& path) {
   std::stable_sort(
       run.evaluations.begin(), run.evaluations.end(),
       [](const ppos::Evaluation& a, const ppos::Evaluation& b) { return a.epoch < b.epoch; });
+  // Both by update, stably: the training returns stay beside their updates.
   std::stable_sort(
       run.updates.begin(), run.updates.end(),
       [](const ppos::UpdateStats& a, const ppos::UpdateStats& b) { return a.update < b.update; });
+  std::stable_sort(
+      run.training_returns.begin(), run.training_returns.end(),
+      [](const TrainingReturn& a, const TrainingReturn& b) { return a.update < b.update; });
   return run;
 }
 

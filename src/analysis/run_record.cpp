@@ -15,6 +15,15 @@ std::vector<double> evaluation_returns(const RunRecord& run) {
   return returns;
 }
 
+std::vector<double> update_training_returns(const RunRecord& run) {
+  std::vector<double> returns;
+  returns.reserve(run.training_returns.size());
+  for (const TrainingReturn& r : run.training_returns) {
+    if (r.episodes > 0) returns.push_back(r.mean_return);
+  }
+  return returns;
+}
+
 std::string file_name_safe(const std::string& text) {
   std::string safe = text;
   for (char& c : safe) {

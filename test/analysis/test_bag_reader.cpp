@@ -80,6 +80,11 @@ TEST(BagReader, ReadsAnIntactBag) {
   expect_prefix_of(run, spec);
   EXPECT_EQ(run.updates[3].env_steps, 10000u);
   EXPECT_DOUBLE_EQ(run.episodes[1].episode_return, 101.0);
+  // Update e learnt after the two episodes of epoch e (returns 100 e and 100 e + 1).
+  ASSERT_EQ(run.training_returns.size(), 40u);
+  EXPECT_EQ(run.training_returns[3].update, 4u);
+  EXPECT_EQ(run.training_returns[3].episodes, 2u);
+  EXPECT_DOUBLE_EQ(run.training_returns[3].mean_return, 400.5);
 }
 
 /// A bag written whole and then cut at 70% of its size, for each chunk layout.
@@ -352,6 +357,10 @@ void expect_old_fixture_run(const RunRecord& run, bool has_gradient_steps) {
   ASSERT_EQ(run.updates.size(), 3u);
   EXPECT_NEAR(run.updates[2].max_ratio_deviation, 0.6, 1e-12);
   EXPECT_EQ(run.updates[2].env_steps, 7500u);
+  ASSERT_EQ(run.training_returns.size(), 3u);
+  EXPECT_EQ(run.training_returns[0].episodes, 2u);
+  EXPECT_EQ(run.training_returns[0].mean_return, 15.0);
+  EXPECT_EQ(run.training_returns[2].mean_return, 70.0);
 }
 
 TEST(OldDefinitions, EpisodesRecordedBeforeSimAreReadWithSimEmpty) {

@@ -118,14 +118,19 @@ TEST(Curves, CsvFromBagsEqualsHandComputation) {
     EXPECT_EQ(rows[i][5], "2");
   }
 
-  // Training returns, bin means: epoch e has episodes at 2500 (e-1) + 1250 (return 100 e) and
-  // 2500 e (return 100 e + 1). Bin 0 holds only (1250, 100); bin 1 holds (2500, 101) and
-  // (3750, 200): 150.5. Both seeds are alike: std 0 and a zero-width band.
+  // Training returns per update: epoch e has episodes at 2500 (e-1) + 1250 (return 100 e) and
+  // 2500 e (return 100 e + 1), both before update e at 2500 e: its training return is
+  // 100 e + 0.5. Bin 0 is before update 1: no row; bin 1 holds update 1: 100.5; the closed last
+  // bin updates 5 and 6: 550.5. Both seeds are alike: std 0 and a zero-width band.
   const auto training = csv_rows(
       test_support::read_file(out + "/aggregate/HalfCheetah_ppo_training_return.csv"), &header);
-  ASSERT_EQ(training.size(), 6u);
-  EXPECT_EQ(training[0], (std::vector<std::string>{"1250", "100", "0", "100", "100", "2"}));
-  EXPECT_EQ(training[1][1], "150.5");
+  ASSERT_EQ(training.size(), 5u);
+  EXPECT_EQ(training[0], (std::vector<std::string>{"3750", "100.5", "0", "100.5", "100.5", "2"}));
+  EXPECT_EQ(training[4][1], "550.5");
+  const std::string updates =
+      test_support::read_file(out + "/runs/HalfCheetah_ppo_seed1_updates.csv");
+  EXPECT_NE(updates.find(",train_episodes,train_return\n1,2500,"), std::string::npos) << updates;
+  EXPECT_NE(updates.find(",2,100.5\n"), std::string::npos) << updates;
 
   // Entropy of update e (at 2500 e) is 2 - 0.01 e: bin 1 -> 1.99; bin 5 -> (1.95 + 1.94) / 2.
   const auto entropy = csv_rows(

@@ -83,6 +83,13 @@ TEST(ProgressReader, ReadsBackTheIdentityEveryEvaluationExactlyAndEveryUpdate) {
   EXPECT_NEAR(run.updates[2].entropy, 2.8078770664093453, 1e-5);
   EXPECT_NEAR(run.updates[2].max_ratio_deviation, 0.7071067811865476, 1e-6);
   EXPECT_TRUE(run.episodes.empty());
+  // The training returns of the update rows: 16 episodes, return sum -1600/3 written exactly.
+  ASSERT_EQ(run.training_returns.size(), 3u);
+  EXPECT_EQ(run.training_returns[2].update, 3u);
+  EXPECT_EQ(run.training_returns[2].env_steps, 2400u);
+  EXPECT_EQ(run.training_returns[2].episodes, 16u);
+  EXPECT_EQ(run.training_returns[2].mean_return, -1600.0 / 3.0 / 16.0);
+  EXPECT_EQ(run.training_returns[2].mean_length, 50.0);
   EXPECT_TRUE(run.warnings.empty());
 }
 

@@ -6,8 +6,8 @@
 /// Aggregation. Runs record their points at different environment steps (episodes end when
 /// they end; a resumed or truncated run stops early), so each run is first resampled onto a
 /// grid of equal-width bins of environment steps shared by every run of a task:
-/// - a bin holding samples of the run takes their mean (this smooths the dense series, training
-///   episodes and updates, the way the paper's plots average over an epoch);
+/// - a bin holding samples of the run takes their mean (this smooths the dense series, the
+///   per-update ones, the way the paper's plots average over an epoch);
 /// - an empty bin whose centre lies between two samples of the run takes the linear
 ///   interpolation between them at the centre (sparse series: one evaluation per epoch);
 /// - a bin outside the run's range [first sample, last sample] has no value for that run:
@@ -33,7 +33,8 @@ inline constexpr std::size_t kDefaultBins = 100;
 /// The curves drawn and written for every group.
 enum class CurveMetric {
   kEvaluationReturn,   ///< evaluation mean return (deterministic test episodes), per epoch
-  kTrainingReturn,     ///< training episode return, per episode
+  kTrainingReturn,     ///< per update, the mean return of the training episodes that ended
+                       ///< since the previous one (RunRecord::training_returns)
   kEntropy,            ///< policy entropy after each update, nats
   kClipFraction,       ///< fraction of samples with |r - 1| > eps, per update
   kMaxRatioDeviation,  ///< largest |r - 1|, per update
@@ -113,7 +114,8 @@ struct RunCsv {
   std::string evaluations;  ///< epoch,env_steps,mean_return,std_return,mean_length,episodes
   std::string episodes;     ///< env_steps,episode_return,length,terminated,mean_entropy
   std::string updates;  ///< update,env_steps,entropy,clip_fraction,max_ratio_deviation,approx_kl,
-                        ///< policy_loss,value_loss,learning_rate,steps_per_second
+                        ///< policy_loss,value_loss,learning_rate,steps_per_second,
+                        ///< train_episodes,train_return
 };
 RunCsv run_csv(const RunRecord& run);
 

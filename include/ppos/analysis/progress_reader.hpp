@@ -1,10 +1,11 @@
 #pragma once
 /// @file
 /// Reading a run's progress file (training::ProgressFile, `ppos progress 1`) into a RunRecord:
-/// its identity lines become the RunInfo, its rows the evaluations and updates. It holds no
-/// training episodes (an update row summarises those of its rollout), so the series built from
-/// episodes are empty for such a run; Table 1, the evaluation curves and every per-update
-/// series are the bag's, number for number (the returns are written exactly).
+/// its identity lines become the RunInfo, its rows the evaluations, the updates and their
+/// training returns (train_episodes, train_return, train_length). It holds no individual
+/// training episodes (an update row summarises those that ended since the previous update), so
+/// RunRecord::episodes is empty for such a run; Table 1, the curves and every per-update series
+/// are the bag's, number for number (the returns are written exactly).
 
 #include <string>
 

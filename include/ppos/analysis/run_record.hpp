@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// What one training bag says about its run: who the run is (its RunInfo) and the series it
-/// recorded, as the generated message types the trainer published (msg/*.msg documents every
-/// field). Those are plain structs, so the statistics and the aggregation built on them are
-/// tested on data made in the test, without a bag or a roscore.
+/// What one training bag or progress file says about its run: who the run is (its RunInfo) and
+/// the series it recorded, as the generated message types the trainer published (msg/*.msg
+/// documents every field). Those are plain structs, so the statistics and the aggregation built on
+/// them are tested on data made in the test, without a bag or a roscore.
 
 #include <string>
 #include <vector>
@@ -12,6 +12,7 @@
 #include "ppos/Evaluation.h"
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
+#include "ppos/analysis/training_returns.hpp"
 
 namespace ppos::analysis {
 
@@ -28,6 +29,9 @@ struct RunRecord {
   std::vector<ppos::Evaluation> evaluations;  ///< sorted by epoch, one per epoch
   std::vector<ppos::Episode> episodes;        ///< sorted by env_steps
   std::vector<ppos::UpdateStats> updates;     ///< sorted by update
+  /// One per update, in the order of `updates`: the progress file's train_* columns, or derived
+  /// from `episodes` for a bag (training_returns_from_episodes()).
+  std::vector<TrainingReturn> training_returns;
   /// True when the bag had to be recovered by scanning (unindexed or truncated file).
   bool recovered = false;
   /// Problems that did not stop the analysis of this bag (truncation, duplicates, ...).
@@ -40,6 +44,10 @@ bool method_uses_alpha(const std::string& method);
 
 /// The evaluation mean returns in epoch order: the sequence Table 1's statistic is taken over.
 std::vector<double> evaluation_returns(const RunRecord& run);
+
+/// The updates' training returns in update order, without the updates after which no training
+/// episode had ended (NaN): one value per rollout that returned episodes.
+std::vector<double> update_training_returns(const RunRecord& run);
 
 /// A short name for the run, safe in file names: `<task>_<method>[_alpha<a>]_seed<seed>`
 /// (alpha only for methods that use it).
