@@ -213,6 +213,7 @@ add_library(ppos_analysis
   src/analysis/run_record.cpp
   src/analysis/run_grouping.cpp
   src/analysis/seed_statistics.cpp
+  src/analysis/bootstrap.cpp
   src/analysis/output_files.cpp
   src/analysis/table1.cpp
   src/analysis/method_comparison.cpp
@@ -252,6 +253,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_progress_reader.cpp
     test/analysis/test_message_decoder.cpp
     test/analysis/test_training_returns.cpp
+    test/analysis/test_bootstrap.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
   # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).
