@@ -217,6 +217,7 @@ add_library(ppos_analysis
   src/analysis/output_files.cpp
   src/analysis/table1.cpp
   src/analysis/method_comparison.cpp
+  src/analysis/paired_tests.cpp
   src/analysis/curves.cpp
   src/analysis/message_definition.cpp
   src/analysis/message_decoder.cpp
@@ -254,6 +255,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_message_decoder.cpp
     test/analysis/test_training_returns.cpp
     test/analysis/test_bootstrap.cpp
+    test/analysis/test_paired_tests.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
   # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).

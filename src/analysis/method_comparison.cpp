@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -25,12 +24,6 @@ const Table1Cell* shown_cell(const Table1& table, const Table1Row& row, const st
   return shown == row.shown.end() ? nullptr : &table.cells[shown->second];
 }
 
-std::vector<double> scores_of(const Table1Cell& cell) {
-  std::vector<double> scores;
-  for (const RunScore& run : cell.runs) scores.push_back(run.score);
-  return scores;
-}
-
 std::string number(double value) {
   return format_significant(value);
 }
@@ -39,13 +32,6 @@ std::string number(double value) {
 std::string paper_text(const std::string& task, const std::string& method) {
   const std::optional<SeedSummary> paper = paper_table1_cell(task, method);
   return paper ? number(paper->mean) + " ± " + number(paper->std) : "—";
-}
-
-std::string p_text(double p) {
-  if (p < 1e-4) return "< 0.0001";
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.4f", p);
-  return text;
 }
 
 }  // namespace
@@ -106,24 +92,25 @@ std::string method_comparison_markdown(const Table1& table) {
   std::ostringstream md;
   md << "Per task and method: our Table 1 score, mean over seeds with its 95% confidence interval "
         "(Student t), beside the paper's mean ± std over ten seeds; then PPOS against PPO and "
-        "PPORB: difference of means, Welch's t, its degrees of freedom and the two-sided p "
-        "value.\n\n";
-  md << "| task | method | seeds | ours: mean [95% CI] | paper | PPOS − it | t | dof | p |\n"
+        "PPORB, unpaired (the seeds taken as independent samples): difference of means, Welch's "
+        "t, its degrees of freedom and the two-sided p value, not adjusted for multiple tests. "
+        "The paired tests by seed are in paired_tests.md.\n\n";
+  md << "| task | method | seeds | ours: mean [95% CI] | paper | PPOS − it | Welch t | dof | p |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (const Table1Row& row : table.rows) {
     const Table1Cell* ppos = shown_cell(table, row, "ppos");
     for (const std::string& method : table.methods) {
       const Table1Cell* cell = shown_cell(table, row, method);
       if (cell == nullptr) continue;
-      const SeedSummary ci = summarize_seeds(scores_of(*cell), kInterval);
+      const SeedSummary ci = summarize_seeds(cell_scores(*cell), kInterval);
       md << "| " << row.task << " | " << display_method(method) << " | " << ci.n << " | "
          << number(ci.mean);
       if (ci.n >= 2) md << " [" << number(ci.low) << ", " << number(ci.high) << "]";
       md << " | " << paper_text(row.task, method) << " |";
       if (method != "ppos" && ppos != nullptr && ppos->runs.size() >= 2 && ci.n >= 2) {
-        const WelchTest test = welch_t_test(scores_of(*ppos), scores_of(*cell));
+        const WelchTest test = welch_t_test(cell_scores(*ppos), cell_scores(*cell));
         md << " " << number(test.difference) << " | " << number(test.t) << " | " << number(test.dof)
-           << " | " << p_text(test.p_value) << " |\n";
+           << " | " << format_p_value(test.p_value) << " |\n";
       } else {
         md << " | | | |\n";
       }
@@ -140,7 +127,7 @@ std::string method_comparison_csv(const Table1& table) {
     for (const std::string& method : table.methods) {
       const Table1Cell* cell = shown_cell(table, row, method);
       if (cell == nullptr) continue;
-      const SeedSummary ci = summarize_seeds(scores_of(*cell), kInterval);
+      const SeedSummary ci = summarize_seeds(cell_scores(*cell), kInterval);
       const std::optional<SeedSummary> paper = paper_table1_cell(row.task, method);
       const std::string prefix =
           csv_field(row.task) + "," + csv_field(method) + "," + std::to_string(ci.n) + "," +
@@ -152,7 +139,7 @@ std::string method_comparison_csv(const Table1& table) {
         for (const char* rival : kRivals) {
           const Table1Cell* other = shown_cell(table, row, rival);
           if (other == nullptr || other->runs.size() < 2) continue;
-          const WelchTest test = welch_t_test(scores_of(*cell), scores_of(*other));
+          const WelchTest test = welch_t_test(cell_scores(*cell), cell_scores(*other));
           csv << prefix << rival << "," << csv_number(test.difference) << "," << csv_number(test.t)
               << "," << csv_number(test.dof) << "," << csv_number(test.p_value) << "\n";
           wrote = true;

@@ -36,6 +36,14 @@ std::string csv_number(double value) {
   return text;
 }
 
+std::string format_p_value(double p) {
+  if (std::isnan(p)) return "—";
+  if (p < 1e-4) return "< 0.0001";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.4f", p);
+  return text;
+}
+
 std::string csv_field(const std::string& text) {
   if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
   std::string quoted = "\"";

@@ -110,6 +110,29 @@ Table1 compute_table1(const std::vector<RunGroup>& groups, std::size_t window) {
   return table;
 }
 
+std::vector<double> cell_scores(const Table1Cell& cell) {
+  std::vector<double> scores;
+  scores.reserve(cell.runs.size());
+  for (const RunScore& run : cell.runs) scores.push_back(run.score);
+  return scores;
+}
+
+std::string cell_method_label(const Table1& table, const Table1Cell& cell) {
+  std::string label = display_method(cell.key.method);
+  for (const Table1Row& row : table.rows) {
+    if (row.task != cell.key.task || !cell.key.alpha) continue;
+    const auto count = row.alpha_count.find(cell.key.method);
+    if (count != row.alpha_count.end() && count->second > 1) {
+      label += " alpha=" + format_alpha(*cell.key.alpha);
+    }
+  }
+  return label;
+}
+
+std::string cell_alpha_text(const Table1Cell& cell) {
+  return cell.key.alpha ? format_alpha(*cell.key.alpha) : std::string();
+}
+
 std::string format_significant(double value, int digits) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
@@ -185,10 +208,10 @@ std::string table1_csv(const Table1& table) {
       const Table1Cell& cell = table.cells[i];
       if (cell.key.task != row.task) continue;
       csv << csv_field(row.task) << "," << csv_field(cell.key.method) << ","
-          << (cell.key.alpha ? format_alpha(*cell.key.alpha) : std::string()) << "," << row.obs_dim
-          << "," << row.act_dim << "," << cell.summary.n << "," << csv_number(cell.summary.mean)
-          << "," << csv_number(cell.summary.std) << ","
-          << (row.shown.at(cell.key.method) == i ? 1 : 0) << "\n";
+          << cell_alpha_text(cell) << "," << row.obs_dim << "," << row.act_dim << ","
+          << cell.summary.n << "," << csv_number(cell.summary.mean) << ","
+          << csv_number(cell.summary.std) << "," << (row.shown.at(cell.key.method) == i ? 1 : 0)
+          << "\n";
     }
   }
   return csv.str();

@@ -74,6 +74,16 @@ struct Table1 {
 /// and std::runtime_error naming the bag when a run has no evaluations.
 Table1 compute_table1(const std::vector<RunGroup>& groups, std::size_t window);
 
+/// The scores of `cell`'s runs, in its order.
+std::vector<double> cell_scores(const Table1Cell& cell);
+
+/// The method of `cell` as the tables show it: "PPOS", or "PPOS alpha=0.2" when its task ran
+/// that method with several alpha values.
+std::string cell_method_label(const Table1& table, const Table1Cell& cell);
+
+/// The alpha of `cell` as a CSV field: format_alpha(), empty for a method without alpha.
+std::string cell_alpha_text(const Table1Cell& cell);
+
 /// Number in the paper's style: 4 significant digits, never in exponent notation
 /// (2481, 473.3, 53.68, -4.306; 12345 stays 12345).
 std::string format_significant(double value, int digits = 4);
