@@ -216,6 +216,7 @@ add_library(ppos_analysis
   src/analysis/bootstrap.cpp
   src/analysis/output_files.cpp
   src/analysis/table1.cpp
+  src/analysis/table1_readings.cpp
   src/analysis/method_comparison.cpp
   src/analysis/paired_tests.cpp
   src/analysis/curves.cpp
@@ -256,6 +257,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_training_returns.cpp
     test/analysis/test_bootstrap.cpp
     test/analysis/test_paired_tests.cpp
+    test/analysis/test_table1_readings.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
   # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).

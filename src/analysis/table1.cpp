@@ -29,27 +29,35 @@ std::string bold(const std::string& text) {
 
 }  // namespace
 
+ScoreWindow centred_window(std::size_t best, std::size_t count, std::size_t window) {
+  if (count == 0 || window == 0 || best >= count) {
+    throw std::invalid_argument("centred window of " + std::to_string(window) + " around " +
+                                std::to_string(best) + " of " + std::to_string(count));
+  }
+  ScoreWindow w;
+  w.best = best;
+  if (count <= window) {
+    w.end = count;
+    return w;
+  }
+  w.begin = best >= window / 2 ? best - window / 2 : 0;
+  if (w.begin + window > count) w.begin = count - window;
+  w.end = w.begin + window;
+  return w;
+}
+
 ScoreWindow score_window(const std::vector<double>& returns, std::size_t window) {
   if (returns.empty()) throw std::invalid_argument("score window of an empty return sequence");
   if (window == 0) throw std::invalid_argument("score window of size 0");
-  const std::size_t n = returns.size();
-  ScoreWindow w;
   // The first maximum; NaN (a failed evaluation) is never the best.
+  std::size_t best = 0;
   bool found = false;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < returns.size(); ++i) {
     if (std::isnan(returns[i])) continue;
-    if (!found || returns[i] > returns[w.best]) w.best = i;
+    if (!found || returns[i] > returns[best]) best = i;
     found = true;
   }
-  if (n <= window) {
-    w.begin = 0;
-    w.end = n;
-    return w;
-  }
-  w.begin = w.best >= window / 2 ? w.best - window / 2 : 0;
-  if (w.begin + window > n) w.begin = n - window;
-  w.end = w.begin + window;
-  return w;
+  return centred_window(best, returns.size(), window);
 }
 
 double window_score(const std::vector<double>& returns, std::size_t window) {

@@ -32,6 +32,11 @@ struct ScoreWindow {
 /// Throws std::invalid_argument when `returns` is empty or `window` is 0.
 ScoreWindow score_window(const std::vector<double>& returns, std::size_t window);
 
+/// The `window` consecutive indices of 0 .. count - 1 centred on `best` as score_window()
+/// places them (all of them when count <= window), with `best` in ScoreWindow::best. Throws
+/// std::invalid_argument when count or window is 0 or best >= count.
+ScoreWindow centred_window(std::size_t best, std::size_t count, std::size_t window);
+
 /// One run's Table 1 score: the mean of `returns` over score_window().
 double window_score(const std::vector<double>& returns, std::size_t window);
 
