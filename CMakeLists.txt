@@ -219,6 +219,7 @@ add_library(ppos_analysis
   src/analysis/table1_readings.cpp
   src/analysis/method_comparison.cpp
   src/analysis/paired_tests.cpp
+  src/analysis/claims.cpp
   src/analysis/curves.cpp
   src/analysis/message_definition.cpp
   src/analysis/message_decoder.cpp
@@ -258,6 +259,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_bootstrap.cpp
     test/analysis/test_paired_tests.cpp
     test/analysis/test_table1_readings.cpp
+    test/analysis/test_claims.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
   # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).

@@ -54,15 +54,6 @@ std::string number(double value) {
   return format_significant(value);
 }
 
-/// "12.3 [4.5, 20.1]", or the number alone when the interval is NaN.
-std::string with_interval(double value, double low, double high) {
-  std::string text = number(value);
-  if (!std::isnan(low) && !std::isnan(high)) {
-    text += " [" + number(low) + ", " + number(high) + "]";
-  }
-  return text;
-}
-
 }  // namespace
 
 double hedges_correction(double dof) {
@@ -175,10 +166,11 @@ std::string paired_tests_markdown(const Table1& table) {
       md << "— | | | | | |\n";
       continue;
     }
-    md << with_interval(t.mean_difference, t.ci_low, t.ci_high) << " | "
+    md << format_with_interval(t.mean_difference, t.ci_low, t.ci_high) << " | "
        << (t.n < 2 ? "" : number(t.t)) << " | " << (t.n < 2 ? "" : number(t.dof)) << " | "
        << format_p_value(t.p_value) << " | " << format_p_value(c.p_holm) << " | "
-       << (std::isnan(t.hedges_g) ? std::string("—") : with_interval(t.hedges_g, t.g_low, t.g_high))
+       << (std::isnan(t.hedges_g) ? std::string("—")
+                                  : format_with_interval(t.hedges_g, t.g_low, t.g_high))
        << " |\n";
   }
   md << "\nPer cell: the mean Table 1 score over seeds with its 95% percentile-bootstrap "
@@ -189,7 +181,7 @@ std::string paired_tests_markdown(const Table1& table) {
   for (const Table1Cell& cell : table.cells) {
     const BootstrapInterval b = bootstrap_mean_interval(cell_scores(cell));
     md << "| " << cell.key.task << " | " << cell_method_label(table, cell) << " | " << b.n << " | "
-       << with_interval(b.mean, b.low, b.high) << " |\n";
+       << format_with_interval(b.mean, b.low, b.high) << " |\n";
   }
   return md.str();
 }

@@ -152,6 +152,14 @@ std::string format_significant(double value, int digits) {
   return text;
 }
 
+std::string format_with_interval(double value, double low, double high) {
+  std::string text = format_significant(value);
+  if (!std::isnan(low) && !std::isnan(high)) {
+    text += " [" + format_significant(low) + ", " + format_significant(high) + "]";
+  }
+  return text;
+}
+
 std::string table1_markdown(const Table1& table) {
   std::ostringstream md;
   md << "Table 1: per run, the mean evaluation return over the " << table.window

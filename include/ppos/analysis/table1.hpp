@@ -93,6 +93,10 @@ std::string cell_alpha_text(const Table1Cell& cell);
 /// (2481, 473.3, 53.68, -4.306; 12345 stays 12345).
 std::string format_significant(double value, int digits = 4);
 
+/// "12.30 [4.500, 20.10]": format_significant() of `value` and of the interval's ends; the value
+/// alone when an end is NaN.
+std::string format_with_interval(double value, double low, double high);
+
 /// Table 1 as Markdown, laid out like the paper's: a row per task with obs dim, act dim, then
 /// `mean ± std (n=seeds)` per method (bold for the best mean of a row with several methods;
 /// "—" where a method was not run). Preceded by a line saying what the numbers are.
