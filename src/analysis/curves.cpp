@@ -179,6 +179,29 @@ std::string aggregate_csv(const std::vector<AggregatePoint>& points, XAxis x) {
   return csv.str();
 }
 
+std::string seeds_csv(const std::vector<Series>& runs, const std::vector<std::string>& names,
+                      const EnvStepGrid& grid, XAxis x) {
+  if (names.size() != runs.size()) {
+    throw std::invalid_argument("seeds_csv: " + std::to_string(names.size()) + " names for " +
+                                std::to_string(runs.size()) + " runs");
+  }
+  std::vector<std::vector<std::optional<double>>> resampled;
+  for (const Series& series : runs) resampled.push_back(resample(series, grid));
+  std::ostringstream csv;
+  csv << axis_name(x);
+  for (const std::string& name : names) csv << "," << csv_field(name);
+  csv << "\n";
+  for (std::size_t bin = 0; bin < grid.bins; ++bin) {
+    const bool any = std::any_of(resampled.begin(), resampled.end(),
+                                 [bin](const auto& run) { return run[bin].has_value(); });
+    if (!any) continue;
+    csv << csv_number(grid.centre(bin));
+    for (const auto& run : resampled) csv << "," << (run[bin] ? csv_number(*run[bin]) : "nan");
+    csv << "\n";
+  }
+  return csv.str();
+}
+
 namespace {
 
 /// aggregate_csv_path() below the output directory.
@@ -186,11 +209,20 @@ std::string aggregate_csv_relative_path(const GroupKey& key, CurveMetric metric)
   return "aggregate/" + group_file_stem(key) + "_" + metric_name(metric) + ".csv";
 }
 
+/// seeds_csv_path() below the output directory.
+std::string seeds_csv_relative_path(const GroupKey& key, CurveMetric metric) {
+  return "aggregate/" + group_file_stem(key) + "_" + metric_name(metric) + "_seeds.csv";
+}
+
 }  // namespace
 
 std::string aggregate_csv_path(const std::string& out_dir, const GroupKey& key,
                                CurveMetric metric) {
   return (std::filesystem::path(out_dir) / aggregate_csv_relative_path(key, metric)).string();
+}
+
+std::string seeds_csv_path(const std::string& out_dir, const GroupKey& key, CurveMetric metric) {
+  return (std::filesystem::path(out_dir) / seeds_csv_relative_path(key, metric)).string();
 }
 
 RunCsv run_csv(const RunRecord& run) {
@@ -262,12 +294,19 @@ CurveFiles write_curves(const std::vector<RunGroup>& groups, const std::string& 
   for (const auto& [task, runs] : task_runs) task_grid[task] = grid_for_runs(runs, bins, x);
 
   for (const RunGroup& group : groups) {
+    std::vector<std::string> names;
+    for (const RunRecord* run : group.runs)
+      names.push_back("seed" + std::to_string(run->identity.seed));
+    const EnvStepGrid& grid = task_grid.at(group.key.task);
     for (CurveMetric metric : all_curve_metrics()) {
       std::vector<Series> series;
       for (const RunRecord* run : group.runs) series.push_back(extract_series(*run, metric, x));
-      const std::string path = aggregate_csv_path(out_dir, group.key, metric);
-      write_text_file(path, aggregate_csv(aggregate(series, task_grid.at(group.key.task)), x));
+      write_text_file(aggregate_csv_path(out_dir, group.key, metric),
+                      aggregate_csv(aggregate(series, grid), x));
+      write_text_file(seeds_csv_path(out_dir, group.key, metric),
+                      seeds_csv(series, names, grid, x));
       written.aggregate_files.push_back(aggregate_csv_relative_path(group.key, metric));
+      written.aggregate_files.push_back(seeds_csv_relative_path(group.key, metric));
     }
   }
   return written;

@@ -107,7 +107,8 @@ std::string quoted_lines(const std::vector<std::string>& lines) {
 const char* const kMethodColours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#8c564b"};
 const char* const kSweepColours[] = {"#e41a1c", "#377eb8", "#4daf4a", "#984ea3",
                                      "#ff7f00", "#a65628", "#f781bf", "#999999"};
-constexpr const char* kBandNote = "mean over seeds, shaded: 60% confidence band of the mean";
+constexpr const char* kBandNote =
+    "mean over seeds, shaded: 60% confidence band of the mean, thin: each seed";
 
 std::string method_colour(const std::string& method) {
   return kMethodColours[std::min(paper_method_rank(method), 3)];
@@ -129,12 +130,20 @@ std::string preamble(const std::string& name, const std::string& terminal,
   return gp.str();
 }
 
-/// One curve: its aggregated CSV, colour and legend entry.
+/// One curve: its aggregated and per-seed CSV files, colour and legend entry.
 struct Line {
-  std::string csv;  ///< relative to the output directory
-  std::string colour;
+  std::string csv;        ///< relative to the output directory
+  std::string seeds_csv;  ///< relative to the output directory
+  std::size_t seeds = 0;  ///< its columns after the first
+  std::string colour;     ///< "#rrggbb"
   std::string title;
 };
+
+Line group_line(const RunGroup& group, CurveMetric metric, const std::string& colour,
+                const std::string& title) {
+  return {aggregate_csv_path("", group.key, metric), seeds_csv_path("", group.key, metric),
+          group.runs.size(), colour, title};
+}
 
 /// A figure of mean curves with their 60% bands over environment steps.
 std::string band_plot(const std::string& name, const std::string& title, const std::string& ylabel,
@@ -146,14 +155,21 @@ std::string band_plot(const std::string& name, const std::string& title, const s
   gp << "set xlabel " << quoted(options.x_label) << "\nset ylabel " << quoted(ylabel) << "\n";
   gp << "set format x '%.0s%c'\n";  // 250k, 1M
   gp << "plot ";
-  bool first = true;
+  std::string separator;
+  // Every seed first, thin and half transparent ('#AARRGGBB'), so that bands and means lie over
+  // them; columns of the seeds' file: x, one per seed.
+  for (const Line& line : lines) {
+    gp << separator << "for [c=2:" << line.seeds + 1 << "] " << quoted(line.seeds_csv)
+       << " skip 1 using 1:c with lines lw 0.7 lc rgb " << quoted("#80" + line.colour.substr(1))
+       << " notitle";
+    separator = ", \\\n     ";
+  }
   for (const Line& line : lines) {
     // Columns: env_steps, mean, std, ci60_low, ci60_high, runs.
-    gp << (first ? "" : ", \\\n     ") << quoted(line.csv)
-       << " skip 1 using 1:4:5 with filledcurves lc rgb " << quoted(line.colour)
-       << " notitle, \\\n     " << quoted(line.csv) << " skip 1 using 1:2 with lines lw 2 lc rgb "
-       << quoted(line.colour) << " title " << quoted(line.title);
-    first = false;
+    gp << separator << quoted(line.csv) << " skip 1 using 1:4:5 with filledcurves lc rgb "
+       << quoted(line.colour) << " notitle, \\\n     " << quoted(line.csv)
+       << " skip 1 using 1:2 with lines lw 2 lc rgb " << quoted(line.colour) << " title "
+       << quoted(line.title);
   }
   if (!extra_plot.empty()) gp << ", \\\n     " << extra_plot;
   gp << "\n";
@@ -242,8 +258,8 @@ std::vector<Figure> figure_scripts(const std::vector<RunGroup>& groups, const Ta
         if (group->key.alpha && row.alpha_count.at(group->key.method) > 1) {
           title += " alpha=" + format_alpha(*group->key.alpha);
         }
-        lines.push_back({aggregate_csv_path("", group->key, metric),
-                         method_colour(group->key.method), title + seeds_text(*group)});
+        lines.push_back(group_line(*group, metric, method_colour(group->key.method),
+                                   title + seeds_text(*group)));
       }
       if (lines.empty()) continue;
       // The clip range is what max |r - 1| is measured against.
@@ -266,9 +282,8 @@ std::vector<Figure> figure_scripts(const std::vector<RunGroup>& groups, const Ta
         if (group.key.task != task || group.key.method != method) continue;
         if (!has_data(group, CurveMetric::kEvaluationReturn)) continue;
         lines.push_back(
-            {aggregate_csv_path("", group.key, CurveMetric::kEvaluationReturn),
-             kSweepColours[colour++ % 8],
-             "alpha=" + format_alpha(group.key.alpha.value_or(0.0)) + seeds_text(group)});
+            group_line(group, CurveMetric::kEvaluationReturn, kSweepColours[colour++ % 8],
+                       "alpha=" + format_alpha(group.key.alpha.value_or(0.0)) + seeds_text(group)));
       }
       const std::string name = file_name_safe(task) + "_" + file_name_safe(method) + "_alpha_sweep";
       figures.push_back(

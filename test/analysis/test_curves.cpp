@@ -81,9 +81,9 @@ TEST(Curves, CsvFromBagsEqualsHandComputation) {
   const std::vector<RunGroup> groups = group_runs(runs);
   const std::string out = dir.file("out");
   const CurveFiles files = write_curves(groups, out, 6);
-  // 5 bags x 3 raw files; 3 groups x 5 metrics.
+  // 5 bags x 3 raw files; 3 groups x 5 metrics x (mean and band, every seed).
   EXPECT_EQ(files.run_files.size(), 15u);
-  EXPECT_EQ(files.aggregate_files.size(), 15u);
+  EXPECT_EQ(files.aggregate_files.size(), 30u);
 
   EXPECT_EQ(test_support::read_file(out + "/runs/HalfCheetah_ppo_seed1_evaluations.csv"),
             "epoch,env_steps,mean_return,std_return,mean_length,episodes\n"
@@ -118,6 +118,15 @@ TEST(Curves, CsvFromBagsEqualsHandComputation) {
     EXPECT_EQ(rows[i][5], "2");
   }
 
+  // Every seed's curve on the same grid, for the thin lines of the figures.
+  const auto seeds = csv_rows(
+      test_support::read_file(out + "/aggregate/HalfCheetah_ppo_evaluation_return_seeds.csv"),
+      &header);
+  EXPECT_EQ(header, "env_steps,seed1,seed2");
+  ASSERT_EQ(seeds.size(), 5u);
+  EXPECT_EQ(seeds[0], (std::vector<std::string>{"3750", "1", "0"}));
+  EXPECT_EQ(seeds[4], (std::vector<std::string>{"13750", "5.5", "9"}));
+
   // Training returns per update: epoch e has episodes at 2500 (e-1) + 1250 (return 100 e) and
   // 2500 e (return 100 e + 1), both before update e at 2500 e: its training return is
   // 100 e + 0.5. Bin 0 is before update 1: no row; bin 1 holds update 1: 100.5; the closed last
@@ -146,6 +155,17 @@ TEST(Curves, CsvFromBagsEqualsHandComputation) {
   const auto deviation = csv_rows(
       test_support::read_file(out + "/aggregate/HalfCheetah_ppo_max_ratio_deviation.csv"), &header);
   EXPECT_NEAR(std::stod(deviation[2][1]), 0.13, 1e-12);
+}
+
+TEST(Curves, SeedsCsvLeavesARunsEmptyBinsAsNan) {
+  // Grid of 4 bins over [0, 400]: run a has samples in bins 0 and 3 (and 1, 2 between them by
+  // interpolation: 1 + 3 (150 - 10) / 380 and 1 + 3 (250 - 10) / 380), run b only in bin 1.
+  const EnvStepGrid grid = EnvStepGrid::covering(400, 4);
+  const std::vector<Series> runs = {{{10, 1.0}, {390, 4.0}}, {{150, 7.0}}};
+  EXPECT_EQ(seeds_csv(runs, {"seed0", "seed1"}, grid),
+            "env_steps,seed0,seed1\n50,1,nan\n150,2.10526315789,7\n250,2.89473684211,nan\n"
+            "350,4,nan\n");
+  EXPECT_THROW(seeds_csv(runs, {"seed0"}, grid), std::invalid_argument);
 }
 
 TEST(Curves, SameRunTwiceGetsDistinctFiles) {

@@ -6,6 +6,7 @@
 
 #include "ppos/analysis/analysis_pipeline.hpp"
 #include "ppos/analysis/gnuplot_figures.hpp"
+#include "ppos/analysis/run_grouping.hpp"
 #include "test_support.hpp"
 
 namespace ppos::analysis {
@@ -60,6 +61,42 @@ TEST(GnuplotFigures, PaperRegression) {
   EXPECT_NEAR(paper_alpha_regression(376), 0.0547, 1e-3);
   EXPECT_NEAR(paper_alpha_regression(111), 0.1958, 1e-3);
   EXPECT_NEAR(paper_alpha_regression(17), 0.3073, 1e-3);
+}
+
+TEST(GnuplotFigures, EverySeedIsAThinLineUnderTheMeanAndItsBand) {
+  std::vector<RunRecord> runs;
+  for (const char* method : {"ppo", "ppos"}) {
+    for (std::uint64_t seed = 0; seed < 3; ++seed) {
+      RunRecord run;
+      run.source = std::string(method) + std::to_string(seed);
+      run.identity = test_support::identity("Ant", method, 0.2, seed);
+      run.evaluations.push_back(test_support::evaluation(1, 1000, 1.0 + seed));
+      ppos::UpdateStats u;
+      u.update = 1;
+      u.env_steps = 1000;
+      u.entropy = 1.0;
+      run.updates.push_back(u);
+      runs.push_back(run);
+    }
+  }
+  const std::vector<RunGroup> groups = group_runs(runs);
+  const Table1 table = compute_table1(groups, 50);
+  for (const Figure& figure : figure_scripts(groups, table, "png", GnuplotOptions{})) {
+    if (figure.name != "Ant_entropy") continue;
+    const std::string& gp = figure.script;
+    const std::string ppo_seeds =
+        "for [c=2:4] 'aggregate/Ant_ppo_entropy_seeds.csv' skip 1 using 1:c with lines lw 0.7 "
+        "lc rgb '#801f77b4' notitle";
+    const std::string ppo_band = "'aggregate/Ant_ppo_entropy.csv' skip 1 using 1:4:5";
+    const std::string ppos_seeds = "for [c=2:4] 'aggregate/Ant_ppos_alpha0.2_entropy_seeds.csv'";
+    ASSERT_NE(gp.find(ppo_seeds), std::string::npos) << gp;
+    ASSERT_NE(gp.find(ppos_seeds), std::string::npos) << gp;
+    // The seeds of every method are drawn before any band, so that no band hides a mean.
+    EXPECT_LT(gp.find(ppos_seeds), gp.find(ppo_band)) << gp;
+    EXPECT_NE(gp.find("thin: each seed"), std::string::npos) << gp;
+    return;
+  }
+  ADD_FAILURE() << "no Ant_entropy figure";
 }
 
 TEST(GnuplotFigures, PngsAreDrawn) {

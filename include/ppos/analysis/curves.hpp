@@ -109,6 +109,16 @@ std::string aggregate_csv(const std::vector<AggregatePoint>& points, XAxis x = X
 /// `aggregate/<group stem>_<metric>.csv`.
 std::string aggregate_csv_path(const std::string& out_dir, const GroupKey& key, CurveMetric metric);
 
+/// Every run's curve on `grid` (resample()), one column per run, for the thin per-seed lines of
+/// the figures: axis_name(x), then `names` (one per run); a row per bin where any run has a
+/// value, "nan" where a run has none (gnuplot breaks its line there). Throws
+/// std::invalid_argument when names and runs differ in number.
+std::string seeds_csv(const std::vector<Series>& runs, const std::vector<std::string>& names,
+                      const EnvStepGrid& grid, XAxis x = XAxis::kEnvSteps);
+
+/// Where seeds_csv() of `metric` for `key` is written: `aggregate/<group stem>_<metric>_seeds.csv`.
+std::string seeds_csv_path(const std::string& out_dir, const GroupKey& key, CurveMetric metric);
+
 /// The raw series of one run as three CSV texts.
 struct RunCsv {
   std::string evaluations;  ///< epoch,env_steps,mean_return,std_return,mean_length,episodes
@@ -127,10 +137,10 @@ struct CurveFiles {
 
 /// Writes every run's raw series (`runs/<label>_{evaluations,episodes,updates}.csv`; a label
 /// that two bags share gets a suffix "_2", "_3", ... in input order) and every
-/// group's aggregated curves (aggregate_csv_path()), on one grid per task so that the methods
-/// of a task share their x values. Creates the directories. Throws std::runtime_error naming
-/// the file that cannot be written.
-/// The aggregated curves are drawn against `x`.
+/// group's aggregated curves (aggregate_csv_path()) and per-seed curves (seeds_csv_path()), on
+/// one grid per task so that the methods of a task share their x values. Creates the directories.
+/// Throws std::runtime_error naming the file that cannot be written. The aggregated curves are
+/// drawn against `x`.
 CurveFiles write_curves(const std::vector<RunGroup>& groups, const std::string& out_dir,
                         std::size_t bins, XAxis x = XAxis::kEnvSteps);
 

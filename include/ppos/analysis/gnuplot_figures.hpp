@@ -2,7 +2,8 @@
 /// @file
 /// The paper's figures drawn by gnuplot from the aggregated CSV files: for each task the
 /// evaluation return (Fig. 3), training episode return, policy entropy (Fig. 4), clip fraction
-/// and max |r - 1| over environment steps, one line per method with its shaded 60% band; for
+/// and max |r - 1| over environment steps, one line per method with its shaded 60% band over a
+/// thin line per seed; for
 /// a method run with several alpha values the reward curves per alpha (Fig. 5); and the best
 /// alpha against the observation dimension with the paper's regression (Fig. 6).
 ///
