@@ -2,15 +2,19 @@
 
 #include <filesystem>
 #include <ostream>
+#include <utility>
 
 #include "ppos/analysis/bag_reader.hpp"
+#include "ppos/analysis/claims.hpp"
 #include "ppos/analysis/curves.hpp"
 #include "ppos/analysis/gnuplot_figures.hpp"
 #include "ppos/analysis/method_comparison.hpp"
 #include "ppos/analysis/output_files.hpp"
+#include "ppos/analysis/paired_tests.hpp"
 #include "ppos/analysis/progress_reader.hpp"
 #include "ppos/analysis/run_grouping.hpp"
 #include "ppos/analysis/table1.hpp"
+#include "ppos/analysis/table1_readings.hpp"
 
 namespace ppos::analysis {
 
@@ -50,16 +54,29 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
     out << markdown;
 
     const std::filesystem::path root(options.out_dir);
-    write_text_file((root / "table1.md").string(), markdown);
-    write_text_file((root / "table1.csv").string(), table1_csv(table));
-    write_text_file((root / "run_scores.csv").string(), run_scores_csv(table));
-    write_text_file((root / "comparison.md").string(), method_comparison_markdown(table));
-    write_text_file((root / "comparison.csv").string(), method_comparison_csv(table));
+    const std::pair<const char*, std::string> tables[] = {
+        {"table1.md", markdown},
+        {"table1.csv", table1_csv(table)},
+        {"run_scores.csv", run_scores_csv(table)},
+        {"comparison.md", method_comparison_markdown(table)},
+        {"comparison.csv", method_comparison_csv(table)},
+        {"paired_tests.md", paired_tests_markdown(table)},
+        {"paired_tests.csv", paired_tests_csv(table)},
+        {"cell_bootstrap.csv", cell_bootstrap_csv(table)},
+        {"readings.md", readings_markdown(table)},
+        {"readings.csv", readings_csv(table)},
+        {"claims.md", claims_markdown(table)},
+        {"claims.csv", claims_csv(table)},
+    };
+    std::string names;
+    for (const auto& [name, text] : tables) {
+      write_text_file((root / name).string(), text);
+      names += std::string(name) + ", ";
+    }
     const CurveFiles curves = write_curves(groups, options.out_dir, options.bins, options.x_axis);
-    out << "\nWrote " << options.out_dir
-        << "/: table1.md, table1.csv, run_scores.csv, comparison.md, comparison.csv, "
-        << curves.run_files.size() << " per-run CSV files (runs/), "
-        << curves.aggregate_files.size() << " aggregated curves (aggregate/)";
+    out << "\nWrote " << options.out_dir << "/: " << names << curves.run_files.size()
+        << " per-run CSV files (runs/), " << curves.aggregate_files.size()
+        << " aggregated and per-seed curves (aggregate/)";
 
     if (options.figures) {
       const std::optional<std::string> terminal = detect_png_terminal(options.gnuplot);

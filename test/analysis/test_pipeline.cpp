@@ -70,6 +70,23 @@ TEST(Pipeline, BadInputsAreReportedAndTheOthersStillAnalysed) {
   }
   EXPECT_EQ(test_support::read_file(options.out_dir + "/table1.md"),
             test_support::hand_computed_table1());
+  for (const char* file :
+       {"paired_tests.md", "paired_tests.csv", "cell_bootstrap.csv", "readings.md", "readings.csv",
+        "claims.md", "claims.csv", "aggregate/HalfCheetah_ppo_entropy_seeds.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/" + file)) << file;
+  }
+  // HalfCheetah, seeds 1 and 2: PPOS scores 10 and 14, PPO 5 and 7; d = 5, 7: t = 6 on 1 dof,
+  // p = 1 - 2 atan(6) / pi = 0.10514 (scipy.stats.ttest_rel), 95% interval 6 -/+ 12.706; one
+  // test, so Holm leaves p alone; two pairs give no g.
+  EXPECT_NE(test_support::read_file(options.out_dir + "/paired_tests.md")
+                .find("| HalfCheetah | PPOS − PPO | 2 | 6.000 [-6.706, 18.71] | 6.000 | 1.000 | "
+                      "0.1051 | 0.1051 | — |\n"),
+            std::string::npos);
+  EXPECT_NE(test_support::read_file(options.out_dir + "/readings.md")
+                .find("| test returns, 3 evaluations (epochs) around the best; std n | "
+                      "3.000 ± 0 (n=1) |\n"),
+            std::string::npos)
+      << test_support::read_file(options.out_dir + "/readings.md");
 
   // The good bags alone: exit status 0, nothing on the error stream.
   options.bags.erase(options.bags.begin() + 2);
