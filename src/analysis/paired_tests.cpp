@@ -156,8 +156,12 @@ std::string paired_tests_markdown(const Table1& table) {
      << " tests of this table (all tasks, both rivals); g: Hedges' g_z = J(pairs − 1) · mean(d) "
         "/ sd(d), with the exact 95% interval of the population mean(d)/sd(d) from the "
         "noncentral t (not shrunk by J; none below 3 pairs).\n\n";
-  md << "| task | comparison | pairs | mean d [95% CI] | t | dof | p | p (Holm) | g [95% CI] |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+  if (comparisons.empty()) {
+    md << "No task has runs of PPOS and of PPO or PPORB: nothing to pair.\n";
+  } else {
+    md << "| task | comparison | pairs | mean d [95% CI] | t | dof | p | p (Holm) | g [95% CI] "
+          "|\n|---|---|---|---|---|---|---|---|---|\n";
+  }
   for (const PairedComparison& c : comparisons) {
     const PairedTest& t = c.test;
     md << "| " << c.ppos->key.task << " | " << cell_method_label(table, *c.ppos) << " − "

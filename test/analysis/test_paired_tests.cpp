@@ -147,6 +147,15 @@ TEST(PairedTests, TheTablePairsBySeedAndAdjustsOverEveryTest) {
   const std::string csv = paired_tests_csv(table);
   EXPECT_NE(csv.find("HalfCheetah,ppos,0.3,pporb,0.3,3,1;2;3,61.5833333333,"), std::string::npos)
       << csv;
+  // Without a rival there is nothing to pair, and the tables say so.
+  std::vector<RunRecord> alone;
+  add_runs(alone, "ppos", {0, 1}, {1.0, 2.0});
+  const std::string nothing = paired_tests_markdown(compute_table1(group_runs(alone), 50));
+  EXPECT_NE(nothing.find("\nNo task has runs of PPOS and of PPO or PPORB: nothing to pair.\n"),
+            std::string::npos)
+      << nothing;
+  EXPECT_EQ(nothing.find("| task | comparison |"), std::string::npos) << nothing;
+
   const std::string cells = cell_bootstrap_csv(table);
   EXPECT_NE(cells.find("HalfCheetah,ppos,0.3,5,2676.1,2510.6,2841.6\n"), std::string::npos)
       << cells;
