@@ -14,6 +14,28 @@ namespace {
 
 constexpr double kLateShare = 0.1;
 
+/// Every measure's CSV name and column title, in the tables' order.
+struct MeasureNames {
+  ClaimMeasure measure;
+  const char* name;
+  const char* label;
+};
+constexpr MeasureNames kMeasureNames[] = {
+    {ClaimMeasure::kMaxRatioDeviationMean, "max_ratio_deviation_mean", "max abs(r−1), all updates"},
+    {ClaimMeasure::kMaxRatioDeviationLate, "max_ratio_deviation_last10", "max abs(r−1), last 10%"},
+    {ClaimMeasure::kClipFractionMean, "clip_fraction_mean", "clip fraction, all updates"},
+    {ClaimMeasure::kClipFractionLate, "clip_fraction_last10", "clip fraction, last 10%"},
+    {ClaimMeasure::kEntropyFinal, "entropy_final", "entropy, final"},
+    {ClaimMeasure::kEntropyMean, "entropy_mean", "entropy, mean"},
+};
+
+const MeasureNames& names_of(ClaimMeasure measure) {
+  for (const MeasureNames& m : kMeasureNames) {
+    if (m.measure == measure) return m;
+  }
+  throw std::logic_error("unknown claim measure");
+}
+
 /// The per-update series a measure summarises, NaN left out.
 std::vector<double> update_series(const RunRecord& run, ClaimMeasure measure) {
   std::vector<double> values;
@@ -49,47 +71,20 @@ BootstrapInterval cell_interval(const Table1Cell& cell, ClaimMeasure measure) {
 }  // namespace
 
 const std::vector<ClaimMeasure>& all_claim_measures() {
-  static const std::vector<ClaimMeasure> kMeasures = {
-      ClaimMeasure::kMaxRatioDeviationMean, ClaimMeasure::kMaxRatioDeviationLate,
-      ClaimMeasure::kClipFractionMean,      ClaimMeasure::kClipFractionLate,
-      ClaimMeasure::kEntropyFinal,          ClaimMeasure::kEntropyMean};
+  static const std::vector<ClaimMeasure> kMeasures = [] {
+    std::vector<ClaimMeasure> measures;
+    for (const MeasureNames& m : kMeasureNames) measures.push_back(m.measure);
+    return measures;
+  }();
   return kMeasures;
 }
 
 std::string claim_measure_name(ClaimMeasure measure) {
-  switch (measure) {
-    case ClaimMeasure::kMaxRatioDeviationMean:
-      return "max_ratio_deviation_mean";
-    case ClaimMeasure::kMaxRatioDeviationLate:
-      return "max_ratio_deviation_last10";
-    case ClaimMeasure::kClipFractionMean:
-      return "clip_fraction_mean";
-    case ClaimMeasure::kClipFractionLate:
-      return "clip_fraction_last10";
-    case ClaimMeasure::kEntropyFinal:
-      return "entropy_final";
-    case ClaimMeasure::kEntropyMean:
-      return "entropy_mean";
-  }
-  throw std::logic_error("unknown claim measure");
+  return names_of(measure).name;
 }
 
 std::string claim_measure_label(ClaimMeasure measure) {
-  switch (measure) {
-    case ClaimMeasure::kMaxRatioDeviationMean:
-      return "max abs(r−1), all updates";
-    case ClaimMeasure::kMaxRatioDeviationLate:
-      return "max abs(r−1), last 10%";
-    case ClaimMeasure::kClipFractionMean:
-      return "clip fraction, all updates";
-    case ClaimMeasure::kClipFractionLate:
-      return "clip fraction, last 10%";
-    case ClaimMeasure::kEntropyFinal:
-      return "entropy, final";
-    case ClaimMeasure::kEntropyMean:
-      return "entropy, mean";
-  }
-  throw std::logic_error("unknown claim measure");
+  return names_of(measure).label;
 }
 
 double claim_value(const RunRecord& run, ClaimMeasure measure) {
@@ -145,8 +140,7 @@ std::string claims_csv(const Table1& table) {
   for (const Table1Cell& cell : table.cells) {
     for (ClaimMeasure m : all_claim_measures()) {
       const BootstrapInterval b = cell_interval(cell, m);
-      csv << csv_field(cell.key.task) << "," << csv_field(cell.key.method) << ","
-          << cell_alpha_text(cell) << "," << claim_measure_name(m) << "," << b.n << ","
+      csv << cell_csv_key(cell) << "," << claim_measure_name(m) << "," << b.n << ","
           << csv_number(b.mean) << "," << csv_number(b.low) << "," << csv_number(b.high) << "\n";
     }
   }

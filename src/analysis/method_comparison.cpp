@@ -28,13 +28,12 @@ std::string number(double value) {
   return format_significant(value);
 }
 
-/// "2684 ± 191.1" for the paper's cell, "—" when it has none.
-std::string paper_text(const std::string& task, const std::string& method) {
+}  // namespace
+
+std::string paper_cell_text(const std::string& task, const std::string& method) {
   const std::optional<SeedSummary> paper = paper_table1_cell(task, method);
   return paper ? number(paper->mean) + " ± " + number(paper->std) : "—";
 }
-
-}  // namespace
 
 double student_t_two_sided_p(double t, double dof) {
   if (!(dof > 0.0)) throw std::invalid_argument("t test: degrees of freedom must be > 0");
@@ -106,7 +105,7 @@ std::string method_comparison_markdown(const Table1& table) {
       md << "| " << row.task << " | " << display_method(method) << " | " << ci.n << " | "
          << number(ci.mean);
       if (ci.n >= 2) md << " [" << number(ci.low) << ", " << number(ci.high) << "]";
-      md << " | " << paper_text(row.task, method) << " |";
+      md << " | " << paper_cell_text(row.task, method) << " |";
       if (method != "ppos" && ppos != nullptr && ppos->runs.size() >= 2 && ci.n >= 2) {
         const WelchTest test = welch_t_test(cell_scores(*ppos), cell_scores(*cell));
         md << " " << number(test.difference) << " | " << number(test.t) << " | " << number(test.dof)

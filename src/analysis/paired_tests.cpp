@@ -198,8 +198,7 @@ std::string paired_tests_csv(const Table1& table) {
     const PairedTest& t = c.test;
     std::string seeds;
     for (std::uint64_t seed : c.seeds) seeds += (seeds.empty() ? "" : ";") + std::to_string(seed);
-    csv << csv_field(c.ppos->key.task) << "," << csv_field(c.ppos->key.method) << ","
-        << cell_alpha_text(*c.ppos) << "," << csv_field(c.rival->key.method) << ","
+    csv << cell_csv_key(*c.ppos) << "," << csv_field(c.rival->key.method) << ","
         << cell_alpha_text(*c.rival) << "," << t.n << "," << seeds;
     for (double x : {t.mean_difference, t.std_difference, t.ci_low, t.ci_high, t.t, t.dof,
                      t.p_value, c.p_holm, t.hedges_g, t.g_low, t.g_high}) {
@@ -215,9 +214,8 @@ std::string cell_bootstrap_csv(const Table1& table) {
   csv << "task,method,alpha,seeds,mean,boot_ci95_low,boot_ci95_high\n";
   for (const Table1Cell& cell : table.cells) {
     const BootstrapInterval b = bootstrap_mean_interval(cell_scores(cell));
-    csv << csv_field(cell.key.task) << "," << csv_field(cell.key.method) << ","
-        << cell_alpha_text(cell) << "," << b.n << "," << csv_number(b.mean) << ","
-        << csv_number(b.low) << "," << csv_number(b.high) << "\n";
+    csv << cell_csv_key(cell) << "," << b.n << "," << csv_number(b.mean) << "," << csv_number(b.low)
+        << "," << csv_number(b.high) << "\n";
   }
   return csv.str();
 }

@@ -141,6 +141,10 @@ std::string cell_alpha_text(const Table1Cell& cell) {
   return cell.key.alpha ? format_alpha(*cell.key.alpha) : std::string();
 }
 
+std::string cell_csv_key(const Table1Cell& cell) {
+  return csv_field(cell.key.task) + "," + csv_field(cell.key.method) + "," + cell_alpha_text(cell);
+}
+
 std::string format_significant(double value, int digits) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
@@ -223,11 +227,9 @@ std::string table1_csv(const Table1& table) {
     for (std::size_t i = 0; i < table.cells.size(); ++i) {
       const Table1Cell& cell = table.cells[i];
       if (cell.key.task != row.task) continue;
-      csv << csv_field(row.task) << "," << csv_field(cell.key.method) << ","
-          << cell_alpha_text(cell) << "," << row.obs_dim << "," << row.act_dim << ","
-          << cell.summary.n << "," << csv_number(cell.summary.mean) << ","
-          << csv_number(cell.summary.std) << "," << (row.shown.at(cell.key.method) == i ? 1 : 0)
-          << "\n";
+      csv << cell_csv_key(cell) << "," << row.obs_dim << "," << row.act_dim << "," << cell.summary.n
+          << "," << csv_number(cell.summary.mean) << "," << csv_number(cell.summary.std) << ","
+          << (row.shown.at(cell.key.method) == i ? 1 : 0) << "\n";
     }
   }
   return csv.str();

@@ -172,13 +172,8 @@ std::string readings_markdown(const Table1& table) {
       }
     }
     md << "| paper (ten seeds) |";
-    for (const Table1Cell* cell : cells) {
-      const std::optional<SeedSummary> paper = paper_table1_cell(row.task, cell->key.method);
-      md << " "
-         << (paper ? format_significant(paper->mean) + " ± " + format_significant(paper->std)
-                   : std::string("—"))
-         << " |";
-    }
+    for (const Table1Cell* cell : cells)
+      md << " " << paper_cell_text(row.task, cell->key.method) << " |";
     md << "\n";
   }
   return md.str();
@@ -193,8 +188,7 @@ std::string readings_csv(const Table1& table) {
     for (const Reading& reading : all_readings()) {
       const ReadingSummary s = summarize_reading(cell, reading, table.window);
       for (bool population : {false, true}) {
-        csv << csv_field(cell.key.task) << "," << csv_field(cell.key.method) << ","
-            << cell_alpha_text(cell) << "," << series_name(reading.series) << ","
+        csv << cell_csv_key(cell) << "," << series_name(reading.series) << ","
             << unit_name(reading.unit) << "," << table.window << "," << (population ? "n" : "n-1")
             << "," << s.n << "," << csv_number(s.mean) << ","
             << csv_number(population ? s.population_std : s.sample_std) << ","

@@ -32,6 +32,9 @@ WelchTest welch_t_test(const std::vector<double>& a, const std::vector<double>& 
 /// ten seeds. Empty for a task or method the paper did not report.
 std::optional<SeedSummary> paper_table1_cell(const std::string& task, const std::string& method);
 
+/// The paper's cell as the Markdown tables show it: "2684 ± 191.1", "—" when it has none.
+std::string paper_cell_text(const std::string& task, const std::string& method);
+
 /// Markdown: per task of `table`, each method's mean with its 95% confidence interval next to
 /// the paper's mean ± std, then PPOS against PPO and against PPORB (difference, Welch's t, its
 /// degrees of freedom and two-sided p). Cells with fewer than 2 seeds have no interval or test.

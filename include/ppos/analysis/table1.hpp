@@ -89,6 +89,9 @@ std::string cell_method_label(const Table1& table, const Table1Cell& cell);
 /// The alpha of `cell` as a CSV field: format_alpha(), empty for a method without alpha.
 std::string cell_alpha_text(const Table1Cell& cell);
 
+/// The first three fields of every per-cell CSV row: task,method,alpha.
+std::string cell_csv_key(const Table1Cell& cell);
+
 /// Number in the paper's style: 4 significant digits, never in exponent notation
 /// (2481, 473.3, 53.68, -4.306; 12345 stays 12345).
 std::string format_significant(double value, int digits = 4);
