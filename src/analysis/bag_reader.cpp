@@ -15,6 +15,9 @@ namespace ppos::analysis {
 
 namespace {
 
+/// Far above any message of a training bag (an evaluation of 2^20 episodes is 8 MiB).
+constexpr std::uint64_t kMaxMessageBytes = std::uint64_t{64} << 20;
+
 /// One message as the bag holds it: where it was recorded and its bytes.
 struct RecordedMessage {
   const std::string& topic;
@@ -178,8 +181,17 @@ RunRecord read_indexed(const std::string& path) {
   RunRecordBuilder builder(path);
   const std::vector<std::string> topics = {kRunInfoTopic, kEpisodesTopic, kUpdatesTopic,
                                            kEvaluationsTopic};
+  // A message record's length comes from the file too: no record of an uncompressed bag is
+  // longer than the file, and no ppos message near kMaxMessageBytes, compressed or not.
+  const std::uint64_t limit = std::max<std::uint64_t>(bag.getSize(), kMaxMessageBytes);
   std::vector<std::uint8_t> bytes;
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topics))) {
+    if (m.size() > limit) {
+      throw BagReadError(path, "topic " + m.getTopic() + ": a message record claims " +
+                                   std::to_string(m.size()) + " bytes, more than the file (" +
+                                   std::to_string(bag.getSize()) + " bytes) or any ppos message (" +
+                                   std::to_string(kMaxMessageBytes) + ") holds");
+    }
     // The raw bytes: rosbag's instantiate() would deserialize them by today's definition,
     // allocating whatever their length prefixes claim.
     bytes.resize(m.size());

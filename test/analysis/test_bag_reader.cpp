@@ -401,9 +401,10 @@ TEST(OldDefinitions, ACutOldBagIsRecoveredByItsDefinitionsToo) {
 }
 
 /// A training bag whose first evaluation claims 2^31 returns (16 GiB of float64) in a message of
-/// about 200 bytes: written whole, then the length prefix patched in the file.
-std::string hostile_bag(const TempDir& dir) {
-  const std::string path = dir.file("hostile.bag");
+/// about 200 bytes: written whole, then the length prefix patched in the file. With
+/// `record_length`, the message record's own data length is patched to it instead.
+std::string hostile_bag(const TempDir& dir, std::uint32_t record_length = 0) {
+  const std::string path = dir.file(record_length ? "hostile_record.bag" : "hostile.bag");
   ppos::Evaluation e = test_support::evaluation(1, 2500, 3.0);
   e.header.frame_id = std::string(130, 'x');
   {
@@ -422,9 +423,27 @@ std::string hostile_bag(const TempDir& dir) {
   EXPECT_GT(message.size(), 190u);
   const auto at = bytes.find(std::string(message.begin(), message.end()));
   EXPECT_NE(at, std::string::npos);
-  bytes[at + message.size() - 1] = static_cast<char>(0x80);  // returns: 0x80000000 elements
+  if (record_length == 0) {
+    bytes[at + message.size() - 1] = static_cast<char>(0x80);  // returns: 0x80000000 elements
+  } else {
+    for (int k = 0; k < 4; ++k) {  // the record's data length, just before its data
+      bytes[at - 4 + k] = static_cast<char>((record_length >> (8 * k)) & 0xFF);
+    }
+  }
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
   return path;
+}
+
+TEST(HostileBag, AnEnormousMessageRecordIsRefusedBeforeItsBytesAreRead) {
+  TempDir dir;
+  const std::string bag = hostile_bag(dir, 0x7FFFFFFF);
+  expect_read_error([&] { read_run_record(bag); }, bag,
+                    "topic /ppos_trainer/evaluations: a message record claims 2147483647 bytes");
+  // The recovery scan of the same bag cut short stops at that record: nothing before it is an
+  // evaluation, so the bag has none.
+  const std::string cut = dir.file("hostile_record_cut.bag");
+  test_support::copy_prefix(bag, cut, 0.8);
+  expect_read_error([&] { read_run_record(cut); }, cut, "no message on /ppos_trainer/evaluations");
 }
 
 TEST(HostileBag, AnEnormousArrayIsRefusedAtOnceNamingBagTopicAndField) {
