@@ -42,6 +42,11 @@ TEST(CommandLine, OptionsAndDefaults) {
   EXPECT_EQ(parse({"--x=env_steps", "a.bag"}).x_axis, XAxis::kEnvSteps);
   EXPECT_THROW(parse({"--x", "updates", "a.bag"}), UsageError);
   EXPECT_EQ(parse({"--", "--odd-name.bag"}).bags, (std::vector<std::string>{"--odd-name.bag"}));
+  // The usage text names every file the analysis writes.
+  for (const char* file : {"table1.md", "comparison.md", "paired_tests.md", "cell_bootstrap.csv",
+                           "readings.md", "claims.md", "figures/"}) {
+    EXPECT_NE(usage_text().find(file), std::string::npos) << file;
+  }
 }
 
 TEST(Pipeline, BadInputsAreReportedAndTheOthersStillAnalysed) {
