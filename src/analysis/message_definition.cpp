@@ -13,6 +13,9 @@ namespace {
 // No message of ours has arrays near this; a larger fixed array in a bag's definition is garbage.
 constexpr std::uint64_t kMaxFixedLength = std::uint64_t{1} << 24;
 constexpr std::uint64_t kSizeCap = std::uint64_t{1} << 62;
+// Reading recurses once per level: a deeper text (no message of ours nests beyond 2) could
+// exhaust the stack.
+constexpr std::size_t kMaxNesting = 32;
 
 const std::map<std::string, FieldType>& builtin_types() {
   // char and byte are the deprecated aliases of uint8 and int8.
@@ -217,6 +220,10 @@ MessageDefinition MessageDefinition::parse(const std::string& type, const std::s
     }
     if (!visiting.insert(name).second) {
       throw DefinitionError("definition of " + type + ": " + name + " contains itself");
+    }
+    if (visiting.size() > kMaxNesting) {
+      throw DefinitionError("definition of " + type + ": types nested deeper than " +
+                            std::to_string(kMaxNesting));
     }
     std::uint64_t total = 0;
     for (const FieldSchema& f : schema->second.fields) {

@@ -141,6 +141,15 @@ TEST(MessageDefinition, UnusableDefinitionsAreRefusedNamingTheLine) {
               MessageDefinition::parse("pkg/A", "B b\n=====\nMSG: pkg/B\nB[1] again\n");
             }).find("pkg/B contains itself"),
             std::string::npos);
+  std::string deep = "T1 next\n";
+  for (int k = 1; k <= 40; ++k) {
+    deep += "=====\nMSG: pkg/T" + std::to_string(k) + "\nT" + std::to_string(k + 1) + " next\n";
+  }
+  deep += "=====\nMSG: pkg/T41\nint8 leaf\n";
+  EXPECT_NE(error_of([&] {
+              MessageDefinition::parse("pkg/A", deep);
+            }).find("types nested deeper than 32"),
+            std::string::npos);
   EXPECT_NE(error_of([] {
               MessageDefinition::parse("pkg/A", "float64[4294967295] x\n");
             }).find("no array length this reader accepts"),

@@ -74,7 +74,8 @@ class MessageDefinition {
  public:
   /// Parses `text`, the full definition of `type` ("package/Type"). Throws DefinitionError for a
   /// line that is not a field, constant or comment, a type used but not defined in the text, a
-  /// type that contains itself (no message could end), or a fixed array above 2^24 elements.
+  /// type that contains itself (no message could end), types nested more than 32 deep, or a
+  /// fixed array above 2^24 elements.
   static MessageDefinition parse(const std::string& type, const std::string& text);
 
   /// The main type's schema.
