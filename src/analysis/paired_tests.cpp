@@ -146,20 +146,22 @@ std::string paired_tests_markdown(const Table1& table) {
   const auto tests = std::count_if(comparisons.begin(), comparisons.end(),
                                    [](const auto& c) { return !std::isnan(c.test.p_value); });
   std::ostringstream md;
-  md << "Paired comparisons of the Table 1 scores (per run: the mean evaluation return over the "
-     << table.window
-     << " evaluations around its best one). A seed gives every method the same initial networks "
-        "and environment streams, so PPOS and each rival are compared on the seeds both ran: "
-        "d = PPOS − rival, seed by seed. t: paired t-test, two-sided, dof = pairs − 1; "
-        "p (Holm): Holm's step-down adjustment over the "
-     << tests
-     << " tests of this table (all tasks, both rivals); g: Hedges' g_z = J(pairs − 1) · mean(d) "
-        "/ sd(d), with the exact 95% interval of the population mean(d)/sd(d) from the "
-        "noncentral t (not shrunk by J; none below 3 pairs).\n\n";
   if (comparisons.empty()) {
-    md << "No task has runs of PPOS and of PPO or PPORB: nothing to pair.\n";
+    md << "Paired comparisons of the Table 1 scores by seed: no task has runs of PPOS and of PPO "
+          "or PPORB, nothing to pair.\n";
   } else {
-    md << "| task | comparison | pairs | mean d [95% CI] | t | dof | p | p (Holm) | g [95% CI] "
+    md << "Paired comparisons of the Table 1 scores (per run: the mean evaluation return over "
+          "the "
+       << table.window
+       << " evaluations around its best one). A seed gives every method the same initial "
+          "networks and environment streams, so PPOS and each rival are compared on the seeds "
+          "both ran: d = PPOS − rival, seed by seed. t: paired t-test, two-sided, dof = pairs − "
+          "1; p (Holm): Holm's step-down adjustment over the "
+       << tests
+       << " tests of this table (all tasks, both rivals); g: Hedges' g_z = J(pairs − 1) · "
+          "mean(d) / sd(d), with the exact 95% interval of the population mean(d)/sd(d) from the "
+          "noncentral t (not shrunk by J; none below 3 pairs).\n\n"
+          "| task | comparison | pairs | mean d [95% CI] | t | dof | p | p (Holm) | g [95% CI] "
           "|\n|---|---|---|---|---|---|---|---|---|\n";
   }
   for (const PairedComparison& c : comparisons) {

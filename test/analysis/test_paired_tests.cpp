@@ -151,8 +151,10 @@ TEST(PairedTests, TheTablePairsBySeedAndAdjustsOverEveryTest) {
   std::vector<RunRecord> alone;
   add_runs(alone, "ppos", {0, 1}, {1.0, 2.0});
   const std::string nothing = paired_tests_markdown(compute_table1(group_runs(alone), 50));
-  EXPECT_NE(nothing.find("\nNo task has runs of PPOS and of PPO or PPORB: nothing to pair.\n"),
-            std::string::npos)
+  EXPECT_EQ(nothing.rfind("Paired comparisons of the Table 1 scores by seed: no task has runs of "
+                          "PPOS and of PPO or PPORB, nothing to pair.\n",
+                          0),
+            0u)
       << nothing;
   EXPECT_EQ(nothing.find("| task | comparison |"), std::string::npos) << nothing;
 
