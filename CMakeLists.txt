@@ -49,6 +49,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(benchmark QUIET)
+# Boost.Math (header-only, libboost-math-dev): the distributions of the analysis' statistics.
+find_package(Boost 1.71 REQUIRED)
 
 add_message_files(FILES
   EnvObservation.msg EnvAction.msg Episode.msg UpdateStats.msg Evaluation.msg RunInfo.msg
@@ -218,13 +220,20 @@ ppos_strict_warnings(ppos_loopback_bind)
 # bag_recovery read the bags; the statistics and aggregation work on the message structs.
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_analysis
+  src/analysis/training_returns.cpp
   src/analysis/run_record.cpp
   src/analysis/run_grouping.cpp
   src/analysis/seed_statistics.cpp
+  src/analysis/bootstrap.cpp
   src/analysis/output_files.cpp
   src/analysis/table1.cpp
+  src/analysis/table1_readings.cpp
   src/analysis/method_comparison.cpp
+  src/analysis/paired_tests.cpp
+  src/analysis/claims.cpp
   src/analysis/curves.cpp
+  src/analysis/message_definition.cpp
+  src/analysis/message_decoder.cpp
   src/analysis/bag_recovery.cpp
   src/analysis/bag_reader.cpp
   src/analysis/progress_reader.cpp
@@ -235,7 +244,7 @@ add_library(ppos_analysis
 target_include_directories(ppos_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ppos_analysis SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES})
+target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} Boost::headers)
 add_dependencies(ppos_analysis ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_analysis)
 
@@ -256,8 +265,17 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_pipeline.cpp
     test/analysis/test_gnuplot_figures.cpp
     test/analysis/test_progress_reader.cpp
+    test/analysis/test_message_decoder.cpp
+    test/analysis/test_training_returns.cpp
+    test/analysis/test_bootstrap.cpp
+    test/analysis/test_paired_tests.cpp
+    test/analysis/test_table1_readings.cpp
+    test/analysis/test_claims.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
+  # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).
+  target_compile_definitions(test_analysis PRIVATE
+    PPOS_ANALYSIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/analysis/data")
   ppos_strict_warnings(test_analysis)
 endif()
 
@@ -311,9 +329,11 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_update_threads.cpp
     test/core/test_deterministic_policy.cpp
     test/core/test_multi_block.cpp
+    test/core/test_seed_pairing.cpp
     test/concurrency/test_spin_until.cpp
   )
-  # ppos_envs: test_multi_block learns InvertedPendulum from two in-process pools.
+  # ppos_envs: test_multi_block learns InvertedPendulum from two in-process pools; test_seed_pairing
+  # runs the first rollout of each method on one HalfCheetah pool per seed.
   target_link_libraries(test_core ppos_core ppos_envs)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")
   ppos_strict_warnings(test_core)

@@ -40,7 +40,7 @@ std::string metric_label(CurveMetric metric) {
     case CurveMetric::kEvaluationReturn:
       return "evaluation return (deterministic test episodes)";
     case CurveMetric::kTrainingReturn:
-      return "training episode return";
+      return "training return (episodes ended since the previous update)";
     case CurveMetric::kEntropy:
       return "policy entropy (nats)";
     case CurveMetric::kClipFraction:
@@ -77,7 +77,7 @@ Series extract_series(const RunRecord& run, CurveMetric metric, XAxis x) {
       for (const ppos::Evaluation& e : run.evaluations) add(e, e.mean_return);
       break;
     case CurveMetric::kTrainingReturn:
-      for (const ppos::Episode& e : run.episodes) add(e, e.episode_return);
+      for (const TrainingReturn& r : run.training_returns) add(r, r.mean_return);
       break;
     case CurveMetric::kEntropy:
       for (const ppos::UpdateStats& u : run.updates) add(u, u.entropy);
@@ -179,6 +179,29 @@ std::string aggregate_csv(const std::vector<AggregatePoint>& points, XAxis x) {
   return csv.str();
 }
 
+std::string seeds_csv(const std::vector<Series>& runs, const std::vector<std::string>& names,
+                      const EnvStepGrid& grid, XAxis x) {
+  if (names.size() != runs.size()) {
+    throw std::invalid_argument("seeds_csv: " + std::to_string(names.size()) + " names for " +
+                                std::to_string(runs.size()) + " runs");
+  }
+  std::vector<std::vector<std::optional<double>>> resampled;
+  for (const Series& series : runs) resampled.push_back(resample(series, grid));
+  std::ostringstream csv;
+  csv << axis_name(x);
+  for (const std::string& name : names) csv << "," << csv_field(name);
+  csv << "\n";
+  for (std::size_t bin = 0; bin < grid.bins; ++bin) {
+    const bool any = std::any_of(resampled.begin(), resampled.end(),
+                                 [bin](const auto& run) { return run[bin].has_value(); });
+    if (!any) continue;
+    csv << csv_number(grid.centre(bin));
+    for (const auto& run : resampled) csv << "," << (run[bin] ? csv_number(*run[bin]) : "nan");
+    csv << "\n";
+  }
+  return csv.str();
+}
+
 namespace {
 
 /// aggregate_csv_path() below the output directory.
@@ -186,11 +209,20 @@ std::string aggregate_csv_relative_path(const GroupKey& key, CurveMetric metric)
   return "aggregate/" + group_file_stem(key) + "_" + metric_name(metric) + ".csv";
 }
 
+/// seeds_csv_path() below the output directory.
+std::string seeds_csv_relative_path(const GroupKey& key, CurveMetric metric) {
+  return "aggregate/" + group_file_stem(key) + "_" + metric_name(metric) + "_seeds.csv";
+}
+
 }  // namespace
 
 std::string aggregate_csv_path(const std::string& out_dir, const GroupKey& key,
                                CurveMetric metric) {
   return (std::filesystem::path(out_dir) / aggregate_csv_relative_path(key, metric)).string();
+}
+
+std::string seeds_csv_path(const std::string& out_dir, const GroupKey& key, CurveMetric metric) {
+  return (std::filesystem::path(out_dir) / seeds_csv_relative_path(key, metric)).string();
 }
 
 RunCsv run_csv(const RunRecord& run) {
@@ -208,13 +240,17 @@ RunCsv run_csv(const RunRecord& run) {
              << (e.terminated ? 1 : 0) << "," << csv_number(e.mean_entropy) << "\n";
   }
   updates << "update,env_steps,entropy,clip_fraction,max_ratio_deviation,approx_kl,"
-             "policy_loss,value_loss,learning_rate,steps_per_second\n";
-  for (const ppos::UpdateStats& u : run.updates) {
+             "policy_loss,value_loss,learning_rate,steps_per_second,train_episodes,train_return\n";
+  for (std::size_t k = 0; k < run.updates.size(); ++k) {
+    const ppos::UpdateStats& u = run.updates[k];
+    const bool trained = k < run.training_returns.size();
     updates << u.update << "," << u.env_steps << "," << csv_number(u.entropy) << ","
             << csv_number(u.clip_fraction) << "," << csv_number(u.max_ratio_deviation) << ","
             << csv_number(u.approx_kl) << "," << csv_number(u.policy_loss) << ","
             << csv_number(u.value_loss) << "," << csv_number(u.learning_rate) << ","
-            << csv_number(u.steps_per_second) << "\n";
+            << csv_number(u.steps_per_second) << ","
+            << (trained ? std::to_string(run.training_returns[k].episodes) : "") << ","
+            << (trained ? csv_number(run.training_returns[k].mean_return) : "") << "\n";
   }
   files.evaluations = evaluations.str();
   files.episodes = episodes.str();
@@ -258,12 +294,19 @@ CurveFiles write_curves(const std::vector<RunGroup>& groups, const std::string& 
   for (const auto& [task, runs] : task_runs) task_grid[task] = grid_for_runs(runs, bins, x);
 
   for (const RunGroup& group : groups) {
+    std::vector<std::string> names;
+    for (const RunRecord* run : group.runs)
+      names.push_back("seed" + std::to_string(run->identity.seed));
+    const EnvStepGrid& grid = task_grid.at(group.key.task);
     for (CurveMetric metric : all_curve_metrics()) {
       std::vector<Series> series;
       for (const RunRecord* run : group.runs) series.push_back(extract_series(*run, metric, x));
-      const std::string path = aggregate_csv_path(out_dir, group.key, metric);
-      write_text_file(path, aggregate_csv(aggregate(series, task_grid.at(group.key.task)), x));
+      write_text_file(aggregate_csv_path(out_dir, group.key, metric),
+                      aggregate_csv(aggregate(series, grid), x));
+      write_text_file(seeds_csv_path(out_dir, group.key, metric),
+                      seeds_csv(series, names, grid, x));
       written.aggregate_files.push_back(aggregate_csv_relative_path(group.key, metric));
+      written.aggregate_files.push_back(seeds_csv_relative_path(group.key, metric));
     }
   }
   return written;

@@ -29,27 +29,35 @@ std::string bold(const std::string& text) {
 
 }  // namespace
 
+ScoreWindow centred_window(std::size_t best, std::size_t count, std::size_t window) {
+  if (count == 0 || window == 0 || best >= count) {
+    throw std::invalid_argument("centred window of " + std::to_string(window) + " around " +
+                                std::to_string(best) + " of " + std::to_string(count));
+  }
+  ScoreWindow w;
+  w.best = best;
+  if (count <= window) {
+    w.end = count;
+    return w;
+  }
+  w.begin = best >= window / 2 ? best - window / 2 : 0;
+  if (w.begin + window > count) w.begin = count - window;
+  w.end = w.begin + window;
+  return w;
+}
+
 ScoreWindow score_window(const std::vector<double>& returns, std::size_t window) {
   if (returns.empty()) throw std::invalid_argument("score window of an empty return sequence");
   if (window == 0) throw std::invalid_argument("score window of size 0");
-  const std::size_t n = returns.size();
-  ScoreWindow w;
   // The first maximum; NaN (a failed evaluation) is never the best.
+  std::size_t best = 0;
   bool found = false;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < returns.size(); ++i) {
     if (std::isnan(returns[i])) continue;
-    if (!found || returns[i] > returns[w.best]) w.best = i;
+    if (!found || returns[i] > returns[best]) best = i;
     found = true;
   }
-  if (n <= window) {
-    w.begin = 0;
-    w.end = n;
-    return w;
-  }
-  w.begin = w.best >= window / 2 ? w.best - window / 2 : 0;
-  if (w.begin + window > n) w.begin = n - window;
-  w.end = w.begin + window;
-  return w;
+  return centred_window(best, returns.size(), window);
 }
 
 double window_score(const std::vector<double>& returns, std::size_t window) {
@@ -110,6 +118,33 @@ Table1 compute_table1(const std::vector<RunGroup>& groups, std::size_t window) {
   return table;
 }
 
+std::vector<double> cell_scores(const Table1Cell& cell) {
+  std::vector<double> scores;
+  scores.reserve(cell.runs.size());
+  for (const RunScore& run : cell.runs) scores.push_back(run.score);
+  return scores;
+}
+
+std::string cell_method_label(const Table1& table, const Table1Cell& cell) {
+  std::string label = display_method(cell.key.method);
+  for (const Table1Row& row : table.rows) {
+    if (row.task != cell.key.task || !cell.key.alpha) continue;
+    const auto count = row.alpha_count.find(cell.key.method);
+    if (count != row.alpha_count.end() && count->second > 1) {
+      label += " alpha=" + format_alpha(*cell.key.alpha);
+    }
+  }
+  return label;
+}
+
+std::string cell_alpha_text(const Table1Cell& cell) {
+  return cell.key.alpha ? format_alpha(*cell.key.alpha) : std::string();
+}
+
+std::string cell_csv_key(const Table1Cell& cell) {
+  return csv_field(cell.key.task) + "," + csv_field(cell.key.method) + "," + cell_alpha_text(cell);
+}
+
 std::string format_significant(double value, int digits) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
@@ -118,6 +153,14 @@ std::string format_significant(double value, int digits) {
   const int decimals = std::clamp(digits - 1 - magnitude, 0, 15);
   char text[64];
   std::snprintf(text, sizeof(text), "%.*f", decimals, value);
+  return text;
+}
+
+std::string format_with_interval(double value, double low, double high) {
+  std::string text = format_significant(value);
+  if (!std::isnan(low) && !std::isnan(high)) {
+    text += " [" + format_significant(low) + ", " + format_significant(high) + "]";
+  }
   return text;
 }
 
@@ -184,10 +227,8 @@ std::string table1_csv(const Table1& table) {
     for (std::size_t i = 0; i < table.cells.size(); ++i) {
       const Table1Cell& cell = table.cells[i];
       if (cell.key.task != row.task) continue;
-      csv << csv_field(row.task) << "," << csv_field(cell.key.method) << ","
-          << (cell.key.alpha ? format_alpha(*cell.key.alpha) : std::string()) << "," << row.obs_dim
-          << "," << row.act_dim << "," << cell.summary.n << "," << csv_number(cell.summary.mean)
-          << "," << csv_number(cell.summary.std) << ","
+      csv << cell_csv_key(cell) << "," << row.obs_dim << "," << row.act_dim << "," << cell.summary.n
+          << "," << csv_number(cell.summary.mean) << "," << csv_number(cell.summary.std) << ","
           << (row.shown.at(cell.key.method) == i ? 1 : 0) << "\n";
     }
   }

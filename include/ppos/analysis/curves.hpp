@@ -6,8 +6,8 @@
 /// Aggregation. Runs record their points at different environment steps (episodes end when
 /// they end; a resumed or truncated run stops early), so each run is first resampled onto a
 /// grid of equal-width bins of environment steps shared by every run of a task:
-/// - a bin holding samples of the run takes their mean (this smooths the dense series, training
-///   episodes and updates, the way the paper's plots average over an epoch);
+/// - a bin holding samples of the run takes their mean (this smooths the dense series, the
+///   per-update ones, the way the paper's plots average over an epoch);
 /// - an empty bin whose centre lies between two samples of the run takes the linear
 ///   interpolation between them at the centre (sparse series: one evaluation per epoch);
 /// - a bin outside the run's range [first sample, last sample] has no value for that run:
@@ -33,7 +33,8 @@ inline constexpr std::size_t kDefaultBins = 100;
 /// The curves drawn and written for every group.
 enum class CurveMetric {
   kEvaluationReturn,   ///< evaluation mean return (deterministic test episodes), per epoch
-  kTrainingReturn,     ///< training episode return, per episode
+  kTrainingReturn,     ///< per update, the mean return of the training episodes that ended
+                       ///< since the previous one (RunRecord::training_returns)
   kEntropy,            ///< policy entropy after each update, nats
   kClipFraction,       ///< fraction of samples with |r - 1| > eps, per update
   kMaxRatioDeviation,  ///< largest |r - 1|, per update
@@ -108,12 +109,23 @@ std::string aggregate_csv(const std::vector<AggregatePoint>& points, XAxis x = X
 /// `aggregate/<group stem>_<metric>.csv`.
 std::string aggregate_csv_path(const std::string& out_dir, const GroupKey& key, CurveMetric metric);
 
+/// Every run's curve on `grid` (resample()), one column per run, for the thin per-seed lines of
+/// the figures: axis_name(x), then `names` (one per run); a row per bin where any run has a
+/// value, "nan" where a run has none (gnuplot breaks its line there). Throws
+/// std::invalid_argument when names and runs differ in number.
+std::string seeds_csv(const std::vector<Series>& runs, const std::vector<std::string>& names,
+                      const EnvStepGrid& grid, XAxis x = XAxis::kEnvSteps);
+
+/// Where seeds_csv() of `metric` for `key` is written: `aggregate/<group stem>_<metric>_seeds.csv`.
+std::string seeds_csv_path(const std::string& out_dir, const GroupKey& key, CurveMetric metric);
+
 /// The raw series of one run as three CSV texts.
 struct RunCsv {
   std::string evaluations;  ///< epoch,env_steps,mean_return,std_return,mean_length,episodes
   std::string episodes;     ///< env_steps,episode_return,length,terminated,mean_entropy
   std::string updates;  ///< update,env_steps,entropy,clip_fraction,max_ratio_deviation,approx_kl,
-                        ///< policy_loss,value_loss,learning_rate,steps_per_second
+                        ///< policy_loss,value_loss,learning_rate,steps_per_second,
+                        ///< train_episodes,train_return
 };
 RunCsv run_csv(const RunRecord& run);
 
@@ -125,10 +137,10 @@ struct CurveFiles {
 
 /// Writes every run's raw series (`runs/<label>_{evaluations,episodes,updates}.csv`; a label
 /// that two bags share gets a suffix "_2", "_3", ... in input order) and every
-/// group's aggregated curves (aggregate_csv_path()), on one grid per task so that the methods
-/// of a task share their x values. Creates the directories. Throws std::runtime_error naming
-/// the file that cannot be written.
-/// The aggregated curves are drawn against `x`.
+/// group's aggregated curves (aggregate_csv_path()) and per-seed curves (seeds_csv_path()), on
+/// one grid per task so that the methods of a task share their x values. Creates the directories.
+/// Throws std::runtime_error naming the file that cannot be written. The aggregated curves are
+/// drawn against `x`.
 CurveFiles write_curves(const std::vector<RunGroup>& groups, const std::string& out_dir,
                         std::size_t bins, XAxis x = XAxis::kEnvSteps);
 

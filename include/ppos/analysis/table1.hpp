@@ -32,6 +32,11 @@ struct ScoreWindow {
 /// Throws std::invalid_argument when `returns` is empty or `window` is 0.
 ScoreWindow score_window(const std::vector<double>& returns, std::size_t window);
 
+/// The `window` consecutive indices of 0 .. count - 1 centred on `best` as score_window()
+/// places them (all of them when count <= window), with `best` in ScoreWindow::best. Throws
+/// std::invalid_argument when count or window is 0 or best >= count.
+ScoreWindow centred_window(std::size_t best, std::size_t count, std::size_t window);
+
 /// One run's Table 1 score: the mean of `returns` over score_window().
 double window_score(const std::vector<double>& returns, std::size_t window);
 
@@ -74,9 +79,26 @@ struct Table1 {
 /// and std::runtime_error naming the bag when a run has no evaluations.
 Table1 compute_table1(const std::vector<RunGroup>& groups, std::size_t window);
 
+/// The scores of `cell`'s runs, in its order.
+std::vector<double> cell_scores(const Table1Cell& cell);
+
+/// The method of `cell` as the tables show it: "PPOS", or "PPOS alpha=0.2" when its task ran
+/// that method with several alpha values.
+std::string cell_method_label(const Table1& table, const Table1Cell& cell);
+
+/// The alpha of `cell` as a CSV field: format_alpha(), empty for a method without alpha.
+std::string cell_alpha_text(const Table1Cell& cell);
+
+/// The first three fields of every per-cell CSV row: task,method,alpha.
+std::string cell_csv_key(const Table1Cell& cell);
+
 /// Number in the paper's style: 4 significant digits, never in exponent notation
 /// (2481, 473.3, 53.68, -4.306; 12345 stays 12345).
 std::string format_significant(double value, int digits = 4);
+
+/// "12.30 [4.500, 20.10]": format_significant() of `value` and of the interval's ends; the value
+/// alone when an end is NaN.
+std::string format_with_interval(double value, double low, double high);
 
 /// Table 1 as Markdown, laid out like the paper's: a row per task with obs dim, act dim, then
 /// `mean ± std (n=seeds)` per method (bold for the best mean of a row with several methods;
