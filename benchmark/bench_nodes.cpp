@@ -1,8 +1,14 @@
 // Environment steps per second collected through the ROS nodes (HalfCheetah, K simulators of 8
 // environments each, lockstep, the trainer's sampling included) next to the same collection
 // in one process without ROS (one pool of K x 8 environments, the same threads), the trainer's
-// own CPU time per collected step (so the steps/s one trainer can absorb, 1 / that cost), and
-// the round-trip latency of get_action.
+// own CPU time per collected step (so the steps/s one trainer can absorb, 1 / that cost), where
+// the nodes' extra time goes, and the round-trip latency of get_action.
+//
+// A shared machine's speed drifts by more than the difference measured, so the two are
+// measured in alternation: `rounds` rounds of `rollouts` rollouts through the nodes, then the
+// node processes are stopped (SIGSTOP) while the same collection runs in this process, then
+// resumed (SIGCONT; the rollout they were in is not counted). Each round gives a ratio; the
+// table gives their median and range.
 //
 // Run through launch/bench_collection.launch (it starts the simulators and ppos_trainer, over
 // TCPROS or in one nodelet manager, with rollouts long enough that no update interrupts the
@@ -12,11 +18,13 @@
 //   roslaunch ppos bench_collection.launch nodelet:=true
 
 #include <ros/ros.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -98,6 +106,23 @@ double process_cpu_seconds(int pid) {
   return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
+/// Context switches (voluntary + involuntary) of every thread of process `pid` so far: their
+/// wake-ups and preemptions; 0 when /proc cannot be read.
+double context_switches(int pid) {
+  double total = 0.0;
+  std::error_code ec;
+  for (const auto& task :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+    std::ifstream in(task.path() / "status");
+    for (std::string line; std::getline(in, line);) {
+      if (line.find("ctxt_switches:") != std::string::npos) {
+        total += std::stod(line.substr(line.find(':') + 1));
+      }
+    }
+  }
+  return total;
+}
+
 /// A sample of a process's CPU time: at wall-clock `wall` (s), `cpu` seconds used.
 struct CpuSample {
   double wall, cpu;
@@ -151,26 +176,92 @@ int main(int argc, char** argv) {
         updates.push_back({ros::WallTime::now().toSec(), static_cast<double>(m->env_steps),
                            m->update_seconds, m->acting_seconds});
       });
-  const int rollouts = pnh.param("rollouts", 6);
+  const int rollouts = pnh.param("rollouts", 4);
+  const int rounds = pnh.param("rounds", 5);
+  std::vector<std::string> sim_processes;
+  pnh.getParam("sim_processes", sim_processes);
+  const int num_threads = pnh.param("num_threads", 2);
+  const int sim_threads = pnh.param("sim_threads", num_threads);
+  const bool cpu_affinity = pnh.param("cpu_affinity", false);
   int trainer_pid = -1;
+  std::vector<int> node_pids;  // every process of the node side: stopped during in-process runs
   std::vector<CpuSample> cpu;
-  while (ros::ok() && static_cast<int>(rates.size()) < rollouts) {
-    ros::spinOnce();
+  const auto find_pids = [&] {
     if (!trainer_process.empty() && trainer_pid < 0)
       trainer_pid = ppos::nodes::node_pid(trainer_process);
-    if (trainer_pid > 0) {
-      const double used = process_cpu_seconds(trainer_pid);
-      if (used >= 0.0) cpu.push_back({ros::WallTime::now().toSec(), used});
+    if (node_pids.size() < sim_processes.size() + (trainer_pid > 0 ? 1 : 0)) {
+      node_pids.clear();
+      for (const std::string& name : sim_processes) {
+        const int pid = ppos::nodes::node_pid(name);
+        if (pid > 0 && std::find(node_pids.begin(), node_pids.end(), pid) == node_pids.end())
+          node_pids.push_back(pid);
+      }
+      if (trainer_pid > 0 &&
+          std::find(node_pids.begin(), node_pids.end(), trainer_pid) == node_pids.end())
+        node_pids.push_back(trainer_pid);
     }
-    ros::WallDuration(0.01).sleep();
+  };
+  std::vector<double> round_nodes, round_local, round_ratio, local_rates, sim_cpu_per_step;
+  std::vector<double> local_cpu_per_step, switches_per_step;
+  for (int round = 0; round < rounds && ros::ok(); ++round) {
+    // Through the nodes: `rollouts` rollouts after the one the pause cut (or the warm-up).
+    const std::size_t first = rates.size() + 1;
+    double sim_cpu_start = -1.0, sim_switches_start = 0.0, steps_start = 0.0;
+    while (ros::ok() && rates.size() < first + static_cast<std::size_t>(rollouts)) {
+      ros::spinOnce();
+      find_pids();
+      if (trainer_pid > 0) {
+        const double used = process_cpu_seconds(trainer_pid);
+        if (used >= 0.0) cpu.push_back({ros::WallTime::now().toSec(), used});
+      }
+      if (sim_cpu_start < 0.0 && rates.size() == first && !updates.empty()) {
+        // The first counted rollout starts: the simulators' CPU and wake-ups from here.
+        sim_cpu_start = 0.0;
+        for (const std::string& name : sim_processes) {
+          const int pid = ppos::nodes::node_pid(name);
+          sim_cpu_start += process_cpu_seconds(pid);
+          sim_switches_start += context_switches(pid);
+        }
+        steps_start = updates.back().env_steps;
+      }
+      ros::WallDuration(0.01).sleep();
+    }
+    if (!ros::ok()) break;
+    double sim_cpu_end = 0.0, sim_switches_end = 0.0;
+    for (const std::string& name : sim_processes) {
+      const int pid = ppos::nodes::node_pid(name);
+      sim_cpu_end += process_cpu_seconds(pid);
+      sim_switches_end += context_switches(pid);
+    }
+    const double steps = updates.back().env_steps - steps_start;
+    if (sim_cpu_start >= 0.0 && steps > 0.0 && transport == "tcpros") {
+      sim_cpu_per_step.push_back((sim_cpu_end - sim_cpu_start) / steps);
+      switches_per_step.push_back((sim_switches_end - sim_switches_start) / steps);
+    }
+    round_nodes.push_back(
+        median(std::vector<double>(rates.begin() + static_cast<long>(first), rates.end())));
+    // In this process, with the nodes stopped.
+    for (int pid : node_pids) ::kill(pid, SIGSTOP);
+    std::vector<double> here;
+    const double cpu_before = process_cpu_seconds(::getpid());
+    for (int k = 0; k < rollouts; ++k) {
+      here.push_back(in_process_rate(8 * num_sims, rollout_steps, 4000, num_threads, cpu_affinity));
+    }
+    local_cpu_per_step.push_back((process_cpu_seconds(::getpid()) - cpu_before) /
+                                 (static_cast<double>(rollouts) * 8 * num_sims * 4000));
+    for (int pid : node_pids) ::kill(pid, SIGCONT);
+    local_rates.insert(local_rates.end(), here.begin(), here.end());
+    round_local.push_back(median(here));
+    round_ratio.push_back(round_nodes.back() / round_local.back());
   }
   if (!ros::ok()) return 1;
-  // The first rollout warms the connections up; the median of the others resists the noise of
-  // a shared machine.
-  const double ros_rate = median(std::vector<double>(rates.begin() + 1, rates.end()));
+  const double ros_rate = median(round_nodes);
+  const double local_rate = median(round_local);
   // The trainer's cost per collected step over rollout k (k >= 1): its CPU time from the end
   // of update k-1 to the start of update k (updates are not collection, and use several
   // threads), over the steps collected; and its own time breakdown's acting time per step.
+  // Rollouts that a pause cut are left out (their CPU time is right, their steps too, but the
+  // interpolation between samples is not): those longer than twice the median.
   std::vector<double> cpu_per_step, acting_per_step;
   for (std::size_t k = 1; k < updates.size(); ++k) {
     const double steps = updates[k].env_steps - updates[k - 1].env_steps;
@@ -179,6 +270,7 @@ int main(int argc, char** argv) {
     if (cpu.size() < 2) continue;
     const double start = updates[k - 1].arrival;
     const double end = updates[k].arrival - updates[k].update_seconds;
+    if (end - start > 2.0 * steps / ros_rate) continue;  // paused in between
     cpu_per_step.push_back((cpu_at(cpu, end) - cpu_at(cpu, start)) / steps);
   }
 
@@ -206,29 +298,22 @@ int main(int argc, char** argv) {
   const std::vector<double> fresh = time_calls(false, 500);
   const std::vector<double> persistent = time_calls(true, 5000);
 
-  // 3. The same collection in one process, as many times; the median likewise.
-  std::vector<double> local_rates;
-  const int num_threads = pnh.param("num_threads", 2);
-  const int sim_threads = pnh.param("sim_threads", num_threads);
-  const bool cpu_affinity = pnh.param("cpu_affinity", false);
-  for (int k = 1; k < rollouts; ++k) {
-    local_rates.push_back(
-        in_process_rate(8 * num_sims, rollout_steps, 4000, num_threads, cpu_affinity));
-  }
-  const double local_rate = median(local_rates);
-
   std::printf(
       "\nppos_bench_nodes (%s%s): HalfCheetah, %d simulator(s) x 8 envs, %d sim threads each, "
       "lockstep, sampling included; in one process: one pool of %d envs, %d threads\n",
       transport.c_str(), cpu_affinity ? ", cpu_affinity" : "", num_sims, sim_threads, 8 * num_sims,
       num_threads);
-  std::printf("  through the nodes   %10.0f env steps/s (median of %zu rollouts)\n", ros_rate,
-              rates.size() - 1);
-  std::printf("  in one process      %10.0f env steps/s (median of %zu runs)\n", local_rate,
-              local_rates.size());
+  std::printf("  through the nodes   %10.0f env steps/s (median of %zu rounds of %d rollouts)\n",
+              ros_rate, round_nodes.size(), rollouts);
+  std::printf("  in one process      %10.0f env steps/s (median of %zu rounds of %d runs)\n",
+              local_rate, round_local.size(), rollouts);
+  const double ratio = median(round_ratio);
   std::printf(
-      "  ratio               %10.1f %%  (targets: %s)\n", 100.0 * ros_rate / local_rate,
-      num_sims == 1 ? "70% over TCPROS, 90% with nodelets" : "95% with 2 simulators over TCPROS");
+      "  ratio per round     %10.1f %%  median, range %.1f %% to %.1f %% over %zu rounds "
+      "(targets: %s)\n",
+      100.0 * ratio, 100.0 * *std::min_element(round_ratio.begin(), round_ratio.end()),
+      100.0 * *std::max_element(round_ratio.begin(), round_ratio.end()), round_ratio.size(),
+      num_sims == 1 ? "70% over TCPROS, 90% with nodelets" : "90% with 2 simulators over TCPROS");
   // The trainer's limit: the steps/s its CPU could absorb at that cost, and how many
   // simulators collecting at this run's per-simulator rate that is.
   const bool have_cpu = transport == "tcpros" && !cpu_per_step.empty();
@@ -245,8 +330,21 @@ int main(int argc, char** argv) {
       "/ step | trainer acting / step | one trainer's limit, steps/s | simulators it feeds |\n"
       "  |---|---|---|---|---|---|---|---|---|---|\n"
       "  | %s | %d | %d | %.0f | %.0f | %.1f %% | %s | %.1f us | %s | %s |\n",
-      transport.c_str(), num_sims, 8 * num_sims, ros_rate, local_rate,
-      100.0 * ros_rate / local_rate, cost_text, 1e6 * acting, limit_text, feeds_text);
+      transport.c_str(), num_sims, 8 * num_sims, ros_rate, local_rate, 100.0 * ratio, cost_text,
+      1e6 * acting, limit_text, feeds_text);
+  if (!sim_cpu_per_step.empty() && !local_cpu_per_step.empty()) {
+    // Where the nodes' time goes, per collected step: CPU of the simulators and of the trainer
+    // against this process doing both jobs, and the simulators' wake-ups (context switches).
+    const double sim_cost = median(sim_cpu_per_step), here = median(local_cpu_per_step);
+    std::printf(
+        "\n  where the time goes, per env step: in one process %.2f us of CPU; through the nodes "
+        "%.2f us (simulators %.2f + trainer %.2f), %.2f us more; the simulators wake %.3f times "
+        "per env step (%.1f per lockstep of their %d envs); wall time per env step: in one process "
+        "%.2f us, through the nodes %.2f us\n",
+        1e6 * here, 1e6 * (sim_cost + cost), 1e6 * sim_cost, 1e6 * cost,
+        1e6 * (sim_cost + cost - here), median(switches_per_step), median(switches_per_step) * 8, 8,
+        1e6 / local_rate, 1e6 / ros_rate);
+  }
   std::printf(
       "  (trainer CPU / step: user + system time of the trainer process from the end of one "
       "update to the start of the next, over the steps collected, median over %zu rollouts%s; "

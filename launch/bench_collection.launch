@@ -1,6 +1,7 @@
-<!-- Benchmark of collection through the nodes against one process, and of get_action. The
-     trainer collects `rollouts` rollouts and then idles, so that the in-process measurement that
-     follows has the machine to itself:
+<!-- Benchmark of collection through the nodes against one process, and of get_action, in
+     alternation: `rounds` rounds of `rollouts` rollouts through the nodes, each followed by the
+     same collection in ppos_bench_nodes's process while the node processes are stopped
+     (SIGSTOP), so that each side has the machine to itself and both see its same state:
        roslaunch ppos bench_collection.launch nodelet:=false   (TCPROS)
        roslaunch ppos bench_collection.launch cpu_affinity:=true   (TCPROS, pinned)
        roslaunch ppos bench_collection.launch nodelet:=true    (one nodelet manager)
@@ -19,18 +20,18 @@
   <!-- As train.launch shares num_threads out among its simulators. -->
   <arg name="sim_threads" value="$(eval max(1, int(num_threads) // int(num_sims)) if str(num_sims).isdigit() and int(num_sims) > 0 else 1)"/>
   <arg name="rollout_steps" default="4000" doc="32,000 env steps per rollout: no update during a measurement"/>
-  <arg name="rollouts" default="6" doc="rollouts measured (the first is a warm-up)"/>
+  <arg name="rollouts" default="4" doc="rollouts measured per round (after the one each pause cuts)"/>
+  <arg name="rounds" default="5" doc="rounds of nodes, then one process"/>
   <arg name="check_num_sims" value="$(eval 1 if str(num_sims).isdigit() and int(num_sims) > 0 else int('bench_collection.launch: num_sims:=%s must be a positive integer' % num_sims))"/>
   <group ns="ppos_bench">
     <include file="$(find ppos)/launch/train.launch">
       <arg name="task" value="HalfCheetah"/>
-      <!-- The paper's networks (1 x 128 ReLU), as every figure of this benchmark so far. -->
-      <arg name="preset" value="paper"/>
+      <arg name="preset" value="default"/>
       <arg name="nodelet" value="$(arg nodelet)"/>
       <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
       <arg name="num_threads" value="$(arg num_threads)"/>
       <arg name="num_sims" value="$(arg num_sims)"/>
-      <arg name="total_steps" value="$(eval rollouts * 8 * num_sims * rollout_steps)"/>
+      <arg name="total_steps" value="$(eval (rounds * (rollouts + 1) + 3) * 8 * int(num_sims) * int(rollout_steps))"/>
       <arg name="shutdown_when_done" value="false"/>
       <arg name="epochs" value="0"/>
       <arg name="tf_rate" value="0"/>
@@ -39,6 +40,11 @@
       <arg name="output" value="log"/>
     </include>
     <param name="ppos_trainer/rollout_steps" value="$(arg rollout_steps)"/>
+    <!-- The learner that the in-process run builds (PpoConfig's defaults: 1 x 128 ReLU), so that
+         both sides sample actions at the same cost. -->
+    <param name="ppos_trainer/actor_hidden" type="yaml" value="[128]"/>
+    <param name="ppos_trainer/critic_hidden" type="yaml" value="[128]"/>
+    <param name="ppos_trainer/activation" value="relu"/>
     <!-- Fixed-length rollouts counted in environment steps (the paper preset counts gradient
          steps over rollouts of whole episodes). -->
     <param name="ppos_trainer/rollout_episodes" value="0"/>
@@ -50,6 +56,9 @@
       <param name="transport" value="$(eval 'nodelet' if nodelet else 'tcpros')"/>
       <param name="rollout_steps" value="$(arg rollout_steps)"/>
       <param name="rollouts" value="$(arg rollouts)"/>
+      <param name="rounds" value="$(arg rounds)"/>
+      <!-- The processes stopped while this one measures: the simulators (or the manager). -->
+      <param name="sim_processes" type="yaml" value="$(eval '[/ppos_bench/ppos_manager]' if nodelet else ('[/ppos_bench/ppos_sim]' if int(num_sims) == 1 else '[' + ', '.join('/ppos_bench/ppos_sim_%d' % k for k in range(int(num_sims))) + ']'))"/>
       <param name="num_threads" value="$(arg num_threads)"/>
       <param name="sim_threads" value="$(arg sim_threads)"/>
       <param name="num_sims" value="$(arg num_sims)"/>
