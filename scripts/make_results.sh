@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Regenerates the analysed products of the grids from their archived cells (docs/results/<grid>/
+# cells/<cell>/progress.csv.gz, committed as the sweeps finish them) and refreshes the generated
+# tables of docs/RESULTS.md (each between <!-- BEGIN grid/file --> and <!-- END grid/file -->).
+#   bash scripts/make_results.sh            # every grid with cells
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/paths.sh"
+analyze="$devel/lib/ppos/ppos_analyze"
+[ -x "$analyze" ] || { echo "make_results: build first (bash scripts/build.sh)" >&2; exit 1; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+for grid_dir in "$root"/docs/results/*/; do
+  grid=$(basename "$grid_dir")
+  [ -d "$grid_dir/cells" ] || continue
+  mkdir -p "$tmp/$grid"
+  n=0
+  for cell in "$grid_dir"/cells/*/; do
+    [ -f "$cell/progress.csv.gz" ] || continue
+    gunzip -c "$cell/progress.csv.gz" > "$tmp/$grid/$(basename "$cell").csv"
+    n=$((n + 1))
+  done
+  [ "$n" -gt 0 ] || continue
+  out="$grid_dir/analysis"
+  rm -rf "$out"
+  echo "== $grid: $n cells -> docs/results/$grid/analysis"
+  "$analyze" --out "$out" "$tmp/$grid"/*.csv > "$tmp/$grid.log" 2>&1 || { cat "$tmp/$grid.log"; exit 1; }
+  # The per-run CSVs are the progress files again, cell by cell: not committed twice.
+  rm -rf "$out/runs"
+done
+# The generated tables of RESULTS.md.
+/usr/bin/python3 - "$root/docs/RESULTS.md" "$root/docs/results" <<'PY'
+import os, re, sys
+page, results = sys.argv[1], sys.argv[2]
+text = open(page).read()
+def fill(match):
+    grid, name = match.group(1), match.group(2)
+    path = os.path.join(results, grid, "analysis", name)
+    body = open(path).read().strip() if os.path.isfile(path) else "(no cells yet)"
+    return "<!-- BEGIN %s/%s -->\n%s\n<!-- END %s/%s -->" % (grid, name, body, grid, name)
+text = re.sub(r"<!-- BEGIN ([\w-]+)/([\w.]+) -->.*?<!-- END \1/\2 -->", fill, text, flags=re.S)
+open(page, "w").write(text)
+PY
+echo "make_results: docs/RESULTS.md refreshed"
