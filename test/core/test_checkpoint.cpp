@@ -246,6 +246,12 @@ std::string crafted_checkpoint(const std::string& config_text) {
 /// In a child (a death test): loads `path` with the address space capped at 2 GiB; exits 0 when
 /// it is refused as asking for networks the file does not hold, 2 for another error, 3 when it
 /// loads. The old reader allocated the networks before it read the payload, and died there.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 [[noreturn]] void load_with_capped_memory(const std::string& path) {
   rlimit limit{};
   limit.rlim_cur = limit.rlim_max = std::size_t{1} << 31;
@@ -269,7 +275,10 @@ TEST_F(Checkpoint, ACraftedSmallFileAskingForHugeNetworksIsRefusedWithoutBuildin
   const std::string bytes = crafted_checkpoint(huge.to_text());
   ASSERT_LT(bytes.size(), 1024u);
   write(path_, bytes);
-  EXPECT_EXIT(load_with_capped_memory(path_), ::testing::ExitedWithCode(0), "");
+  // AddressSanitizer reserves terabytes of shadow address space, so no RLIMIT_AS cap can hold
+  // under it; the unsanitized build of this test runs the capped child.
+  if (!kAddressSanitizer)
+    EXPECT_EXIT(load_with_capped_memory(path_), ::testing::ExitedWithCode(0), "");
   // Sizes beyond the configuration's bounds are refused by them, naming the field.
   PpoConfig wide;
   wide.critic_hidden = {1 << 20};
