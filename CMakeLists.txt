@@ -311,6 +311,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_update_threads.cpp
     test/core/test_deterministic_policy.cpp
     test/core/test_multi_block.cpp
+    test/core/test_golden_bits.cpp
     test/concurrency/test_spin_until.cpp
   )
   # ppos_envs: test_multi_block learns InvertedPendulum from two in-process pools.
