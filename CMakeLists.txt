@@ -149,9 +149,13 @@ ppos_strict_warnings(ppos_evaluation)
 
 # ---------------------------------------------------------------------------------------------------
 # ppos_training: one training run, whoever brings its steps (the trainer node, ppos_train): the
-# schedules, checkpoints, progress log and time breakdown (core + evaluation; ROS-free)
+# stream driver (the lockstep protocol, simulators, health, the end of the run), the settings
+# table, the schedules, checkpoints, progress log and time breakdown (core + evaluation; ROS-free)
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_training
+  src/training/stream_driver.cpp
+  src/training/trainer_settings.cpp
+  src/training/episode_recording.cpp
   src/training/training_run.cpp
   src/training/progress_file.cpp
   src/training/resume.cpp
@@ -168,6 +172,10 @@ ppos_strict_warnings(ppos_training)
 add_library(ppos_nodes
   src/ros/parameters.cpp
   src/ros/message_conversion.cpp
+  src/ros/run_bag.cpp
+  src/ros/episode_bag.cpp
+  src/ros/launch_end.cpp
+  src/ros/simulator_link.cpp
   src/ros/diagnostic_conversion.cpp
   src/ros/body_transforms.cpp
   src/ros/sim_node.cpp
@@ -325,7 +333,9 @@ if(CATKIN_ENABLE_TESTING)
   ppos_strict_warnings(test_hot_path_allocations)
 
   catkin_add_gtest(test_training test/training/test_training_main.cpp
-    test/training/test_training_run.cpp)
+    test/training/test_training_run.cpp test/training/test_stream_driver.cpp
+    test/training/test_trainer_settings.cpp)
+  target_compile_definitions(test_training PRIVATE PPOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_training ppos_training)
   ppos_strict_warnings(test_training)
 
@@ -349,7 +359,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)
   target_link_libraries(test_immediate_callback_queue ppos_nodes)
   ppos_strict_warnings(test_immediate_callback_queue)
-  catkin_add_gtest(test_lockstep_stream test/ros/test_lockstep_stream.cpp)
+  catkin_add_gtest(test_lockstep_stream test/training/test_lockstep_stream.cpp)
   target_include_directories(test_lockstep_stream PRIVATE ${PROJECT_SOURCE_DIR}/include)
   ppos_strict_warnings(test_lockstep_stream)
   catkin_add_gtest(test_message_conversion test/ros/test_message_conversion.cpp)
@@ -391,8 +401,22 @@ if(CATKIN_ENABLE_TESTING)
   # The test process is the simulator; the trainer is the node under test.
   add_rostest_gtest(test_lost_actions test/ros/lost_actions.test test/ros/test_lost_actions.cpp)
   target_link_libraries(test_lost_actions ppos_nodes)
-  add_dependencies(test_lost_actions ppos_trainer)
+  add_dependencies(test_lost_actions ppos_trainer ppos_policy)
   ppos_strict_warnings(test_lost_actions)
+  # The trainer's threads: a simulator that never answers a service call stalls no other, and
+  # of two trainers answering one simulator the one whose actions it does not take learns
+  # nothing from the other's steps (one program, two launch files).
+  add_rostest_gtest(test_trainer_threads test/ros/hung_sim.test test/ros/test_trainer_threads.cpp)
+  target_link_libraries(test_trainer_threads ppos_nodes)
+  add_dependencies(test_trainer_threads ppos_trainer ppos_sim)
+  ppos_strict_warnings(test_trainer_threads)
+  add_rostest(test/ros/two_trainers.test DEPENDENCIES test_trainer_threads)
+  # A finished train.launch ends as a success: exit status 0, no banner, every message in the
+  # bag. roslaunch runs on a master of its own, as from a plain shell.
+  catkin_add_gtest(test_run_end test/ros/test_run_end.cpp)
+  target_link_libraries(test_run_end ppos_nodes)
+  add_dependencies(test_run_end ppos_trainer ppos_sim ppos_nodelets)
+  ppos_strict_warnings(test_run_end)
   add_rostest_gtest(test_train_parity test/ros/train_parity.test test/ros/test_train_parity.cpp)
   target_link_libraries(test_train_parity ppos_nodes ppos_analysis)
   add_dependencies(test_train_parity ppos_train ppos_trainer ppos_sim)
@@ -437,16 +461,11 @@ target_include_directories(ppos_render_core PUBLIC
 target_link_libraries(ppos_render_core PUBLIC ppos_envs ppos_evaluation mujoco::mujoco OpenGL::EGL)
 ppos_strict_warnings(ppos_render_core)
 
-add_library(ppos_render_bag src/ros/episode_bag.cpp)
-target_include_directories(ppos_render_bag SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_render_bag PUBLIC ppos_render_core ${catkin_LIBRARIES})
-add_dependencies(ppos_render_bag ${PROJECT_NAME}_generate_messages_cpp)
-ppos_strict_warnings(ppos_render_bag)
-
+# The episode bags it reads are ppos_nodes' (src/ros/episode_bag.cpp).
 add_executable(ppos_render src/apps/render_main.cpp)
-target_link_libraries(ppos_render ppos_render_bag)
+target_link_libraries(ppos_render ppos_render_core ppos_nodes)
 ppos_strict_warnings(ppos_render)
-install(TARGETS ppos_render_core ppos_render_bag
+install(TARGETS ppos_render_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ppos_render RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -468,7 +487,7 @@ if(CATKIN_ENABLE_TESTING)
   # An episode of a real training rendered offscreen, encoded and probed; bad inputs.
   add_rostest_gtest(test_render_episode test/render/render_episode.test
     test/render/test_render_episode.cpp)
-  target_link_libraries(test_render_episode ppos_render_bag)
+  target_link_libraries(test_render_episode ppos_render_core ppos_nodes)
   ppos_strict_warnings(test_render_episode)
   add_dependencies(test_render_episode ppos_render ppos_sim ppos_trainer)
 endif()
@@ -504,6 +523,9 @@ if(CATKIN_ENABLE_TESTING)
   # sim.launch in the other, training through the veth. It fails, saying why, where namespaces
   # cannot be made. A unittest module run by test/sweep/junit_runner.py, which writes its JUnit
   # file.
+  # scripts/main_job.sh runs its master on a port of its own unless ROS_MASTER_URI is set.
+  catkin_run_tests_target(python main_job_port python-main_job_port.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-main_job_port.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_main_job.py")
   catkin_run_tests_target(python network_two_hosts python-network_two_hosts.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-network_two_hosts.xml ${PROJECT_SOURCE_DIR}/test/network/test_two_hosts.py"
     DEPENDENCIES ppos_sim ppos_trainer ppos_loopback_bind)

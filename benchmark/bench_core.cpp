@@ -71,14 +71,14 @@ void collect(PpoAgent& agent, Rng& rng) {
     for (int k = 0; k < m.size(); ++k) m(k) = rng.normal();
   };
   fill(obs);
-  agent.reset(obs);
+  agent.reset(0, obs);
   for (int t = 0; t < kSteps; ++t) {
-    agent.act();
+    agent.act(0);
     fill(obs);
     final_obs = obs;
     for (int i = 0; i < kEnvs; ++i) rewards(i) = rng.normal();
     truncated.setConstant(t == kSteps - 1 ? 1.0 : 0.0);
-    agent.observe(rewards, terminated, truncated, obs, final_obs);
+    agent.observe(0, rewards, terminated, truncated, obs, final_obs);
   }
 }
 
@@ -152,15 +152,15 @@ void BM_W_step_ActAndObserve(benchmark::State& state) {
   for (int k = 0; k < obs.size(); ++k) obs(k) = rng.normal();
   final_obs = obs;
   for (int i = 0; i < kEnvs; ++i) rewards(i) = rng.normal();
-  agent.reset(obs);
+  agent.reset(0, obs);
   for (auto _ : state) {
     if (agent.ready_to_update()) {
       state.PauseTiming();
       agent.update();
       state.ResumeTiming();
     }
-    benchmark::DoNotOptimize(agent.act().data());
-    agent.observe(rewards, terminated, truncated, obs, final_obs);
+    benchmark::DoNotOptimize(agent.act(0).data());
+    agent.observe(0, rewards, terminated, truncated, obs, final_obs);
   }
   state.counters["env_steps_per_s"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * kEnvs, benchmark::Counter::kIsRate);

@@ -79,21 +79,21 @@ double collection_rate(int threads, int batches) {
   const int n = pool.num_envs(), d = pool.obs_dim();
   std::vector<double> obs(static_cast<std::size_t>(n * d));
   pool.reset(obs.data());
-  agent.reset(core::ConstMatrixMap(obs.data(), d, n));
+  agent.reset(0, core::ConstMatrixMap(obs.data(), d, n));
   envs::StepBatch batch;
   core::Vector rewards(n), terminated(n), truncated(n);
   double seconds = 0.0;  // of acting, stepping and storing; a checkpoint's updates are not timed
   for (int k = 0; k < batches; ++k) {
     if (agent.ready_to_update()) agent.update();
     const auto start = Clock::now();
-    const core::Matrix& actions = agent.act();
+    const core::Matrix& actions = agent.act(0);
     pool.step(actions.data(), batch);
     for (int i = 0; i < n; ++i) {
       rewards(i) = batch.reward[static_cast<std::size_t>(i)];
       terminated(i) = batch.terminated[static_cast<std::size_t>(i)];
       truncated(i) = batch.truncated[static_cast<std::size_t>(i)];
     }
-    agent.observe(rewards, terminated, truncated, core::ConstMatrixMap(batch.obs.data(), d, n),
+    agent.observe(0, rewards, terminated, truncated, core::ConstMatrixMap(batch.obs.data(), d, n),
                   core::ConstMatrixMap(batch.final_obs.data(), d, n));
     seconds += seconds_since(start);
   }

@@ -62,7 +62,7 @@ double in_process_rate(int num_envs, int rollout_steps, int batches, int num_thr
   ppos::core::EnvStepView view;
   view.is_reset = true;
   view.observations = obs.data();
-  const ppos::core::Matrix* actions = trainer.step(view).actions;
+  const ppos::core::Matrix* actions = trainer.step(0, view).actions;
   const auto start = std::chrono::steady_clock::now();
   for (int k = 0; k < batches; ++k) {
     pool.step(actions->data(), batch);
@@ -73,7 +73,7 @@ double in_process_rate(int num_envs, int rollout_steps, int batches, int num_thr
     view.truncated = batch.truncated.data();
     view.final_observations = batch.final_obs.data();
     view.reward_terms = batch.reward_terms.data();
-    actions = trainer.step(view).actions;
+    actions = trainer.step(0, view).actions;
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,7 +1,10 @@
 <!-- Online training: the simulator and the trainer, optionally in one nodelet manager, and a
-     bag of the run. Ends when the trainer has spent its step budget.
+     bag of the run, which the trainer writes itself (the same bag as ppos_train's). At the
+     end of the budget the trainer completes its bag and checkpoint and tells the simulators
+     that the run is over: they end, the trainer ends, and so does the launch (exit status 0).
        roslaunch ppos train.launch task:=HalfCheetah method:=ppos seed:=0 total_steps:=250000 alpha:=auto bag:=/tmp/run.bag
-     Every node clears its private parameters first (clear_params): nothing set by an earlier
+     A node that fails still ends the launch, with its error in the output (the simulator and
+     the trainer are required). Every node clears its private parameters first (clear_params): nothing set by an earlier
      launch on the same roscore survives. Bad num_envs / num_threads end the launch before
      anything starts (exit status 1); a simulator or trainer that fails at start ends it too
      (both are required), with the node's error in the output.
@@ -25,7 +28,9 @@
   <arg name="overwrite" default="false" doc="start afresh even though the checkpoint exists (replacing it); without it or resume:=true an existing checkpoint ends the launch"/>
   <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>
   <arg name="resume" default="false" doc="continue from the checkpoint: its configuration and budget (unless total_steps is given); method, seed and alpha must match it"/>
-  <arg name="bag" default="" doc="record the run to this bag file (empty: no bag)"/>
+  <arg name="bag" default="" doc="the run's bag (run_info, episodes, updates, evaluations), written by the trainer (empty: no bag)"/>
+  <arg name="record_topics" default="" doc="topics of your own to record with rosbag record, space separated (empty: no recorder)"/>
+  <arg name="record_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_topics.bag' if bag != '' else 'ppos_topics.bag')" doc="the bag of record_topics (default: BAG_topics.bag; a relative path is in ROS_HOME)"/>
   <arg name="epochs" default="100" doc="evaluations over the budget (the paper: 100 epochs)"/>
   <arg name="test_episodes" default="" doc="test episodes per evaluation; empty: the preset's (default: 2; paper: 100, played by the policy's samples)"/>
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
@@ -86,6 +91,7 @@
       <param name="epochs" value="$(arg epochs)"/>
       <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
       <param name="overwrite" value="$(arg overwrite)"/>
+      <param name="bag" value="$(arg bag)"/>
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
@@ -120,6 +126,7 @@
       <param name="epochs" value="$(arg epochs)"/>
       <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
       <param name="overwrite" value="$(arg overwrite)"/>
+      <param name="bag" value="$(arg bag)"/>
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
@@ -142,12 +149,9 @@
     <arg name="output" value="$(arg output)"/>
   </include>
 
-  <!-- Uncompressed chunks: the recorder writes each message to the file as it records the
-       next one, so a run killed with SIGKILL keeps all but its last message in BAG.active
-       (ppos_analyze reads it). A compressed chunk reaches the file only when it is closed:
-       lz4's default 768 KB chunk held a whole run, all of it lost. 4 KB chunks (HalfCheetah,
-       250k steps: 85 KB, against 80 KB in one chunk and 48 KB with lz4) let `rosbag reindex`
-       on a copy of BAG.active keep all but its last chunk too. -->
-  <node if="$(eval bag != '')" pkg="rosbag" type="record" name="ppos_record" output="log"
-        args="--chunksize=4 -O $(arg bag) /ppos_trainer/run_info /ppos_trainer/episodes /ppos_trainer/updates /ppos_trainer/evaluations"/>
+  <!-- Topics of the user's own, recorded beside the run (the run's bag is the trainer's own:
+       every message of the run is in it, the last evaluation included). Uncompressed chunks of
+       4 KB, as the run bag's: a launch killed with SIGKILL keeps all but the last chunk. -->
+  <node if="$(eval record_topics != '')" pkg="rosbag" type="record" name="ppos_record" output="log"
+        args="--chunksize=4 -O $(arg record_bag) $(arg record_topics)"/>
 </launch>

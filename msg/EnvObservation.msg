@@ -17,3 +17,5 @@ uint8[] truncated            # [num_envs], 1 where the episode hit the time limi
 float64[] final_observations # [num_envs x obs_dim], every env's observation after the step, before any automatic
                              # reset: where terminated or truncated, the episode's last observation; elsewhere
                              # equal to the row of observations (zeros in the is_reset message)
+string actions_from          # caller id of the node whose actions produced this step (empty in the is_reset
+                             # message): a trainer refuses steps that another node's actions produced

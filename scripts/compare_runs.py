@@ -9,7 +9,8 @@ number of messages, and message i of a topic in one bag must equal message i of 
 the other in every field but the wall-clock ones: header stamps, steps_per_second and every
 *_seconds field (UpdateStats), ppos_version (RunInfo). Floats are compared as bits (repr), so
 "equal" means bit-identical. Connection headers are compared too (callerid, latching, type),
-md5sum and message_definition only when --allow-new-fields is not given. With
+md5sum and message_definition only when --allow-new-fields is not given (a missing `latching`
+counts as "0", as rosbag record writes it for a topic that is not latched). With
 --allow-new-fields a field present in the candidate's messages only (a field added to a
 message definition) is reported and skipped; a field missing from the candidate is a
 difference either way.
@@ -78,7 +79,9 @@ def compare_bags(a, b, allow_new_fields):
         if not allow_new_fields:
             keys += ["md5sum", "message_definition"]
         for k in keys:
-            if ha[topic].get(k) != hb[topic].get(k):
+            # A connection without `latching` is not latched: rosbag record writes "0".
+            default = b"0" if k == "latching" else None
+            if ha[topic].get(k, default) != hb[topic].get(k, default):
                 problems.append("%s: connection header %s differs: %r vs %r" %
                                 (topic, k, ha[topic].get(k), hb[topic].get(k)))
         ma, mb = ta[topic], tb[topic]

@@ -6,9 +6,20 @@
 # the get_action service.
 #
 #   bash scripts/main_job.sh [task] [method] [total_steps]
-# Results go to runs/main_job/ (override with PPOS_RUN_DIR).
+# Results go to runs/main_job/ (override with PPOS_RUN_DIR). The job's master runs on a free
+# port unless ROS_MASTER_URI is set: two main jobs on one host must not share 11311, where each
+# would kill the other's nodes (same names). PPOS_MAIN_JOB_DRY_RUN=1 prints the master's URI
+# and stops there.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/paths.sh"
+if [ -z "${ROS_MASTER_URI:-}" ]; then
+  port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  export ROS_MASTER_URI="http://localhost:$port"
+fi
+if [ "${PPOS_MAIN_JOB_DRY_RUN:-0}" = 1 ]; then
+  echo "ROS_MASTER_URI=$ROS_MASTER_URI"
+  exit 0
+fi
 task="${1:-HalfCheetah}"
 method="${2:-ppos}"
 steps="${3:-250000}"
@@ -22,7 +33,7 @@ set +u
 # shellcheck disable=SC1091
 source "$devel/setup.bash"
 set -u
-export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}" ROS_HOME="${ROS_HOME:-$out/ros_home}"
+export ROS_HOSTNAME=localhost ROS_HOME="${ROS_HOME:-$out/ros_home}"
 mkdir -p "$out" "$ROS_HOME"
 bag="$out/${task}_${method}_${seed}.bag"
 checkpoint="$out/${task}_${method}_${seed}.ckpt"

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Builds the ROS-free gtest suites with sanitizers, each kind in a build directory of its own, and
 # runs them; their JUnit files go to DIR/test_results, where count_test_results.py counts them:
-#   BUILD-asan  -fsanitize=address,undefined: test_core (but its long learning runs) and
-#               test_envs
-#   BUILD-tsan  -fsanitize=thread: the EnvPool tests (its worker threads) and
-#               test_immediate_callback_queue
+#   BUILD-asan  -fsanitize=address,undefined: test_core (but its long learning runs),
+#               test_envs and test_training (the stream driver, the settings, TrainingRun)
+#   BUILD-tsan  -fsanitize=thread: the EnvPool tests (its worker threads),
+#               test_immediate_callback_queue and the driver's reads from any thread
 # (BUILD is $PPOS_BUILD_DIR, default build/). A sanitizer report aborts the binary; when that
 # leaves no failed case in the XML, a failed case naming the binary and the report's first line
 # is written instead, so that the count shows it. The full output is in DIR/test_results/*.log.
@@ -66,7 +66,7 @@ PPOS_SANITIZER_CMAKE_ARGS=("$@")
 asan="${build}-asan"
 tsan="${build}-tsan"
 
-configure_and_build "$asan" address,undefined test_core test_envs
+configure_and_build "$asan" address,undefined test_core test_envs test_training
 # halt_on_error: the first report ends the binary (the crash case above then names it).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
@@ -75,9 +75,11 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # already run, about 16 times slower here (minutes each) than in the Release build.
 run_suite "$asan" test_core '-*LqrLearning*:MultiBlock.LearnsInvertedPendulum*'
 run_suite "$asan" test_envs
+run_suite "$asan" test_training
 
-configure_and_build "$tsan" thread test_core test_envs test_immediate_callback_queue
+configure_and_build "$tsan" thread test_core test_envs test_immediate_callback_queue test_training
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 run_suite "$tsan" test_envs 'EnvPool*:ThreadAffinity*'
 run_suite "$tsan" test_core 'ThreadTeam*:UpdateThreads*'
 run_suite "$tsan" test_immediate_callback_queue
+run_suite "$tsan" test_training 'StreamDriver.*AnyThread*'

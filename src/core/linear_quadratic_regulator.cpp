@@ -82,13 +82,13 @@ void train_on_lqr(PpoAgent& agent, long env_steps, const LqrProgress& progress,
     envs.emplace_back(splitmix64(agent.config().seed * 1000003ULL + i), options);
   Matrix obs(2, n), next_obs(2, n), final_obs(2, n);
   for (int i = 0; i < n; ++i) envs[i].reset(obs.col(i).data());
-  agent.reset(obs);
+  agent.reset(0, obs);
   Vector rewards(n), terminated = Vector::Zero(n), truncated(n);
   EpisodeTracker in_progress(n);
   double finished_sum = 0.0;
   int finished = 0;
   while (agent.env_steps() < env_steps) {
-    const Matrix& actions = agent.act();
+    const Matrix& actions = agent.act(0);
     for (int i = 0; i < n; ++i) {
       const auto step = envs[i].step(actions.col(i).data(), next_obs.col(i).data());
       rewards(i) = step.reward;
@@ -101,7 +101,7 @@ void train_on_lqr(PpoAgent& agent, long env_steps, const LqrProgress& progress,
         ++finished;
       }
     }
-    agent.observe(rewards, terminated, truncated, next_obs, final_obs);
+    agent.observe(0, rewards, terminated, truncated, next_obs, final_obs);
     if (agent.ready_to_update()) {
       const UpdateStats stats = agent.update();
       if (progress) {

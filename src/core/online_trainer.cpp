@@ -1,5 +1,6 @@
 #include "ppos/core/online_trainer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -20,8 +21,11 @@ OnlineTrainer::OnlineTrainer(PpoAgent agent, int num_reward_terms, EpochSchedule
     throw std::invalid_argument("OnlineTrainer: negative number of reward terms");
   if (schedule_.epochs < 0 || schedule_.steps_per_epoch < 0)
     throw std::invalid_argument("OnlineTrainer: negative epochs or steps per epoch");
-  const int n = agent_.num_envs();
-  lockstep_ = Stream(n, agent_.obs_dim(), num_terms_);
+  int n = 0;
+  for (int b = 0; b < agent_.num_blocks(); ++b) {
+    streams_.emplace_back(agent_.block_envs(b), agent_.obs_dim(), num_terms_);
+    n = std::max(n, agent_.block_envs(b));
+  }
   finished_episodes_.resize(static_cast<std::size_t>(n));
   for (EpisodeSummary& e : finished_episodes_)
     e.reward_terms.reserve(static_cast<std::size_t>(num_terms_));
@@ -75,8 +79,10 @@ void OnlineTrainer::refresh_snapshot() {
 }
 
 int OnlineTrainer::add_block(int num_envs) {
+  const bool first = !agent_.multi_block();
   const int block = agent_.add_block(num_envs);  // validates
-  blocks_.emplace_back(num_envs, agent_.obs_dim(), num_terms_);
+  if (first) streams_.clear();                   // block 0 is replaced
+  streams_.emplace_back(num_envs, agent_.obs_dim(), num_terms_);
   if (finished_episodes_.size() < static_cast<std::size_t>(num_envs)) {
     finished_episodes_.resize(static_cast<std::size_t>(num_envs));
     for (EpisodeSummary& e : finished_episodes_)
@@ -87,12 +93,7 @@ int OnlineTrainer::add_block(int num_envs) {
 
 void OnlineTrainer::drop_block(int block) {
   agent_.drop(block);  // validates the index
-  blocks_[static_cast<std::size_t>(block)].in_progress.clear();
-}
-
-const StepOutcome& OnlineTrainer::step(const EnvStepView& view) {
-  if (agent_.multi_block()) throw std::logic_error("OnlineTrainer::step: the trainer takes blocks");
-  return step_stream(-1, view);
+  streams_[static_cast<std::size_t>(block)].in_progress.clear();
 }
 
 const StepOutcome& OnlineTrainer::step(int block, const EnvStepView& view) {
@@ -100,10 +101,6 @@ const StepOutcome& OnlineTrainer::step(int block, const EnvStepView& view) {
     throw std::out_of_range("OnlineTrainer::step: no block " + std::to_string(block) + " (" +
                             std::to_string(num_blocks()) + " blocks)");
   }
-  return step_stream(block, view);
-}
-
-const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view) {
   StepOutcome& out = outcome_;
   out = StepOutcome{};
   out.episodes = finished_episodes_.data();
@@ -111,29 +108,26 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
     out.finished = true;
     return out;
   }
-  const bool lockstep = block < 0;
-  Stream& stream = lockstep ? lockstep_ : blocks_[static_cast<std::size_t>(block)];
-  const int n = lockstep ? agent_.num_envs() : agent_.block_envs(block);
+  Stream& stream = streams_[static_cast<std::size_t>(block)];
+  const int n = agent_.block_envs(block);
   const int d = agent_.obs_dim();
   if (view.observations == nullptr) throw std::invalid_argument("OnlineTrainer: no observations");
   stream.obs = ConstMatrixMap(view.observations, d, n);
   if (view.is_reset) {
-    if (lockstep) {
-      agent_.reset(stream.obs);  // also marks the stored steps as the end of their episodes
+    agent_.reset(block, stream.obs);  // also marks the stored steps as the end of their episodes
+    if (!agent_.multi_block()) {
+      // The one stream restarts; with blocks, the others go on collecting and the collection
+      // rate keeps its clock.
       last_update_time_ = std::chrono::steady_clock::now();
       last_update_steps_ = agent_.env_steps();
-    } else {
-      // Other blocks go on collecting: the collection rate keeps its clock.
-      agent_.reset(block, stream.obs);
     }
     stream.in_progress.clear();
-    out.actions = lockstep ? &agent_.act() : &agent_.act(block);
+    out.actions = &agent_.act(block);
     stream.act_entropy = agent_.policy().entropy();
     return out;
   }
-  if (!lockstep && !agent_.block_pending(block)) {
-    // Checked before anything is stored (the agent would refuse the step only after the
-    // tracker had counted it).
+  if (!agent_.block_pending(block)) {
+    // Checked before anything is stored.
     throw std::logic_error("OnlineTrainer::step: block " + std::to_string(block) +
                            (agent_.block_active(block) ? " has no pending actions"
                                                        : " has no stream (dropped or not reset)"));
@@ -152,14 +146,10 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
     truncated(i) = view.truncated[i] ? 1.0 : 0.0;
   }
   stream.final_obs = ConstMatrixMap(view.final_observations, d, n);
-  // Of the policy that chose these actions: a block's may be older than the current one (an
-  // update ran while its actions were pending).
-  const double entropy = lockstep ? agent_.policy().entropy() : stream.act_entropy;
-  if (lockstep) {
-    agent_.observe(rewards, terminated, truncated, stream.obs, stream.final_obs);  // validates
-  } else {
-    agent_.observe(block, rewards, terminated, truncated, stream.obs, stream.final_obs);
-  }
+  // Of the policy that chose these actions: with blocks it may be older than the current one
+  // (an update ran while they were pending).
+  const double entropy = stream.act_entropy;
+  agent_.observe(block, rewards, terminated, truncated, stream.obs, stream.final_obs);  // checks
 
   const bool terms = view.reward_terms != nullptr && num_terms_ > 0;
   for (int i = 0; i < n; ++i) {
@@ -169,7 +159,7 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
     if (terminated(i) > 0.5 || truncated(i) > 0.5) {
       EpisodeSummary& e = finished_episodes_[static_cast<std::size_t>(out.num_episodes++)];
       stream.in_progress.end(i, e);
-      e.block = lockstep ? 0 : block;
+      e.block = block;
       e.env = i;
       e.terminated = terminated(i) > 0.5;
       e.env_steps = agent_.env_steps();
@@ -216,54 +206,30 @@ const StepOutcome& OnlineTrainer::step_stream(int block, const EnvStepView& view
     out.finished = true;
     return out;
   }
-  out.actions = lockstep ? &agent_.act() : &agent_.act(block);
+  out.actions = &agent_.act(block);
   stream.act_entropy = agent_.policy().entropy();
   return out;
 }
 
-bool OnlineTrainer::next_step_updates() const {
-  return next_step_updates_of(agent_.num_envs(), false);
-}
-
 bool OnlineTrainer::next_step_updates(int block) const {
-  return next_step_updates_of(agent_.block_envs(block), true);
-}
-
-bool OnlineTrainer::next_step_ends_epoch() const {
-  return next_step_ends_epoch_of(agent_.num_envs(), false);
+  if (finished_) return false;
+  // The step stores the block's environments' samples; the rollout may be complete then
+  // (PpoAgent::next_observe_may_complete()), or an environment-step budget spent (the next step
+  // updates with what it has). A gradient-step budget is spent only by an update, which the
+  // rollout clause predicts.
+  const PpoConfig& c = agent_.config();
+  const bool env_budget = c.budget_unit == BudgetUnit::kEnvSteps && !schedule_.per_epoch;
+  return agent_.next_observe_may_complete(block) ||
+         (env_budget && agent_.env_steps() + agent_.block_envs(block) >= c.total_steps);
 }
 
 bool OnlineTrainer::next_step_ends_epoch(int block) const {
-  return next_step_ends_epoch_of(agent_.block_envs(block), true);
-}
-
-bool OnlineTrainer::next_step_updates_of(long envs, bool blocks) const {
-  if (finished_) return false;
-  // step() stores one transition per env and updates when the buffer is full or the budget
-  // is spent (with anything stored; the next step stores something).
-  // A gradient-step budget is spent only by an update, which the rollout clause predicts.
-  const PpoConfig& c = agent_.config();
-  const bool env_budget = c.budget_unit == BudgetUnit::kEnvSteps && !schedule_.per_epoch;
-  const bool budget = env_budget && agent_.env_steps() + envs >= c.total_steps;
-  if (blocks) {
-    // The step stores `envs` samples; the rollout is complete at its sample count.
-    return agent_.learnable_samples() + envs >= static_cast<long>(c.rollout_steps) * c.num_envs ||
-           budget;
-  }
-  if (c.rollout_episodes > 0) {
-    // Conservative: every environment might end an episode in the next step.
-    return agent_.rollout_episodes_ended() + agent_.num_envs() >= c.rollout_episodes || budget;
-  }
-  return agent_.rollout_size() + 1 >= c.rollout_steps || budget;
-}
-
-bool OnlineTrainer::next_step_ends_epoch_of(long envs, bool blocks) const {
   if (finished_ || !schedule_.enabled()) return false;
-  // The budget used grows by the stream's environment steps (an env-step budget) or by one
+  // The budget used grows by the block's environment steps (an env-step budget) or by one
   // update's minibatches (a gradient-step budget, only at steps that update).
-  if (next_step_updates_of(envs, blocks)) return true;
+  if (next_step_updates(block)) return true;
   if (agent_.config().budget_unit != BudgetUnit::kEnvSteps) return false;
-  const long next = agent_.budget_used() + envs;
+  const long next = agent_.budget_used() + agent_.block_envs(block);
   if (schedule_.per_epoch) {
     return next - epoch_start_ >= schedule_.epoch_length(agent_.config().total_steps);
   }

@@ -117,15 +117,19 @@ PpoAgent::PpoAgent(const PpoConfig& config, int obs_dim, int act_dim, const Vect
     buffer_ = RolloutBuffer(config_.rollout_steps, config_.num_envs, obs_dim, act_dim);
   }
   half_range_ = 0.5 * (action_high_ - action_low_).array();
-  const int n = config_.num_envs;
-  obs_.resize(obs_dim, n);
-  next_obs_.resize(obs_dim, n);
-  bootstrap_obs_.resize(obs_dim, n);
-  done_.resize(n);
-  scaled_rewards_.resize(n);
-  terminated_.resize(n);
-  truncated_.resize(n);
+  blocks_.emplace_back(config_.num_envs, 0, obs_dim);  // block 0: the lockstep stream
 }
+
+PpoAgent::Block::Block(int n, int slot, int obs_dim)
+    : num_envs(n),
+      first_slot(slot),
+      obs(obs_dim, n),
+      next_obs(obs_dim, n),
+      bootstrap_obs(obs_dim, n),
+      done(n),
+      scaled_rewards(n),
+      terminated(n),
+      truncated(n) {}
 
 void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions) const {
   if (config_.action_scaling) {
@@ -143,23 +147,6 @@ void PpoAgent::to_env_actions(const Matrix& policy_actions, Matrix& env_actions)
   }
 }
 
-void PpoAgent::reset(const Matrix& raw_obs) {
-  if (multi_block()) throw std::logic_error("PpoAgent::reset: the learner takes blocks");
-  require_shape("reset observation", raw_obs, obs_dim_, num_envs());
-  require_finite("reset observation", raw_obs);
-  obs_norm_.update(raw_obs);
-  obs_norm_.normalize(raw_obs, obs_);
-  // Episodes in progress end here as far as the learner is concerned.
-  if (by_episodes()) {
-    episodes_.truncate_last();
-  } else {
-    buffer_.truncate_last();
-  }
-  reward_scaler_.discounted_returns().setZero();
-  has_obs_ = true;
-  pending_ = false;
-}
-
 void PpoAgent::sample_actions(const Matrix& obs, Matrix& mean, MlpCache& cache,
                               PolicyScratch& scratch, Matrix& sampled, Vector& log_prob,
                               Matrix& env_actions) {
@@ -167,19 +154,6 @@ void PpoAgent::sample_actions(const Matrix& obs, Matrix& mean, MlpCache& cache,
   policy_.sample(mean, rng_, sampled, scratch);
   policy_.log_prob(mean, sampled, log_prob, scratch);
   to_env_actions(sampled, env_actions);
-}
-
-const Matrix& PpoAgent::act() {
-  if (multi_block()) throw std::logic_error("PpoAgent::act: the learner takes blocks");
-  if (!has_obs_) throw std::logic_error("PpoAgent::act: call reset() with the first observations");
-  if (pending_) throw std::logic_error("PpoAgent::act: the previous actions await observe()");
-  if (ready_to_update()) {
-    throw std::logic_error("PpoAgent::act: the rollout is complete; call update()");
-  }
-  sample_actions(obs_, mean_, act_cache_, policy_scratch_, sampled_actions_, sampled_log_prob_,
-                 env_actions_);
-  pending_ = true;
-  return env_actions_;
 }
 
 void PpoAgent::check_step(const Vector& rewards, const Vector& terminated, const Vector& truncated,
@@ -209,30 +183,6 @@ void PpoAgent::normalize_step(const Matrix& raw_next_obs, const Matrix& raw_fina
   for (Eigen::Index i = 0; i < done.size(); ++i) {
     if (done(i) > 0.5) obs_norm_.normalize(raw_final_obs.col(i), bootstrap_obs.col(i));
   }
-}
-
-void PpoAgent::observe(const Vector& rewards, const Vector& terminated, const Vector& truncated,
-                       const Matrix& raw_next_obs, const Matrix& raw_final_obs) {
-  if (multi_block()) throw std::logic_error("PpoAgent::observe: the learner takes blocks");
-  if (!pending_) throw std::logic_error("PpoAgent::observe: no actions are pending; call act()");
-  const int n = num_envs();
-  check_step(rewards, terminated, truncated, raw_next_obs, raw_final_obs, n, done_);
-  // Nothing above changed the learner; from here on the step is stored.
-  normalize_step(raw_next_obs, raw_final_obs, done_, next_obs_, bootstrap_obs_);
-  scaled_rewards_ = rewards;
-  reward_scaler_.scale(scaled_rewards_, done_);
-  terminated_ = terminated.cwiseMin(1.0);
-  truncated_ = truncated.cwiseMin(1.0);
-  if (by_episodes()) {
-    episodes_.add(obs_, sampled_actions_, sampled_log_prob_, scaled_rewards_, terminated_,
-                  truncated_, bootstrap_obs_);
-  } else {
-    buffer_.add(obs_, sampled_actions_, sampled_log_prob_, scaled_rewards_, terminated_, truncated_,
-                bootstrap_obs_);
-  }
-  obs_.swap(next_obs_);
-  pending_ = false;
-  env_steps_ += n;
 }
 
 const PpoAgent::Block& PpoAgent::block_at(int block) const {
@@ -265,31 +215,35 @@ int PpoAgent::add_block(int num_envs) {
                                 " samples of a rollout");
   }
   if (!multi_block()) {
-    if (has_obs_) {
-      throw std::logic_error("PpoAgent::add_block: the lockstep stream has started (reset())");
+    if (blocks_.front().has_obs) {
+      throw std::logic_error("PpoAgent::add_block: block 0's stream has started (reset(0, obs))");
     }
-    // The sample-count rollout and its one-environment batch replace the lockstep buffer; the
-    // lockstep environments' running returns belong to no block.
+    // The sample-count rollout and its one-environment batch replace the lockstep buffer, and
+    // the added blocks block 0; its running returns belong to no block.
     buffer_ = RolloutBuffer();
     samples_ = SampleRolloutBuffer(target, obs_dim_, act_dim_, config_.rollout_steps);
     episode_batch_ = RolloutBuffer(static_cast<int>(target), 1, obs_dim_, act_dim_);
     reward_scaler_.discounted_returns().resize(0);
+    blocks_.clear();
+    sample_rollout_ = true;
   }
-  Block b;
-  b.num_envs = num_envs;
-  b.first_slot = samples_.add_slots(num_envs);
-  if (reward_scaler_.add_envs(num_envs) != b.first_slot) {
+  const int first_slot = samples_.add_slots(num_envs);
+  if (reward_scaler_.add_envs(num_envs) != first_slot) {
     throw std::logic_error("PpoAgent::add_block: slots and running returns disagree");
   }
-  b.obs.resize(obs_dim_, num_envs);
-  b.next_obs.resize(obs_dim_, num_envs);
-  b.bootstrap_obs.resize(obs_dim_, num_envs);
-  b.done.resize(num_envs);
-  b.scaled_rewards.resize(num_envs);
-  b.terminated.resize(num_envs);
-  b.truncated.resize(num_envs);
-  blocks_.push_back(std::move(b));
+  blocks_.emplace_back(num_envs, first_slot, obs_dim_);
   return num_blocks() - 1;
+}
+
+void PpoAgent::cut(const Block& b) {
+  if (multi_block()) {
+    samples_.cut(b.first_slot, b.num_envs);
+  } else if (by_episodes()) {
+    episodes_.truncate_last();
+  } else {
+    buffer_.truncate_last();
+  }
+  reward_scaler_.discounted_returns().segment(b.first_slot, b.num_envs).setZero();
 }
 
 void PpoAgent::reset(int block, const Matrix& raw_obs) {
@@ -299,8 +253,7 @@ void PpoAgent::reset(int block, const Matrix& raw_obs) {
   obs_norm_.update(raw_obs);
   obs_norm_.normalize(raw_obs, b.obs);
   // The block's episodes in progress end here as far as the learner is concerned.
-  samples_.cut(b.first_slot, b.num_envs);
-  reward_scaler_.discounted_returns().segment(b.first_slot, b.num_envs).setZero();
+  cut(b);
   b.has_obs = true;
   b.pending = false;
 }
@@ -340,8 +293,16 @@ void PpoAgent::observe(int block, const Vector& rewards, const Vector& terminate
   reward_scaler_.scale(b.first_slot, b.scaled_rewards, b.done);
   b.terminated = terminated.cwiseMin(1.0);
   b.truncated = truncated.cwiseMin(1.0);
-  samples_.add(b.first_slot, b.obs, b.sampled_actions, b.sampled_log_prob, b.scaled_rewards,
-               b.terminated, b.truncated, b.bootstrap_obs);
+  if (multi_block()) {
+    samples_.add(b.first_slot, b.obs, b.sampled_actions, b.sampled_log_prob, b.scaled_rewards,
+                 b.terminated, b.truncated, b.bootstrap_obs);
+  } else if (by_episodes()) {
+    episodes_.add(b.obs, b.sampled_actions, b.sampled_log_prob, b.scaled_rewards, b.terminated,
+                  b.truncated, b.bootstrap_obs);
+  } else {
+    buffer_.add(b.obs, b.sampled_actions, b.sampled_log_prob, b.scaled_rewards, b.terminated,
+                b.truncated, b.bootstrap_obs);
+  }
   b.obs.swap(b.next_obs);
   b.pending = false;
   env_steps_ += n;
@@ -349,8 +310,7 @@ void PpoAgent::observe(int block, const Vector& rewards, const Vector& terminate
 
 void PpoAgent::drop(int block) {
   Block& b = block_at(block);
-  samples_.cut(b.first_slot, b.num_envs);
-  reward_scaler_.discounted_returns().segment(b.first_slot, b.num_envs).setZero();
+  cut(b);
   b.has_obs = false;
   b.pending = false;
 }
@@ -418,7 +378,9 @@ void PpoAgent::gather(const std::vector<Eigen::Index>& index, std::size_t begin,
 
 UpdateStats PpoAgent::update() {
   if (learnable_samples() == 0) throw std::logic_error("PpoAgent::update: the rollout is empty");
-  if (pending_) throw std::logic_error("PpoAgent::update: actions await observe()");
+  if (!multi_block() && blocks_.front().pending) {
+    throw std::logic_error("PpoAgent::update: actions await observe()");
+  }
   if (by_episodes()) episodes_.take_finished(episode_batch_);
   if (multi_block()) samples_.take(episode_batch_);
   const std::size_t samples = static_cast<std::size_t>(learner_batch().num_samples());

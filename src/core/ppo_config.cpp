@@ -243,6 +243,15 @@ void PpoConfig::set(const std::string& key, const std::string& value) {
   field->set(*this, value);
 }
 
+std::string PpoConfig::text_of(const std::string& key) const {
+  const Field* field = find_field(key);
+  if (field == nullptr) {
+    throw std::invalid_argument("unknown config field '" + key + "' (did you mean '" +
+                                closest_key(key) + "'?)");
+  }
+  return field->print(*this);
+}
+
 std::string PpoConfig::to_text() const {
   std::string out;
   for (const Field& f : kFields) out += std::string(f.name) + " = " + f.print(*this) + "\n";

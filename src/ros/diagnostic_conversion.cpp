@@ -89,10 +89,14 @@ void fill_status(const SimHealth& h, DiagnosticStatus& status) {
       .add("pool error", h.pool_error);
 }
 
-void fill_status(const SimulatorHealth& h, DiagnosticStatus& status) {
+void fill_status(const training::SimulatorHealth& h, DiagnosticStatus& status) {
   status.hardware_id = h.ns;
   if (!h.error.empty()) {
     set(status, DiagnosticStatus::ERROR, "refused: " + h.error);
+  } else if (!h.driven_by.empty()) {
+    set(status, DiagnosticStatus::ERROR,
+        "refused " + std::to_string(h.refused_other_trainer) + " steps driven by the actions of " +
+            h.driven_by + " (another trainer answers this simulator)");
   } else if (h.stalled()) {
     set(status, DiagnosticStatus::WARN,
         "no observation for " + fixed(h.seconds_since_observation, 1) + " s (stall_warning " +
@@ -107,8 +111,8 @@ void fill_status(const SimulatorHealth& h, DiagnosticStatus& status) {
             : "answering: " + fixed(h.last_rollout_share(), 1) + "% of the last rollout");
   }
   const double per_step_ms = h.answered > 0 ? 1e3 * h.wait_seconds / h.answered : 0.0;
-  Values(status)
-      .add("node", h.node)
+  Values values(status);
+  values.add("node", h.node)
       .add("session", h.in_session ? hex(h.session) : "none")
       .add("steps answered", h.answered)
       .add("rollout samples", h.rollout_samples)
@@ -119,11 +123,17 @@ void fill_status(const SimulatorHealth& h, DiagnosticStatus& status) {
       .add("waiting per step ms", fixed(per_step_ms, 3))
       .add("long steps deferred", h.deferred)
       .add("long steps in network thread", h.long_steps_in_network_thread)
+      .add("actions resent", h.resent)
+      .add("steps driven by another node", h.refused_other_trainer)
       .add("seconds since observation", fixed(h.seconds_since_observation, 1));
+  if (h.blocks) {
+    values.add("dropped", h.dropped ? "true" : "false").add("joined", h.joined ? "true" : "false");
+  }
 }
 
-void fill_status(const TrainerHealth& h, DiagnosticStatus& status) {
+void fill_status(const training::TrainerHealth& h, DiagnosticStatus& status) {
   status.hardware_id = h.method + " on " + h.task;
+  using training::percent;
   const double used =
       percent(static_cast<double>(h.budget_used), static_cast<double>(h.budget_total));
   const double to_go = h.seconds_to_budget();

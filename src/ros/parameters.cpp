@@ -39,20 +39,60 @@ std::string param_to_text(const XmlRpc::XmlRpcValue& value) {
   }
 }
 
-core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
-                                const std::set<std::string>& skip) {
+std::map<std::string, std::string> read_config_parameters(const ros::NodeHandle& nh) {
+  std::map<std::string, std::string> given;
   for (const std::string& key : core::PpoConfig::keys()) {
-    if (skip.count(key)) continue;
     XmlRpc::XmlRpcValue value;
-    if (!nh.getParam(key, value)) continue;
+    if (nh.getParam(key, value)) given[key] = param_to_text(value);
+  }
+  return given;
+}
+
+training::TrainerSettings read_trainer_settings(const ros::NodeHandle& pnh) {
+  training::TrainerSettings settings;
+  for (const std::string& key : training::TrainerSettings::keys(training::kNodeParameter)) {
+    XmlRpc::XmlRpcValue value;
+    if (!pnh.getParam(key, value)) continue;
+    const std::string what = "parameter '" + pnh.resolveName(key) + "'";
     try {
-      base.set(key, param_to_text(value));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("parameter '" + nh.resolveName(key) + "': " + e.what());
+      settings.set(key, param_to_text(value), what);
+    } catch (const std::invalid_argument&) {
+      throw;
+    } catch (const std::exception& e) {  // an XML-RPC value of no text form
+      throw std::invalid_argument(what + ": " + e.what());
     }
   }
-  base.validate();
-  return base;
+  return settings;
+}
+
+std::vector<std::string> simulator_namespaces(const ros::NodeHandle& nh,
+                                              const training::TrainerSettings& settings,
+                                              const training::SettingNames& names) {
+  if (settings.given("sim") && settings.given("sims")) {
+    throw std::invalid_argument(names.what("sim") + " and " + names.what("sims") +
+                                " are both set: give one");
+  }
+  if (settings.given("sims") && settings.sims.empty()) {
+    throw std::invalid_argument(names.what("sims") +
+                                " must be a non-empty list of simulator namespaces");
+  }
+  std::vector<std::string> out;
+  for (const std::string& ns :
+       settings.given("sims") ? settings.sims : std::vector<std::string>{settings.sim}) {
+    const std::string resolved = nh.resolveName(ns);
+    if (std::find(out.begin(), out.end(), resolved) != out.end()) {
+      throw std::invalid_argument(names.what("sims") + " lists " + resolved + " twice");
+    }
+    out.push_back(resolved);
+  }
+  return out;
+}
+
+training::SettingNames parameter_names(const ros::NodeHandle& pnh) {
+  training::SettingNames names;
+  names.what = [pnh](const std::string& key) { return "parameter '" + pnh.resolveName(key) + "'"; };
+  names.how = [](const std::string& key, const std::string& value) { return key + ":=" + value; };
+  return names;
 }
 
 void check_known_parameters(const std::string& ns, const std::vector<std::string>& names,

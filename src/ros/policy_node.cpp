@@ -4,10 +4,10 @@
 #include <filesystem>
 #include <sstream>
 
-#include "ppos/EnvAction.h"
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/ros/get_action_service.hpp"
 #include "ppos/ros/message_conversion.hpp"
+#include "ppos/training/stream_driver.hpp"
 
 namespace ppos::nodes {
 
@@ -82,31 +82,44 @@ bool PolicyNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
 
 void PolicyNode::on_observation(const ros::MessageEvent<const EnvObservation>& event) {
   if (done_) return;
-  const EnvObservation& msg = *event.getConstMessage();
+  const training::ObservationView msg =
+      to_view(*event.getConstMessage(), event.getPublisherName(), training::steady_ns());
   const std::size_t n = static_cast<std::size_t>(in_progress_.num_envs()), d = info_.obs_dim,
                     a = info_.act_dim;
-  const StreamMessage kind =
-      stream_.classify(event.getPublisherName(), msg.session, msg.step, msg.is_reset);
-  if (kind == StreamMessage::kForeign) {
+  const training::StreamMessage kind =
+      stream_.classify(msg.publisher, msg.session, msg.step, msg.is_reset);
+  if (kind == training::StreamMessage::kForeign) {
     ROS_WARN_THROTTLE(5.0,
                       "ppos_policy: refused an observation published by %s (the simulator is "
                       "%s); %llu refused so far",
-                      event.getPublisherName().c_str(), stream_.publisher().c_str(),
+                      msg.publisher.c_str(), stream_.publisher().c_str(),
                       static_cast<unsigned long long>(stream_.refused_foreign()));
     return;
   }
-  if (kind == StreamMessage::kAnswered) return;  // republished
-  if (msg.observations.size() != n * d) {
+  if (kind == training::StreamMessage::kAnswered) {
+    // The simulator republishes the step it waits on: when that is a copy of the step answered
+    // last that came after the answer went out, the answer was lost (a connection not up yet):
+    // send it again, or the evaluation would wait for ever. Other copies are late.
+    if (last_answer_ && stream_.resend_wanted(msg.session, msg.step, msg.received_ns)) {
+      stream_.answered(msg.session, msg.step, training::steady_ns());
+      ROS_WARN_THROTTLE(5.0,
+                        "ppos_policy: step %llu republished: its actions were lost, sent again",
+                        static_cast<unsigned long long>(msg.step));
+      action_pub_.publish(last_answer_);
+    }
+    return;
+  }
+  if (msg.observations.size != n * d) {
     ROS_ERROR_THROTTLE(5.0, "ppos_policy: observation message of the wrong size");
     return;
   }
-  if (starts_stream(kind)) {
+  if (training::starts_stream(kind)) {
     in_progress_.clear();  // a new stream: episodes in progress do not count
-  } else if (msg.rewards.size() == n && msg.terminated.size() == n && msg.truncated.size() == n) {
+  } else if (msg.rewards.size == n && msg.terminated.size == n && msg.truncated.size == n) {
     for (std::size_t i = 0; i < n && !done_; ++i) {
       const int env = static_cast<int>(i);
-      in_progress_.add(env, msg.rewards[i]);
-      if (msg.terminated[i] || msg.truncated[i]) {
+      in_progress_.add(env, msg.rewards.data[i]);
+      if (msg.terminated.data[i] || msg.truncated.data[i]) {
         const core::EpisodeTotals e = in_progress_.end(env);
         returns_.push_back(e.episode_return);
         lengths_.push_back(static_cast<int>(e.length));
@@ -114,7 +127,7 @@ void PolicyNode::on_observation(const ros::MessageEvent<const EnvObservation>& e
       }
     }
   }
-  stream_.answered(msg.session, msg.step);
+  stream_.answered(msg.session, msg.step, training::steady_ns());
   if (done_) {
     const Evaluation ev =
         to_message(evaluation::summarize_episodes(returns_, lengths_), 0, 0, 0, ros::Time::now());
@@ -126,23 +139,24 @@ void PolicyNode::on_observation(const ros::MessageEvent<const EnvObservation>& e
     if (shutdown_when_done_) ros::requestShutdown();
     return;
   }
-  EnvAction::Ptr out(new EnvAction);
-  out->header.stamp = msg.header.stamp;
-  out->session = msg.session;
-  out->step = msg.step;
-  out->num_envs = static_cast<std::uint32_t>(n);
-  out->act_dim = static_cast<std::uint32_t>(a);
-  out->actions.resize(n * a);
+  std::vector<double> actions(n * a);
   try {
     for (std::size_t i = 0; i < n; ++i) {
-      policy_.act(msg.observations.data() + i * d, static_cast<int>(d),
-                  out->actions.data() + i * a);
+      policy_.act(msg.observations.data + i * d, static_cast<int>(d), actions.data() + i * a);
     }
   } catch (const std::exception& e) {
     ROS_ERROR("ppos_policy: step %llu: %s", static_cast<unsigned long long>(msg.step), e.what());
     return;
   }
-  action_pub_.publish(EnvAction::ConstPtr(out));
+  training::ActionsOut out;
+  out.session = msg.session;
+  out.step = msg.step;
+  out.num_envs = static_cast<int>(n);
+  out.act_dim = static_cast<int>(a);
+  out.actions = actions.data();
+  last_answer_ =
+      boost::make_shared<const EnvAction>(to_message(out, event.getConstMessage()->header.stamp));
+  action_pub_.publish(last_answer_);
 }
 
 }  // namespace ppos::nodes

@@ -9,6 +9,8 @@
 
 #include "ppos/ros/body_transforms.hpp"
 #include "ppos/ros/diagnostic_conversion.hpp"
+#include "ppos/ros/launch_end.hpp"
+#include "ppos/ros/message_conversion.hpp"
 #include "ppos/ros/parameters.hpp"
 #include "ppos/ros/robot_markers.hpp"
 
@@ -155,6 +157,7 @@ void SimNode::start_session() {
   session_ = new_session_id();
   step_ = 0;
   owner_ = trainer_;  // empty: the first node whose action is applied
+  driver_.clear();
   const std::size_t n = static_cast<std::size_t>(pool_->num_envs());
   const std::size_t d = static_cast<std::size_t>(pool_->obs_dim());
   batch_.obs.resize(n * d);
@@ -170,24 +173,19 @@ void SimNode::start_session() {
 }
 
 void SimNode::publish_observation(bool is_reset) {
-  EnvObservation::Ptr msg(new EnvObservation);
-  msg->header.stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
-  msg->header.frame_id = world_frame_;
-  msg->session = session_;
-  msg->step = step_;
-  msg->is_reset = is_reset;
-  msg->task = task_name_;
-  msg->num_envs = static_cast<std::uint32_t>(pool_->num_envs());
-  msg->obs_dim = static_cast<std::uint32_t>(pool_->obs_dim());
-  msg->observations = batch_.obs;
-  msg->rewards = batch_.reward;
-  msg->reward_term_names = pool_->task(0).reward_term_names();
-  msg->reward_terms = batch_.reward_terms;
-  msg->terminated = batch_.terminated;
-  msg->truncated = batch_.truncated;
-  msg->final_observations = batch_.final_obs;
+  ObservationFields f;
+  f.session = session_;
+  f.step = step_;
+  f.is_reset = is_reset;
+  f.task = task_name_;
+  f.num_envs = pool_->num_envs();
+  f.obs_dim = pool_->obs_dim();
+  f.actions_from = is_reset ? std::string() : driver_;
+  f.frame_id = world_frame_;
+  const ros::Time stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
   // Shared pointer: within a nodelet manager subscribers get it without serialisation.
-  obs_pub_.publish(EnvObservation::ConstPtr(msg));
+  obs_pub_.publish(boost::make_shared<const EnvObservation>(
+      to_message(f, batch_, pool_->task(0).reward_term_names(), stamp)));
   last_was_reset_ = is_reset;
   last_publish_ = ros::SteadyTime::now();
 }
@@ -220,7 +218,9 @@ void SimNode::step_and_publish(const double* actions) {
 
 void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const EnvAction& msg = *event.getConstMessage();
+  if (ended_) return;
+  const training::ActionsOut msg = to_actions(*event.getConstMessage());
+  const std::size_t values = event.getConstMessage()->actions.size();
   const std::string& sender = event.getPublisherName();
   const std::size_t expected = last_actions_.size();
   ++action_messages_;
@@ -236,6 +236,15 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
                       static_cast<unsigned long long>(refused_foreign_));
     return;
   }
+  if (msg.finished && msg.session == session_) {
+    // The trainer has spent its budget: nothing more comes. End, and the launch with it.
+    ended_ = true;
+    republish_timer_.stop();
+    realtime_timer_.stop();
+    ROS_INFO("ppos_sim: %s says the run is over: the simulator ends", sender.c_str());
+    end_launch_or_node();
+    return;
+  }
   if (lockstep_ && (msg.session != session_ || msg.step != step_)) {
     ++refused_stale_;
     ROS_WARN_THROTTLE(
@@ -247,18 +256,19 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
         static_cast<unsigned long long>(refused_stale_));
     return;
   }
-  if (msg.actions.size() != expected) {
+  if (values != expected || msg.finished) {
     ++refused_invalid_;
     ROS_ERROR_THROTTLE(5.0,
                        "ppos_sim: refused an action message with %zu values, expected %zu (%d envs "
                        "x %d); %llu refused so far",
-                       msg.actions.size(), expected, pool_->num_envs(), pool_->act_dim(),
+                       values, expected, pool_->num_envs(), pool_->act_dim(),
                        static_cast<unsigned long long>(refused_invalid_));
     return;
   }
   try {
     if (lockstep_) {
-      step_and_publish(msg.actions.data());
+      driver_ = sender;  // the observation of this step says whose actions made it
+      step_and_publish(msg.actions);
       last_action_ = ros::SteadyTime::now();
       if (owner_.empty()) {
         // The first node to answer the session owns it.
@@ -270,10 +280,11 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
       // Realtime: validate now, apply from the timer until the next message.
       const int act_dim = pool_->act_dim();
       for (int i = 0; i < pool_->num_envs(); ++i) {
-        pool_->task(i).validate_action(
-            msg.actions.data() + static_cast<std::ptrdiff_t>(i) * act_dim, act_dim);
+        pool_->task(i).validate_action(msg.actions + static_cast<std::ptrdiff_t>(i) * act_dim,
+                                       act_dim);
       }
-      last_actions_ = msg.actions;
+      last_actions_.assign(msg.actions, msg.actions + values);
+      driver_ = sender;
       last_action_ = ros::SteadyTime::now();
     }
   } catch (const std::invalid_argument& e) {
@@ -285,6 +296,7 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
 
 void SimNode::on_realtime_tick(const ros::SteadyTimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (ended_) return;
   step_and_publish(last_actions_.data());
 }
 
@@ -292,7 +304,7 @@ void SimNode::on_republish(const ros::SteadyTimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
   // A lockstep simulator whose observation went unanswered sends it again, so that a trainer
   // that subscribed late (or restarted) still gets the step it must answer.
-  if ((ros::SteadyTime::now() - last_publish_).toSec() >= republish_period_) {
+  if (!ended_ && (ros::SteadyTime::now() - last_publish_).toSec() >= republish_period_) {
     publish_observation(last_was_reset_);
   }
 }

@@ -1,6 +1,5 @@
 #include "ppos/training/resume.hpp"
 
-#include <sstream>
 #include <stdexcept>
 
 #include "ppos/core/checkpoint.hpp"
@@ -10,13 +9,8 @@ namespace ppos::training {
 std::vector<std::string> resume_conflicts(const core::PpoConfig& saved,
                                           const std::map<std::string, std::string>& given,
                                           int obs_dim) {
-  // The `key = value` line of to_text() is the field's canonical text.
   const auto field = [](const core::PpoConfig& c, const std::string& key) {
-    std::istringstream lines(c.to_text());
-    for (std::string line; std::getline(lines, line);) {
-      if (line.compare(0, key.size() + 3, key + " = ") == 0) return line.substr(key.size() + 3);
-    }
-    return std::string();
+    return c.text_of(key);  // the field's canonical text
   };
   std::vector<std::string> conflicts;
   for (const auto& [key, value] : given) {

@@ -150,15 +150,7 @@ long TrainingRun::epochs() const {
   return settings_.schedule.epochs_in(trainer_.agent().config().total_steps);
 }
 
-const core::StepOutcome& TrainingRun::step(const core::EnvStepView& view) {
-  return step_stream(-1, view);
-}
-
 const core::StepOutcome& TrainingRun::step(int block, const core::EnvStepView& view) {
-  return step_stream(block, view);
-}
-
-const core::StepOutcome& TrainingRun::step_stream(int block, const core::EnvStepView& view) {
   const Clock::time_point begin = Clock::now();
   if (!started_) {
     started_ = true;
@@ -181,7 +173,7 @@ const core::StepOutcome& TrainingRun::step_stream(int block, const core::EnvStep
     }
   } account{*this, begin};
 
-  const core::StepOutcome& out = block < 0 ? trainer_.step(view) : trainer_.step(block, view);
+  const core::StepOutcome& out = trainer_.step(block, view);
   for (const core::EpisodeSummary& e : out) {
     ++episodes_since_update_.count;
     episodes_since_update_.return_sum += e.episode_return;

@@ -113,23 +113,23 @@ TEST(Determinism, ResumingAGradientStepBudgetKeepsItsCounterAndSchedule) {
 
 TEST(PpoAgent, RefusesBadInputWithoutStoringIt) {
   PpoAgent agent = make(1);
-  EXPECT_THROW(agent.act(), std::logic_error);  // no reset yet
+  EXPECT_THROW(agent.act(0), std::logic_error);  // no reset yet
   Matrix obs = Matrix::Zero(2, 4);
-  EXPECT_THROW(agent.reset(Matrix::Zero(3, 4)), std::invalid_argument);
-  agent.reset(obs);
-  agent.act();
-  EXPECT_THROW(agent.act(), std::logic_error);  // previous actions unanswered
+  EXPECT_THROW(agent.reset(0, Matrix::Zero(3, 4)), std::invalid_argument);
+  agent.reset(0, obs);
+  agent.act(0);
+  EXPECT_THROW(agent.act(0), std::logic_error);  // previous actions unanswered
   Vector r = Vector::Zero(4), flags = Vector::Zero(4);
   Matrix bad = obs;
   bad(1, 2) = std::nan("");
-  EXPECT_THROW(agent.observe(r, flags, flags, bad, obs), std::invalid_argument);
+  EXPECT_THROW(agent.observe(0, r, flags, flags, bad, obs), std::invalid_argument);
   Vector bad_r = r;
   bad_r(0) = INFINITY;
-  EXPECT_THROW(agent.observe(bad_r, flags, flags, obs, obs), std::invalid_argument);
-  EXPECT_THROW(agent.observe(Vector::Zero(3), flags, flags, obs, obs), std::invalid_argument);
+  EXPECT_THROW(agent.observe(0, bad_r, flags, flags, obs, obs), std::invalid_argument);
+  EXPECT_THROW(agent.observe(0, Vector::Zero(3), flags, flags, obs, obs), std::invalid_argument);
   EXPECT_EQ(agent.rollout_size(), 0);
   EXPECT_EQ(agent.env_steps(), 0);
-  agent.observe(r, flags, flags, obs, obs);
+  agent.observe(0, r, flags, flags, obs, obs);
   EXPECT_EQ(agent.rollout_size(), 1);
   EXPECT_EQ(agent.env_steps(), 4);
 }
@@ -141,8 +141,8 @@ TEST(PpoAgent, ActionsStayWithinTheBounds) {
   low << -0.4, 0.0;
   high << 0.4, 3.0;
   PpoAgent agent(c, 3, 2, low, high);
-  agent.reset(Matrix::Random(3, 4));
-  const Matrix& a = agent.act();
+  agent.reset(0, Matrix::Random(3, 4));
+  const Matrix& a = agent.act(0);
   for (int j = 0; j < a.cols(); ++j) {
     EXPECT_TRUE((a.col(j).array() >= low.array()).all());
     EXPECT_TRUE((a.col(j).array() <= high.array()).all());

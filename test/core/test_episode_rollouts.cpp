@@ -183,7 +183,7 @@ struct Driver {
 
   void reset() {
     ScriptedStep s(agent.num_envs(), t, {}, {});
-    agent.reset(s.obs);
+    agent.reset(0, s.obs);
   }
   void run(int steps) {
     for (int k = 0; k < steps; ++k) {
@@ -192,8 +192,8 @@ struct Driver {
       if (t % 3 == 0) term.push_back(0);
       if (t % 5 == 0) trunc.push_back(1);
       ScriptedStep s(agent.num_envs(), t, term, trunc);
-      agent.act();
-      agent.observe(s.rewards, s.terminated, s.truncated, s.obs, s.next_obs);
+      agent.act(0);
+      agent.observe(0, s.rewards, s.terminated, s.truncated, s.obs, s.next_obs);
       if (agent.ready_to_update()) {
         updates.push_back(agent.update());
         update_steps.push_back(t);
@@ -250,7 +250,7 @@ TEST(EpisodeRollouts, OnlineTrainerPredictsEveryUpdateAndEndsAtAGradientBudget) 
   EnvStepView view;
   view.is_reset = true;
   view.observations = obs.data();
-  ASSERT_NE(trainer.step(view).actions, nullptr);
+  ASSERT_NE(trainer.step(0, view).actions, nullptr);
   view.is_reset = false;
   view.rewards = rewards.data();
   view.terminated = terminated.data();
@@ -262,9 +262,9 @@ TEST(EpisodeRollouts, OnlineTrainerPredictsEveryUpdateAndEndsAtAGradientBudget) 
     terminated[0] = t % 3 == 0;
     truncated[1] = t % 5 == 0;
     obs[0] = t;
-    const bool predicted = trainer.next_step_updates();
+    const bool predicted = trainer.next_step_updates(0);
     const std::size_t before = updates.size();
-    const StepOutcome& out = trainer.step(view);
+    const StepOutcome& out = trainer.step(0, view);
     if (out.update) updates.push_back(*out.update);
     const Matrix* actions = out.actions;
     if (updates.size() != before || actions == nullptr) {

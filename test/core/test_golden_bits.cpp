@@ -115,10 +115,10 @@ std::uint64_t lockstep_run(int rollout_episodes) {
   OnlineTrainer trainer(agent(config(rollout_episodes)), 0, EpochSchedule{4, 0});
   Sim sim(4, 5);
   Fnv fnv;
-  const StepOutcome* out = &trainer.step(sim.reset_view());
+  const StepOutcome* out = &trainer.step(0, sim.reset_view());
   while (!out->finished) {
     fnv.add(*out->actions);
-    out = &trainer.step(sim.next(*out->actions));
+    out = &trainer.step(0, sim.next(*out->actions));
   }
   fnv.add(state_of(trainer.agent()));
   return fnv.h;
@@ -149,8 +149,8 @@ std::uint64_t blocks_run() {
 TEST(GoldenBits, ScriptedRunsKeepEveryBitOfTheirActionsAndState) {
   const std::uint64_t lockstep = lockstep_run(0), episodes = lockstep_run(3), blocks = blocks_run();
   std::printf("golden: lockstep %016llx episodes %016llx blocks %016llx\n",
-              static_cast<unsigned long long>(lockstep),
-              static_cast<unsigned long long>(episodes), static_cast<unsigned long long>(blocks));
+              static_cast<unsigned long long>(lockstep), static_cast<unsigned long long>(episodes),
+              static_cast<unsigned long long>(blocks));
   EXPECT_EQ(lockstep, 0x8eeccd43dea575a4ULL);
   EXPECT_EQ(episodes, 0x4081e7a3e343148eULL);
   EXPECT_EQ(blocks, 0xe2dfb2f61f6cce0bULL);

@@ -139,17 +139,17 @@ TEST(HotPathAllocations, PpoAgentActAndObserveAllocateNothing) {
   PpoAgent agent(hot_path_config(), kObs, kAct, Vector::Constant(kAct, -1.0),
                  Vector::Constant(kAct, 1.0));
   Stream s;
-  agent.reset(s.obs);
+  agent.reset(0, s.obs);
   for (int k = 0; k < 10; ++k) {  // warm-up: scratch space takes its size
-    agent.act();
+    agent.act(0);
     s.next();
-    agent.observe(s.rewards, s.terminated, s.truncated, s.obs, s.final_obs);
+    agent.observe(0, s.rewards, s.terminated, s.truncated, s.obs, s.final_obs);
   }
   AllocationCounter counter;
   for (int k = 0; k < kSteps; ++k) {
-    agent.act();
+    agent.act(0);
     s.next();
-    agent.observe(s.rewards, s.terminated, s.truncated, s.obs, s.final_obs);
+    agent.observe(0, s.rewards, s.terminated, s.truncated, s.obs, s.final_obs);
   }
   EXPECT_EQ(counter.stop(), 0);
   EXPECT_EQ(agent.rollout_size(), 10 + kSteps);
@@ -164,15 +164,15 @@ TEST(HotPathAllocations, OnlineTrainerStepAllocatesNothingBetweenUpdates) {
   Stream s;
   EnvStepView reset = s.view();
   reset.is_reset = true;
-  ASSERT_NE(trainer.step(reset).actions, nullptr);
+  ASSERT_NE(trainer.step(0, reset).actions, nullptr);
   for (int k = 0; k < 10; ++k) {
     s.next();
-    trainer.step(s.view());
+    trainer.step(0, s.view());
   }
   AllocationCounter counter;
   for (int k = 0; k < kSteps; ++k) {
     s.next();
-    const StepOutcome& out = trainer.step(s.view());
+    const StepOutcome& out = trainer.step(0, s.view());
     for (const EpisodeSummary& e : out) {
       ++episodes;
       returns += e.episode_return;
@@ -196,21 +196,21 @@ TEST(HotPathAllocations, OnlineTrainerStepOfEpisodeRolloutsAllocatesNothingBetwe
   Stream s;
   EnvStepView reset = s.view();
   reset.is_reset = true;
-  ASSERT_NE(trainer.step(reset).actions, nullptr);
+  ASSERT_NE(trainer.step(0, reset).actions, nullptr);
   for (int k = 0; k < 2000; ++k) {  // warm-up: over twice the episode ends' period (840 steps)
     s.next();
-    trainer.step(s.view());
+    trainer.step(0, s.view());
   }
   const long updates_before = trainer.agent().updates();
   long counted = 0, allocations = 0;
   for (int k = 0; k < 400; ++k) {
     s.next();
-    if (trainer.next_step_updates()) {  // may update: not counted
-      trainer.step(s.view());
+    if (trainer.next_step_updates(0)) {  // may update: not counted
+      trainer.step(0, s.view());
       continue;
     }
     AllocationCounter counter;
-    trainer.step(s.view());
+    trainer.step(0, s.view());
     allocations += counter.stop();
     ++counted;
   }

@@ -557,12 +557,14 @@ TEST(MultiBlock, ACheckpointHoldsTheLearnerAndResumesWithAnyNumberOfBlocks) {
   BinaryReader again(bytes, "in memory");
   OnlineTrainer lockstep(PpoAgent::deserialize(again, kCheckpointFormatVersion), 0);
   ScriptedSim sim8(8, 3);
-  ASSERT_NE(lockstep.step(sim8.reset_view()).actions, nullptr);
-  EXPECT_EQ(lockstep.step(sim8.next()).actions->cols(), 8);
+  ASSERT_NE(lockstep.step(0, sim8.reset_view()).actions, nullptr);
+  EXPECT_EQ(lockstep.step(0, sim8.next()).actions->cols(), 8);
   EXPECT_THROW(lockstep.add_block(2), std::logic_error);  // its lockstep stream has started
 }
 
-TEST(MultiBlock, RefusesBlocksWithEpisodeRolloutsAndLockstepCallsOnceInBlocks) {
+// The first added block replaces the learner's own block 0 (its 8 lockstep environments): block
+// 0 is then the added one, of its own size. Block 0 cannot be replaced once it has started.
+TEST(MultiBlock, RefusesBlocksWithEpisodeRolloutsAndAddedBlocksReplaceBlockZero) {
   PpoConfig episodes = block_config(1000);
   episodes.rollout_episodes = 4;
   PpoAgent by_episodes = make_agent(episodes);
@@ -570,10 +572,16 @@ TEST(MultiBlock, RefusesBlocksWithEpisodeRolloutsAndLockstepCallsOnceInBlocks) {
   PpoAgent agent = make_agent(block_config(1000));
   EXPECT_THROW(agent.add_block(0), std::invalid_argument);
   EXPECT_THROW(agent.add_block(2049), std::invalid_argument);  // more envs than samples
+  EXPECT_EQ(agent.num_blocks(), 1);
+  EXPECT_EQ(agent.block_envs(0), 8);
+  EXPECT_FALSE(agent.multi_block());
   const int a = agent.add_block(2);
-  EXPECT_THROW(agent.reset(Matrix::Zero(kObs, 8)), std::logic_error);
-  EXPECT_THROW(agent.act(), std::logic_error);
-  EXPECT_THROW(agent.act(a), std::logic_error);  // no stream yet
+  EXPECT_EQ(a, 0);
+  EXPECT_EQ(agent.num_blocks(), 1);
+  EXPECT_EQ(agent.block_envs(0), 2);
+  EXPECT_TRUE(agent.multi_block());
+  EXPECT_THROW(agent.reset(0, Matrix::Zero(kObs, 8)), std::invalid_argument);  // 2 envs now
+  EXPECT_THROW(agent.act(a), std::logic_error);                                // no stream yet
   EXPECT_THROW(agent.act(a + 1), std::out_of_range);
   agent.reset(a, Matrix::Zero(kObs, 2));
   agent.act(a);
@@ -583,6 +591,9 @@ TEST(MultiBlock, RefusesBlocksWithEpisodeRolloutsAndLockstepCallsOnceInBlocks) {
                std::invalid_argument);
   EXPECT_EQ(agent.learnable_samples(), 0);
   EXPECT_TRUE(agent.block_pending(a));
+  PpoAgent started = make_agent(block_config(1000));
+  started.reset(0, Matrix::Zero(kObs, 8));
+  EXPECT_THROW(started.add_block(2), std::logic_error);  // block 0's stream has started
 }
 
 // Each block's environments keep a running discounted return of their own: the returns and the

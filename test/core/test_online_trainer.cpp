@@ -77,13 +77,13 @@ TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
   OnlineTrainer trainer = make_trainer();
   int updates = 0;
   Stream stream;
-  ASSERT_NE(trainer.step(stream.reset_view()).actions, nullptr);
+  ASSERT_NE(trainer.step(0, stream.reset_view()).actions, nullptr);
   int predicted = 0, steps = 0;
   long gradient_steps = 0;
   while (!trainer.finished()) {
-    const bool predict = trainer.next_step_updates();
+    const bool predict = trainer.next_step_updates(0);
     const int before = updates;
-    const StepOutcome& out = trainer.step(stream.next());
+    const StepOutcome& out = trainer.step(0, stream.next());
     if (out.update) {
       ++updates;
       gradient_steps += out.update->minibatches;
@@ -100,16 +100,16 @@ TEST(OnlineTrainer, PredictsExactlyTheStepsThatUpdate) {
   EXPECT_EQ(steps, 34);
   EXPECT_EQ(updates, 5);
   EXPECT_EQ(predicted, 5);
-  EXPECT_FALSE(trainer.next_step_updates());  // finished: nothing more to run
+  EXPECT_FALSE(trainer.next_step_updates(0));  // finished: nothing more to run
 }
 
 TEST(OnlineTrainer, ReportsEpisodesWithTheirReturnsAndLengths) {
   OnlineTrainer trainer = make_trainer();
   std::vector<EpisodeSummary> episodes;
   Stream stream;
-  trainer.step(stream.reset_view());
+  trainer.step(0, stream.reset_view());
   for (int k = 0; k < 12; ++k) {
-    const StepOutcome& out = trainer.step(stream.next());
+    const StepOutcome& out = trainer.step(0, stream.next());
     episodes.insert(episodes.end(), out.begin(), out.end());
   }
   // Env 0 ends at steps 4, 8, 12; env 1 at 5, 10; env 2 at 6, 12.
@@ -128,7 +128,7 @@ TEST(OnlineTrainer, ReportsEpisodesWithTheirReturnsAndLengths) {
 TEST(OnlineTrainer, SnapshotChangesWithEachUpdateAndStaysReadable) {
   OnlineTrainer trainer = make_trainer();
   Stream stream;
-  trainer.step(stream.reset_view());
+  trainer.step(0, stream.reset_view());
   const auto before = trainer.policy_snapshot();
   ASSERT_NE(before, nullptr);
   const std::vector<double> probe = {0.3, -0.7};
@@ -137,7 +137,7 @@ TEST(OnlineTrainer, SnapshotChangesWithEachUpdateAndStaysReadable) {
     return copy.act(probe);
   };
   const std::vector<double> a0 = act(before);
-  for (int k = 0; k < 7; ++k) trainer.step(stream.next());  // one rollout: one update
+  for (int k = 0; k < 7; ++k) trainer.step(0, stream.next());  // one rollout: one update
   const auto after = trainer.policy_snapshot();
   EXPECT_NE(after, before);
   EXPECT_NE(act(after), a0);
@@ -147,13 +147,13 @@ TEST(OnlineTrainer, SnapshotChangesWithEachUpdateAndStaysReadable) {
 TEST(OnlineTrainer, RefusesAStepWithoutRewardsAndStoresNothing) {
   OnlineTrainer trainer = make_trainer();
   Stream stream;
-  trainer.step(stream.reset_view());
+  trainer.step(0, stream.reset_view());
   EnvStepView bad = stream.next();
   bad.rewards = nullptr;
-  EXPECT_THROW(trainer.step(bad), std::invalid_argument);
+  EXPECT_THROW(trainer.step(0, bad), std::invalid_argument);
   EXPECT_EQ(trainer.agent().rollout_size(), 0);
   EXPECT_EQ(trainer.agent().env_steps(), 0);
-  EXPECT_NE(trainer.step(stream.next()).actions, nullptr);
+  EXPECT_NE(trainer.step(0, stream.next()).actions, nullptr);
   EXPECT_EQ(trainer.agent().rollout_size(), 1);
 }
 
@@ -162,11 +162,11 @@ TEST(OnlineTrainer, SaysWhenEachEpochEndsAndPredictsIt) {
   // whose count passes them: 27, 51, 75 and 102 (the budget's end).
   OnlineTrainer trainer = make_trainer(EpochSchedule{4, 0});
   Stream stream;
-  trainer.step(stream.reset_view());
+  trainer.step(0, stream.reset_view());
   std::vector<long> due_at, epochs;
   while (!trainer.finished()) {
-    const bool predicted = trainer.next_step_ends_epoch();
-    const StepOutcome& out = trainer.step(stream.next());
+    const bool predicted = trainer.next_step_ends_epoch(0);
+    const StepOutcome& out = trainer.step(0, stream.next());
     if (out.evaluation_due) {
       EXPECT_TRUE(predicted) << "at " << trainer.agent().env_steps() << " steps";
       due_at.push_back(trainer.agent().env_steps());
@@ -180,10 +180,10 @@ TEST(OnlineTrainer, SaysWhenEachEpochEndsAndPredictsIt) {
   // Epochs of a fixed length in the budget's unit: 40 steps, so two of them in 100.
   OnlineTrainer fixed = make_trainer(EpochSchedule{0, 40});
   Stream again;
-  fixed.step(again.reset_view());
+  fixed.step(0, again.reset_view());
   due_at.clear();
   while (!fixed.finished()) {
-    if (fixed.step(again.next()).evaluation_due) due_at.push_back(fixed.agent().env_steps());
+    if (fixed.step(0, again.next()).evaluation_due) due_at.push_back(fixed.agent().env_steps());
   }
   EXPECT_EQ(due_at, (std::vector<long>{42, 81}));
 }
@@ -208,13 +208,13 @@ TEST(OnlineTrainer, CountsGradientStepsAndEndsAtTheUpdateThatReachesAGradientBud
       PpoAgent(c, kObs, kAct, Vector::Constant(1, -1.0), Vector::Constant(1, 1.0)), 1);
   std::vector<UpdateStats> updates;
   Stream stream;
-  trainer.step(stream.reset_view());
+  trainer.step(0, stream.reset_view());
   int steps = 0, predicted = 0;
   while (!trainer.finished()) {
     ASSERT_FALSE(trainer.agent().budget_spent());
-    const bool predict = trainer.next_step_updates();
+    const bool predict = trainer.next_step_updates(0);
     const std::size_t before = updates.size();
-    const StepOutcome& out = trainer.step(stream.next());
+    const StepOutcome& out = trainer.step(0, stream.next());
     if (out.update) updates.push_back(*out.update);
     const Matrix* actions = out.actions;
     ++steps;
@@ -241,8 +241,8 @@ TEST(OnlineTrainer, CountsGradientStepsAndEndsAtTheUpdateThatReachesAGradientBud
 TEST(OnlineTrainer, AnEnvironmentStepBudgetIsCountedInEnvironmentSteps) {
   OnlineTrainer trainer = make_trainer();  // 100 environment steps
   Stream stream;
-  trainer.step(stream.reset_view());
-  while (!trainer.finished()) trainer.step(stream.next());
+  trainer.step(0, stream.reset_view());
+  while (!trainer.finished()) trainer.step(0, stream.next());
   EXPECT_EQ(trainer.agent().budget_used(), trainer.agent().env_steps());
   EXPECT_EQ(trainer.agent().env_steps(), 102);
   // 4 full rollouts of 21 samples and the last of 18, one pass of minibatches of 7: 3 each.

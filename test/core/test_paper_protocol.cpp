@@ -227,8 +227,8 @@ TEST(PaperLearner, RawActionsAreTheSamplesAndClippedOnesStayInTheBounds) {
   for (const bool clip : {true, false}) {
     c.clip_actions = clip;
     PpoAgent agent(c, 2, 2, Vector::Constant(2, -1.0), Vector::Constant(2, 1.0));
-    agent.reset(Matrix::Random(2, 32));
-    const Matrix actions = agent.act();
+    agent.reset(0, Matrix::Random(2, 32));
+    const Matrix actions = agent.act(0);
     if (clip) {
       EXPECT_LE(actions.cwiseAbs().maxCoeff(), 1.0);
     } else {
@@ -248,11 +248,11 @@ TEST(PaperLearner, MergingTheLastMinibatchTakesOneGradientStepLessPerPass) {
     c.merge_last_minibatch = merge;
     PpoAgent agent(c, 2, 1, Vector::Constant(1, -1.0), Vector::Constant(1, 1.0));
     Rng rng(1);
-    agent.reset(Matrix::Random(2, 1));
+    agent.reset(0, Matrix::Random(2, 1));
     while (!agent.ready_to_update()) {
-      agent.act();
+      agent.act(0);
       const Matrix next = Matrix::Random(2, 1);
-      agent.observe(Vector::Constant(1, rng.normal()), Vector::Zero(1), Vector::Zero(1), next,
+      agent.observe(0, Vector::Constant(1, rng.normal()), Vector::Zero(1), Vector::Zero(1), next,
                     next);
     }
     const UpdateStats s = agent.update();

@@ -70,10 +70,10 @@ class TrainLaunch {
     }
   }
 
-  /// Waits until the launch's nodes (the recorder, the trainer and `sims`) are registered and
-  /// remembers their processes.
+  /// Waits until the launch's nodes (the trainer and `sims`) are registered and remembers their
+  /// processes.
   bool wait_for_nodes(double timeout, const std::vector<std::string>& sims = {"/ppos_sim"}) {
-    std::vector<std::string> names = {"/ppos_record", "/ppos_trainer"};
+    std::vector<std::string> names = {"/ppos_trainer"};
     names.insert(names.end(), sims.begin(), sims.end());
     return spin_until(
                [&] {
@@ -87,10 +87,7 @@ class TrainLaunch {
                timeout) &&
            !ended();
   }
-  /// The recorder's process id (after wait_for_nodes()).
-  int recorder_pid() const { return nodes_.at(0); }
-
-  /// SIGKILL to the recorder, the trainer, the simulator and roslaunch, in that order.
+  /// SIGKILL to the trainer, the simulators and roslaunch, in that order.
   void kill_all() {
     for (int pid : nodes_) ::kill(pid, SIGKILL);
     ::kill(pid_, SIGKILL);
@@ -104,12 +101,16 @@ class TrainLaunch {
     if (exited_) return true;
     int status = 0;
     exited_ = waitpid(pid_, &status, WNOHANG) == pid_;
+    if (exited_) status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     return exited_;
   }
+  /// roslaunch's exit status (once ended()).
+  int status() const { return status_; }
 
  private:
   pid_t pid_ = -1;
   bool exited_ = false;
+  int status_ = -1;
   std::vector<int> nodes_;
 };
 

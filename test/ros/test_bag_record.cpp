@@ -1,7 +1,7 @@
 // train.launch's recording of a run, through real trainings started by this test with
 // roslaunch: the complete bag, read with the rosbag API, holds the run and its recorded test
 // episodes play back; that bag cut in half, and the bag of a launch killed with SIGKILL in the
-// middle of its run (recorder included), still give ppos_analyze every message they hold on
+// middle of its run (the trainer included), still give ppos_analyze every message they hold on
 // disk: all of the first half, every evaluation published until a few seconds before the kill.
 
 #include <fcntl.h>
@@ -110,12 +110,8 @@ TEST(BagRecord, TheTrainingBagHoldsTheRunAndItsEpisodesPlayBack) {
   ASSERT_TRUE(launch.wait_for_nodes(60.0)) << read_file(prefix() + "_complete.log");
   ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 4; }, 200.0))
       << evaluations_seen << " evaluations";
-  // The recorder receives the last messages too: it is another process, which a loaded machine
-  // may leave unscheduled for a while (1 s was too short beside a CI run).
-  ros::WallDuration(3.0).sleep();
-
-  // Stop the recorder as roslaunch would (SIGINT), so that it closes the bag.
-  ASSERT_EQ(::kill(launch.recorder_pid(), SIGINT), 0);
+  // The trainer writes the bag itself and completes it at the end of the run, the last
+  // evaluation in it.
   ASSERT_TRUE(
       spin_until([&] { return fs::exists(bag_path) && !fs::exists(bag_path + ".active"); }, 30.0));
 
@@ -195,8 +191,6 @@ TEST(BagRecord, TheBagOfTwoSimulatorsHoldsTheEpisodesOfBoth) {
       << read_file(prefix() + "_two_sims.log");
   ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 2; }, 200.0))
       << evaluations_seen << " evaluations";
-  ros::WallDuration(3.0).sleep();  // as above: the recorder receives the last messages too
-  ASSERT_EQ(::kill(launch.recorder_pid(), SIGINT), 0);
   ASSERT_TRUE(
       spin_until([&] { return fs::exists(bag_path) && !fs::exists(bag_path + ".active"); }, 30.0));
 
@@ -245,7 +239,7 @@ TEST(BagRecord, TheBagCutInHalfKeepsTheMessagesOfItsFirstHalf) {
       const std::size_t at = bytes.find(data);
       ASSERT_NE(at, std::string::npos)
           << "a message on " << m.getTopic() << " is not in the file as it was published "
-          << "(the recorder compressed it?)";
+          << "(the bag compressed it?)";
       if (at + data.size() <= half) ++in_first_half[m.getTopic()];
     }
   }
@@ -301,7 +295,7 @@ TEST(BagRecord, ALaunchKilledMidRunKeepsEveryEvaluationUntilSecondsBeforeTheKill
   }
   ASSERT_GE(published_before_margin, 5u);
 
-  // ppos_analyze, asked for the bag, reads the .active file the killed recorder left.
+  // ppos_analyze, asked for the bag, reads the .active file the killed trainer left.
   const std::string out = prefix() + "_killed_analysis";
   EXPECT_EQ(run_ppos_analyze(bag_path, out), 0) << read_file(out + ".log");
   EXPECT_NE(read_file(out + ".log").find("unindexed"), std::string::npos)

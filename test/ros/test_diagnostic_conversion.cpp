@@ -38,8 +38,8 @@ nodes::SimHealth stepping_sim() {
   return h;
 }
 
-nodes::SimulatorHealth answered_simulator() {
-  nodes::SimulatorHealth h;
+training::SimulatorHealth answered_simulator() {
+  training::SimulatorHealth h;
   h.ns = "/ppos_sim";
   h.node = "/ppos_sim";
   h.in_session = true;
@@ -55,8 +55,8 @@ nodes::SimulatorHealth answered_simulator() {
   return h;
 }
 
-nodes::TrainerHealth training_run() {
-  nodes::TrainerHealth h;
+training::TrainerHealth training_run() {
+  training::TrainerHealth h;
   h.task = "InvertedPendulum";
   h.method = "ppos";
   h.env_steps = 20000;
@@ -164,7 +164,7 @@ TEST(DiagnosticConversion, OneSimulatorHasTheWholeRolloutAndItsWaitingTime) {
 }
 
 TEST(DiagnosticConversion, SimulatorShareIsItsPartOfTheRollout) {
-  nodes::SimulatorHealth h = answered_simulator();
+  training::SimulatorHealth h = answered_simulator();
   h.rollout_samples = 300;
   h.rollout_total = 1200;
   h.last_rollout_samples = 0;
@@ -185,7 +185,7 @@ TEST(DiagnosticConversion, SimulatorShareIsItsPartOfTheRollout) {
 }
 
 TEST(DiagnosticConversion, SilentSimulatorWarnsUnlessTheRunIsFinished) {
-  nodes::SimulatorHealth h = answered_simulator();
+  training::SimulatorHealth h = answered_simulator();
   h.seconds_since_observation = 6.0;
   DiagnosticStatus s;
   nodes::fill_status(h, s);
@@ -197,7 +197,7 @@ TEST(DiagnosticConversion, SilentSimulatorWarnsUnlessTheRunIsFinished) {
 }
 
 TEST(DiagnosticConversion, RefusedSimulatorIsAnErrorNamingWhyEvenWhenSilentOrFinished) {
-  nodes::SimulatorHealth h = answered_simulator();
+  training::SimulatorHealth h = answered_simulator();
   h.error = "simulator /b runs task Hopper";
   h.seconds_since_observation = 60.0;  // never heard from: the refusal says more than a stall
   DiagnosticStatus s;
@@ -230,7 +230,7 @@ TEST(DiagnosticConversion, TrainingRunHasItsRateTimeBreakdownAndTimeToBudget) {
 }
 
 TEST(DiagnosticConversion, TimeToBudgetIsUnknownBeforeAnyProgressAndTestReturnIsTheLast) {
-  nodes::TrainerHealth h = training_run();
+  training::TrainerHealth h = training_run();
   h.budget_per_second = 0.0;
   h.has_test_return = true;
   h.test_epoch = 3;
@@ -244,7 +244,7 @@ TEST(DiagnosticConversion, TimeToBudgetIsUnknownBeforeAnyProgressAndTestReturnIs
 }
 
 TEST(DiagnosticConversion, TrainingStoppedOnAnErrorIsAnError) {
-  nodes::TrainerHealth h = training_run();
+  training::TrainerHealth h = training_run();
   h.error = "the final checkpoint could not be written";
   DiagnosticStatus s;
   nodes::fill_status(h, s);

@@ -1,7 +1,8 @@
 // train.launch, sim.launch, evaluate.launch, serve.launch and bench_collection.launch run as a
 // user runs them: `roslaunch` in a subprocess, on the test's roscore, within a time limit. A
-// launch that cannot work must end (never wait forever) and say why; a finished one must say it
-// ended on purpose; a launch must not read what an earlier one left on the parameter server.
+// launch that cannot work must end (never wait forever) and say why; a finished one ends as a
+// success (exit status 0, no banner); a launch must not read what an earlier one left on the
+// parameter server.
 // machines.launch (an example needing a second host) is parsed only.
 
 #include <gtest/gtest.h>
@@ -548,12 +549,15 @@ TEST_F(ShortTraining, ParametersLeftByAnEarlierLaunchAreCleared) {
   EXPECT_TRUE(ros::param::has("/ppos_trainer/learning_rate"));  // this launch's own
 }
 
-TEST_F(ShortTraining, TheNormalEndIsAnnouncedBeforeRoslaunchsBanner) {
-  const std::size_t announced = run_.output.find("the budget of 2048 steps is spent");
-  const std::size_t banner = run_.output.find("REQUIRED process [ppos_trainer");
-  ASSERT_NE(announced, std::string::npos) << run_.output;
-  ASSERT_NE(banner, std::string::npos) << run_.output;
-  EXPECT_LT(announced, banner) << run_.output;
+// The end of the budget ends the launch as a success: the simulator is told, every process
+// ends, roslaunch exits 0, and no "REQUIRED process has died" banner says otherwise.
+TEST_F(ShortTraining, TheEndOfTheBudgetEndsTheLaunchAsASuccess) {
+  EXPECT_FALSE(run_.timed_out) << run_.output;
+  EXPECT_EQ(run_.status, 0) << run_.output;
+  EXPECT_TRUE(contains(run_.output, "the budget of 2048 steps is spent")) << run_.output;
+  EXPECT_TRUE(contains(run_.output, "says the run is over: the simulator ends")) << run_.output;
+  EXPECT_FALSE(contains(run_.output, "REQUIRED process")) << run_.output;
+  EXPECT_FALSE(contains(run_.output, "has died")) << run_.output;
   EXPECT_TRUE(fs::is_regular_file(checkpoint_));
 }
 

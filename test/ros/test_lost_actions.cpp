@@ -1,11 +1,14 @@
 // The trainer sends a step's actions again when the simulator republishes that step (the
-// answer was lost), and only then: a late copy of an older step gets nothing. The test node is
-// the simulator, so that it can lose an answer on purpose (see lost_actions.test).
+// answer was lost), and only then: a late copy of an older step gets nothing, nor do copies
+// of a step that arrived while it was being answered (a long step: the update). The policy
+// node, evaluating in closed loop, sends a lost answer again too. The test node is the
+// simulator of both, so that it can lose an answer on purpose (see lost_actions.test).
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,6 +16,7 @@
 #include "ppos/EnvAction.h"
 #include "ppos/EnvInfo.h"
 #include "ppos/EnvObservation.h"
+#include "ppos/core/checkpoint.hpp"
 #include "ppos/envs/task_registry.hpp"
 #include "ros_test_support.hpp"
 
@@ -22,16 +26,21 @@ namespace {
 
 constexpr std::uint64_t kSession = 0x5eed;
 
-std::vector<ppos::EnvAction> g_actions;
+std::vector<ppos::EnvAction> g_actions, g_policy_actions;
 
 void on_action(const ppos::EnvAction::ConstPtr& msg) {
   g_actions.push_back(*msg);
 }
 
+void on_policy_action(const ppos::EnvAction::ConstPtr& msg) {
+  g_policy_actions.push_back(*msg);
+}
+
 /// One environment of InvertedPendulum, stepped by the test as a simulator would.
 class FakeSimulator {
  public:
-  FakeSimulator() : task_(ppos::envs::make_task("InvertedPendulum")) {
+  explicit FakeSimulator(std::string ns = "fake_sim")
+      : ns_(std::move(ns)), task_(ppos::envs::make_task("InvertedPendulum")) {
     task_->seed(3);
     obs_.resize(static_cast<std::size_t>(task_->obs_dim()));
     task_->reset(obs_.data());
@@ -50,8 +59,8 @@ class FakeSimulator {
     res.session = kSession;
     res.step = step_;
     res.node = ros::this_node::getName();
-    res.observations_topic = ros::names::resolve("fake_sim/observations");
-    res.actions_topic = ros::names::resolve("fake_sim/actions");
+    res.observations_topic = ros::names::resolve(ns_ + "/observations");
+    res.actions_topic = ros::names::resolve(ns_ + "/actions");
     res.success = true;
     return true;
   }
@@ -92,8 +101,10 @@ class FakeSimulator {
   }
 
   std::uint64_t current_step() const { return step_; }
+  const ppos::envs::Task& task() const { return *task_; }
 
  private:
+  std::string ns_;
   std::unique_ptr<ppos::envs::Task> task_;
   std::vector<double> obs_;
   std::vector<double> final_;  // the last step's observation, before a reset
@@ -104,21 +115,30 @@ class FakeSimulator {
 };
 
 /// The actions received so far for `step`.
-int answers_of(std::uint64_t step) {
+int answers_of(std::uint64_t step, const std::vector<ppos::EnvAction>& actions = g_actions) {
   int n = 0;
-  for (const ppos::EnvAction& a : g_actions) n += a.session == kSession && a.step == step;
+  for (const ppos::EnvAction& a : actions) n += a.session == kSession && a.step == step;
   return n;
 }
 
-}  // namespace
-
-TEST(LostActions, ARepublishedStepIsAnsweredAgainAndALateCopyIsNot) {
+/// The simulator of the tests, its topics up (the first test connects them).
+struct Fixture {
   ros::NodeHandle nh;
   FakeSimulator sim;
   ros::ServiceServer info =
       nh.advertiseService("fake_sim/env_info", &FakeSimulator::on_env_info, &sim);
-  ros::Publisher observations = nh.advertise<ppos::EnvObservation>("fake_sim/observations", 16);
-  ros::Subscriber actions = nh.subscribe("fake_sim/actions", 100, on_action);
+  ros::Publisher observations = nh.advertise<ppos::EnvObservation>("fake_sim/observations", 300);
+  ros::Subscriber actions = nh.subscribe("fake_sim/actions", 1000, on_action);
+};
+Fixture* g_fixture = nullptr;
+
+}  // namespace
+
+TEST(LostActions, ARepublishedStepIsAnsweredAgainAndALateCopyIsNot) {
+  g_fixture = new Fixture;
+  FakeSimulator& sim = g_fixture->sim;
+  ros::Publisher& observations = g_fixture->observations;
+  ros::Subscriber& actions = g_fixture->actions;
   ASSERT_TRUE(spin_until(
       [&] { return observations.getNumSubscribers() > 0 && actions.getNumPublishers() > 0; }, 60.0))
       << "the trainer did not connect to fake_sim";
@@ -147,9 +167,77 @@ TEST(LostActions, ARepublishedStepIsAnsweredAgainAndALateCopyIsNot) {
   EXPECT_EQ(answers_of(1), 1);
 }
 
+// The step that completes the rollout (the 256th of this one environment) updates: a long step.
+// Copies of it that the simulator publishes meanwhile arrive before the answer goes out: they
+// are late, not lost answers, and sending the answer again for each would only be refused as
+// stale by a simulator that has moved on. A copy that comes after the answer is a lost one.
+TEST(LostActions, CopiesOfAStepReceivedBeforeItsAnswerWentOutAreNotAnsweredAgain) {
+  ASSERT_NE(g_fixture, nullptr) << "the first test did not run";
+  FakeSimulator& sim = g_fixture->sim;
+  ros::Publisher& observations = g_fixture->observations;
+  constexpr std::uint64_t kUpdateStep = 256;  // rollout_steps x 1 environment
+  while (sim.current_step() + 1 < kUpdateStep) {
+    sim.step(g_actions.back());
+    const std::uint64_t step = sim.current_step();
+    observations.publish(sim.observation());
+    ASSERT_TRUE(spin_until([step] { return answers_of(step) >= 1; }, 30.0))
+        << "step " << step << " was not answered";
+  }
+  sim.step(g_actions.back());
+  ASSERT_EQ(sim.current_step(), kUpdateStep);
+  const ppos::EnvObservation update_step = sim.observation();
+  observations.publish(update_step);
+  for (int k = 0; k < 3; ++k) observations.publish(update_step);  // while it updates
+  ASSERT_TRUE(spin_until([] { return answers_of(kUpdateStep) >= 1; }, 60.0))
+      << "the update step was not answered";
+  spin_until([] { return false; }, 2.0);  // anything the copies would have caused
+  EXPECT_EQ(answers_of(kUpdateStep), 1) << "copies received before the answer were answered";
+  observations.publish(update_step);  // now after the answer: it was lost
+  EXPECT_TRUE(spin_until([] { return answers_of(kUpdateStep) >= 2; }, 30.0))
+      << "a copy received after the answer was not answered again";
+}
+
+// ppos_policy evaluating in closed loop sends a lost answer again too, so that an action lost
+// before its connection is up does not stall the evaluation for ever.
+TEST(LostActions, ThePolicyNodeSendsALostAnswerAgain) {
+  ros::NodeHandle nh;
+  FakeSimulator sim("fake_policy_sim");
+  // The policy node waits for its checkpoint (wait_for_checkpoint): an untrained learner.
+  std::string checkpoint;
+  ros::NodeHandle("~").getParam("policy_checkpoint", checkpoint);
+  const ppos::envs::Task& t = sim.task();
+  ppos::core::PpoConfig config;
+  config.num_envs = 1;
+  ppos::core::save_checkpoint(
+      checkpoint,
+      ppos::core::PpoAgent(
+          config, t.obs_dim(), t.act_dim(),
+          Eigen::Map<const ppos::core::Vector>(t.action_low().data(), t.act_dim()),
+          Eigen::Map<const ppos::core::Vector>(t.action_high().data(), t.act_dim())),
+      {{"task", "InvertedPendulum"}});
+  ros::ServiceServer info =
+      nh.advertiseService("fake_policy_sim/env_info", &FakeSimulator::on_env_info, &sim);
+  ros::Publisher observations =
+      nh.advertise<ppos::EnvObservation>("fake_policy_sim/observations", 16);
+  ros::Subscriber actions = nh.subscribe("fake_policy_sim/actions", 100, on_policy_action);
+  ASSERT_TRUE(spin_until(
+      [&] { return observations.getNumSubscribers() > 0 && actions.getNumPublishers() > 0; }, 60.0))
+      << "the policy node did not connect to fake_policy_sim";
+  const ppos::EnvObservation first = sim.observation();
+  observations.publish(first);
+  ASSERT_TRUE(spin_until([] { return answers_of(0, g_policy_actions) >= 1; }, 30.0))
+      << "step 0 was not answered";
+  observations.publish(first);  // the answer was "lost": the simulator republishes the step
+  EXPECT_TRUE(spin_until([] { return answers_of(0, g_policy_actions) >= 2; }, 30.0))
+      << "the policy node did not answer the republished step again";
+  std::remove(checkpoint.c_str());
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_lost_actions");
   ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  const int status = RUN_ALL_TESTS();
+  delete g_fixture;
+  return status;
 }

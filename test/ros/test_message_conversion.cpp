@@ -1,4 +1,6 @@
-// The conversions of core structs to ppos/* messages, field by field, without a roscore.
+// The conversions between the package's structs and ppos/* messages, field by field, without a
+// roscore: the run's messages, a simulator's observations and actions both ways, what its
+// env_info says, and the steps of a recorded test episode.
 
 #include <gtest/gtest.h>
 
@@ -122,6 +124,141 @@ TEST(MessageConversion, RunInfoSaysWhatTheRunIs) {
   EXPECT_EQ(m.num_envs, 2u);
   EXPECT_EQ(m.config, run.agent().config().to_text());
   EXPECT_FALSE(m.ppos_version.empty());
+}
+
+TEST(MessageConversion, AnObservationSaysWhoseActionsProducedItAndReadsBackAsAView) {
+  envs::StepBatch batch;
+  batch.obs = {1, 2, 3, 4};
+  batch.final_obs = {1, 2, 9, 9};
+  batch.reward = {0.5, -0.5};
+  batch.terminated = {0, 1};
+  batch.truncated = {0, 0};
+  batch.reward_terms = {0.25, 0.25, -0.5, 0.0};
+  nodes::ObservationFields f;
+  f.session = 7;
+  f.step = 3;
+  f.task = "InvertedPendulum";
+  f.num_envs = 2;
+  f.obs_dim = 2;
+  f.actions_from = "/ppos_trainer";
+  f.frame_id = "world";
+  const EnvObservation m = nodes::to_message(f, batch, {"alive", "cost"}, ros::Time(2, 0));
+  EXPECT_EQ(m.header.stamp, ros::Time(2, 0));
+  EXPECT_EQ(m.header.frame_id, "world");
+  EXPECT_EQ(m.session, 7u);
+  EXPECT_EQ(m.step, 3u);
+  EXPECT_FALSE(m.is_reset);
+  EXPECT_EQ(m.observations, batch.obs);
+  EXPECT_EQ(m.final_observations, batch.final_obs);
+  EXPECT_EQ(m.reward_terms, batch.reward_terms);
+  EXPECT_EQ(m.reward_term_names, (std::vector<std::string>{"alive", "cost"}));
+  EXPECT_EQ(m.actions_from, "/ppos_trainer");
+
+  const training::ObservationView v = nodes::to_view(m, "/ppos_sim", 42);
+  EXPECT_EQ(v.publisher, "/ppos_sim");
+  EXPECT_EQ(v.actions_from, "/ppos_trainer");
+  EXPECT_EQ(v.received_ns, 42);
+  EXPECT_EQ(v.session, 7u);
+  EXPECT_EQ(v.step, 3u);
+  EXPECT_EQ(v.task, "InvertedPendulum");
+  EXPECT_EQ(v.num_envs, 2u);
+  EXPECT_EQ(v.obs_dim, 2u);
+  EXPECT_EQ(v.observations.data, m.observations.data());  // a view, not a copy
+  EXPECT_EQ(v.observations.size, 4u);
+  EXPECT_EQ(v.rewards.size, 2u);
+  EXPECT_EQ(v.terminated.data[1], 1);
+  EXPECT_EQ(v.reward_terms.size, 4u);
+  const core::EnvStepView step = training::to_step_view(v);
+  EXPECT_EQ(step.rewards, m.rewards.data());
+  EXPECT_EQ(step.final_observations, m.final_observations.data());
+}
+
+TEST(MessageConversion, AnActionMessageCarriesTheAnswerOrTheRunsEnd) {
+  const std::vector<double> actions = {0.1, -0.2, 0.3};
+  training::ActionsOut a;
+  a.session = 9;
+  a.step = 4;
+  a.num_envs = 3;
+  a.act_dim = 1;
+  a.actions = actions.data();
+  const EnvAction m = nodes::to_message(a, ros::Time(3, 0));
+  EXPECT_EQ(m.header.stamp, ros::Time(3, 0));
+  EXPECT_EQ(m.session, 9u);
+  EXPECT_EQ(m.step, 4u);
+  EXPECT_EQ(m.num_envs, 3u);
+  EXPECT_EQ(m.act_dim, 1u);
+  EXPECT_EQ(m.actions, actions);
+  EXPECT_FALSE(m.finished);
+  const training::ActionsOut back = nodes::to_actions(m);
+  EXPECT_EQ(back.actions, m.actions.data());
+  EXPECT_FALSE(back.finished);
+
+  a.finished = true;  // the run is over: no actions
+  const EnvAction end = nodes::to_message(a, ros::Time(3, 0));
+  EXPECT_TRUE(end.finished);
+  EXPECT_TRUE(end.actions.empty());
+  EXPECT_EQ(end.step, 4u);
+  EXPECT_TRUE(nodes::to_actions(end).finished);
+  EXPECT_EQ(nodes::to_actions(end).actions, nullptr);
+}
+
+TEST(MessageConversion, WhatASimulatorRunsComesFromItsEnvInfo) {
+  EnvInfo::Response e;
+  e.node = "/ppos_sim";
+  e.task = "Hopper";
+  e.obs_dim = 11;
+  e.act_dim = 3;
+  e.num_envs = 8;
+  e.action_low = {-1, -1, -1};
+  e.action_high = {1, 1, 1};
+  e.reward_term_names = {"forward"};
+  e.task_options = "clamp_actions = false\n";
+  const training::SimulatorInfo i = nodes::to_info(e);
+  EXPECT_EQ(i.node, "/ppos_sim");
+  EXPECT_EQ(i.task, "Hopper");
+  EXPECT_EQ(i.obs_dim, 11);
+  EXPECT_EQ(i.act_dim, 3);
+  EXPECT_EQ(i.num_envs, 8);
+  EXPECT_EQ(i.action_low, e.action_low);
+  EXPECT_EQ(i.action_high, e.action_high);
+  EXPECT_EQ(i.reward_term_names, e.reward_term_names);
+  EXPECT_EQ(i.task_options, e.task_options);
+}
+
+TEST(MessageConversion, ARecordedStepIsAnObservationTheActionThatLedToItAndItsState) {
+  training::RecordedStep s;
+  s.t = 5;
+  s.observation = {1.0, 2.0};
+  s.action = {0.5};
+  s.reward = 1.5;
+  s.truncated = true;
+  s.qpos = {0.1, 0.2};
+  s.qvel = {0.3};
+  const ros::Time t(1, 500);
+  const EnvObservation o = nodes::recorded_observation(s, "InvertedPendulum", t);
+  EXPECT_EQ(o.header.stamp, t);
+  EXPECT_EQ(o.header.frame_id, "world");
+  EXPECT_EQ(o.step, 5u);
+  EXPECT_FALSE(o.is_reset);
+  EXPECT_EQ(o.task, "InvertedPendulum");
+  EXPECT_EQ(o.num_envs, 1u);
+  EXPECT_EQ(o.obs_dim, 2u);
+  EXPECT_EQ(o.observations, s.observation);
+  EXPECT_EQ(o.rewards, std::vector<double>{1.5});
+  EXPECT_EQ(o.terminated, std::vector<std::uint8_t>{0});
+  EXPECT_EQ(o.truncated, std::vector<std::uint8_t>{1});
+  const EnvAction a = nodes::recorded_action(s, t);
+  EXPECT_EQ(a.step, 4u);  // the step it answered
+  EXPECT_EQ(a.num_envs, 1u);
+  EXPECT_EQ(a.act_dim, 1u);
+  EXPECT_EQ(a.actions, s.action);
+  const EnvState state = nodes::recorded_state(s, "InvertedPendulum", t);
+  EXPECT_EQ(state.step, 5u);
+  EXPECT_EQ(state.task, "InvertedPendulum");
+  EXPECT_EQ(state.qpos, s.qpos);
+  EXPECT_EQ(state.qvel, s.qvel);
+  s.t = 0;
+  EXPECT_TRUE(nodes::recorded_observation(s, "InvertedPendulum", t).is_reset);
 }
 
 int main(int argc, char** argv) {

@@ -1,5 +1,5 @@
 // ppos_train and the nodes give the same bag numbers for a seed: a short training through
-// train.launch (simulator and trainer nodes in lockstep, rosbag record) and the same through
+// train.launch (simulator and trainer nodes in lockstep, the trainer's bag) and the same through
 // ppos_train, read with ppos_analyze's reader; every non-timing field of every RunInfo, Episode,
 // UpdateStats and Evaluation message must be equal (==, through their serialization). A third run
 // with another seed must differ, so the comparison can fail.
@@ -93,10 +93,7 @@ TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
     ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 4; }, 300.0))
         << evaluations_seen << " evaluations\n"
         << read_file(prefix() + "_nodes.log");
-    // The recorder receives the last messages too: it is another process, which a loaded machine
-    // may leave unscheduled for a while (1 s was too short beside a CI run).
-    ros::WallDuration(3.0).sleep();
-    ASSERT_EQ(::kill(launch.recorder_pid(), SIGINT), 0);  // it closes the bag
+    // The trainer writes the bag itself and completes it at the end of the run.
     ASSERT_TRUE(spin_until(
         [&] { return fs::exists(nodes_bag) && !fs::exists(nodes_bag + ".active"); }, 30.0));
   }

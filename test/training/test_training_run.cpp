@@ -51,9 +51,9 @@ struct PoolRun {
   }
   void train() {
     training::EnvPoolStream stream(pool);
-    const core::EnvStepView* view = &stream.reset();
+    core::EnvStepView view = training::to_step_view(stream.reset());
     for (;;) {
-      const core::StepOutcome& out = run->step(*view);
+      const core::StepOutcome& out = run->step(0, view);
       episodes += out.num_episodes;
       updates += out.update ? 1 : 0;
       if (out.evaluation_due) {
@@ -61,7 +61,7 @@ struct PoolRun {
         ++evaluations;
       }
       if (out.finished) break;
-      view = &stream.step(*out.actions);
+      view = training::to_step_view(stream.step(out.actions->data()));
     }
     run->finish();
   }
@@ -266,8 +266,9 @@ TEST(TrainingRun, AResumedPerEpochRunGoesOnInTheEpochItWasIn) {
   {
     // 3 updates: epoch 1 ended at gradient step 4, epoch 2 began there.
     training::EnvPoolStream stream(first.pool);
-    const core::EnvStepView* view = &stream.reset();
-    while (first.run->agent().updates() < 3) view = &stream.step(*first.run->step(*view).actions);
+    core::EnvStepView view = training::to_step_view(stream.reset());
+    while (first.run->agent().updates() < 3)
+      view = training::to_step_view(stream.step(first.run->step(0, view).actions->data()));
   }
   ASSERT_TRUE(first.run->save(path));
   core::LoadedCheckpoint saved = core::load_checkpoint(path);
@@ -294,15 +295,15 @@ TEST(TrainingRun, AnInterruptedEvaluationIsPendingInTheCheckpointAndRunsFirstOnR
   s.checkpoint_path = path;
   PoolRun r(s, PoolRun::agent(probe, 400));
   training::EnvPoolStream stream(r.pool);
-  const core::EnvStepView* view = &stream.reset();
+  core::EnvStepView view = training::to_step_view(stream.reset());
   for (;;) {
-    const core::StepOutcome& out = r.run->step(*view);
+    const core::StepOutcome& out = r.run->step(0, view);
     if (out.evaluation_due) {
       EXPECT_THROW(r.run->evaluate(out.epoch, {}, [] { return true; }),
                    evaluation::EvaluationInterrupted);
       break;
     }
-    view = &stream.step(*out.actions);
+    view = training::to_step_view(stream.step(out.actions->data()));
   }
   EXPECT_EQ(r.run->pending_evaluation(), 1);
   ASSERT_TRUE(r.run->save(path));
@@ -365,8 +366,9 @@ TEST(TrainingRun, TheProgressFileHasARowPerUpdateAndEvaluationAndAResumeKeepsIts
   {
     PoolRun two(s, PoolRun::agent(probe, 400));
     training::EnvPoolStream stream(two.pool);
-    const core::EnvStepView* view = &stream.reset();
-    while (two.run->agent().updates() < 2) view = &stream.step(*two.run->step(*view).actions);
+    core::EnvStepView view = training::to_step_view(stream.reset());
+    while (two.run->agent().updates() < 2)
+      view = training::to_step_view(stream.step(two.run->step(0, view).actions->data()));
     agent = two.run->agent();
   }
   // (the run above started the file afresh: a new run) -- write the whole run again, then resume

@@ -12,14 +12,15 @@
 #include "ppos/Evaluation.h"
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
+#include "ppos/ros/run_bag_topics.hpp"
 
 namespace ppos::analysis {
 
-/// Topics of a training bag, as the trainer publishes them.
-inline constexpr const char* kRunInfoTopic = "/ppos_trainer/run_info";
-inline constexpr const char* kEpisodesTopic = "/ppos_trainer/episodes";
-inline constexpr const char* kUpdatesTopic = "/ppos_trainer/updates";
-inline constexpr const char* kEvaluationsTopic = "/ppos_trainer/evaluations";
+/// Topics of a training bag, as the trainer writes them (the run bag module's names).
+using nodes::kEpisodesTopic;
+using nodes::kEvaluationsTopic;
+using nodes::kRunInfoTopic;
+using nodes::kUpdatesTopic;
 
 /// Everything the analysis uses from one bag.
 struct RunRecord {

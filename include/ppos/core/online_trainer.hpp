@@ -104,31 +104,27 @@ class OnlineTrainer {
   /// `schedule`: when StepOutcome::evaluation_due is set (default: never).
   OnlineTrainer(PpoAgent agent, int num_reward_terms, EpochSchedule schedule = {});
 
-  /// Consumes one step and says what happened: the actions for it (nullptr once the budget is
-  /// spent; the last data are still learned from), the episodes that ended, the update that
-  /// ran. Throws std::invalid_argument on bad data, in which case nothing is stored and the
-  /// trainer can take the next step. The outcome is valid until the next call.
-  const StepOutcome& step(const EnvStepView& view);
-
-  // --- Blocks of environments that step independently (K simulators; see PpoAgent) ----------
+  // --- Blocks of environments (see PpoAgent): block 0 in lockstep, or the blocks added -------
   //
   // All calls from one thread at a time: a node that answers several simulators holds one
-  // mutex around step(block, view), add_block() and drop_block(). The outcome of a step (its
-  // actions, episodes, update) is valid until the next step of any block.
+  // mutex around step(), add_block() and drop_block(). The outcome of a step (its actions,
+  // episodes, update) is valid until the next step of any block.
 
-  /// Adds a block of `num_envs` environments (PpoAgent::add_block(); the first call puts the
-  /// trainer in block mode, where step(view) throws); returns its index. Its stream starts with
-  /// a step(block, view) whose view.is_reset is set. Throws what PpoAgent::add_block() throws.
-  int add_block(int num_envs);
-  /// As step(view), for one block: view holds N_block environments, the outcome's actions are
-  /// [act_dim x N_block] and its episodes carry `block`. A reset view starts a new session of
-  /// the block (its episodes in progress are cut, not reported). The rollout is complete at
-  /// rollout_steps x num_envs samples of all blocks together (then this step updates, while
-  /// other blocks may await their actions); epochs, the budget and the snapshot behave as with
-  /// step(view). Throws std::out_of_range for an unknown block, std::logic_error for a step of
-  /// a block that has no stream or no pending actions (dropped), std::invalid_argument on bad
-  /// data; in each case nothing is stored.
+  /// Consumes one step of `block` and says what happened: the actions for it, [act_dim x
+  /// N_block] (nullptr once the budget is spent; the last data are still learned from), the
+  /// episodes that ended (carrying `block`), the update that ran. A reset view starts a new
+  /// session of the block (its episodes in progress are cut, not reported). With added blocks
+  /// the rollout is complete at rollout_steps x num_envs samples of all blocks together (then
+  /// this step updates, while other blocks may await their actions). Throws
+  /// std::out_of_range for an unknown block, std::logic_error for a step of a block that has no
+  /// stream or no pending actions (dropped), std::invalid_argument on bad data; in each case
+  /// nothing is stored and the trainer can take the next step. The outcome is valid until the
+  /// next call.
   const StepOutcome& step(int block, const EnvStepView& view);
+  /// Adds a block of `num_envs` environments (PpoAgent::add_block(); the first call replaces
+  /// block 0 and puts the trainer in block mode); returns its index. Its stream starts with a
+  /// step(block, view) whose view.is_reset is set. Throws what PpoAgent::add_block() throws.
+  int add_block(int num_envs);
   /// The block's stream ends (its simulator stopped answering): its episodes in progress are
   /// cut as truncated for the learner and not reported, and its pending actions forgotten. A
   /// later step(block, reset view) takes it back as a new session.
@@ -138,15 +134,11 @@ class OnlineTrainer {
   /// True once the budget has been collected and learned from (PpoAgent::budget_spent()).
   bool finished() const { return finished_; }
 
-  /// True if the next step of a continuing stream (not a reset) runs an update or spends the
-  /// budget: the one step of a rollout that takes long. A caller that must stay responsive
-  /// runs that step on a thread where blocking is harmless.
-  bool next_step_updates() const;
-  /// True if the next step of a continuing stream may end an epoch (evaluation_due).
-  bool next_step_ends_epoch() const;
-  /// As next_step_updates(), for the next step of `block`.
+  /// True if the next step of `block`'s continuing stream (not a reset) may run an update or
+  /// spend the budget: the one step of a rollout that takes long. A caller that must stay
+  /// responsive runs that step on a thread where blocking is harmless.
   bool next_step_updates(int block) const;
-  /// As next_step_ends_epoch(), for the next step of `block`.
+  /// True if the next step of `block`'s continuing stream may end an epoch (evaluation_due).
   bool next_step_ends_epoch(int block) const;
 
   const EpochSchedule& schedule() const { return schedule_; }
@@ -171,22 +163,18 @@ class OnlineTrainer {
  private:
   void refresh_snapshot();
 
-  /// One stream of steps: the lockstep one, or a block's. Its episodes in progress and the
-  /// step's data as the agent takes them (sized once: a step allocates nothing).
+  /// One block's stream of steps: its episodes in progress and the step's data as the agent
+  /// takes them (sized once: a step allocates nothing).
   struct Stream {
     EpisodeTracker in_progress;  ///< per environment, the episode in progress
     Matrix obs, final_obs;
     Vector rewards, terminated, truncated;
-    /// A block's: entropy of the policy that chose its pending actions (an update may have
-    /// run since).
+    /// Entropy of the policy that chose its pending actions (with added blocks an update may
+    /// have run since).
     double act_entropy = 0.0;
     Stream() = default;
     Stream(int num_envs, int obs_dim, int num_terms);
   };
-  /// step(view) (block -1) and step(block, view).
-  const StepOutcome& step_stream(int block, const EnvStepView& view);
-  bool next_step_updates_of(long envs, bool blocks) const;
-  bool next_step_ends_epoch_of(long envs, bool blocks) const;
 
   long epoch_now() const;
 
@@ -200,8 +188,7 @@ class OnlineTrainer {
   bool finished_ = false;
   long episodes_ = 0;
 
-  Stream lockstep_;            ///< step(view)
-  std::deque<Stream> blocks_;  ///< step(block, view), one per block
+  std::deque<Stream> streams_;  ///< one per block of the agent
 
   // Reused every step: the outcome, its episodes (one slot per environment of the largest
   // stream, each keeping its reward_terms capacity) and its update statistics.

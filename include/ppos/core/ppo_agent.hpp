@@ -55,33 +55,39 @@ struct LearnerConstants {
   void validate() const;
 };
 
-/// The learner. Use it as a stepping loop:
+/// The learner, fed by blocks of environments. Use it as a stepping loop:
 ///
-///     agent.reset(obs);                 // first observation of every env
+///     agent.reset(0, obs);                  // first observation of every env of block 0
 ///     loop:
-///       const Matrix& a = agent.act();  // actions to send, [act_dim x N]
+///       const Matrix& a = agent.act(0);     // actions to send, [act_dim x N]
 ///       ... step the environments ...
-///       agent.observe(rewards, terminated, truncated, next_obs, final_obs);
+///       agent.observe(0, rewards, terminated, truncated, next_obs, final_obs);
 ///       if (agent.ready_to_update()) agent.update();
 ///
 /// Observations are raw (the agent normalises them); actions are mapped into the action
 /// bounds; the unclipped samples are what the learner trains on.
 ///
-/// Several blocks of environments that step independently (K simulators of N_k environments):
+/// A new learner has one block, 0, of config().num_envs environments that step together
+/// (lockstep): its steps fill a RolloutBuffer of rollout_steps x num_envs (sample t * N + i is
+/// step t of env i), or with rollout_episodes > 0 the per-environment episode caches. That is
+/// the special case of several blocks that step independently (K simulators of N_k
+/// environments):
 ///
-///     int a = agent.add_block(4), b = agent.add_block(8);
+///     int a = agent.add_block(4), b = agent.add_block(8);   // replace block 0: a is 0, b 1
 ///     agent.reset(a, obs_a); send(a, agent.act(a));      // each block in its own time
 ///     on the answer of block k:
 ///       agent.observe(k, rewards, terminated, truncated, next_obs, final_obs);
 ///       if (agent.ready_to_update()) agent.update();     // other blocks may await answers
 ///       send(k, agent.act(k));
 ///
-/// Every block's environments are slots of their own in a SampleRolloutBuffer. The rollout is
-/// complete when it holds config().rollout_steps x config().num_envs samples, whatever the number
-/// of blocks and however fast each steps: the learner's batch is the configured one, and a slow
-/// block holds back only its own share. A block can be dropped (drop()) and come back as a new
-/// session (reset(block, obs)), and blocks can be added at any time. The first add_block() puts
-/// the learner in this mode for good (the lockstep reset()/act()/observe() then throw); it
+/// Added blocks' environments are slots of their own in a SampleRolloutBuffer, a rollout
+/// complete when it holds config().rollout_steps x config().num_envs samples, whatever the
+/// number of blocks and however fast each steps: the learner's batch is the configured one, and
+/// a slow block holds back only its own share. The two stores order the samples differently
+/// (the sample buffer lays them out slot by slot), so they are kept apart: a learner of one
+/// block learns exactly as it always has, bit for bit. A block can be dropped (drop()) and come
+/// back as a new session (reset(block, obs)), and blocks can be added at any time. The first
+/// add_block() (before block 0's first reset()) puts the learner in this mode for good; it
 /// needs fixed-length rollouts (rollout_episodes 0). Given the order in which the calls arrive,
 /// everything is deterministic; another order (another interleaving of the blocks) samples other
 /// actions and learns from another batch.
@@ -104,31 +110,23 @@ class PpoAgent {
   const Vector& action_low() const { return action_low_; }
   const Vector& action_high() const { return action_high_; }
 
-  /// Starts (or restarts) every environment's stream with its first observation,
-  /// raw_obs [obs_dim x N]. A pending action is dropped and the last stored step of each
-  /// environment is marked truncated, so nothing is bootstrapped across the restart.
-  void reset(const Matrix& raw_obs);
-
-  /// Samples the actions for the current observations. Returns the environment actions
-  /// [act_dim x N] (within the bounds). Throws std::logic_error before reset() or when the
-  /// previous actions have not been answered by observe().
-  const Matrix& act();
-
-  /// The outcome of the last act(): rewards, terminated, truncated [N];
-  /// raw_next_obs [obs_dim x N], the observation each env is in now (after an automatic
-  /// reset); raw_final_obs [obs_dim x N], the last observation of the episode where one ended
-  /// (other columns are ignored). Non-finite values throw std::invalid_argument and store
-  /// nothing.
-  void observe(const Vector& rewards, const Vector& terminated, const Vector& truncated,
-               const Matrix& raw_next_obs, const Matrix& raw_final_obs);
-
-  /// True when the rollout holds config().rollout_steps steps; with config().rollout_episodes
-  /// > 0, when at least that many episodes have ended since the last update.
-  /// With blocks: when it holds rollout_steps x num_envs samples.
+  /// True when the rollout is complete: config().rollout_steps steps of block 0 (lockstep), or
+  /// with rollout_episodes > 0 at least that many ended episodes since the last update, or with
+  /// added blocks rollout_steps x num_envs samples.
   bool ready_to_update() const {
     if (multi_block()) return samples_.full();
     return by_episodes() ? episodes_.finished_episodes() >= config_.rollout_episodes
                          : buffer_.full();
+  }
+  /// True if the rollout may be complete once `block`'s next observe() has stored its step:
+  /// exactly for fixed-length rollouts, conservatively with rollout_episodes (every environment
+  /// might end an episode). The one predicate of "the next step updates".
+  bool next_observe_may_complete(int block) const {
+    const long n = block_envs(block);
+    if (!multi_block() && by_episodes()) {
+      return episodes_.finished_episodes() + n >= config_.rollout_episodes;
+    }
+    return learnable_samples() + n >= static_cast<long>(config_.rollout_steps) * config_.num_envs;
   }
   /// Runs config().repeat passes of minibatch updates over the stored rollout and clears it.
   /// With rollout_episodes > 0 the rollout is every step of the episodes that have ended (or
@@ -139,19 +137,19 @@ class PpoAgent {
   /// Throws std::logic_error when there is nothing to learn from.
   UpdateStats update();
 
-  // --- Blocks of environments that step independently (see the class comment) --------------
+  // --- Blocks of environments (see the class comment) ---------------------------------------
 
   /// Adds a block of `num_envs` environments, with no stream yet (reset(block, obs) starts it);
-  /// returns its index (0, 1, ... in the order of the calls). Its environments take the next
-  /// slots of the rollout caches and of the reward scaler's running returns. The first call
-  /// switches the learner to blocks; the running returns of the lockstep environments are
-  /// dropped. Throws std::invalid_argument for num_envs < 1, with rollout_episodes > 0, or when
-  /// all blocks together would have more environments than the rollout has samples (one step
-  /// of every environment must fit in a rollout); std::logic_error once the lockstep stream has
-  /// started (reset()).
+  /// returns its index (0, 1, ... in the order of the calls: the first replaces the learner's
+  /// block 0 of num_envs environments). Its environments take the next slots of the rollout
+  /// caches and of the reward scaler's running returns. The first call switches the learner to
+  /// the sample-count rollout; the running returns of block 0 are dropped. Throws
+  /// std::invalid_argument for num_envs < 1, with rollout_episodes > 0, or when all blocks
+  /// together would have more environments than the rollout has samples (one step of every
+  /// environment must fit in a rollout); std::logic_error once block 0's stream has started.
   int add_block(int num_envs);
-  /// True once add_block() has been called.
-  bool multi_block() const { return !blocks_.empty(); }
+  /// True once add_block() has been called: the blocks share a SampleRolloutBuffer.
+  bool multi_block() const { return sample_rollout_; }
   int num_blocks() const { return static_cast<int>(blocks_.size()); }
   /// Environments of `block`. Throws std::out_of_range for an unknown block (as every block
   /// call does).
@@ -164,17 +162,22 @@ class PpoAgent {
   bool block_pending(int block) const { return block_at(block).pending; }
 
   /// Starts (or restarts: a new session) the stream of `block` with its first observations,
-  /// raw_obs [obs_dim x N_block]. As reset() for its environments: a pending action is
-  /// dropped, the last stored step of each of its slots is cut as truncated (nothing is
-  /// bootstrapped across sessions) and their running returns restart at 0.
+  /// raw_obs [obs_dim x N_block]. A pending action is dropped, the last stored step of each of
+  /// its environments is cut as truncated (nothing is bootstrapped across the restart, no
+  /// episode mixes two streams) and their running returns restart at 0.
   void reset(int block, const Matrix& raw_obs);
-  /// As act(), for `block`: its actions [act_dim x N_block], valid until the next act(block).
-  /// Throws std::logic_error before reset(block, ...), while its previous actions await
+  /// Samples the actions of `block` for its current observations: the environment actions
+  /// [act_dim x N_block] (within the bounds), valid until the next act(block). Throws
+  /// std::logic_error before reset(block, ...), while its previous actions await
   /// observe(block, ...), or when the rollout is complete (call update()).
   const Matrix& act(int block);
-  /// As observe(), for `block` (vectors [N_block], matrices [obs_dim x N_block]). Its columns
-  /// fill the rollout up to its size in column order; the rest go into the next rollout. Throws
-  /// std::logic_error when no actions of `block` are pending.
+  /// The outcome of `block`'s last act(): rewards, terminated, truncated [N_block];
+  /// raw_next_obs [obs_dim x N_block], the observation each env is in now (after an automatic
+  /// reset); raw_final_obs [obs_dim x N_block], the last observation of the episode where one
+  /// ended (other columns are ignored). Added blocks' columns fill the rollout up to its size in
+  /// column order; the rest go into the next rollout. Non-finite values throw
+  /// std::invalid_argument and store nothing; std::logic_error when no actions of `block` are
+  /// pending.
   void observe(int block, const Vector& rewards, const Vector& terminated, const Vector& truncated,
                const Matrix& raw_next_obs, const Matrix& raw_final_obs);
   /// The stream of `block` ends (a simulator that stopped answering): its last stored steps are
@@ -213,8 +216,9 @@ class PpoAgent {
   bool budget_spent() const { return budget_used() >= config_.total_steps; }
   long updates() const { return updates_; }
   double learning_rate() const { return learning_rate_; }
-  /// Steps stored in the current fixed-length rollout (per environment); 0 with
-  /// rollout_episodes > 0 or with blocks (see learnable_samples() and rollout_episodes_ended()).
+  /// Steps stored in block 0's fixed-length rollout (per environment); 0 with
+  /// rollout_episodes > 0 or with added blocks (see learnable_samples() and
+  /// rollout_episodes_ended()).
   int rollout_size() const { return buffer_.size(); }
   /// Samples the next update() would learn from now (all environments together).
   long learnable_samples() const {
@@ -262,7 +266,7 @@ class PpoAgent {
     return by_episodes() || multi_block() ? episode_batch_ : buffer_;
   }
 
-  /// One block of environments that steps on its own: its stream state and the scratch of its
+  /// One block of environments that steps together: its stream state and the scratch of its
   /// act() and observe() (sized once, so that interleaved blocks of other sizes allocate
   /// nothing).
   struct Block {
@@ -271,12 +275,13 @@ class PpoAgent {
     bool has_obs = false;
     bool pending = false;
     Matrix obs;  ///< current normalised observations [obs_dim x N_block]
-    Matrix sampled_actions, env_actions, mean;
+    Matrix sampled_actions, env_actions, mean;  ///< sampled_actions: unclipped
     Vector sampled_log_prob;
     MlpCache act_cache;
     PolicyScratch policy_scratch;
     Matrix next_obs, bootstrap_obs;
     Vector done, scaled_rewards, terminated, truncated;
+    Block(int num_envs, int first_slot, int obs_dim);
   };
   const Block& block_at(int block) const;
   Block& block_at(int block);
@@ -288,6 +293,9 @@ class PpoAgent {
   /// the bootstrap ones (the final observation where `done`).
   void normalize_step(const Matrix& raw_next_obs, const Matrix& raw_final_obs, const Vector& done,
                       Matrix& next_obs, Matrix& bootstrap_obs);
+  /// Cuts the stream of `b` in its store: its last stored steps are marked truncated and its
+  /// running returns restart at 0.
+  void cut(const Block& b);
   /// Samples actions for normalised observations `obs` into the given outputs.
   void sample_actions(const Matrix& obs, Matrix& mean, MlpCache& cache, PolicyScratch& scratch,
                       Matrix& sampled, Vector& log_prob, Matrix& env_actions);
@@ -315,21 +323,8 @@ class PpoAgent {
   RolloutBuffer episode_batch_;    ///< one env: the finished episodes, or the blocks' segments
   SampleRolloutBuffer samples_;    ///< with blocks: per-slot caches of the sample-count rollout
   std::deque<Block> blocks_;       ///< a deque: act(block)'s actions stay valid across add_block()
-
-  Matrix obs_;  ///< current normalised observations [obs_dim x N]
-  bool has_obs_ = false;
-  bool pending_ = false;
-  Matrix sampled_actions_;  ///< [act_dim x N], unclipped
-  Vector sampled_log_prob_;
-  Matrix env_actions_;
-  MlpCache act_cache_;
-  PolicyScratch policy_scratch_;
-  Matrix mean_;
-  Eigen::ArrayXd half_range_;  ///< (high - low) / 2 [act_dim], for action scaling
-
-  // observe() scratch, [N] or [obs_dim x N]: a step allocates nothing.
-  Matrix next_obs_, bootstrap_obs_;
-  Vector done_, scaled_rewards_, terminated_, truncated_;
+  bool sample_rollout_ = false;    ///< add_block() was called: the blocks store into samples_
+  Eigen::ArrayXd half_range_;      ///< (high - low) / 2 [act_dim], for action scaling
 
   long env_steps_ = 0;
   long updates_ = 0;

@@ -148,6 +148,9 @@ struct PpoConfig {
 
   /// `key = value` lines, one per field, in the table's order (stored in checkpoints and bags).
   std::string to_text() const;
+  /// The canonical text of field `key` (its line of to_text(), after " = "); throws as set()
+  /// for an unknown key.
+  std::string text_of(const std::string& key) const;
   /// Sets one field from text; throws std::invalid_argument naming a bad value, or an unknown
   /// key together with the closest known one ("unknown config field 'learnig_rate' (did you
   /// mean 'learning_rate'?)").

@@ -9,18 +9,10 @@
 
 #include "ppos/envs/task.hpp"
 #include "ppos/render/offscreen_renderer.hpp"
+#include "ppos/render/recorded_episode.hpp"
 #include "ppos/render/video_encoder.hpp"
 
 namespace ppos::render {
-
-/// The states of one episode: what an exact replay needs.
-struct RecordedEpisode {
-  std::string task;                       ///< registry name, e.g. "HalfCheetah"
-  std::string label;                      ///< drawn in the panel's corner, e.g. "PPOS"
-  std::vector<std::vector<double>> qpos;  ///< [steps][nq], step 0 = the reset state
-  std::vector<std::vector<double>> qvel;  ///< [steps][nv]
-  int steps() const { return static_cast<int>(qpos.size()); }
-};
 
 /// Size, rate and length of a video.
 struct VideoOptions {

@@ -20,5 +20,11 @@ void append_body_transforms(const mjModel* model, const mjData* data,
                             const std::vector<std::string>& frames, const std::string& world_frame,
                             const ros::Time& stamp,
                             std::vector<geometry_msgs::TransformStamped>& out);
+/// The same from poses in mjData's layout, xpos [nbody x 3] and xquat [nbody x 4] (a recorded
+/// step's), for the frames.size() bodies of `frames`.
+void append_body_transforms(const double* xpos, const double* xquat,
+                            const std::vector<std::string>& frames, const std::string& world_frame,
+                            const ros::Time& stamp,
+                            std::vector<geometry_msgs::TransformStamped>& out);
 
 }  // namespace ppos::nodes

@@ -8,12 +8,13 @@
 ///
 /// Levels: OK while all is well; WARN when a node waits longer than its stall limit for its
 /// peer or (simulator) refused actions in the last period; ERROR when it cannot go on (the
-/// simulator's pool could not be built, the trainer stopped on an error).
+/// simulator's pool could not be built, the trainer stopped on an error, a simulator the
+/// trainer refuses or whose steps another trainer drives).
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
 
 #include "ppos/ros/sim_health.hpp"
-#include "ppos/ros/trainer_health.hpp"
+#include "ppos/training/trainer_health.hpp"
 
 namespace ppos::nodes {
 
@@ -23,10 +24,11 @@ void fill_status(const SimHealth& health, diagnostic_msgs::DiagnosticStatus& sta
 
 /// The trainer's status of one simulator: its share of the rollout, the time waited on it,
 /// its session (hardware id: its namespace).
-void fill_status(const SimulatorHealth& health, diagnostic_msgs::DiagnosticStatus& status);
+void fill_status(const training::SimulatorHealth& health,
+                 diagnostic_msgs::DiagnosticStatus& status);
 
 /// The trainer's status of its run: step rate, time breakdown, budget, last test return
 /// (hardware id: the method and task).
-void fill_status(const TrainerHealth& health, diagnostic_msgs::DiagnosticStatus& status);
+void fill_status(const training::TrainerHealth& health, diagnostic_msgs::DiagnosticStatus& status);
 
 }  // namespace ppos::nodes

@@ -1,16 +1,45 @@
 #pragma once
 /// @file
-/// The test episodes that ppos_trainer records in an episode bag, read back for rendering.
+/// The episode bag: test episodes recorded step by step during a run's evaluations (the
+/// trainer node's and ppos_train's `episode_bag`), on the simulated timeline, for rosbag play
+/// (RViz: rviz/ppos_episode.rviz) and for an exact replay (ppos_render). Its topics are in
+/// run_bag_topics.hpp: per step the observation, the action that led to it, the bodies' poses
+/// on /tf and the full MuJoCo state; once the test environment's geometry, latched.
+
+#include <mujoco/mujoco.h>
+#include <rosbag/bag.h>
 
 #include <string>
 #include <vector>
 
-#include "ppos/render/episode_video.hpp"
+#include "ppos/render/recorded_episode.hpp"
+#include "ppos/ros/run_bag_topics.hpp"
+#include "ppos/training/episode_recording.hpp"
 
 namespace ppos::nodes {
 
-/// Topic of the per-step states (ppos/EnvState) in an episode bag.
-constexpr const char* kEpisodeStateTopic = "/ppos_eval/state";
+/// Writes an episode bag.
+class EpisodeBagWriter {
+ public:
+  /// Opens `path` (throws rosbag::BagException naming it) and writes the geometry of `model`,
+  /// the test environment's, in the frames "eval/<body>".
+  EpisodeBagWriter(const std::string& path, const mjModel* model);
+  ~EpisodeBagWriter();
+  EpisodeBagWriter(const EpisodeBagWriter&) = delete;
+  EpisodeBagWriter& operator=(const EpisodeBagWriter&) = delete;
+
+  const std::string& path() const { return path_; }
+  /// Appends `episode`, its steps dt apart, one second after the previous one.
+  void write(const training::EpisodeRecording& episode);
+  /// Completes the bag (indexed: rosbag play can read it). Idempotent.
+  void close();
+
+ private:
+  std::string path_;
+  rosbag::Bag bag_;
+  ros::Time time_;                   ///< the simulated timeline of the next episode
+  std::vector<std::string> frames_;  ///< tf frame per body of the test environment
+};
 
 /// Every recorded episode of the episode bag at `path`, in recording order (an episode starts
 /// at a state with step 0), labelled `label` (the bag's file name without `.bag` when empty).

@@ -1,23 +1,35 @@
 #pragma once
 /// @file
-/// Every conversion of the learner's structs to ppos/* messages, in one place: the trainer node
-/// and ppos_train publish (or bag) the same messages from the same structs, and the policy node
-/// its evaluations. Stamps are given, not read from a clock: ppos_train runs without a master.
+/// Every conversion between the package's structs and ppos/* messages, in one place: the
+/// trainer node and ppos_train publish (or bag) the same messages from the same structs, the
+/// simulator builds and reads its observations and actions here, the policy node its answers
+/// and evaluations, the episode bag its steps. Stamps are given, not read from a clock:
+/// ppos_train runs without a master. Tested without a roscore (test_message_conversion).
 
 #include <ros/time.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "ppos/EnvAction.h"
+#include "ppos/EnvInfo.h"
+#include "ppos/EnvObservation.h"
+#include "ppos/EnvState.h"
 #include "ppos/Episode.h"
 #include "ppos/Evaluation.h"
 #include "ppos/RunInfo.h"
 #include "ppos/UpdateStats.h"
 #include "ppos/core/online_trainer.hpp"
+#include "ppos/envs/env_pool.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
+#include "ppos/training/episode_recording.hpp"
+#include "ppos/training/stream_driver.hpp"
 #include "ppos/training/training_run.hpp"
 
 namespace ppos::nodes {
+
+// --- The run: what the trainer publishes and bags ---------------------------------------------
 
 /// A finished training episode; `reward_term_names` are the simulator's, in the order of
 /// e.reward_terms; `sim` the namespace of the simulator it ran in (empty: in-process).
@@ -37,5 +49,58 @@ Evaluation to_message(const evaluation::EvaluationResult& r, long epoch, long en
 /// The identity of `run`: its task, learner settings, budget and where it starts from (a
 /// resumed run's counters).
 RunInfo run_info_message(const training::TrainingRun& run, const ros::Time& stamp);
+
+/// The messages of one StreamDriver step: its episodes (named after the simulator), its update
+/// and its evaluation, as the trainer publishes them on ~episodes, ~updates, ~evaluations.
+struct RunMessages {
+  std::vector<Episode> episodes;
+  std::optional<UpdateStats> update;
+  std::optional<Evaluation> evaluation;
+};
+RunMessages run_messages(const training::StreamDriver& driver, const training::StepReport& report,
+                         const ros::Time& stamp);
+
+// --- The lockstep stream: what a simulator runs, its observations and actions ----------------
+
+/// What a simulator's env_info says it runs.
+training::SimulatorInfo to_info(const EnvInfo::Response& e);
+
+/// A simulator's observation message of one step of its pool: `batch` as EnvPool::step (or
+/// reset) left it, `reward_term_names` the task's, `actions_from` the caller id of the node whose
+/// actions produced the step ("" for a reset).
+struct ObservationFields {
+  std::uint64_t session = 0, step = 0;
+  bool is_reset = false;
+  std::string task;
+  int num_envs = 0, obs_dim = 0;
+  std::string actions_from;
+  std::string frame_id;
+};
+EnvObservation to_message(const ObservationFields& f, const envs::StepBatch& batch,
+                          const std::vector<std::string>& reward_term_names,
+                          const ros::Time& stamp);
+
+/// What the driver (or the policy node) reads of an observation message published by
+/// `publisher` and received at steady time `received_ns`: views into `msg`, which must outlive
+/// the result.
+training::ObservationView to_view(const EnvObservation& msg, const std::string& publisher,
+                                  std::int64_t received_ns);
+
+/// The action message of an answer (stamped as the observation it answers).
+EnvAction to_message(const training::ActionsOut& a, const ros::Time& stamp);
+
+/// What a simulator reads of an action message: a view into `msg` (session, step, sizes, the
+/// actions unless `finished`).
+training::ActionsOut to_actions(const EnvAction& msg);
+
+// --- Recorded test episodes (episode bags) ------------------------------------------------------
+
+/// Step `s` of a recorded episode of `task`: the observation reached (one environment), the
+/// action that led to it (EnvAction of step t - 1), and the full state reached (EnvState).
+EnvObservation recorded_observation(const training::RecordedStep& s, const std::string& task,
+                                    const ros::Time& stamp);
+EnvAction recorded_action(const training::RecordedStep& s, const ros::Time& stamp);
+EnvState recorded_state(const training::RecordedStep& s, const std::string& task,
+                        const ros::Time& stamp);
 
 }  // namespace ppos::nodes

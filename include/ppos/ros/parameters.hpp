@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Reading the learner's configuration from ROS parameters.
+/// Reading the trainer's settings and the learner's configuration from ROS parameters.
 
 #include <ros/node_handle.h>
 
@@ -13,6 +13,7 @@
 #include "ppos/ros/immediate_callback_queue.hpp"
 #include "ppos/training/checkpoint_path.hpp"
 #include "ppos/training/resume.hpp"
+#include "ppos/training/trainer_settings.hpp"
 
 namespace ppos::nodes {
 
@@ -20,11 +21,25 @@ namespace ppos::nodes {
 /// written, lists as comma-separated items ([128, 64] -> "128,64").
 std::string param_to_text(const XmlRpc::XmlRpcValue& value);
 
-/// Overrides the fields of `base` with every PpoConfig key found in `nh` (e.g. the trainer's
-/// private namespace, loaded from config/<task>.yaml and the launch arguments). Throws
-/// std::invalid_argument naming the parameter at fault. Keys in `skip` are left alone.
-core::PpoConfig read_ppo_config(const ros::NodeHandle& nh, core::PpoConfig base,
-                                const std::set<std::string>& skip = {});
+/// The PpoConfig fields given in `nh`'s namespace (e.g. the trainer's private one, loaded from
+/// config/<task>.yaml and the launch arguments), as PpoConfig::set() takes their text.
+std::map<std::string, std::string> read_config_parameters(const ros::NodeHandle& nh);
+
+/// The trainer's own settings given in the private namespace of `pnh` (the node's keys of
+/// training::TrainerSettings), each checked as it is read: throws std::invalid_argument naming
+/// the parameter ("parameter '/ppos_trainer/epochs' must be >= 0, got -1").
+training::TrainerSettings read_trainer_settings(const ros::NodeHandle& pnh);
+
+/// The namespaces of the trainer's simulators, resolved in `nh`: `sims`, else `sim`. Throws
+/// std::invalid_argument naming the parameters when both are set, `sims` is empty or lists a
+/// namespace twice.
+std::vector<std::string> simulator_namespaces(const ros::NodeHandle& nh,
+                                              const training::TrainerSettings& settings,
+                                              const training::SettingNames& names);
+
+/// How the node names its settings in messages: "parameter '/ppos_trainer/KEY'", and "KEY:=VALUE"
+/// (the launch argument) for what the user may set.
+training::SettingNames parameter_names(const ros::NodeHandle& pnh);
 
 /// Checks the parameter names under the namespace `ns` (e.g. "/ppos_trainer") among `names`
 /// (full names, as ros::param::getParamNames() gives them) against `known` (names relative to

@@ -7,13 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "ppos/EnvAction.h"
 #include "ppos/EnvInfo.h"
 #include "ppos/EnvObservation.h"
 #include "ppos/GetAction.h"
 #include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/episode_tracker.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
-#include "ppos/ros/lockstep_stream.hpp"
+#include "ppos/training/lockstep_stream.hpp"
 
 namespace ppos::nodes {
 
@@ -22,7 +23,8 @@ namespace ppos::nodes {
 ///   `wait_for_checkpoint` [0]: seconds to wait for the file to appear.
 /// - `evaluate` [false]: drive the simulator with the deterministic policy for `episodes`
 ///   [10] episodes, from the simulator in namespace `sim` [ppos_sim] (observations of other
-///   publishers are refused); then stop the node if `shutdown_when_done` [true].
+///   publishers are refused); then stop the node if `shutdown_when_done` [true]. An answer
+///   lost on the way (the simulator republishes the step) is sent again, as the trainer does.
 ///
 /// Services: `~get_action` (ppos/GetAction), `~env_info`. With evaluate: subscribes
 /// `observations`, publishes `actions` and `~evaluation` (ppos/Evaluation, latched).
@@ -47,7 +49,8 @@ class PolicyNode {
   ros::Publisher action_pub_, evaluation_pub_;
   int episodes_wanted_ = 10;
   bool shutdown_when_done_ = true;
-  LockstepStream stream_;             ///< observations of the simulator's node only
+  training::LockstepStream stream_;   ///< observations of the simulator's node only
+  EnvAction::ConstPtr last_answer_;   ///< sent again when its step is republished after it
   core::EpisodeTracker in_progress_;  ///< per simulator environment
   std::vector<double> returns_;
   std::vector<int> lengths_;

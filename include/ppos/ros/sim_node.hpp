@@ -58,9 +58,11 @@ namespace ppos::nodes {
 /// - `diagnostic_period` [1.0]: seconds between statuses on /diagnostics (wall clock);
 ///   `diagnostic_stall` [5.0]: seconds without an action after which the status warns.
 ///
-/// Topics: publishes `observations` (ppos/EnvObservation), subscribes `actions`
-/// (ppos/EnvAction), publishes `/clock` when `/use_sim_time` is true (stamps are then
-/// simulated time), and tf.
+/// Topics: publishes `observations` (ppos/EnvObservation, each naming the node whose actions
+/// produced it), subscribes `actions` (ppos/EnvAction), publishes `/clock` when
+/// `/use_sim_time` is true (stamps are then simulated time), and tf. An action message of the
+/// session's trainer that says the run is over (`finished`) ends the simulator, and its
+/// launch with it (launch_end.hpp).
 /// Services: `~env_info`, `~reset`. Health: a status on `/diagnostics` (diagnostic_updater;
 /// keys and levels in diagnostic_conversion.hpp).
 ///
@@ -128,6 +130,8 @@ class SimNode {
 
   std::string trainer_;  ///< `~trainer`, resolved: the only node whose actions are taken
   std::string owner_;    ///< node answering this session (empty: not known yet)
+  std::string driver_;   ///< whose actions produced the current step ("" : the reset's)
+  bool ended_ = false;   ///< its trainer said the run is over
 
   std::uint64_t refused_stale_ = 0;
   std::uint64_t refused_invalid_ = 0;

@@ -1,16 +1,16 @@
 #pragma once
 /// @file
-/// One training run, whoever brings its steps: the trainer node (from a simulator node over
-/// ROS) and ppos_train (from an in-process EnvPool) both drive a TrainingRun. It owns the
+/// One training run, whoever brings its steps: training::StreamDriver drives it for the trainer
+/// node (from simulator nodes over ROS) and ppos_train (from an in-process EnvPool). It owns the
 /// OnlineTrainer, the evaluation schedule and evaluator, the checkpoint schedule, the episode
 /// bookkeeping of the progress log, the budget and the time breakdown; it knows no ROS
-/// (Eigen, MuJoCo and the standard library). The caller keeps the stream and the publishing:
+/// (Eigen, MuJoCo and the standard library):
 ///
 ///     TrainingRun run(settings, agent, log);
 ///     for (view = first observations; ; view = next step) {
-///       const core::StepOutcome& out = run.step(view);   // publish out's episodes, update
-///       if (out.evaluation_due) run.evaluate(out.epoch);  // publish the result
-///       if (out.finished) { run.finish(); break; }        // final checkpoint
+///       const core::StepOutcome& out = run.step(0, view);  // out's episodes, update
+///       if (out.evaluation_due) run.evaluate(out.epoch);    // the result
+///       if (out.finished) { run.finish(); break; }          // final checkpoint
 ///       send(*out.actions);
 ///     }
 
@@ -90,13 +90,11 @@ class TrainingRun {
   /// schedule has epochs. Throws std::invalid_argument for negative settings.
   TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log);
 
-  /// Takes one step (see core::OnlineTrainer::step()) and does the run's part: remembers the
-  /// returns of the episodes that ended for the progress log, logs an update's line and
-  /// writes the periodic checkpoint after it. The outcome is valid until the next call.
-  const core::StepOutcome& step(const core::EnvStepView& view);
-  /// As step(view), for a block of environments (core::OnlineTrainer::step(block, view)): K
-  /// simulators stepping independently. The time between two steps of any blocks counts as the
-  /// simulator's (the trainer had no observation to answer).
+  /// Takes one step of `block` (see core::OnlineTrainer::step(); block 0 in lockstep) and does
+  /// the run's part: remembers the returns of the episodes that ended for the progress log,
+  /// logs an update's line and writes the periodic checkpoint after it. The time between two
+  /// steps of any blocks counts as the simulator's (the trainer had no observation to answer).
+  /// The outcome is valid until the next call.
   const core::StepOutcome& step(int block, const core::EnvStepView& view);
 
   /// Runs the evaluation of `epoch` (StepOutcome::epoch, when evaluation_due) with the
@@ -121,12 +119,8 @@ class TrainingRun {
   /// logs on failure; `message` (optional) says what happened.
   bool save(const std::string& path, std::string* message = nullptr) const;
 
-  /// True if the next step will update, end an epoch or end the run: the caller that must stay
-  /// responsive runs it where blocking is harmless.
-  bool next_step_is_long() const {
-    return trainer_.next_step_updates() || (evaluator_ && trainer_.next_step_ends_epoch());
-  }
-  /// As next_step_is_long(), for the next step of `block`.
+  /// True if the next step of `block` may update, end an epoch or end the run: the caller that
+  /// must stay responsive runs it where blocking is harmless.
   bool next_step_is_long(int block) const {
     return trainer_.next_step_updates(block) ||
            (evaluator_ && trainer_.next_step_ends_epoch(block));
@@ -148,8 +142,6 @@ class TrainingRun {
 
  private:
   using Clock = std::chrono::steady_clock;
-  /// step(view) (block -1) and step(block, view).
-  const core::StepOutcome& step_stream(int block, const core::EnvStepView& view);
   void log_update(const core::UpdateStats& s);
   double mean_recent_return() const;
   /// Seconds since `since`.

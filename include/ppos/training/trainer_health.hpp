@@ -1,16 +1,16 @@
 #pragma once
 /// @file
-/// The health of a trainer node (ppos_trainer) as plain values: one SimulatorHealth per
-/// simulator it trains from and one TrainerHealth for the run. The node fills them under the
-/// lock that guards the learner; diagnostic_conversion.hpp turns them into the statuses it
-/// publishes on /diagnostics. ROS-free, so that the levels are tested without a roscore.
+/// The health of a trainer (ppos_trainer) as plain values: one SimulatorHealth per simulator it
+/// trains from and one TrainerHealth for the run. training::StreamDriver keeps them;
+/// diagnostic_conversion.hpp turns them into the statuses the node publishes on /diagnostics.
+/// ROS-free, so that the levels are tested without a roscore.
 
 #include <cstdint>
 #include <string>
 
 #include "ppos/training/training_run.hpp"
 
-namespace ppos::nodes {
+namespace ppos::training {
 
 /// `part` of `whole` in percent (0 when `whole` is 0).
 inline double percent(double part, double whole) {
@@ -36,6 +36,15 @@ struct SimulatorHealth {
   /// Its long steps run in the delivering thread (roscpp's network thread over TCPROS), which
   /// then read no message and answered no service for as long: 0 unless something is wrong.
   std::uint64_t long_steps_in_network_thread = 0;
+  /// Its actions sent again because the simulator republished the step they answered.
+  std::uint64_t resent = 0;
+  /// Its steps refused because another node's actions produced them (two trainers answer the
+  /// simulator), and that node (cleared by the next step of its own).
+  std::uint64_t refused_other_trainer = 0;
+  std::string driven_by;
+  bool blocks = false;   ///< the trainer learns from several simulators (the keys below count)
+  bool joined = false;   ///< its env_info has been received
+  bool dropped = false;  ///< dropped from the rollout for its silence, not back yet
   double seconds_since_observation = 0.0;  ///< since its last observation (or the start)
   double stall_seconds = 5.0;              ///< `~stall_warning`: longer without one warns
   bool finished = false;                   ///< the run is over: silence is expected
@@ -54,7 +63,7 @@ struct TrainerHealth {
   long env_steps = 0;           ///< collected so far (resumed runs: the checkpoint's included)
   long period_env_steps = 0;    ///< collected over the last period
   double period_seconds = 0.0;  ///< length of that period (wall clock)
-  training::RunTimes times;     ///< where the run's wall-clock time went
+  RunTimes times;               ///< where the run's wall-clock time went
   long budget_used = 0, budget_total = 0;  ///< in budget_unit
   std::string budget_unit;                 ///< "env_steps" or "gradient_steps"
   /// Budget units spent per second since the node started training (0: none yet).
@@ -77,4 +86,4 @@ struct TrainerHealth {
   }
 };
 
-}  // namespace ppos::nodes
+}  // namespace ppos::training

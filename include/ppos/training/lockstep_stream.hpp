@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// The receiving side of the lockstep protocol: what one observation message of a simulator
-/// is to the node that answers it (ppos_trainer, ppos_policy). ROS-free, so that the protocol
-/// is tested without a roscore; the nodes pass in the fields of each message and the caller
-/// id of its publisher.
+/// is to the node that answers it (ppos_trainer through training::StreamDriver, ppos_policy).
+/// ROS-free, so that the protocol is tested without a roscore; the nodes pass in the fields of
+/// each message and the caller id of its publisher.
 ///
 /// The protocol: a simulator process has a random session id; its observations carry the
 /// session and a step index, and the first one of a session (or after its reset service)
@@ -11,7 +11,10 @@
 /// An answering node must
 /// - take observations only from the simulator it is paired with (anyone can publish on a
 ///   ROS topic: forged steps would put fake episodes into the training);
-/// - answer each step once (a republished step already answered is ignored);
+/// - answer each step once, and again only when that answer was lost: a copy of the step
+///   answered last that arrives after the answer went out (resend_wanted()). Copies that the
+///   simulator published before the answer reached it (during a long step, say) are late: it
+///   has moved on, and would refuse a second answer as stale;
 /// - learn from rewards only across consecutive steps of one session: a new session, a reset
 ///   or a gap in the steps (messages lost) starts the stream again and cuts the episodes in
 ///   progress, so that no episode mixes two streams.
@@ -21,7 +24,7 @@
 #include <string>
 #include <utility>
 
-namespace ppos::nodes {
+namespace ppos::training {
 
 /// What an observation message is to the answering node.
 enum class StreamMessage {
@@ -76,11 +79,22 @@ class LockstepStream {
     return StreamMessage::kNext;
   }
 
-  /// Records that step `step` of `session` has been answered: the stream goes on from there.
-  void answered(std::uint64_t session, std::uint64_t step) {
+  /// Records that step `step` of `session` has been answered, the answer sent at steady time
+  /// `sent_ns` (any clock of the caller's, the same for resend_wanted()): the stream goes on
+  /// from there.
+  void answered(std::uint64_t session, std::uint64_t step, std::int64_t sent_ns = 0) {
     session_ = session;
     last_step_ = step;
+    sent_ns_ = sent_ns;
     in_session_ = true;
+  }
+
+  /// Whether a message of `session` and `step` that classify() called kAnswered, received at
+  /// `received_ns`, asks for the last answer again: it repeats the step answered last and came
+  /// after the answer went out (the simulator republishes the step it waits on, so that answer
+  /// was lost). Older steps, and copies received before the answer was sent, are late copies.
+  bool resend_wanted(std::uint64_t session, std::uint64_t step, std::int64_t received_ns) const {
+    return in_session_ && session == session_ && step == last_step_ && received_ns > sent_ns_;
   }
 
   /// Forgets the session (the answer failed): the next message starts the stream again.
@@ -98,7 +112,8 @@ class LockstepStream {
   bool in_session_ = false;
   std::uint64_t session_ = 0;
   std::uint64_t last_step_ = 0;
+  std::int64_t sent_ns_ = 0;
   std::atomic<std::uint64_t> refused_foreign_{0};
 };
 
-}  // namespace ppos::nodes
+}  // namespace ppos::training

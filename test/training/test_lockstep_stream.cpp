@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "ppos/ros/lockstep_stream.hpp"
+#include "ppos/training/lockstep_stream.hpp"
 
-namespace ppos::nodes {
+namespace ppos::training {
 namespace {
 
 TEST(LockstepStream, FollowsOneSessionStepByStep) {
@@ -72,6 +72,23 @@ TEST(LockstepStream, RefusesAndCountsOtherPublishers) {
   EXPECT_EQ(stream.refused_foreign(), 3u);
 }
 
+// A copy of the step answered last asks for the answer again only when it arrived after the
+// answer went out: copies published while the answer was on its way (or while a long step
+// held it back) are late, and a second answer would be refused by the simulator as stale.
+TEST(LockstepStream, WantsAResendOnlyForACopyOfTheLastStepReceivedAfterItsAnswer) {
+  LockstepStream stream;
+  EXPECT_FALSE(stream.resend_wanted(7, 0, 100));  // nothing answered yet
+  stream.answered(7, 4, /*sent_ns=*/1000);
+  EXPECT_EQ(stream.classify("/s", 7, 4, false), StreamMessage::kAnswered);
+  EXPECT_FALSE(stream.resend_wanted(7, 4, 999));   // received before the answer was sent
+  EXPECT_FALSE(stream.resend_wanted(7, 4, 1000));  // received as it was sent
+  EXPECT_TRUE(stream.resend_wanted(7, 4, 1001));   // received after: the answer was lost
+  EXPECT_FALSE(stream.resend_wanted(7, 3, 5000));  // an older step: a late copy
+  EXPECT_FALSE(stream.resend_wanted(8, 4, 5000));  // another session
+  stream.lose();
+  EXPECT_FALSE(stream.resend_wanted(7, 4, 5000));  // no stream to answer
+}
+
 TEST(LockstepStream, AcceptsOnlyThePairedPublisherAndCountsTheOthers) {
   LockstepStream stream("/ppos_sim");
   EXPECT_TRUE(stream.accepts("/ppos_sim"));
@@ -85,7 +102,7 @@ TEST(LockstepStream, AcceptsOnlyThePairedPublisherAndCountsTheOthers) {
 }
 
 }  // namespace
-}  // namespace ppos::nodes
+}  // namespace ppos::training
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);

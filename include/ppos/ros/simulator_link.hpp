@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// One simulator as the trainer node talks to it: the service calls it makes to it (env_info
+/// until it answers, reset) on a thread of the simulator's own, so that a simulator that never
+/// answers stalls no other and none of the trainer's work; its observations, stamped in the
+/// thread that delivers them; its actions publisher.
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "ppos/EnvAction.h"
+#include "ppos/EnvInfo.h"
+#include "ppos/EnvObservation.h"
+#include "ppos/ros/immediate_callback_queue.hpp"
+
+namespace ppos::nodes {
+
+class SimulatorLink {
+ public:
+  using InfoCallback = std::function<void(SimulatorLink&, const EnvInfo::Response&)>;
+  /// Called where the message is delivered (roscpp's network thread over TCPROS, the
+  /// publishing thread within a process), with the steady time it arrived.
+  using MessageCallback = std::function<void(
+      SimulatorLink&, const ros::MessageEvent<const EnvObservation>&, std::int64_t received_ns)>;
+
+  /// The simulator whose services are in namespace `ns` (resolved in `nh`), index `index` of
+  /// the trainer's list.
+  SimulatorLink(int index, const ros::NodeHandle& nh, const std::string& ns);
+  /// Stops its thread (a call in progress returns when roscpp shuts down) and subscription.
+  ~SimulatorLink();
+  SimulatorLink(const SimulatorLink&) = delete;
+  SimulatorLink& operator=(const SimulatorLink&) = delete;
+
+  int index() const { return index_; }
+  const std::string& ns() const { return ns_; }
+  const std::string& info_service() const { return info_service_; }
+
+  /// Calls its env_info at once and every second until it answers, on the link's thread, then
+  /// `on_info` there, once.
+  void poll_env_info(InfoCallback on_info);
+  /// Advertises the actions and subscribes to the observations of the topics `info` names (an
+  /// old simulator's: `actions` and `observations`); `on_message` takes every observation.
+  void connect(const EnvInfo::Response& info, MessageCallback on_message);
+  /// The queue that runs the observation callback where messages are delivered (null before
+  /// connect()).
+  ImmediateCallbackQueue* delivering_queue() const { return queue_.get(); }
+  const std::string& observations_topic() const { return obs_topic_; }
+  void publish(const EnvAction::ConstPtr& actions) { action_pub_.publish(actions); }
+  /// Asks for fresh episodes (its reset service), on the link's thread.
+  void request_reset();
+  /// True when nothing publishes its observations (it has ended, or never joined).
+  bool gone() const { return sub_.getNumPublishers() == 0; }
+  /// Unsubscribes: waits for a message callback in progress; none starts after.
+  void shutdown();
+
+  /// Its next step may update, evaluate or end the run (kept by the trainer).
+  std::atomic<bool> long_step_next{false};
+  /// Its messages handed to the trainer's spinner and not handled yet (kept by the trainer).
+  std::atomic<int> deferred{0};
+
+ private:
+  int index_;
+  ros::NodeHandle nh_;
+  std::string ns_, info_service_, reset_service_, obs_topic_;
+  ros::CallbackQueue client_queue_;  ///< its service calls
+  ros::AsyncSpinner client_spinner_;
+  ros::SteadyTimer poll_timer_;
+  std::unique_ptr<ImmediateCallbackQueue> queue_;
+  ros::Subscriber sub_;
+  ros::Publisher action_pub_;
+};
+
+}  // namespace ppos::nodes
