@@ -203,18 +203,19 @@ int run(const Command& command) {
   };
   if (!s.checkpoint.empty()) training::check_writable_file(s.checkpoint, "--checkpoint");
 
-  training::RunSource source;
-  source.sim.task = s.task;
-  source.sim.obs_dim = pool.obs_dim();
-  source.sim.act_dim = pool.act_dim();
-  source.sim.num_envs = pool.num_envs();
-  source.sim.action_low = task.action_low();
-  source.sim.action_high = task.action_high();
-  source.sim.reward_term_names = task.reward_term_names();
-  source.sim.task_options = envs::to_text(task_options);
-  source.num_envs = pool.num_envs();
+  training::DriverSource source;
+  source.simulators = {"/ppos_sim"};  // train.launch's: its episodes name it (train_parity.test)
+  source.first.task = s.task;
+  source.first.obs_dim = pool.obs_dim();
+  source.first.act_dim = pool.act_dim();
+  source.first.num_envs = pool.num_envs();
+  source.first.action_low = task.action_low();
+  source.first.action_high = task.action_high();
+  source.first.reward_term_names = task.reward_term_names();
+  source.first.task_options = envs::to_text(task_options);
   source.log_name = "ppos_train";
   source.update_threads = s.threads;  // the pool and the updates take turns: both get them all
+  source.should_stop = [] { return g_signal.load() != 0; };
   // A new run takes the files' learner settings; a resumed one is the checkpoint's, and what
   // the flags give must match it.
   if (s.resume) config.clear();
@@ -223,13 +224,10 @@ int run(const Command& command) {
   if (s.given("total_steps")) config["total_steps"] = std::to_string(s.total_steps);
   if (s.resume) config["alpha"] = s.alpha;
   source.config = config;
-  training::DriverSettings driving;
-  driving.record_episodes = !s.episode_bag.empty();
-  driving.record_every = s.record_every;
-  driving.should_stop = [] { return g_signal.load() != 0; };
-  training::StreamDriver driver(make_run(s, source, names, log), {"/ppos_sim"}, driving, log);
+  const std::unique_ptr<training::StreamDriver> driving = make_driver(s, source, names, log);
+  training::StreamDriver& driver = *driving;
   training::TrainingRun& run = driver.run();
-  driver.join(0, source.sim);
+  driver.join(0, source.first);
 
   std::unique_ptr<nodes::RunBagWriter> bag;
   if (!s.bag.empty()) {

@@ -1,5 +1,7 @@
 #include "ppos/ros/simulator_link.hpp"
 
+#include <stdexcept>
+
 #include "ppos/Reset.h"
 #include "ppos/training/stream_driver.hpp"
 
@@ -70,6 +72,59 @@ void SimulatorLink::request_reset() {
 
 void SimulatorLink::shutdown() {
   sub_.shutdown();
+}
+
+SimulatorLinks::SimulatorLinks(const ros::NodeHandle& nh,
+                               const std::vector<std::string>& namespaces)
+    : answers_(namespaces.size()) {
+  for (const std::string& ns : namespaces) {
+    links_.push_back(std::make_unique<SimulatorLink>(static_cast<int>(links_.size()), nh, ns));
+  }
+  for (const auto& link : links_) {
+    link->poll_env_info(
+        [this](SimulatorLink& sim, const EnvInfo::Response& info) { answered(sim, info); });
+  }
+}
+
+void SimulatorLinks::answered(SimulatorLink& sim, const EnvInfo::Response& info) {
+  JoinCallback join;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    answers_[static_cast<std::size_t>(sim.index())] = std::make_unique<EnvInfo::Response>(info);
+    join = on_join_;
+  }
+  if (join) join(sim, info);
+}
+
+SimulatorLink& SimulatorLinks::wait_for_first() {
+  ROS_INFO("ppos_trainer: waiting for the simulator (%s%s)", links_[0]->info_service().c_str(),
+           links_.size() > 1 ? " or another listed one" : "");
+  for (int tick = 1; ros::ok(); ++tick) {
+    ros::WallDuration(0.05).sleep();
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t k = 0; k < links_.size(); ++k) {
+      if (answers_[k]) return *links_[k];
+    }
+    if (tick % 100 == 0)
+      ROS_WARN("ppos_trainer: still waiting for %s", links_[0]->info_service().c_str());
+  }
+  throw std::runtime_error("shut down while waiting for " + links_[0]->info_service());
+}
+
+const EnvInfo::Response& SimulatorLinks::info(const SimulatorLink& sim) const {
+  return *answers_.at(static_cast<std::size_t>(sim.index()));  // set once, before it is read
+}
+
+void SimulatorLinks::start_joining(JoinCallback on_join) {
+  std::vector<std::pair<SimulatorLink*, EnvInfo::Response>> earlier;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    on_join_ = on_join;
+    for (std::size_t k = 0; k < links_.size(); ++k) {
+      if (answers_[k]) earlier.emplace_back(links_[k].get(), *answers_[k]);
+    }
+  }
+  for (auto& [sim, info] : earlier) on_join(*sim, info);
 }
 
 }  // namespace ppos::nodes

@@ -44,63 +44,26 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   if (!settings_.checkpoint.empty()) {  // the whole run goes there: fail now, not at the end
     check_writable_file(settings_.checkpoint, naming.what("checkpoint"));
   }
-  for (const std::string& ns : simulator_namespaces(nh_, settings_, naming)) {
-    sims_.push_back(std::make_unique<SimulatorLink>(static_cast<int>(sims_.size()), nh_, ns));
-  }
-  pending_.resize(sims_.size());
   // Each simulator's env_info is polled on its own thread until it answers: training starts
   // with the first that does; with several, the others join when they answer.
-  for (const auto& sim : sims_) {
-    sim->poll_env_info(
-        [this](SimulatorLink& s, const EnvInfo::Response& info) { on_env_info_answer(s, info); });
-  }
-  ROS_INFO("ppos_trainer: waiting for the simulator (%s%s)", sims_[0]->info_service().c_str(),
-           sims_.size() > 1 ? " or another listed one" : "");
-  int first = -1;
-  for (int tick = 1; ros::ok() && first < 0; ++tick) {
-    ros::WallDuration(0.05).sleep();
-    std::lock_guard<std::mutex> lock(join_mutex_);
-    for (std::size_t k = 0; k < sims_.size() && first < 0; ++k) {
-      if (pending_[k]) first = static_cast<int>(k);
-    }
-    if (first < 0 && tick % 100 == 0)
-      ROS_WARN("ppos_trainer: still waiting for %s", sims_[0]->info_service().c_str());
-  }
-  if (!ros::ok()) throw std::runtime_error("shut down while waiting for the simulator");
-  env_ = *pending_[static_cast<std::size_t>(first)];
+  sims_ = std::make_unique<SimulatorLinks>(nh_, simulator_namespaces(nh_, settings_, naming));
+  env_ = sims_->info(sims_->wait_for_first());
 
-  // The rollout's width: the simulator's; with several, rollout_steps x num_envs samples
-  // whichever give them (num_envs: K x the first simulator's unless given).
-  training::RunSource source;
-  source.sim = to_info(env_);
+  training::DriverSource source;
+  for (const auto& sim : *sims_) source.simulators.push_back(sim->ns());
+  source.first = to_info(env_);
   source.config = read_config_parameters(pnh_);
+  source.self = ros::this_node::getName();  // in a nodelet manager, the manager's
   source.log_name = "ppos_trainer";
   source.update_threads = settings_.num_threads > 0
                               ? settings_.num_threads
                               : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const bool several = sims_.size() > 1, width_given = several && source.config.count("num_envs");
-  core::PpoConfig width;
-  if (width_given) width.set("num_envs", source.config.at("num_envs"));  // names a bad value
-  source.num_envs = width_given        ? width.num_envs
-                    : settings_.resume ? 0  // the checkpoint's, any
-                                       : static_cast<int>(sims_.size() * env_.num_envs);
-  std::unique_ptr<training::TrainingRun> run = make_run(settings_, source, naming, ros_log);
-  checkpoint_dir_ =
-      !settings_.checkpoint_dir.empty()
-          ? settings_.checkpoint_dir
-          : std::filesystem::absolute(run->settings().checkpoint_path).parent_path().string();
-  training::DriverSettings driving;
-  // One simulator of another width than a resumed learner's (written with several) is its block.
-  driving.blocks = several || run->agent().num_envs() != static_cast<int>(env_.num_envs);
-  driving.sim_timeout = settings_.sim_timeout;
-  driving.stall_warning = settings_.stall_warning;
-  driving.record_episodes = !settings_.episode_bag.empty();
-  driving.record_every = settings_.record_every;
-  driving.end_simulators = settings_.shutdown_when_done;
-  driving.self = ros::this_node::getName();  // in a nodelet manager, the manager's
-  std::vector<std::string> sim_names;
-  for (const auto& sim : sims_) sim_names.push_back(sim->ns());
-  driver_ = std::make_unique<training::StreamDriver>(std::move(run), sim_names, driving, ros_log);
+  driver_ = make_driver(settings_, source, naming, ros_log);
+  checkpoint_dir_ = !settings_.checkpoint_dir.empty()
+                        ? settings_.checkpoint_dir
+                        : std::filesystem::absolute(driver_->run().settings().checkpoint_path)
+                              .parent_path()
+                              .string();
 
   episode_pub_ = pnh_.advertise<Episode>("episodes", 100);
   update_pub_ = pnh_.advertise<UpdateStats>("updates", 100);
@@ -133,15 +96,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     over = report.run_over;
     record(report, ros::Time::now());
   }
-  std::vector<std::pair<SimulatorLink*, EnvInfo::Response>> answered;
-  {
-    std::lock_guard<std::mutex> lock(join_mutex_);
-    ready_ = true;  // from now on a simulator joins when it answers
-    for (std::size_t k = 0; k < sims_.size(); ++k) {
-      if (pending_[k]) answered.emplace_back(sims_[k].get(), *pending_[k]);
-    }
-  }
-  for (auto& [sim, info] : answered) connect(*sim, info);
+  sims_->start_joining(
+      [this](SimulatorLink& sim, const EnvInfo::Response& info) { connect(sim, info); });
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
   start_diagnostics();
   ROS_INFO("%s", driver_->run().describe().c_str());
@@ -151,7 +107,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
 TrainerNode::~TrainerNode() {
   diagnostic_timer_.stop();
   end_timer_.stop();
-  sims_.clear();  // their threads and subscriptions end; no message callback starts after
+  if (sims_) sims_->clear();  // threads and subscriptions end; no message callback starts after
   nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
   if (service_spinner_) service_spinner_->stop();
   // Shutdown checkpoint (a finished run has written its final one already); the lock waits for
@@ -170,15 +126,6 @@ bool TrainerNode::finished() const {
   return driver_ && driver_->finished();
 }
 
-void TrainerNode::on_env_info_answer(SimulatorLink& sim, const EnvInfo::Response& info) {
-  {
-    std::lock_guard<std::mutex> lock(join_mutex_);
-    pending_[static_cast<std::size_t>(sim.index())] = std::make_unique<EnvInfo::Response>(info);
-    if (!ready_) return;  // the constructor takes it
-  }
-  connect(sim, info);
-}
-
 void TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
   try {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -192,7 +139,7 @@ void TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
                            std::int64_t received_ns) { on_message(s, event, received_ns); });
   apply_lockstep_cpu(
       pnh_, lockstep_thread_ == LockstepThread::kDelivering ? sim.delivering_queue() : nullptr);
-  if (sims_.size() > 1) {
+  if (sims_->size() > 1) {
     ROS_INFO("ppos_trainer: simulator %s (%s, %u envs) joins; observations on %s", sim.ns().c_str(),
              info.node.c_str(), info.num_envs, sim.observations_topic().c_str());
   }
@@ -294,7 +241,7 @@ void TrainerNode::end_of_run() {
   end_deadline_ = ros::SteadyTime::now() + ros::WallDuration(kSimulatorsEndSeconds);
   end_timer_ = nh_.createSteadyTimer(ros::WallDuration(0.1), [this](const ros::SteadyTimerEvent&) {
     const bool gone =
-        std::all_of(sims_.begin(), sims_.end(), [](const auto& sim) { return sim->gone(); });
+        std::all_of(sims_->begin(), sims_->end(), [](const auto& sim) { return sim->gone(); });
     if (gone || ros::SteadyTime::now() > end_deadline_) {
       end_timer_.stop();
       end_launch_or_node();
@@ -303,7 +250,7 @@ void TrainerNode::end_of_run() {
 }
 
 void TrainerNode::update_long_step_flags() {
-  for (const auto& sim : sims_) {
+  for (const auto& sim : *sims_) {
     sim->long_step_next.store(driver_->next_step_is_long(sim->index()), std::memory_order_release);
   }
 }
@@ -373,7 +320,7 @@ void TrainerNode::start_diagnostics() {
   // /use_sim_time. One status per simulator (named after its namespace), one for the run.
   updater_.setHardwareID(core::to_string(driver_->run().agent().config().method) + " on " +
                          env_.task);
-  for (const auto& sim : sims_) {
+  for (const auto& sim : *sims_) {
     const int index = sim->index();
     updater_.add("simulator " + sim->ns(),
                  [this, index](diagnostic_updater::DiagnosticStatusWrapper& status) {

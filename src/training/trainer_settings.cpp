@@ -368,4 +368,42 @@ std::unique_ptr<TrainingRun> make_run(const TrainerSettings& s, const RunSource&
       run, core::PpoAgent(config, sim.obs_dim, sim.act_dim, low, high), log);
 }
 
+std::unique_ptr<StreamDriver> make_driver(const TrainerSettings& s, const DriverSource& source,
+                                          const SettingNames& names, const LogSink& log) {
+  const bool several = source.simulators.size() > 1;
+  const bool width_given = several && source.config.count("num_envs");
+  core::PpoConfig width;
+  if (width_given) {
+    try {
+      width.set("num_envs", source.config.at("num_envs"));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(names.what("num_envs") + ": " + e.what());
+    }
+  }
+  RunSource run;
+  run.sim = source.first;
+  run.config = source.config;
+  run.log_name = source.log_name;
+  run.update_threads = source.update_threads;
+  if (width_given) {
+    run.num_envs = width.num_envs;
+  } else if (s.resume) {
+    run.num_envs = 0;  // the checkpoint's, whatever it is
+  } else {
+    run.num_envs = static_cast<int>(source.simulators.size()) * source.first.num_envs;
+  }
+  std::unique_ptr<TrainingRun> built = make_run(s, run, names, log);
+  DriverSettings d;
+  // One simulator of another width than a resumed learner's (written with several) is its block.
+  d.blocks = several || built->agent().num_envs() != source.first.num_envs;
+  d.sim_timeout = s.sim_timeout;
+  d.stall_warning = s.stall_warning;
+  d.record_episodes = !s.episode_bag.empty();
+  d.record_every = s.record_every;
+  d.end_simulators = s.shutdown_when_done;
+  d.self = source.self;
+  d.should_stop = source.should_stop;
+  return std::make_unique<StreamDriver>(std::move(built), source.simulators, d, log);
+}
+
 }  // namespace ppos::training

@@ -12,7 +12,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ppos/EnvAction.h"
 #include "ppos/EnvInfo.h"
@@ -74,6 +77,39 @@ class SimulatorLink {
   std::unique_ptr<ImmediateCallbackQueue> queue_;
   ros::Subscriber sub_;
   ros::Publisher action_pub_;
+};
+
+/// The trainer's simulators, a link each, polled for their env_info from the start: the first
+/// that answers sets the run's task; each answer is kept until the run exists, then handed on.
+class SimulatorLinks {
+ public:
+  using JoinCallback = SimulatorLink::InfoCallback;
+
+  /// Links to the simulators of `namespaces` (resolved in `nh`), each polled at once.
+  SimulatorLinks(const ros::NodeHandle& nh, const std::vector<std::string>& namespaces);
+
+  /// Waits (while ros::ok(), with a warning every 5 s) for the first answer; returns its link.
+  /// Throws std::runtime_error when roscpp shuts down first.
+  SimulatorLink& wait_for_first();
+  /// From now on each answer goes to `on_join` at once (on the simulator's thread); calls it
+  /// here for the answers that came before.
+  void start_joining(JoinCallback on_join);
+  const EnvInfo::Response& info(const SimulatorLink& sim) const;
+
+  std::size_t size() const { return links_.size(); }
+  SimulatorLink& operator[](std::size_t k) { return *links_[k]; }
+  auto begin() const { return links_.begin(); }
+  auto end() const { return links_.end(); }
+  /// Ends every link's thread and subscription (first, in the trainer's destructor).
+  void clear() { links_.clear(); }
+
+ private:
+  void answered(SimulatorLink& sim, const EnvInfo::Response& info);
+
+  std::mutex mutex_;  ///< guards answers_ and on_join_
+  std::vector<std::unique_ptr<EnvInfo::Response>> answers_;
+  JoinCallback on_join_;
+  std::vector<std::unique_ptr<SimulatorLink>> links_;  ///< last: their threads stop first
 };
 
 }  // namespace ppos::nodes

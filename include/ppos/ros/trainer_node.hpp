@@ -63,8 +63,6 @@ class TrainerNode {
   bool finished() const;
 
  private:
-  /// A simulator's env_info has come (on its link's thread): it joins, or waits for the run.
-  void on_env_info_answer(SimulatorLink& sim, const EnvInfo::Response& info);
   void connect(SimulatorLink& sim, const EnvInfo::Response& info);
   /// Where the message is delivered: answers it there or hands it to the spinner.
   void on_message(SimulatorLink& sim, const ros::MessageEvent<const EnvObservation>& event,
@@ -91,10 +89,6 @@ class TrainerNode {
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   training::TrainerSettings settings_;
   LockstepThread lockstep_thread_ = LockstepThread::kSpinner;
-  std::mutex join_mutex_;  ///< guards pending_ and ready_
-  /// Per simulator, its env_info answer before the run exists.
-  std::vector<std::unique_ptr<EnvInfo::Response>> pending_;
-  bool ready_ = false;  ///< the driver exists: a simulator that answers joins at once
 
   /// Guards driver_ (and the run), the bags and the publishing order of a step.
   std::mutex mutex_;
@@ -107,7 +101,7 @@ class TrainerNode {
   EnvInfo::Response env_;  ///< what the first simulator runs (~env_info), set before the services
   std::string checkpoint_dir_;
   /// After what their threads' callbacks use, so that they stop first.
-  std::vector<std::unique_ptr<SimulatorLink>> sims_;
+  std::unique_ptr<SimulatorLinks> sims_;
 
   ros::Publisher episode_pub_, update_pub_, run_info_pub_, evaluation_pub_;
   ros::ServiceServer get_action_srv_, save_srv_, info_srv_;

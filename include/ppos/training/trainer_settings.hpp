@@ -195,4 +195,25 @@ struct RunSource {
 std::unique_ptr<TrainingRun> make_run(const TrainerSettings& settings, const RunSource& source,
                                       const SettingNames& names, const LogSink& log);
 
+/// What a driver is built from besides the settings: the simulators and the first of them that
+/// answered (whose task the run learns), the learner's settings given, and the names.
+struct DriverSource {
+  std::vector<std::string> simulators;  ///< their names (namespaces), in the order of their indices
+  SimulatorInfo first;                  ///< what the first to answer runs
+  std::map<std::string, std::string> config;  ///< RunSource::config
+  std::string self;                           ///< the trainer's caller id (DriverSettings::self)
+  std::string log_name;                       ///< "ppos_trainer", "ppos_train"
+  int update_threads = 1;                     ///< RunSettings::update_threads
+  std::function<bool()> should_stop;          ///< DriverSettings::should_stop
+};
+
+/// The driver of `settings`' run (make_run()) on `source.simulators`. The rollout is the
+/// simulator's width; with several simulators each is a block of the learner and the rollout
+/// rollout_steps x num_envs samples (the num_envs given, else K x the first simulator's); a
+/// resumed learner keeps its width (the num_envs given with several, else any), and one
+/// simulator of another width is its one block. Throws what make_run() throws.
+std::unique_ptr<StreamDriver> make_driver(const TrainerSettings& settings,
+                                          const DriverSource& source, const SettingNames& names,
+                                          const LogSink& log);
+
 }  // namespace ppos::training
