@@ -163,7 +163,7 @@ def check_training(devel, nodelet, results, log):
     command = (f"source {devel}/setup.bash && exec roslaunch -p {port} ppos train.launch "
                f"task:=InvertedPendulum total_steps:=200000 epochs:=2 num_envs:=2 "
                f"nodelet:={'true' if nodelet else 'false'} bag:={tmp}/run.bag "
-               f"checkpoint:={tmp}/run.ckpt")
+               f"checkpoint:={tmp}/run.ckpt record_topics:=/ppos_trainer/updates")
     launch = subprocess.Popen(["bash", "-c", command], env=e, stdout=log, stderr=subprocess.STDOUT,
                               start_new_session=True)
     expected = {"master", "rosout", "roslaunch", "ppos_sim", "ppos_trainer", "ppos_record"} | (

@@ -3,7 +3,7 @@ network, not loopback (README "Several hosts").
 
 The test makes two network namespaces of its own, A and B, joined by a veth pair whose ends
 alone carry addresses (10.213.7.1/24 in A, 10.213.7.2/24 in B; `lo` up in each). In A: the
-master and `train.launch local_sim:=false` (trainer and recorder); in B: `sim.launch`, with
+master and `train.launch local_sim:=false` (the trainer, which writes the bag); in B: `sim.launch`, with
 ROS_MASTER_URI naming A's veth address and ROS_IP each side's own. It trains InvertedPendulum
 for trainer.test's budget (60,000 steps) to trainer.test's return (a mean deterministic return of
 at least 950, here the last evaluation's), and checks that
