@@ -238,9 +238,9 @@ void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
   }
   if (msg.finished && msg.session == session_) {
     // The trainer has spent its budget: nothing more comes. End, and the launch with it.
+    // The timers go on, idle: stopping one here could wait for its callback, which waits for
+    // the mutex held here.
     ended_ = true;
-    republish_timer_.stop();
-    realtime_timer_.stop();
     ROS_INFO("ppos_sim: %s says the run is over: the simulator ends", sender.c_str());
     end_launch_or_node();
     return;

@@ -32,9 +32,9 @@ void SimulatorLink::poll_env_info(InfoCallback on_info) {
         !info.response.success) {
       return;
     }
-    *done = true;  // this thread only
+    if (!on_info(*this, info.response)) return;  // refused: asked again in a second
+    *done = true;                                // this thread only
     poll_timer_.stop();
-    on_info(*this, info.response);
   };
   ros::NodeHandle client(nh_);
   client.setCallbackQueue(&client_queue_);
@@ -82,18 +82,20 @@ SimulatorLinks::SimulatorLinks(const ros::NodeHandle& nh,
   }
   for (const auto& link : links_) {
     link->poll_env_info(
-        [this](SimulatorLink& sim, const EnvInfo::Response& info) { answered(sim, info); });
+        [this](SimulatorLink& sim, const EnvInfo::Response& info) { return answered(sim, info); });
   }
 }
 
-void SimulatorLinks::answered(SimulatorLink& sim, const EnvInfo::Response& info) {
+bool SimulatorLinks::answered(SimulatorLink& sim, const EnvInfo::Response& info) {
   JoinCallback join;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    answers_[static_cast<std::size_t>(sim.index())] = std::make_unique<EnvInfo::Response>(info);
+    auto& answer = answers_[static_cast<std::size_t>(sim.index())];
+    if (!answer) answer = std::make_unique<EnvInfo::Response>(info);  // read once set
     join = on_join_;
+    if (!join) return true;  // start_joining() takes it
   }
-  if (join) join(sim, info);
+  return join(sim, info);
 }
 
 SimulatorLink& SimulatorLinks::wait_for_first() {
@@ -124,7 +126,11 @@ void SimulatorLinks::start_joining(JoinCallback on_join) {
       if (answers_[k]) earlier.emplace_back(links_[k].get(), *answers_[k]);
     }
   }
-  for (auto& [sim, info] : earlier) on_join(*sim, info);
+  for (auto& [sim, info] : earlier) {
+    if (!on_join(*sim, info))
+      sim->poll_env_info(
+          [this](SimulatorLink& s, const EnvInfo::Response& i) { return answered(s, i); });
+  }
 }
 
 }  // namespace ppos::nodes

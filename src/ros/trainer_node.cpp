@@ -97,7 +97,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     record(report, ros::Time::now());
   }
   sims_->start_joining(
-      [this](SimulatorLink& sim, const EnvInfo::Response& info) { connect(sim, info); });
+      [this](SimulatorLink& sim, const EnvInfo::Response& info) { return connect(sim, info); });
   watchdog_ = nh_.createSteadyTimer(ros::WallDuration(1.0), &TrainerNode::on_watchdog, this);
   start_diagnostics();
   ROS_INFO("%s", driver_->run().describe().c_str());
@@ -126,14 +126,14 @@ bool TrainerNode::finished() const {
   return driver_ && driver_->finished();
 }
 
-void TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
+bool TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
   try {
     std::lock_guard<std::mutex> lock(mutex_);
     driver_->join(sim.index(), to_info(info));  // throws for another task
     update_long_step_flags();
   } catch (const std::exception& e) {
-    ROS_ERROR("%s", e.what());  // on /diagnostics too, as long as it is refused
-    return;
+    ROS_ERROR_THROTTLE(30.0, "%s", e.what());  // on /diagnostics too, as long as it is refused
+    return false;
   }
   sim.connect(info, [this](SimulatorLink& s, const ros::MessageEvent<const EnvObservation>& event,
                            std::int64_t received_ns) { on_message(s, event, received_ns); });
@@ -143,6 +143,7 @@ void TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
     ROS_INFO("ppos_trainer: simulator %s (%s, %u envs) joins; observations on %s", sim.ns().c_str(),
              info.node.c_str(), info.num_envs, sim.observations_topic().c_str());
   }
+  return true;
 }
 
 void TrainerNode::on_message(SimulatorLink& sim,

@@ -26,7 +26,8 @@ namespace ppos::nodes {
 
 class SimulatorLink {
  public:
-  using InfoCallback = std::function<void(SimulatorLink&, const EnvInfo::Response&)>;
+  /// Returns whether the simulator is taken (false: it is refused, and polled again).
+  using InfoCallback = std::function<bool(SimulatorLink&, const EnvInfo::Response&)>;
   /// Called where the message is delivered (roscpp's network thread over TCPROS, the
   /// publishing thread within a process), with the steady time it arrived.
   using MessageCallback = std::function<void(
@@ -44,8 +45,8 @@ class SimulatorLink {
   const std::string& ns() const { return ns_; }
   const std::string& info_service() const { return info_service_; }
 
-  /// Calls its env_info at once and every second until it answers, on the link's thread, then
-  /// `on_info` there, once.
+  /// Calls its env_info at once and every second, on the link's thread, and `on_info` there
+  /// with each answer, until `on_info` takes it.
   void poll_env_info(InfoCallback on_info);
   /// Advertises the actions and subscribes to the observations of the topics `info` names (an
   /// old simulator's: `actions` and `observations`); `on_message` takes every observation.
@@ -91,8 +92,8 @@ class SimulatorLinks {
   /// Waits (while ros::ok(), with a warning every 5 s) for the first answer; returns its link.
   /// Throws std::runtime_error when roscpp shuts down first.
   SimulatorLink& wait_for_first();
-  /// From now on each answer goes to `on_join` at once (on the simulator's thread); calls it
-  /// here for the answers that came before.
+  /// From now on each answer goes to `on_join` at once (on the simulator's thread; a simulator
+  /// it refuses is polled again); calls it here for the answers that came before.
   void start_joining(JoinCallback on_join);
   const EnvInfo::Response& info(const SimulatorLink& sim) const;
 
@@ -104,7 +105,7 @@ class SimulatorLinks {
   void clear() { links_.clear(); }
 
  private:
-  void answered(SimulatorLink& sim, const EnvInfo::Response& info);
+  bool answered(SimulatorLink& sim, const EnvInfo::Response& info);
 
   std::mutex mutex_;  ///< guards answers_ and on_join_
   std::vector<std::unique_ptr<EnvInfo::Response>> answers_;

@@ -63,7 +63,8 @@ class TrainerNode {
   bool finished() const;
 
  private:
-  void connect(SimulatorLink& sim, const EnvInfo::Response& info);
+  /// Joins `sim` to the run and subscribes to it; false when it is refused (another task).
+  bool connect(SimulatorLink& sim, const EnvInfo::Response& info);
   /// Where the message is delivered: answers it there or hands it to the spinner.
   void on_message(SimulatorLink& sim, const ros::MessageEvent<const EnvObservation>& event,
                   std::int64_t received_ns);
