@@ -277,8 +277,9 @@ TEST_F(Checkpoint, ACraftedSmallFileAskingForHugeNetworksIsRefusedWithoutBuildin
   write(path_, bytes);
   // AddressSanitizer reserves terabytes of shadow address space, so no RLIMIT_AS cap can hold
   // under it; the unsanitized build of this test runs the capped child.
-  if (!kAddressSanitizer)
+  if (!kAddressSanitizer) {
     EXPECT_EXIT(load_with_capped_memory(path_), ::testing::ExitedWithCode(0), "");
+  }
   // Sizes beyond the configuration's bounds are refused by them, naming the field.
   PpoConfig wide;
   wide.critic_hidden = {1 << 20};

@@ -64,10 +64,10 @@ FirstRollout first_rollout(ClipMethod method, std::uint64_t seed) {
 
   run.first_obs.resize(static_cast<std::size_t>(kEnvs * obs_dim));
   pool.reset(run.first_obs.data());
-  agent.reset(Eigen::Map<const Matrix>(run.first_obs.data(), obs_dim, kEnvs));
+  agent.reset(0, Eigen::Map<const Matrix>(run.first_obs.data(), obs_dim, kEnvs));
   envs::StepBatch batch;
   while (!agent.ready_to_update()) {
-    const Matrix& actions = agent.act();
+    const Matrix& actions = agent.act(0);
     run.actions.push_back(actions);
     pool.step(actions.data(), batch);
     run.observations.push_back(batch.obs);
@@ -77,7 +77,7 @@ FirstRollout first_rollout(ClipMethod method, std::uint64_t seed) {
       terminated(i) = batch.terminated[static_cast<std::size_t>(i)];
       truncated(i) = batch.truncated[static_cast<std::size_t>(i)];
     }
-    agent.observe(Eigen::Map<const Vector>(batch.reward.data(), kEnvs), terminated, truncated,
+    agent.observe(0, Eigen::Map<const Vector>(batch.reward.data(), kEnvs), terminated, truncated,
                   Eigen::Map<const Matrix>(batch.obs.data(), obs_dim, kEnvs),
                   Eigen::Map<const Matrix>(batch.final_obs.data(), obs_dim, kEnvs));
   }

@@ -19,6 +19,7 @@ import ipaddress
 import os
 import pathlib
 import re
+import shutil
 import signal
 import socket
 import subprocess
@@ -163,7 +164,7 @@ def check_training(devel, nodelet, results, log):
     command = (f"source {devel}/setup.bash && exec roslaunch -p {port} ppos train.launch "
                f"task:=InvertedPendulum total_steps:=200000 epochs:=2 num_envs:=2 "
                f"nodelet:={'true' if nodelet else 'false'} bag:={tmp}/run.bag "
-               f"checkpoint:={tmp}/run.ckpt")
+               f"checkpoint:={tmp}/run.ckpt record_topics:=/ppos_trainer/updates")
     launch = subprocess.Popen(["bash", "-c", command], env=e, stdout=log, stderr=subprocess.STDOUT,
                               start_new_session=True)
     expected = {"master", "rosout", "roslaunch", "ppos_sim", "ppos_trainer", "ppos_record"} | (
@@ -198,6 +199,7 @@ def check_training(devel, nodelet, results, log):
                         f"listens beyond loopback: {', '.join(wide)}" if wide else None)
     finally:
         stop(launch)
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def stop(process):
@@ -262,6 +264,7 @@ def check_fail_closed(devel, results, log):
         for p in (manager, sim, master):
             if p is not None:
                 stop(p)
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def main(build, devel):
