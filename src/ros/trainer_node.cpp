@@ -107,8 +107,17 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
 TrainerNode::~TrainerNode() {
   diagnostic_timer_.stop();
   end_timer_.stop();
-  if (sims_) sims_->clear();  // threads and subscriptions end; no message callback starts after
+  // The links outlive the deferred calls that point at them: intake stops, the observation in
+  // hand (if any) finishes under the lock, the queued calls go, and only then do the links end.
+  // (Links cleared first let a queued call run on a freed link: another trainer of the same
+  // process then read a stale simulator index and shut the process down.)
+  closing_.store(true);
+  if (sims_) {
+    for (const auto& sim : *sims_) sim->shutdown();
+  }
+  { std::lock_guard<std::mutex> handled(mutex_); }
   nh_.getCallbackQueue()->removeByID(reinterpret_cast<std::uint64_t>(this));  // DeferredCalls
+  if (sims_) sims_->clear();                                                  // their threads end
   if (service_spinner_) service_spinner_->stop();
   // Shutdown checkpoint (a finished run has written its final one already); the lock waits for
   // a save_checkpoint call in progress.
@@ -162,6 +171,7 @@ void TrainerNode::on_message(SimulatorLink& sim,
 
 void TrainerNode::defer(SimulatorLink& sim, const ros::MessageEvent<const EnvObservation>& event,
                         std::int64_t received_ns) {
+  if (closing_.load()) return;
   ++sim.deferred;
   SimulatorLink* target = &sim;
   nh_.getCallbackQueue()->addCallback(
@@ -178,6 +188,7 @@ void TrainerNode::handle(SimulatorLink& sim, const ros::MessageEvent<const EnvOb
   // the spot: the run is saved and the node ends through its shutdown path instead.
   try {
     std::unique_lock<std::mutex> lock(mutex_);
+    if (closing_.load()) return;
     // A step the delivering thread took as short may have become long since (another
     // simulator's step brought the rollout's end nearer): the spinner takes it.
     const bool long_step = driver_->next_step_is_long(sim.index());

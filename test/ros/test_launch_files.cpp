@@ -232,7 +232,7 @@ TEST(LaunchFiles, LocalSimFalseAndSimLaunchSplitTrainLaunch) {
   const std::set<std::string> trainer = launch_nodes("ppos train.launch local_sim:=false" + bag);
   const std::set<std::string> sim = launch_nodes("ppos sim.launch");
   EXPECT_EQ(sim, std::set<std::string>{"/ppos_sim"});
-  EXPECT_EQ(trainer, (std::set<std::string>{"/ppos_trainer", "/ppos_record"}));
+  EXPECT_EQ(trainer, std::set<std::string>{"/ppos_trainer"});  // the trainer writes the bag
   std::set<std::string> both = trainer;
   both.insert(sim.begin(), sim.end());
   EXPECT_EQ(both, whole);

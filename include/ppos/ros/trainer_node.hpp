@@ -99,6 +99,8 @@ class TrainerNode {
   /// A long step (update, evaluation, the end) holds mutex_: every simulator's observation goes
   /// to the spinner meanwhile, so that the delivering thread goes on reading.
   std::atomic<bool> long_step_running_{false};
+  /// Set first by the destructor: no observation is handled or deferred after it.
+  std::atomic<bool> closing_{false};
   EnvInfo::Response env_;  ///< what the first simulator runs (~env_info), set before the services
   std::string checkpoint_dir_;
   /// After what their threads' callbacks use, so that they stop first.
