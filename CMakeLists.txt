@@ -116,12 +116,17 @@ target_compile_definitions(ppos_core PUBLIC PPOS_VERSION="${PROJECT_VERSION}")
 ppos_strict_warnings(ppos_core)
 
 # ---------------------------------------------------------------------------------------------------
-# ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only)
+# ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only;
+# ppos_core for its "did you mean" of unknown model names)
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_envs
   src/envs/mujoco_task.cpp
   src/envs/task_options.cpp
   src/envs/task_registry.cpp
+  src/envs/task_description.cpp
+  src/envs/task_plan.cpp
+  src/envs/described_task.cpp
+  src/envs/task_quantity.cpp
   src/envs/half_cheetah.cpp
   src/envs/ant.cpp
   src/envs/humanoid.cpp
@@ -135,10 +140,33 @@ add_library(ppos_envs
 )
 target_include_directories(ppos_envs PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads)
+target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads PRIVATE ppos_core)
+# A task file's rewards are rounded as their source says (no fused multiply-add where the
+# compiler finds one), so that they do not depend on the compiler's choices; see task_quantity.hpp.
+set_source_files_properties(src/envs/task_quantity.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_definitions(ppos_envs PRIVATE PPOS_SOURCE_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}"
   PPOS_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
 ppos_strict_warnings(ppos_envs)
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_taskfile: tasks from YAML files (docs/task_files.md) parsed into envs::TaskDescription, and
+# the task registry's loader for them (envs + yaml-cpp; ROS-free). The executables' mains install
+# the loader, so that every task name they take may be a task file.
+# ---------------------------------------------------------------------------------------------------
+find_package(yaml-cpp REQUIRED)
+set(PPOS_SOURCE_TASK_DIR "${PROJECT_SOURCE_DIR}/tasks")
+add_library(ppos_taskfile
+  src/taskfile/yaml_fields.cpp
+  src/taskfile/task_file.cpp
+  src/taskfile/task_search.cpp
+  src/taskfile/task_file_loader.cpp
+)
+target_include_directories(ppos_taskfile PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_taskfile PUBLIC ppos_envs yaml-cpp PRIVATE ppos_core)
+target_compile_definitions(ppos_taskfile PRIVATE PPOS_SOURCE_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
+  PPOS_INSTALL_TASK_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/tasks")
+ppos_strict_warnings(ppos_taskfile)
 
 # ---------------------------------------------------------------------------------------------------
 # ppos_evaluation: deterministic test episodes of a policy (core + envs; ROS-free)
@@ -343,6 +371,16 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_envs ppos_envs)
   ppos_strict_warnings(test_envs)
+
+  # Task files: the schema's errors, the search path, parity with the C++ tasks, randomisation.
+  catkin_add_gtest(test_taskfile
+    test/taskfile/test_taskfile_main.cpp
+    test/taskfile/test_task_file_parity.cpp
+  )
+  target_link_libraries(test_taskfile ppos_taskfile)
+  target_compile_definitions(test_taskfile PRIVATE PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
+    PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
+  ppos_strict_warnings(test_taskfile)
 
   # The ROS wrappers' own pieces, without a roscore.
   catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)

@@ -24,15 +24,18 @@ EnvPool::EnvPool(const std::string& task, int num_envs, int num_threads, std::ui
     throw std::invalid_argument("EnvPool: num_threads is " + std::to_string(num_threads) +
                                 ", expected >= 1");
   }
-  const LoadedModel model = load_model(task_model_path(task, model_dir));  // parsed once
+  const TaskSource source = find_task(task, model_dir);  // a task file is parsed once
+  task_reference_ = source.reference;
+  const LoadedModel model = load_model(source.model_path);  // compiled once
   tasks_.reserve(static_cast<std::size_t>(num_envs));
   for (int i = 0; i < num_envs; ++i) {
-    tasks_.push_back(make_task(task, model, options));
+    tasks_.push_back(source.build(model, options));
     tasks_.back()->seed(env_seed(seed_, i));
   }
   obs_dim_ = tasks_[0]->obs_dim();
   act_dim_ = tasks_[0]->act_dim();
   num_terms_ = static_cast<int>(tasks_[0]->reward_term_names().size());
+  num_parameters_ = static_cast<int>(tasks_[0]->episode_parameters().size());
 
   num_slices_ = std::min(num_threads, num_envs);
   failures_.resize(static_cast<std::size_t>(num_slices_));
@@ -142,6 +145,10 @@ void EnvPool::step_env(int i) {
   std::copy(t.reward_terms().begin(), t.reward_terms().end(),
             out.reward_terms.begin() + static_cast<std::ptrdiff_t>(u * num_terms_));
   std::copy(obs, obs + od, out.final_obs.data() + u * od);
+  if (num_parameters_ > 0) {
+    auto to = out.episode_parameters.begin() + static_cast<std::ptrdiff_t>(u * num_parameters_);
+    for (const EpisodeParameter& p : t.episode_parameters()) *to++ = p.value;
+  }
   if (r.terminated || r.truncated) t.reset(obs);
 }
 
@@ -187,6 +194,7 @@ void EnvPool::step(const double* actions, StepBatch& out) {
   out.terminated.resize(un);
   out.truncated.resize(un);
   out.reward_terms.resize(un * num_terms_);
+  out.episode_parameters.resize(un * num_parameters_);
   job_actions_ = actions;
   job_out_ = &out;
   run_job(Job::kStep);

@@ -59,6 +59,11 @@ Task::Task(TaskSpec spec, LoadedModel model, const TaskOptions& options)
 
 Task::~Task() = default;
 
+const std::vector<EpisodeParameter>& Task::episode_parameters() const {
+  static const std::vector<EpisodeParameter> kNone;
+  return kNone;
+}
+
 int Task::body_id(const char* body_name) const {
   const int id = mj_name2id(model(), mjOBJ_BODY, body_name);
   if (id < 0) {

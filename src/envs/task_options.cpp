@@ -1,5 +1,6 @@
 #include "ppos/envs/task_options.hpp"
 
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,9 +23,21 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 std::string to_text(const TaskOptions& o) {
-  return std::string("zero_contact_forces = ") + (o.zero_contact_forces ? "true" : "false") +
-         "\nmax_episode_steps = " + std::to_string(o.max_episode_steps) +
-         "\nclamp_actions = " + (o.clamp_actions ? "true" : "false") + "\n";
+  std::string text = std::string("zero_contact_forces = ") +
+                     (o.zero_contact_forces ? "true" : "false") +
+                     "\nmax_episode_steps = " + std::to_string(o.max_episode_steps) +
+                     "\nclamp_actions = " + (o.clamp_actions ? "true" : "false") + "\n";
+  if (!o.randomise) text += "randomise = false\n";
+  if (!o.fixed_parameters.empty()) {
+    text += "fixed_parameters =";
+    for (const auto& [name, value] : o.fixed_parameters) {
+      char number[32];
+      std::snprintf(number, sizeof(number), "%.17g", value);
+      text += " " + name + ":" + number;
+    }
+    text += "\n";
+  }
+  return text;
 }
 
 TaskOptions parse_task_options(const std::string& text) {
@@ -41,6 +54,26 @@ TaskOptions parse_task_options(const std::string& text) {
       o.zero_contact_forces = parse_bool(key, value);
     } else if (key == "clamp_actions") {
       o.clamp_actions = parse_bool(key, value);
+    } else if (key == "randomise") {
+      o.randomise = parse_bool(key, value);
+    } else if (key == "fixed_parameters") {
+      std::stringstream items(value);
+      for (std::string item; items >> item;) {
+        const auto colon = item.rfind(':');
+        std::size_t used = 0;
+        double number = 0;
+        try {
+          number = std::stod(item.substr(colon == std::string::npos ? 0 : colon + 1), &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (colon == std::string::npos || colon == 0 || used == 0 ||
+            colon + 1 + used != item.size()) {
+          throw std::invalid_argument("task option 'fixed_parameters': '" + item +
+                                      "' is not name:number");
+        }
+        o.fixed_parameters[item.substr(0, colon)] = number;
+      }
     } else if (key == "max_episode_steps") {
       std::size_t used = 0;
       int steps = -1;

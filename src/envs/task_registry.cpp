@@ -37,15 +37,28 @@ struct Entry {
 const Entry kTasks[] = {PPOS_ENVS_TASK_LIST(PPOS_ENVS_ENTRY)};
 #undef PPOS_ENVS_ENTRY
 
-const Entry& find_entry(const std::string& name) {
+std::mutex loader_mutex;
+TaskFileLoader& installed_loader() {
+  static TaskFileLoader loader;
+  return loader;
+}
+
+const Entry* entry_named(const std::string& name) {
   for (const Entry& e : kTasks) {
-    if (name == e.name) return e;
+    if (name == e.name) return &e;
   }
+  return nullptr;
+}
+
+[[noreturn]] void unknown_task(const std::string& name) {
   std::string known;
   for (const Entry& e : kTasks) known += (known.empty() ? "" : ", ") + std::string(e.name);
   throw std::invalid_argument("ppos::envs: unknown task '" + name + "' (known tasks: " + known +
-                              ")");
+                              "; task files need a loader: ppos::taskfile::"
+                              "install_task_file_loader())");
 }
+
+
 
 }  // namespace
 
@@ -53,6 +66,30 @@ std::vector<std::string> task_names() {
   std::vector<std::string> names;
   for (const Entry& e : kTasks) names.emplace_back(e.name);
   return names;
+}
+
+void set_task_file_loader(TaskFileLoader loader) {
+  std::lock_guard<std::mutex> lock(loader_mutex);
+  installed_loader() = std::move(loader);
+}
+
+TaskSource find_task(const std::string& task, const std::string& model_dir) {
+  if (const Entry* e = entry_named(task)) {
+    const std::string dir = model_dir.empty() ? default_model_dir() : model_dir;
+    TaskSource source;
+    source.reference = e->name;
+    source.name = e->name;
+    source.model_path = (std::filesystem::path(dir) / e->model_file).string();
+    source.build = e->factory;
+    return source;
+  }
+  TaskFileLoader loader;
+  {
+    std::lock_guard<std::mutex> lock(loader_mutex);
+    loader = installed_loader();
+  }
+  if (!loader) unknown_task(task);
+  return loader(task);
 }
 
 std::string default_model_dir() {
@@ -63,9 +100,7 @@ std::string default_model_dir() {
 }
 
 std::string task_model_path(const std::string& name, const std::string& model_dir) {
-  const Entry& e = find_entry(name);
-  const std::string dir = model_dir.empty() ? default_model_dir() : model_dir;
-  return (std::filesystem::path(dir) / e.model_file).string();
+  return find_task(name, model_dir).model_path;
 }
 
 LoadedModel load_model(const std::string& path) {
@@ -88,13 +123,14 @@ LoadedModel load_model(const std::string& path) {
 
 std::unique_ptr<Task> make_task(const std::string& name, const std::string& model_dir,
                                 const TaskOptions& options) {
-  const std::string path = task_model_path(name, model_dir);  // checks the name before loading
-  return make_task(name, load_model(path), options);
+  const TaskSource source = find_task(name, model_dir);  // checks the name before loading
+  return source.build(load_model(source.model_path), options);
 }
 
 std::unique_ptr<Task> make_task(const std::string& name, const LoadedModel& model,
                                 const TaskOptions& options) {
-  return find_entry(name).factory(model, options);
+  if (const Entry* e = entry_named(name)) return e->factory(model, options);
+  return find_task(name).build(model, options);
 }
 
 }  // namespace ppos::envs

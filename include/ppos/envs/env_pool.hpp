@@ -25,6 +25,9 @@ struct StepBatch {
   std::vector<double> reward;     ///< [N]
   std::vector<std::uint8_t> terminated, truncated;  ///< [N], 0 or 1
   std::vector<double> reward_terms;                 ///< [N x num_reward_terms]
+  /// [N x num_episode_parameters]: the randomised parameters of the episode each step belonged
+  /// to (the finished episode's where done), in Task::episode_parameters() order.
+  std::vector<double> episode_parameters;
 };
 
 /// Steps N environments of one task on persistent worker threads.
@@ -38,7 +41,8 @@ struct StepBatch {
 /// One EnvPool must not be used from several threads at once.
 class EnvPool {
  public:
-  /// Builds `num_envs` instances of `task` (models from `model_dir`, "" = default_model_dir()).
+  /// Builds `num_envs` instances of `task`, a registered name (models from `model_dir`, "" =
+  /// default_model_dir()) or a task file (see find_task()), parsing and compiling it once.
   /// Throws std::invalid_argument for an unknown task or num_envs < 1 / num_threads < 1, and
   /// std::runtime_error if the model cannot be loaded.
   EnvPool(const std::string& task, int num_envs, int num_threads, std::uint64_t seed,
@@ -53,6 +57,11 @@ class EnvPool {
   /// Threads used by step(), the calling one included: min(num_threads, num_envs).
   int num_threads() const { return num_slices_; }
   int num_reward_terms() const { return num_terms_; }
+  /// Randomised parameters per episode (Task::episode_parameters(); 0 without randomisation).
+  int num_episode_parameters() const { return num_parameters_; }
+  /// The task as other processes name it (TaskSource::reference): the name given, or a task
+  /// file's absolute path.
+  const std::string& task_reference() const { return task_reference_; }
   const Task& task(int i) const { return *tasks_.at(static_cast<std::size_t>(i)); }
 
   /// Pins worker thread w (w = 1 .. num_threads() - 1; the calling thread is not the pool's)
@@ -89,7 +98,8 @@ class EnvPool {
 
   std::vector<std::unique_ptr<Task>> tasks_;
   std::uint64_t seed_;
-  int obs_dim_ = 0, act_dim_ = 0, num_terms_ = 0, num_slices_ = 1;
+  std::string task_reference_;
+  int obs_dim_ = 0, act_dim_ = 0, num_terms_ = 0, num_parameters_ = 0, num_slices_ = 1;
 
   // Arguments of the job in flight (set by the caller thread before waking the workers).
   Job job_ = Job::kStep;

@@ -27,6 +27,17 @@ inline std::uint64_t env_seed(std::uint64_t seed, int index) {
   return splitmix64(seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(index));
 }
 
+/// Standard normal variate number `index` of the stream `key`, without state: Box-Muller on two
+/// SplitMix64 words of (key, index). Used where a draw must not depend on how often a value is
+/// read (the observation noise of a step is the same at every reading).
+inline double counter_normal(std::uint64_t key, std::uint64_t index) {
+  const std::uint64_t base = key + 2 * 0x9E3779B97F4A7C15ULL * index;
+  const double u1 = static_cast<double>((splitmix64(base) >> 11) + 1) * 0x1.0p-53;  // (0, 1]
+  const double u2 = static_cast<double>(splitmix64(base + 0x9E3779B97F4A7C15ULL) >> 11) * 0x1.0p-53;
+  constexpr double kTwoPi = 6.283185307179586476925286766559;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+}
+
 /// Per-environment random source: std::mt19937_64 (whose output sequence the standard fixes)
 /// with explicit uniform and Box-Muller normal transforms.
 class TaskRng {
@@ -35,6 +46,9 @@ class TaskRng {
 
   /// Restarts the stream from `seed`.
   void seed(std::uint64_t seed) { engine_.seed(seed); }
+
+  /// One raw 64-bit engine word.
+  std::uint64_t word() { return engine_(); }
 
   /// Uniform on [0, 1): the top 53 bits of one engine word.
   double uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }

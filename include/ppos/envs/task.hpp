@@ -17,6 +17,14 @@
 
 namespace ppos::envs {
 
+/// One randomised model or noise parameter of the current episode (DescribedTask's domain
+/// randomisation), e.g. {"body_mass/pole", 1.37}: a scale factor or an offset as the task
+/// declares it.
+struct EpisodeParameter {
+  std::string name;
+  double value = 0;
+};
+
 /// Outcome of one environment step.
 struct StepOutcome {
   double reward = 0;        ///< sum of Task::reward_terms()
@@ -109,6 +117,10 @@ class Task {
   const std::string& model_path() const { return model_.path; }
   const TaskOptions& options() const { return options_; }
 
+  /// The randomised parameters drawn for the current episode, in a fixed order (the same names
+  /// every episode); empty for a task without randomisation (all the C++ tasks).
+  virtual const std::vector<EpisodeParameter>& episode_parameters() const;
+
  protected:
   /// Checks the model's sizes against `spec` (throws std::runtime_error naming the model file).
   Task(TaskSpec spec, LoadedModel model, const TaskOptions& options);
@@ -130,6 +142,10 @@ class Task {
 
   /// Writes the observation of the current mjData to `obs` [obs_dim].
   virtual void observe(double* obs) const = 0;
+
+  /// Writable mjData, for a task that changes the state or the controls in its hooks (reset_model
+  /// may also reset it with mj_resetData; before_step may rewrite ctrl).
+  mjData* mutable_data() { return data_.get(); }
 
   /// Id of the body `body_name`; throws std::runtime_error naming the task and the model file if
   /// the model has no such body.
