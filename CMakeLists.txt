@@ -68,7 +68,7 @@ catkin_add_env_hooks(50.ppos_loopback SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes
+  LIBRARIES ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ppos_nodes
   CATKIN_DEPENDS ${PPOS_CATKIN_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -209,7 +209,7 @@ target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # catkin's include directories are system ones: their headers are not ours to warn about.
 target_include_directories(ppos_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_evaluation ppos_training ${catkin_LIBRARIES})
+target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ${catkin_LIBRARIES})
 add_dependencies(ppos_nodes ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_nodes)
 
@@ -305,6 +305,11 @@ if(benchmark_FOUND)
   target_link_libraries(ppos_bench_envs ppos_envs)
   ppos_strict_warnings(ppos_bench_envs)
 endif()
+# A task file's step against the C++ task's (docs/task_files.md, Speed).
+add_executable(ppos_bench_task_files benchmark/bench_task_files.cpp)
+target_link_libraries(ppos_bench_task_files ppos_taskfile)
+target_compile_definitions(ppos_bench_task_files PRIVATE PPOS_BENCH_TASK_DIR="${PPOS_SOURCE_TASK_DIR}")
+ppos_strict_warnings(ppos_bench_task_files)
 add_executable(ppos_bench_evaluation benchmark/bench_evaluation.cpp)
 target_link_libraries(ppos_bench_evaluation ppos_evaluation)
 ppos_strict_warnings(ppos_bench_evaluation)
@@ -368,6 +373,7 @@ if(CATKIN_ENABLE_TESTING)
     test/envs/test_envs_main.cpp
     test/envs/test_tasks.cpp
     test/envs/test_env_pool.cpp
+    test/envs/test_described_task.cpp
   )
   target_link_libraries(test_envs ppos_envs)
   ppos_strict_warnings(test_envs)
@@ -376,6 +382,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_taskfile
     test/taskfile/test_taskfile_main.cpp
     test/taskfile/test_task_file_parity.cpp
+    test/taskfile/test_task_file_errors.cpp
+    test/taskfile/test_randomisation.cpp
   )
   target_link_libraries(test_taskfile ppos_taskfile)
   target_compile_definitions(test_taskfile PRIVATE PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
@@ -446,14 +454,14 @@ endif()
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes ppos_nodelets ppos_loopback_bind
+install(TARGETS ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ppos_nodes ppos_nodelets ppos_loopback_bind
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train ppos_train_lqr
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY models tasks config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------------
@@ -481,7 +489,7 @@ add_dependencies(ppos_render_bag ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_render_bag)
 
 add_executable(ppos_render src/apps/render_main.cpp)
-target_link_libraries(ppos_render ppos_render_bag)
+target_link_libraries(ppos_render ppos_render_bag ppos_taskfile)
 ppos_strict_warnings(ppos_render)
 install(TARGETS ppos_render_core ppos_render_bag
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -1,7 +1,5 @@
 # InvertedPendulum as a task file: the C++ task's rules (Gym v2), step for step, terminations
-# included (test/taskfile/test_task_file_parity.cpp). Its randomisation block (off unless a run
-# asks for it: TaskOptions::randomise, ppos_train --randomise) is what docs/task_files.md's
-# robustness experiment trained with.
+# included (test/taskfile/test_task_file_parity.cpp).
 name: InvertedPendulum
 description: cart-pole balancing; +1 per step until the pole tilts beyond 0.2 rad
 model: ../models/inverted_pendulum.xml

@@ -10,9 +10,11 @@
 #include <string>
 #include <vector>
 
+#include "ppos/envs/task_registry.hpp"
 #include "ppos/render/checkpoint_rollout.hpp"
 #include "ppos/render/episode_video.hpp"
 #include "ppos/ros/episode_bag.hpp"
+#include "ppos/taskfile/task_file_loader.hpp"
 
 namespace {
 
@@ -178,11 +180,14 @@ int run(int argc, char** argv) {
   std::filesystem::create_directories(a.out);
   const std::string dir = a.out + "/";
   if (!a.checkpoint.empty()) {
+    // A task file as the checkpoint names it (its absolute path), and by its name in the output.
+    const ppos::envs::TaskSource source = ppos::envs::find_task(a.task, a.video.model_dir);
     const auto episodes = ppos::render::roll_out_checkpoint(
-        a.checkpoint, a.task, a.episodes, static_cast<std::uint64_t>(a.seed), a.video.model_dir);
+        a.checkpoint, source.reference, a.episodes, static_cast<std::uint64_t>(a.seed),
+        a.video.model_dir);
     for (std::size_t k = 0; k < episodes.size(); ++k) {
-      write({episodes[k]}, dir + a.task + "_" + stem(a.checkpoint) + "_episode" + std::to_string(k),
-            a.video);
+      write({episodes[k]},
+            dir + source.name + "_" + stem(a.checkpoint) + "_episode" + std::to_string(k), a.video);
     }
   } else if (a.side_by_side) {
     std::vector<ppos::render::RecordedEpisode> panels;
@@ -216,6 +221,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
+    ppos::taskfile::install_task_file_loader();  // --task and bags' tasks may be task files
     return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ppos_render: %s\n", e.what());

@@ -26,7 +26,10 @@
 
 #include "ppos/core/closest_name.hpp"
 #include "ppos/envs/env_pool.hpp"
+#include "ppos/envs/task_registry.hpp"
 #include "ppos/ros/message_conversion.hpp"
+#include "ppos/taskfile/task_file_loader.hpp"
+#include "ppos/taskfile/task_search.hpp"
 #include "ppos/training/alpha_setting.hpp"
 #include "ppos/training/checkpoint_path.hpp"
 #include "ppos/training/env_pool_stream.hpp"
@@ -44,11 +47,17 @@ extern "C" void on_signal(int sig) {
 
 const char* kUsage =
     R"(Usage: ppos_train [--flag value ...]   one training run in one process (no roscore)
-  --task NAME            HalfCheetah (default), Ant, Humanoid, Swimmer, Reacher, Hopper,
-                         Walker2d, InvertedPendulum
+  --task NAME|FILE       HalfCheetah (default), Ant, Humanoid, Swimmer, Reacher, Hopper,
+                         Walker2d, InvertedPendulum; a task file (path/to/robot.yaml), or the
+                         name of one in $PPOS_TASK_PATH or the package's tasks/ (CartPoleSwingUp)
+  --randomise B          true (default) or false: the task file's domain randomisation in the
+                         training environments
+  --test-randomise B     false (default) or true: also in the test environments
   --method M             ppo, pporb or ppos (default)
   --seed N               0 (default); the environments are seeded as ppos_sim seeds them
-  --preset P             default (config/base.yaml + config/TASK.yaml) or paper (config/paper/)
+  --preset P             default (config/base.yaml + config/TASK.yaml) or paper (config/paper/);
+                         a task file's config/NAME.yaml (NAME: its file's stem) is read if it
+                         exists
   --config FILE          a YAML file of your own (flat `key: value`, keys as config/base.yaml),
                          loaded after the preset's two; not read with --resume
   --alpha A              default (alpha_ppos / alpha_pporb of the config), auto or a number
@@ -91,7 +100,26 @@ struct Options {
   int checkpoint_every = 10;
   std::string bag, checkpoint, model_dir, progress;
   bool resume = false, overwrite = false;
+  bool randomise = true, test_randomise = false;
 };
+
+bool parse_bool_flag(const std::string& flag, const std::string& text) {
+  if (text == "true") return true;
+  if (text == "false") return false;
+  throw std::invalid_argument(flag + " " + text + ": expected true or false");
+}
+
+/// The name a task goes by in file names (checkpoint, config/NAME.yaml): a task file's stem, or
+/// the name given.
+std::string task_label(const std::string& task) {
+  return taskfile::is_task_file_path(task) ? std::filesystem::path(task).stem().string() : task;
+}
+
+/// Whether `task` is one of the C++ tasks (their config/TASK.yaml must exist).
+bool is_registered(const std::string& task) {
+  const std::vector<std::string> names = envs::task_names();
+  return std::find(names.begin(), names.end(), task) != names.end();
+}
 
 long parse_integer(const std::string& flag, const std::string& text, long minimum) {
   std::size_t used = 0;
@@ -115,7 +143,7 @@ std::optional<Options> parse_flags(int argc, char** argv) {
       "--alpha",       "--total-steps",    "--epochs",    "--steps-per-epoch", "--test-episodes",
       "--test-policy", "--epoch-counting", "--overwrite", "--progress",        "--test-threads",
       "--num-envs",    "--threads",        "--bag",       "--checkpoint",      "--checkpoint-every",
-      "--resume",      "--model-dir",      "--help"};
+      "--resume",      "--model-dir",      "--randomise", "--test-randomise",  "--help"};
   Options o;
   for (int i = 1; i < argc; ++i) {
     std::string flag = argv[i], value;
@@ -179,6 +207,10 @@ std::optional<Options> parse_flags(int argc, char** argv) {
       o.checkpoint_every = static_cast<int>(parse_integer(flag, value, 0));
     else if (flag == "--model-dir")
       o.model_dir = value;
+    else if (flag == "--randomise")
+      o.randomise = parse_bool_flag(flag, value);
+    else if (flag == "--test-randomise")
+      o.test_randomise = parse_bool_flag(flag, value);
   }
   if (o.preset != "default" && o.preset != "paper")
     throw std::invalid_argument("--preset " + o.preset + ": expected default or paper");
@@ -289,9 +321,11 @@ bool parse_epoch_counting(const std::string& text) {
 std::map<std::string, std::string> read_config_files(const Options& o) {
   std::map<std::string, std::string> values;
   const std::string dir = config_dir() + (o.preset == "default" ? "" : "/" + o.preset);
-  for (const std::string& file :
-       {dir + "/base.yaml", dir + "/" + o.task + ".yaml", o.config_file}) {
+  const std::string task_file = dir + "/" + task_label(o.task) + ".yaml";
+  for (const std::string& file : {dir + "/base.yaml", task_file, o.config_file}) {
     if (file.empty()) continue;
+    // A task file's own config is optional; a C++ task's is part of the preset.
+    if (file == task_file && !is_registered(o.task) && !std::filesystem::exists(file)) continue;
     for (const auto& [k, v] : read_flat_yaml(file)) values[k] = v;
   }
   return values;
@@ -324,16 +358,21 @@ int run(const Options& o) {
   const training::LogSink log = [](training::LogLevel level, const std::string& line) {
     (level == training::LogLevel::kInfo ? std::cout : std::cerr) << line << std::endl;
   };
-  const envs::TaskOptions task_options = read_task_options(o);
+  envs::TaskOptions task_options = read_task_options(o);
+  task_options.randomise = o.randomise;
   envs::EnvPool pool(o.task, o.num_envs, o.threads, o.seed, o.model_dir,
                      task_options);  // as ppos_sim's
   const envs::Task& task = pool.task(0);
+  // A task file is named by its absolute path in the checkpoint and the test environments (or
+  // by the name given, when found in the task search path).
+  const std::string reference = pool.task_reference();
   // The run keys are read on resume too (the configuration is the checkpoint's, the protocol
   // the preset's); PpoConfig's keys only for a new run.
   const std::map<std::string, std::string> values = read_config_files(o);
 
   training::RunSettings settings;
-  settings.task = o.task;
+  settings.task = reference;
+  settings.randomise_tests = o.test_randomise;
   settings.reward_term_names = task.reward_term_names();
   settings.checkpoint_every = o.checkpoint_every;
   settings.schedule = core::EpochSchedule{
@@ -355,9 +394,10 @@ int run(const Options& o) {
   settings.update_threads = o.threads;  // the pool and the updates take turns: both get them all
   settings.model_dir = o.model_dir;
   settings.log_name = "ppos_train";
-  settings.checkpoint_path = o.checkpoint.empty() ? training::default_checkpoint_path(
-                                                        o.task, o.method, o.seed, o.preset, o.alpha)
-                                                  : o.checkpoint;
+  settings.checkpoint_path =
+      o.checkpoint.empty() ? training::default_checkpoint_path(task_label(o.task), o.method, o.seed,
+                                                               o.preset, o.alpha)
+                           : o.checkpoint;
   training::check_writable_file(settings.checkpoint_path, "--checkpoint");
   if (!o.resume && !o.overwrite && std::filesystem::exists(settings.checkpoint_path)) {
     throw std::invalid_argument("the checkpoint '" + settings.checkpoint_path +
@@ -373,7 +413,7 @@ int run(const Options& o) {
         {"method", o.method}, {"seed", std::to_string(o.seed)}, {"alpha", o.alpha}};
     if (o.total_steps) given["total_steps"] = std::to_string(*o.total_steps);
     training::ResumedAgent resumed =
-        training::resume_agent(settings.checkpoint_path, o.task, pool.obs_dim(), pool.act_dim(),
+        training::resume_agent(settings.checkpoint_path, reference, pool.obs_dim(), pool.act_dim(),
                                pool.num_envs(), given, log, "ppos_train");
     settings.alpha_setting = resumed.alpha_setting;
     settings.resumed_metadata = resumed.metadata;
@@ -489,6 +529,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     ros::Time::init();  // wall-clock stamps, no master
+    taskfile::install_task_file_loader();
     return run(*options);
   } catch (const training::UnreadableCheckpoint& e) {
     std::cerr << "ppos_train: " << e.what() << "\n";

@@ -21,6 +21,7 @@ class NodeletOf : public nodelet::Nodelet {
  private:
   void onInit() override {
     shut_down_on_sigterm();  // the manager's process: its nodelets' shutdown paths run
+    taskfile::install_task_file_loader();  // every `task` parameter may name a task file
     // The trainer waits for the simulator in its constructor: construct off the manager's
     // loading thread so that nodelets loaded into the same manager do not wait for each other.
     init_thread_ = std::thread([this] {

@@ -44,6 +44,9 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   model_dir_ = pnh_.param<std::string>("model_dir", "");
   pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_, model_dir_,
                                           options);
+  // A task file by its absolute path (or its name in the task search path): what the trainer
+  // builds its test environments from and checks every observation against.
+  task_name_ = pool_->task_reference();
   pnh_.getParam("worker_cpus", worker_cpus_);
   pin_workers();
   use_sim_time_ = ros::param::param("/use_sim_time", false);

@@ -698,7 +698,7 @@ void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
   o.header.frame_id = "world";
   o.step = static_cast<std::uint64_t>(t);
   o.is_reset = t == 0;
-  o.task = task.name();
+  o.task = env_.task;  // the simulator's name of it: a task file's path
   o.num_envs = 1;
   o.obs_dim = static_cast<std::uint32_t>(task.obs_dim());
   o.observations.assign(obs, obs + task.obs_dim());
@@ -724,7 +724,7 @@ void TrainerNode::record_step(int t, const envs::Task& task, const double* obs,
     EnvState state;
     state.header.stamp = stamp;
     state.step = static_cast<std::uint64_t>(t);
-    state.task = task.name();
+    state.task = env_.task;
     state.qpos.assign(task.data()->qpos, task.data()->qpos + task.model()->nq);
     state.qvel.assign(task.data()->qvel, task.data()->qvel + task.model()->nv);
     episode_bag_->write("/ppos_eval/state", stamp, state);

@@ -72,9 +72,11 @@ TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log
   if (settings_.schedule.enabled()) {
     const int episodes =
         settings_.test_episodes > 0 ? settings_.test_episodes : kDefaultTestEpisodes;
+    envs::TaskOptions test_options = settings_.task_options;
+    test_options.randomise = test_options.randomise && settings_.randomise_tests;
     evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
         settings_.task, episodes, settings_.test_threads,
-        trainer_.agent().config().seed + 1000003ULL, settings_.model_dir, settings_.task_options,
+        trainer_.agent().config().seed + 1000003ULL, settings_.model_dir, test_options,
         settings_.test_policy);
   }
   const auto metadata = [&](const char* key) -> long {
@@ -137,6 +139,11 @@ std::vector<std::string> progress_identity(const TrainingRun& run) {
   for (std::string line; std::getline(options, line);) {
     const auto eq = line.find(" = ");
     lines.push_back("task." + line.substr(0, eq) + ": " + line.substr(eq + 3));
+  }
+  // Only for a task that randomises (the C++ tasks' identities read as before).
+  if (run.evaluator() && run.evaluator()->pool().num_episode_parameters() > 0) {
+    lines.push_back(std::string("task.randomise_tests: ") +
+                    (settings.randomise_tests ? "true" : "false"));
   }
   std::stringstream text(config.to_text());
   for (std::string line; std::getline(text, line);) {

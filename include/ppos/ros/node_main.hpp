@@ -9,6 +9,7 @@
 #include <exception>
 
 #include "ppos/ros/loopback_guard.hpp"
+#include "ppos/taskfile/task_file_loader.hpp"
 
 namespace ppos::nodes {
 
@@ -31,6 +32,7 @@ template <typename Node, typename... Args>
 int run_node(int argc, char** argv, const char* name, Args... args) {
   ros::init(argc, argv, name);
   shut_down_on_sigterm();
+  taskfile::install_task_file_loader();  // every `task` parameter may name a task file
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   try {

@@ -56,6 +56,10 @@ struct RunSettings {
   evaluation::TestPolicy test_policy = evaluation::TestPolicy::kDeterministic;
   /// Of the test environments: the simulator's (the same Gym semantics as training).
   envs::TaskOptions task_options;
+  /// Whether the test environments draw the task's domain randomisation too (a task file's
+  /// `randomisation` block). Default: they run the nominal model (TaskOptions::randomise off),
+  /// whatever the training environments do.
+  bool randomise_tests = false;
   /// A resumed run's checkpoint metadata (ResumedAgent::metadata): the epochs it had run and
   /// evaluated (keys "evaluated_epoch", "epoch", "epoch_start", which save() writes; a
   /// checkpoint without them had every epoch so far evaluated). Empty for a new run.
