@@ -289,6 +289,12 @@ if(CATKIN_ENABLE_TESTING)
   ppos_strict_warnings(test_analysis)
 endif()
 
+# A trained policy across a sweep of one randomised parameter of its task file (ROS-free).
+add_executable(ppos_robustness src/apps/robustness_main.cpp)
+target_link_libraries(ppos_robustness ppos_evaluation ppos_taskfile)
+ppos_strict_warnings(ppos_robustness)
+install(TARGETS ppos_robustness RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
 add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
 target_link_libraries(ppos_train_lqr ppos_core)
@@ -353,7 +359,9 @@ if(CATKIN_ENABLE_TESTING)
 
   # The per-step functions allocate nothing: malloc is replaced by a counter in this binary only.
   catkin_add_gtest(test_hot_path_allocations test/core/test_hot_path_allocations.cpp)
-  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs)
+  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs ppos_taskfile)
+  target_compile_definitions(test_hot_path_allocations PRIVATE
+    PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}")
   ppos_strict_warnings(test_hot_path_allocations)
 
   catkin_add_gtest(test_training test/training/test_training_main.cpp

@@ -50,8 +50,8 @@ extern "C" __attribute__((noinline)) double ppos_bench_step_loop(Task* task, con
   double total = 0;
   const int act_dim = task->act_dim();
   for (int t = 0; t < steps; ++t) {
-    const ppos::envs::StepOutcome r = task->step(actions + static_cast<std::size_t>(t) * act_dim,
-                                                 act_dim, obs);
+    const ppos::envs::StepOutcome r =
+        task->step(actions + static_cast<std::size_t>(t) * act_dim, act_dim, obs);
     total += r.reward;
     if (r.terminated || r.truncated) task->reset(obs);
   }

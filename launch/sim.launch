@@ -13,7 +13,10 @@
      simulator of another task). Bad num_envs / num_threads end the launch before anything
      starts (exit status 1). The node clears its private parameters first (clear_params). -->
 <launch>
-  <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
+  <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum; a task file (path/to/robot.yaml, relative to the launching shell's directory), or the name of one in $PPOS_TASK_PATH or the package's tasks/"/>
+  <!-- The node runs in $ROS_HOME: a relative task file path is made absolute here. -->
+  <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
+  <arg name="randomise" default="true" doc="a task file's domain randomisation in the environments"/>
   <arg name="seed" default="0" doc="the environments' seed stream; the trainer's seed for the run train.launch would make"/>
   <arg name="num_envs" default="8"/>
   <arg name="num_threads" default="2" doc="threads stepping the environments"/>
@@ -44,7 +47,8 @@
     <!-- One of several: its own topics, named after it, which its env_info tells the trainer. -->
     <remap if="$(eval str(index) != '')" from="observations" to="$(arg ns)/observations"/>
     <remap if="$(eval str(index) != '')" from="actions" to="$(arg ns)/actions"/>
-    <param name="task" value="$(arg task)"/>
+    <param name="task" value="$(arg task_ref)"/>
+    <param name="randomise" value="$(arg randomise)"/>
     <param name="num_envs" value="$(arg num_envs)"/>
     <param name="num_threads" value="$(arg num_threads)"/>
     <param name="seed" value="$(eval seed if str(index) == '' else int(seed) + int(index))"/>

@@ -12,7 +12,14 @@
      ppos_sim_k/actions (launch/include/simulators.launch), and gives the trainer their list
      (~sims); with local_sim:=false none of them is started here (sim.launch index:=k). -->
 <launch>
-  <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum"/>
+  <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum; a task file (path/to/robot.yaml, relative to the launching shell's directory), or the name of one in $PPOS_TASK_PATH or the package's tasks/ (CartPoleSwingUp)"/>
+  <!-- The nodes run in $ROS_HOME: a relative task file path is made absolute here; its stem names
+       the checkpoint and config/STEM.yaml. -->
+  <arg name="task_is_file" value="$(eval task.endswith('.yaml') or task.endswith('.yml') or '/' in task)"/>
+  <arg name="task_ref" value="$(eval task if not task_is_file or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
+  <arg name="task_stem" value="$(eval task.split('/')[-1].rsplit('.', 1)[0] if task_is_file else task)"/>
+  <arg name="randomise" default="true" doc="a task file's domain randomisation in the training environments"/>
+  <arg name="randomise_tests" default="false" doc="also in the trainer's test environments (default: the nominal model)"/>
   <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
   <arg name="seed" default="0"/>
   <arg name="total_steps" default="" doc="the budget, in the config's budget_unit (default preset: environment steps; paper: gradient steps); empty: the config's (250000; 1000000 for Humanoid, and with the default preset Hopper, Walker2d), or on resume:=true the checkpoint's"/>
@@ -21,7 +28,7 @@
   <arg name="num_threads" default="2" doc="threads stepping the environments; with num_sims:=K > 1 shared out among the K simulators (num_threads / K each, at least 1)"/>
   <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's protocol: gradient-step budget, 10-episode rollouts)"/>
   <arg name="config" default="" doc="a YAML file of your own, loaded after the preset's two (its keys win); not read on resume"/>
-  <arg name="checkpoint" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/ppos_%s_%s_%s%s%s.ckpt' % (task, method, seed, '' if preset == 'default' else '_' + preset, '' if alpha == 'default' or method == 'ppo' else '_a' + str(alpha)))" doc="$ROS_HOME (~/.ros)/ppos_TASK_METHOD_SEED[_PRESET][_aALPHA].ckpt"/>
+  <arg name="checkpoint" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/ppos_%s_%s_%s%s%s.ckpt' % (task_stem, method, seed, '' if preset == 'default' else '_' + preset, '' if alpha == 'default' or method == 'ppo' else '_a' + str(alpha)))" doc="$ROS_HOME (~/.ros)/ppos_TASK_METHOD_SEED[_PRESET][_aALPHA].ckpt"/>
   <arg name="overwrite" default="false" doc="start afresh even though the checkpoint exists (replacing it); without it or resume:=true an existing checkpoint ends the launch"/>
   <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>
   <arg name="resume" default="false" doc="continue from the checkpoint: its configuration and budget (unless total_steps is given); method, seed and alpha must match it"/>
@@ -41,6 +48,7 @@
 
   <!-- The preset's files; the task file holds only what differs from the base. -->
   <arg name="preset_dir" value="$(eval find('ppos') + '/config' + ('' if preset == 'default' else '/' + preset))"/>
+  <arg name="task_config" default="$(eval preset_dir + '/' + task_stem + '.yaml')" doc="the trainer's settings of the task, loaded after the preset's base.yaml: config/TASK.yaml (a task file: config/STEM.yaml); none: no such file (a task file of your own without one)"/>
   <!-- Arguments the simulator would refuse end the launch here, with exit status 1 (roslaunch
        exits 0 when a required node dies, so a node cannot give the launch a failing status). -->
   <arg name="check_num_envs" value="$(eval 1 if str(num_envs).isdigit() and int(num_envs) > 0 else int('train.launch: num_envs:=%s must be a positive integer' % num_envs))"/>
@@ -59,7 +67,8 @@
   <param if="$(eval local_sim and num_sims == 1)" name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays; local_sim:=false: sim.launch's trainer argument) -->
   <group unless="$(arg nodelet)">
     <node if="$(eval local_sim and num_sims == 1)" pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
-      <param name="task" value="$(arg task)"/>
+      <param name="task" value="$(arg task_ref)"/>
+      <param name="randomise" value="$(arg randomise)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
       <param name="seed" value="$(arg seed)"/>
@@ -71,7 +80,7 @@
     </node>
     <node pkg="ppos" type="ppos_trainer" name="ppos_trainer" output="$(arg output)" required="true" clear_params="true">
       <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
-      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/$(arg task).yaml"/>
+      <rosparam if="$(eval task_config not in ('', 'none') and not resume)" command="load" file="$(arg task_config)"/>
       <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
       <!-- One simulator: its network thread beside the simulator's; several: not pinned, as
            that thread answers all of them. -->
@@ -89,6 +98,7 @@
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
+      <param name="randomise_tests" value="$(arg randomise_tests)"/>
       <param if="$(eval num_sims > 1)" name="sims" type="yaml" value="$(arg sims)"/>
     </node>
   </group>
@@ -98,7 +108,8 @@
       <param name="num_worker_threads" value="4"/>
     </node>
     <node if="$(eval local_sim and num_sims == 1)" pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
-      <param name="task" value="$(arg task)"/>
+      <param name="task" value="$(arg task_ref)"/>
+      <param name="randomise" value="$(arg randomise)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="num_threads" value="$(arg num_threads)"/>
       <param name="seed" value="$(arg seed)"/>
@@ -108,7 +119,7 @@
     </node>
     <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
       <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
-      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/$(arg task).yaml"/>
+      <rosparam if="$(eval task_config not in ('', 'none') and not resume)" command="load" file="$(arg task_config)"/>
       <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
       <param name="method" value="$(arg method)"/>
       <param name="seed" value="$(arg seed)"/>
@@ -123,6 +134,7 @@
       <param name="episode_bag" value="$(arg episode_bag)"/>
       <param name="record_every" value="$(arg record_every)"/>
       <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
+      <param name="randomise_tests" value="$(arg randomise_tests)"/>
       <param if="$(eval num_sims > 1)" name="sims" type="yaml" value="$(arg sims)"/>
     </node>
   </group>
@@ -131,7 +143,8 @@
   <include if="$(eval local_sim and num_sims > 1)" file="$(dirname)/include/simulators.launch">
     <arg name="index" value="0"/>
     <arg name="num_sims" value="$(arg num_sims)"/>
-    <arg name="task" value="$(arg task)"/>
+    <arg name="task" value="$(arg task_ref)"/>
+    <arg name="randomise" value="$(arg randomise)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="num_envs" value="$(arg num_envs)"/>
     <arg name="num_threads" value="$(arg num_threads)"/>

@@ -5,12 +5,13 @@
   * qpos = (slider, hinge); hinge angle 0 = pole upright (the geom points up +z from the hinge),
     pi = hanging down. The hinge is unlimited, so the angle winds.
   * The rail is 4 m long; the slider is limited to [-1.8, 1.8] m (soft limits stop the cart).
-  * One motor pushes the cart: gear 10, control range [-1, 1] (at most 10 N).
+  * One motor pushes the cart: gear 20, control range [-1, 1] (at most 20 N).
   * No contacts (contype 0 everywhere).
 -->
 <mujoco model="cartpole_swingup">
   <compiler angle="radian" inertiafromgeom="true"/>
   <option timestep="0.01" gravity="0 0 -9.81" integrator="RK4"/>
+  <size nstack="3000"/>
 
   <default>
     <joint damping="0.05"/>
@@ -34,6 +35,6 @@
   </worldbody>
 
   <actuator>
-    <motor name="push" joint="slider" gear="10" ctrllimited="true" ctrlrange="-1 1"/>
+    <motor name="push" joint="slider" gear="20" ctrllimited="true" ctrlrange="-1 1"/>
   </actuator>
 </mujoco>

@@ -5,8 +5,8 @@
 name: CartPoleSwingUp
 description: swing the pole up from hanging and balance it, cart near the centre
 model: ../models/cartpole_swingup.xml
-frame_skip: 2               # dt = 0.02 s
-time_limit: 500             # 10 s
+frame_skip: 4               # dt = 0.04 s
+time_limit: 250             # 10 s
 
 observation:
   - {qpos: slider}                       # cart position, m
@@ -32,10 +32,10 @@ reset:
 
 # Domain randomisation, drawn every episode when a run asks for it (ppos_train --randomise true
 # is the default; the test episodes use the nominal model unless --test-randomise true).
+# docs/task_files.md's robustness experiment trained with this block.
 randomisation:
-  - {body_mass: [pole], scale: [0.5, 2.0]}
+  - {body_mass: [pole], scale: [0.5, 2.0]}       # mass and inertia
   - {body_mass: [cart], scale: [0.7, 1.5]}
   - {joint_damping: [hinge], scale: [0.5, 2.0]}
   - {actuator_gain: [push], scale: [0.8, 1.2]}
-  - {observation_noise: [0.0, 0.01]}
-  - {action_delay: [0, 1]}
+  - {observation_noise: [0.0, 0.005]}            # std, per episode; a normal draw per entry per step

@@ -5,7 +5,8 @@
 <launch>
   <arg name="index"/>
   <arg name="num_sims"/>
-  <arg name="task"/>
+  <arg name="task" doc="a task name, or a task file's absolute path"/>
+  <arg name="randomise" default="true" doc="a task file's domain randomisation"/>
   <arg name="seed"/>
   <arg name="num_envs"/>
   <arg name="num_threads" doc="the threads of all num_sims simulators: each has num_threads / num_sims of them (at least 1)"/>
@@ -25,6 +26,7 @@
   <include unless="$(arg nodelet)" file="$(dirname)/../sim.launch">
     <arg name="index" value="$(arg index)"/>
     <arg name="task" value="$(arg task)"/>
+    <arg name="randomise" value="$(arg randomise)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="num_envs" value="$(arg num_envs)"/>
     <arg name="num_threads" value="$(arg sim_threads)"/>
@@ -41,6 +43,7 @@
     <remap from="observations" to="$(arg name)/observations"/>
     <remap from="actions" to="$(arg name)/actions"/>
     <param name="task" value="$(arg task)"/>
+    <param name="randomise" value="$(arg randomise)"/>
     <param name="num_envs" value="$(arg num_envs)"/>
     <param name="num_threads" value="$(arg sim_threads)"/>
     <param name="seed" value="$(eval int(seed) + int(index))"/>
@@ -53,6 +56,7 @@
     <arg name="index" value="$(eval int(index) + 1)"/>
     <arg name="num_sims" value="$(arg num_sims)"/>
     <arg name="task" value="$(arg task)"/>
+    <arg name="randomise" value="$(arg randomise)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="num_envs" value="$(arg num_envs)"/>
     <arg name="num_threads" value="$(arg num_threads)"/>

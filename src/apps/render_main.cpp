@@ -182,9 +182,9 @@ int run(int argc, char** argv) {
   if (!a.checkpoint.empty()) {
     // A task file as the checkpoint names it (its absolute path), and by its name in the output.
     const ppos::envs::TaskSource source = ppos::envs::find_task(a.task, a.video.model_dir);
-    const auto episodes = ppos::render::roll_out_checkpoint(
-        a.checkpoint, source.reference, a.episodes, static_cast<std::uint64_t>(a.seed),
-        a.video.model_dir);
+    const auto episodes =
+        ppos::render::roll_out_checkpoint(a.checkpoint, source.reference, a.episodes,
+                                          static_cast<std::uint64_t>(a.seed), a.video.model_dir);
     for (std::size_t k = 0; k < episodes.size(); ++k) {
       write({episodes[k]},
             dir + source.name + "_" + stem(a.checkpoint) + "_episode" + std::to_string(k), a.video);

@@ -394,10 +394,10 @@ int run(const Options& o) {
   settings.update_threads = o.threads;  // the pool and the updates take turns: both get them all
   settings.model_dir = o.model_dir;
   settings.log_name = "ppos_train";
-  settings.checkpoint_path =
-      o.checkpoint.empty() ? training::default_checkpoint_path(task_label(o.task), o.method, o.seed,
-                                                               o.preset, o.alpha)
-                           : o.checkpoint;
+  settings.checkpoint_path = o.checkpoint.empty()
+                                 ? training::default_checkpoint_path(task_label(o.task), o.method,
+                                                                     o.seed, o.preset, o.alpha)
+                                 : o.checkpoint;
   training::check_writable_file(settings.checkpoint_path, "--checkpoint");
   if (!o.resume && !o.overwrite && std::filesystem::exists(settings.checkpoint_path)) {
     throw std::invalid_argument("the checkpoint '" + settings.checkpoint_path +

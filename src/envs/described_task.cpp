@@ -54,13 +54,20 @@ std::vector<int> fixed_indices(const TaskPlan& plan, const TaskOptions& options)
 
 const double* field_of(const mjData* d, TaskPlan::Field field) {
   switch (field) {
-    case TaskPlan::Field::kQpos: return d->qpos;
-    case TaskPlan::Field::kQvel: return d->qvel;
-    case TaskPlan::Field::kSensordata: return d->sensordata;
-    case TaskPlan::Field::kXpos: return d->xpos;
-    case TaskPlan::Field::kXquat: return d->xquat;
-    case TaskPlan::Field::kSiteXpos: return d->site_xpos;
-    case TaskPlan::Field::kCfrcExt: return d->cfrc_ext;
+    case TaskPlan::Field::kQpos:
+      return d->qpos;
+    case TaskPlan::Field::kQvel:
+      return d->qvel;
+    case TaskPlan::Field::kSensordata:
+      return d->sensordata;
+    case TaskPlan::Field::kXpos:
+      return d->xpos;
+    case TaskPlan::Field::kXquat:
+      return d->xquat;
+    case TaskPlan::Field::kSiteXpos:
+      return d->site_xpos;
+    case TaskPlan::Field::kCfrcExt:
+      return d->cfrc_ext;
   }
   return d->qpos;
 }
@@ -127,7 +134,9 @@ void DescribedTask::draw_parameters(TaskRng& rng) {
     }
     parameters_[p].value = value;
   }
-  const auto value_of = [&](int p) { return p < 0 ? 0.0 : parameters_[static_cast<std::size_t>(p)].value; };
+  const auto value_of = [&](int p) {
+    return p < 0 ? 0.0 : parameters_[static_cast<std::size_t>(p)].value;
+  };
   observation_noise_ = value_of(plan_->observation_noise);
   action_noise_ = value_of(plan_->action_noise);
   delay_ = std::clamp(static_cast<int>(value_of(plan_->action_delay)), 0, plan_->max_action_delay);

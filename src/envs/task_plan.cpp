@@ -18,25 +18,39 @@ using Plan = TaskPlan;
 
 const char* kind_name(mjtObj type) {
   switch (type) {
-    case mjOBJ_BODY: return "body";
-    case mjOBJ_JOINT: return "joint";
-    case mjOBJ_GEOM: return "geom";
-    case mjOBJ_SITE: return "site";
-    case mjOBJ_ACTUATOR: return "actuator";
-    case mjOBJ_SENSOR: return "sensor";
-    default: return "element";
+    case mjOBJ_BODY:
+      return "body";
+    case mjOBJ_JOINT:
+      return "joint";
+    case mjOBJ_GEOM:
+      return "geom";
+    case mjOBJ_SITE:
+      return "site";
+    case mjOBJ_ACTUATOR:
+      return "actuator";
+    case mjOBJ_SENSOR:
+      return "sensor";
+    default:
+      return "element";
   }
 }
 
 int count_of(const mjModel* m, mjtObj type) {
   switch (type) {
-    case mjOBJ_BODY: return m->nbody;
-    case mjOBJ_JOINT: return m->njnt;
-    case mjOBJ_GEOM: return m->ngeom;
-    case mjOBJ_SITE: return m->nsite;
-    case mjOBJ_ACTUATOR: return m->nu;
-    case mjOBJ_SENSOR: return m->nsensor;
-    default: return 0;
+    case mjOBJ_BODY:
+      return m->nbody;
+    case mjOBJ_JOINT:
+      return m->njnt;
+    case mjOBJ_GEOM:
+      return m->ngeom;
+    case mjOBJ_SITE:
+      return m->nsite;
+    case mjOBJ_ACTUATOR:
+      return m->nu;
+    case mjOBJ_SENSOR:
+      return m->nsensor;
+    default:
+      return 0;
   }
 }
 
@@ -72,9 +86,9 @@ class Resolver {
   const mjModel* model() const { return m_; }
 
   [[noreturn]] void fail(const Origin& origin, const std::string& what) const {
-    const std::string where = origin.empty() ? (description_.origin.empty() ? description_.name
-                                                                            : description_.origin)
-                                             : origin;
+    const std::string where =
+        origin.empty() ? (description_.origin.empty() ? description_.name : description_.origin)
+                       : origin;
     throw std::invalid_argument(where + ": " + what);
   }
 
@@ -177,8 +191,7 @@ std::vector<int> joint_entries(const Resolver& r, const ObservationTerm& term, b
     const int first = positions ? m->jnt_qposadr[j] : m->jnt_dofadr[j];
     if (entry >= width) {
       r.fail(term.origin, "exclude '" + e + "': joint '" + joint + "' has " +
-                              std::to_string(width) + (positions ? " qpos" : " qvel") +
-                              " entries");
+                              std::to_string(width) + (positions ? " qpos" : " qvel") + " entries");
     }
     for (int k = 0; k < width; ++k) {
       if (entry < 0 || entry == k) excluded.insert(first + k);
@@ -271,8 +284,8 @@ void compile_observation(const Resolver& r, const ObservationTerm& term, Plan& p
       for (int b : r.ids(mjOBJ_BODY, term.names, term.origin, true)) {
         for (int k = 0; k < width; ++k) entries.push_back(width * b + k);
       }
-      add_copies(plan, quat ? Plan::Field::kXquat : (forces ? Plan::Field::kCfrcExt
-                                                            : Plan::Field::kXpos),
+      add_copies(plan,
+                 quat ? Plan::Field::kXquat : (forces ? Plan::Field::kCfrcExt : Plan::Field::kXpos),
                  entries, base);
       if (forces) plan.uses_contact_forces = true;
       break;
@@ -472,7 +485,8 @@ void compile_randomisation(const Resolver& r, const Randomisation& e, Plan& plan
       r.fail(e.origin, "'" + name + "' is randomised twice");
     }
     plan.parameter_names.push_back(name);
-    const bool scale = e.perturbation == Perturbation::kScale && e.quantity != RandomisedQuantity::kObservationNoise &&
+    const bool scale = e.perturbation == Perturbation::kScale &&
+                       e.quantity != RandomisedQuantity::kObservationNoise &&
                        e.quantity != RandomisedQuantity::kActionNoise &&
                        e.quantity != RandomisedQuantity::kActionDelay;
     plan.parameters.push_back({e.quantity, e.low, e.high, scale ? 1.0 : 0.0});
@@ -524,8 +538,8 @@ void compile_randomisation(const Resolver& r, const Randomisation& e, Plan& plan
       if (e.perturbation == Perturbation::kOffset) {
         for (const Element& el : elements) {
           if (!(el.edits[0].second[0] + e.low > 0)) {
-            r.fail(e.origin, "body_mass: an offset of " + std::to_string(e.low) +
-                                 " leaves body '" + el.name + "' without mass");
+            r.fail(e.origin, "body_mass: an offset of " + std::to_string(e.low) + " leaves body '" +
+                                 el.name + "' without mass");
           }
         }
       }
@@ -533,10 +547,10 @@ void compile_randomisation(const Resolver& r, const Randomisation& e, Plan& plan
       break;
     case RandomisedQuantity::kGeomFriction:
       for (int g : r.ids(mjOBJ_GEOM, e.names, e.origin)) {
-        elements.push_back(
-            {element_name(m, mjOBJ_GEOM, g),
-             {{g, {m->geom_friction[3 * g], m->geom_friction[3 * g + 1],
-                   m->geom_friction[3 * g + 2], 0}}}});
+        elements.push_back({element_name(m, mjOBJ_GEOM, g),
+                            {{g,
+                              {m->geom_friction[3 * g], m->geom_friction[3 * g + 1],
+                               m->geom_friction[3 * g + 2], 0}}}});
       }
       break;
     case RandomisedQuantity::kJointDamping:
@@ -559,10 +573,11 @@ void compile_randomisation(const Resolver& r, const Randomisation& e, Plan& plan
         r.fail(e.origin, "actuator_gain takes a scale (the gain and its bias terms together)");
       }
       for (int a : r.ids(mjOBJ_ACTUATOR, e.names, e.origin)) {
-        elements.push_back({element_name(m, mjOBJ_ACTUATOR, a),
-                            {{a,
-                              {m->actuator_gainprm[mjNGAIN * a], m->actuator_biasprm[mjNBIAS * a + 1],
-                               m->actuator_biasprm[mjNBIAS * a + 2], 0}}}});
+        elements.push_back(
+            {element_name(m, mjOBJ_ACTUATOR, a),
+             {{a,
+               {m->actuator_gainprm[mjNGAIN * a], m->actuator_biasprm[mjNBIAS * a + 1],
+                m->actuator_biasprm[mjNBIAS * a + 2], 0}}}});
       }
       break;
     case RandomisedQuantity::kGravity: {

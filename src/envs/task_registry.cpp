@@ -58,8 +58,6 @@ const Entry* entry_named(const std::string& name) {
                               "install_task_file_loader())");
 }
 
-
-
 }  // namespace
 
 std::vector<std::string> task_names() {

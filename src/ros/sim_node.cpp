@@ -40,6 +40,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   envs::TaskOptions options;
   options.zero_contact_forces = pnh_.param("zero_contact_forces", false);
   options.clamp_actions = pnh_.param("clamp_actions", true);
+  options.randomise = pnh_.param("randomise", true);  // a task file's domain randomisation
   task_options_ = envs::to_text(options);
   model_dir_ = pnh_.param<std::string>("model_dir", "");
   pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_, model_dir_,

@@ -76,6 +76,8 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   settings.update_threads = read_at_least(
       "num_threads", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 1);
   settings.model_dir = pnh_.param<std::string>("model_dir", "");
+  // A task file's domain randomisation in the test environments too (default: nominal model).
+  settings.randomise_tests = pnh_.param("randomise_tests", false);
   settings.test_policy =
       evaluation::parse_test_policy(pnh_.param<std::string>("test_policy", "deterministic"));
   const bool overwrite = pnh_.param("overwrite", false);
@@ -310,7 +312,8 @@ std::set<std::string> TrainerNode::known_parameters() {
                           "epoch_counting",
                           "overwrite",
                           "progress",
-                          "checkpoint_dir"}) {
+                          "checkpoint_dir",
+                          "randomise_tests"}) {
     known.insert(key);
   }
   return known;

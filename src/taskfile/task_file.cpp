@@ -21,18 +21,26 @@ std::vector<std::string> kind_names(const std::vector<Kind>& kinds) {
   return names;
 }
 
-const std::vector<ObservationSource> kSources = {
-    ObservationSource::kQpos,           ObservationSource::kQvel,
-    ObservationSource::kSensor,         ObservationSource::kBodyPosition,
-    ObservationSource::kBodyOrientation, ObservationSource::kBodyVelocity,
-    ObservationSource::kSitePosition,   ObservationSource::kDifference,
-    ObservationSource::kPreviousAction, ObservationSource::kContactForces};
+const std::vector<ObservationSource> kSources = {ObservationSource::kQpos,
+                                                 ObservationSource::kQvel,
+                                                 ObservationSource::kSensor,
+                                                 ObservationSource::kBodyPosition,
+                                                 ObservationSource::kBodyOrientation,
+                                                 ObservationSource::kBodyVelocity,
+                                                 ObservationSource::kSitePosition,
+                                                 ObservationSource::kDifference,
+                                                 ObservationSource::kPreviousAction,
+                                                 ObservationSource::kContactForces};
 
-const std::vector<QuantityKind> kQuantities = {
-    QuantityKind::kAlive,          QuantityKind::kJointPosition, QuantityKind::kJointVelocity,
-    QuantityKind::kForwardVelocity, QuantityKind::kHeight,       QuantityKind::kUpright,
-    QuantityKind::kDistance,       QuantityKind::kControlSquared,
-    QuantityKind::kContactForceSquared};
+const std::vector<QuantityKind> kQuantities = {QuantityKind::kAlive,
+                                               QuantityKind::kJointPosition,
+                                               QuantityKind::kJointVelocity,
+                                               QuantityKind::kForwardVelocity,
+                                               QuantityKind::kHeight,
+                                               QuantityKind::kUpright,
+                                               QuantityKind::kDistance,
+                                               QuantityKind::kControlSquared,
+                                               QuantityKind::kContactForceSquared};
 
 const std::vector<RandomisedQuantity> kRandomised = {
     RandomisedQuantity::kBodyMass,         RandomisedQuantity::kGeomFriction,
@@ -168,8 +176,8 @@ class Parser {
     if (q.kind == QuantityKind::kAlive) {
       if (!f_.as_bool(value, name)) f_.fail(value, "alive: write true (or leave the term out)");
     } else {
-      const bool all_allowed = q.kind == QuantityKind::kControlSquared ||
-                               q.kind == QuantityKind::kContactForceSquared;
+      const bool all_allowed =
+          q.kind == QuantityKind::kControlSquared || q.kind == QuantityKind::kContactForceSquared;
       q.names = f_.as_names(value, name, all_allowed);
     }
     if (entry["axis"]) {
@@ -202,8 +210,8 @@ class Parser {
       envs::RewardTerm t;
       t.origin = f_.where(entry);
       t.quantity = parse_quantity(entry, "reward term");
-      t.name = entry["name"] ? f_.as_string(entry["name"], "name")
-                             : envs::to_string(t.quantity.kind);
+      t.name =
+          entry["name"] ? f_.as_string(entry["name"], "name") : envs::to_string(t.quantity.kind);
       for (const envs::RewardTerm& other : d.reward) {
         if (other.name == t.name) {
           f_.fail(entry, "reward term '" + t.name + "' is given twice (give each a name)");
@@ -222,7 +230,8 @@ class Parser {
     if (!node["healthy"]) return;
     const YAML::Node list = node["healthy"];
     if (!list.IsSequence()) f_.fail(list, "healthy: expected a list of ranges");
-    const std::vector<std::string> keys = plus(kind_names(kQuantities), {"range", "axis", "clip", "fused"});
+    const std::vector<std::string> keys =
+        plus(kind_names(kQuantities), {"range", "axis", "clip", "fused"});
     for (const YAML::Node& entry : list) {
       f_.check_map(entry, "healthy range", keys);
       envs::TerminationRange r;
@@ -316,9 +325,8 @@ class Parser {
           f_.fail(entry, what + ": give one of scale and offset");
         const bool scale = entry["scale"].IsDefined();
         r.perturbation = scale ? envs::Perturbation::kScale : envs::Perturbation::kOffset;
-        const auto [low, high] =
-            f_.as_range(scale ? entry["scale"] : entry["offset"], scale ? "scale" : "offset",
-                        false, true);
+        const auto [low, high] = f_.as_range(scale ? entry["scale"] : entry["offset"],
+                                             scale ? "scale" : "offset", false, true);
         r.low = low;
         r.high = high;
         if (entry["shared"]) r.shared = f_.as_bool(entry["shared"], "shared");

@@ -17,7 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 }  // namespace
 
@@ -35,7 +36,7 @@ std::vector<std::string> task_search_path() {
   }
   std::error_code ec;
   dirs.push_back(fs::is_directory(PPOS_SOURCE_TASK_DIR, ec) ? PPOS_SOURCE_TASK_DIR
-                                                             : PPOS_INSTALL_TASK_DIR);
+                                                            : PPOS_INSTALL_TASK_DIR);
   return dirs;
 }
 
@@ -75,10 +76,10 @@ std::string find_task_file(const std::string& task) {
     for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
     return out.empty() ? std::string("none") : out;
   };
-  throw std::invalid_argument("unknown task '" + task + "' (did you mean '" +
-                              core::closest_name(task, all) + "'?) known tasks: " +
-                              join(registered) + "; task files: " + join(files) +
-                              " (searched " + join(dirs) + ", and $PPOS_TASK_PATH)");
+  throw std::invalid_argument(
+      "unknown task '" + task + "' (did you mean '" + core::closest_name(task, all) +
+      "'?) known tasks: " + join(registered) + "; task files: " + join(files) + " (searched " +
+      join(dirs) + ", and $PPOS_TASK_PATH)");
 }
 
 }  // namespace ppos::taskfile

@@ -1,5 +1,6 @@
 // The per-step functions of training allocate nothing once warmed up: PpoAgent::act and
-// observe, OnlineTrainer::step (steps that do not update), EnvPool::step and Task::step.
+// observe, OnlineTrainer::step (steps that do not update), EnvPool::step and Task::step (the C++
+// tasks and task files, randomised ones included, resets too).
 //
 // This binary replaces malloc and its relatives (operator new and Eigen both end in them) with
 // counting forwards to glibc's allocator, so it runs apart from the other core tests.
@@ -16,6 +17,7 @@
 #include "ppos/core/rng.hpp"
 #include "ppos/envs/env_pool.hpp"
 #include "ppos/envs/task_registry.hpp"
+#include "ppos/taskfile/task_file_loader.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -292,6 +294,26 @@ TEST(HotPathAllocations, TaskStepAllocatesNothing) {
     for (int k = 0; k < kSteps; ++k) task->step(action.data(), task->act_dim(), obs.data());
     task->reset(obs.data());
     EXPECT_EQ(counter.stop(), 0) << name;
+  }
+}
+
+TEST(HotPathAllocations, TaskFileStepAndResetAllocateNothing) {
+  ppos::taskfile::install_task_file_loader();
+  for (const char* file : {"HalfCheetah", "Reacher", "InvertedPendulum", "CartPoleSwingUp"}) {
+    const std::unique_ptr<ppos::envs::Task> task =
+        ppos::envs::make_task(std::string(PPOS_TEST_TASK_DIR) + "/" + file + ".yaml");
+    std::vector<double> obs(static_cast<std::size_t>(task->obs_dim()));
+    const std::vector<double> action(static_cast<std::size_t>(task->act_dim()), 0.05);
+    task->seed(1);
+    task->reset(obs.data());
+    task->step(action.data(), task->act_dim(), obs.data());
+    AllocationCounter counter;
+    for (int k = 0; k < kSteps; ++k) {
+      task->step(action.data(), task->act_dim(), obs.data());
+      if (k % 50 == 0) task->reset(obs.data());  // draws the randomisation, mj_setConst
+    }
+    EXPECT_EQ(counter.stop(), 0) << file;
+    EXPECT_EQ(task->episode_parameters().empty(), std::string(file) != "CartPoleSwingUp");
   }
 }
 

@@ -147,8 +147,8 @@ TEST(DescribedTask, TheModelCheckNamesTheOriginAndTheClosestName) {
   const LoadedModel model = arm_model();
   TaskDescription d = arm_description();
   d.observation[1] = term(ObservationSource::kSitePosition, {"tpi"}, "arm.yaml:9:5");
-  EXPECT_EQ(error_of(d, model), "arm.yaml:9:5: no site 'tpi' in model '" + model.path +
-                                    "' (closest: 'tip')");
+  EXPECT_EQ(error_of(d, model),
+            "arm.yaml:9:5: no site 'tpi' in model '" + model.path + "' (closest: 'tip')");
   d = arm_description();
   d.observation[2] = term(ObservationSource::kDifference, {"arm", "goal"});
   const std::string ambiguous = error_of(d, model);
@@ -176,8 +176,7 @@ TEST(DescribedTask, TheModelCheckNamesTheOriginAndTheClosestName) {
   EXPECT_NE(error_of(d, model).find("no point of the box"), std::string::npos);
   // A model of other sizes than the plan's.
   const auto plan = compile_task_plan(arm_description(), model.model.get(), model.path);
-  EXPECT_THROW(DescribedTask(plan, load_model(task_model_path("Reacher")), {}),
-               std::runtime_error);
+  EXPECT_THROW(DescribedTask(plan, load_model(task_model_path("Reacher")), {}), std::runtime_error);
 }
 
 TaskDescription inverted_pendulum() {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <random>
 #include <set>
@@ -25,7 +26,28 @@ using testing_support::random_action;
 using testing_support::task_file;
 using testing_support::write_task_file;
 
-const std::string kCartPole = task_file("CartPoleSwingUp.yaml");
+/// The cart-pole with every kind of randomisation (the shipped file's block may change).
+std::string randomised_cart_pole() {
+  std::ifstream in(task_file("CartPoleSwingUp.yaml"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text = text.substr(0, text.find("\nrandomisation:"));
+  text.replace(text.find("../models/"), 10, "MODELS/");
+  text +=
+      "\nrandomisation:\n"
+      "  - {body_mass: [pole], scale: [0.5, 2.0]}\n"
+      "  - {body_mass: [cart], scale: [0.7, 1.5]}\n"
+      "  - {joint_damping: [hinge], scale: [0.5, 2.0]}\n"
+      "  - {actuator_gain: [push], scale: [0.8, 1.2]}\n"
+      "  - {observation_noise: [0.0, 0.01]}\n"
+      "  - {action_delay: [0, 1]}\n"
+      "  - {geom_friction: all, scale: [0.5, 1.5], shared: true}\n"
+      "  - {joint_armature: [slider], offset: [0.0, 0.01]}\n"
+      "  - {gravity: [z], offset: [-0.5, 0.5]}\n"
+      "  - {action_noise: [0.0, 0.02]}\n";
+  return write_task_file("ppos_cartpole_randomised.yaml", text);
+}
+
+const std::string kCartPole = randomised_cart_pole();
 
 double parameter(const envs::Task& task, const std::string& name) {
   for (const envs::EpisodeParameter& p : task.episode_parameters()) {
@@ -50,8 +72,8 @@ std::vector<double> run_pool(const std::string& task, std::uint64_t seed, int st
       actions.insert(actions.end(), a.begin(), a.end());
     }
     pool.step(actions.data(), batch);
-    for (const auto* v : {&batch.obs, &batch.reward, &batch.reward_terms,
-                          &batch.episode_parameters})
+    for (const auto* v :
+         {&batch.obs, &batch.reward, &batch.reward_terms, &batch.episode_parameters})
       out.insert(out.end(), v->begin(), v->end());
   }
   return out;
@@ -73,11 +95,15 @@ TEST(Randomisation, ARandomisedRunReproducesForASeed) {
 
 TEST(Randomisation, EachEpisodeAndEachEnvironmentDrawsWithinTheRanges) {
   envs::EnvPool pool(kCartPole, 3, 1, 11);
-  ASSERT_EQ(pool.num_episode_parameters(), 6);
-  const std::vector<std::string> expected = {"body_mass/pole",     "body_mass/cart",
-                                             "joint_damping/hinge", "actuator_gain/push",
-                                             "observation_noise/std", "action_delay/steps"};
-  for (int p = 0; p < 6; ++p) {
+  const envs::LoadedModel nominal = envs::load_model(envs::find_task(kCartPole).model_path);
+  const mjModel* base = nominal.model.get();
+  const std::vector<std::string> expected = {
+      "body_mass/pole",     "body_mass/cart",        "joint_damping/hinge",
+      "actuator_gain/push", "observation_noise/std", "action_delay/steps",
+      "geom_friction/all",  "joint_armature/slider", "gravity/z",
+      "action_noise/std"};
+  ASSERT_EQ(pool.num_episode_parameters(), 10);
+  for (int p = 0; p < 10; ++p) {
     EXPECT_EQ(pool.task(0).episode_parameters()[static_cast<std::size_t>(p)].name, expected[p]);
   }
   std::vector<double> obs(static_cast<std::size_t>(3 * pool.obs_dim()));
@@ -99,9 +125,19 @@ TEST(Randomisation, EachEpisodeAndEachEnvironmentDrawsWithinTheRanges) {
       EXPECT_TRUE(delay == 0.0 || delay == 1.0) << delay;
       delays.insert(delay);
       pole_masses.insert(pole);
-      // Applied to this environment's own model: nominal pole mass 0.2 kg times the draw.
-      const int body = mj_name2id(t.model(), mjOBJ_BODY, "pole");
-      EXPECT_DOUBLE_EQ(t.model()->body_mass[body], 0.2 * pole);
+      // Applied to this environment's own model: nominal pole mass 0.2 kg times the draw, the
+      // inertia alike; gravity offset; one friction factor for every geom.
+      const mjModel* m = t.model();
+      const int body = mj_name2id(m, mjOBJ_BODY, "pole");
+      EXPECT_DOUBLE_EQ(m->body_mass[body], 0.2 * pole);
+      EXPECT_DOUBLE_EQ(m->body_inertia[3 * body], pole * base->body_inertia[3 * body]);
+      EXPECT_DOUBLE_EQ(m->opt.gravity[2], -9.81 + parameter(t, "gravity/z"));
+      const double friction = parameter(t, "geom_friction/all");
+      for (int g = 0; g < m->ngeom; ++g)
+        EXPECT_DOUBLE_EQ(m->geom_friction[3 * g], friction * base->geom_friction[3 * g]);
+      EXPECT_DOUBLE_EQ(m->dof_armature[0], parameter(t, "joint_armature/slider"));
+      // mj_setConst followed the masses: the subtree mass of the cart holds both.
+      EXPECT_DOUBLE_EQ(m->body_subtreemass[1], m->body_mass[1] + m->body_mass[body]);
       EXPECT_NE(t.model(), shared_free);
       shared_free = t.model();
     }
@@ -117,22 +153,19 @@ TEST(Randomisation, OffGivesTheNominalModelSharedAndTheFileWithoutTheBlock) {
   envs::EnvPool pool(kCartPole, 2, 1, 3, "", off);
   EXPECT_EQ(pool.task(0).model(), pool.task(1).model());  // shared: nothing to randomise
   for (const envs::EpisodeParameter& p : pool.task(0).episode_parameters()) {
-    EXPECT_EQ(p.value, p.name.rfind("body_mass", 0) == 0 || p.name.rfind("joint", 0) == 0 ||
-                               p.name.rfind("actuator", 0) == 0
-                           ? 1.0
-                           : 0.0)
-        << p.name;
+    const bool scale = p.name.rfind("body_mass", 0) == 0 || p.name == "joint_damping/hinge" ||
+                       p.name == "actuator_gain/push" || p.name == "geom_friction/all";
+    EXPECT_EQ(p.value, scale ? 1.0 : 0.0) << p.name;
   }
   // The same file without its randomisation block runs the same numbers.
   std::ifstream in(kCartPole);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   text = text.substr(0, text.find("\nrandomisation:"));
-  text.replace(text.find("../models/"), 10, "MODELS/");
   const std::string plain = write_task_file("ppos_cartpole_plain.yaml", text);
   const std::vector<double> with_block = run_pool(kCartPole, 8, 300, off);
   const std::vector<double> without = run_pool(plain, 8, 300);
   // The plain file has no episode parameters: compare the observations and rewards only.
-  EXPECT_EQ(with_block.size() - without.size(), 300u * 4u * 6u);
+  EXPECT_EQ(with_block.size() - without.size(), 300u * 4u * 10u);
   envs::EnvPool a(kCartPole, 1, 1, 8, "", off), b(plain, 1, 1, 8);
   std::vector<double> oa(static_cast<std::size_t>(a.obs_dim())), ob(oa.size());
   a.reset(oa.data());
@@ -196,10 +229,30 @@ TEST(Randomisation, ActionDelayAndNoiseActOnTheControlsOnly) {
   task->step(&b, 1, obs.data());
   EXPECT_EQ(task->data()->ctrl[0], 0.0);  // a reset empties the line
 
+  envs::TaskOptions shaky;
+  shaky.randomise = false;
+  shaky.fixed_parameters = {{"action_noise/std", 0.1}};
+  auto first = envs::make_task(kCartPole, "", shaky);
+  auto second = envs::make_task(kCartPole, "", shaky);
+  first->seed(9);
+  second->seed(9);
+  first->reset(obs.data());
+  second->reset(obs.data());
+  for (int t = 0; t < 5; ++t) {
+    first->step(&b, 1, obs.data());
+    second->step(&b, 1, obs.data());
+    EXPECT_NE(first->data()->ctrl[0], b);                        // the noise is applied
+    EXPECT_EQ(first->data()->ctrl[0], second->data()->ctrl[0]);  // reproducibly
+    EXPECT_LE(std::abs(first->data()->ctrl[0]), 1.0);            // within the control range
+    EXPECT_EQ(first->reward_terms()[2], -0.05 * b * b);          // the cost: the agent's action
+  }
+
   envs::TaskOptions noisy;
   noisy.randomise = false;
   noisy.fixed_parameters = {{"observation_noise/std", 0.05}};
-  auto clean = envs::make_task(kCartPole, "", delayed);
+  envs::TaskOptions off;
+  off.randomise = false;
+  auto clean = envs::make_task(kCartPole, "", off);
   auto with_noise = envs::make_task(kCartPole, "", noisy);
   std::vector<double> o1(obs.size()), o2(obs.size()), o3(obs.size());
   clean->seed(4);
@@ -209,7 +262,8 @@ TEST(Randomisation, ActionDelayAndNoiseActOnTheControlsOnly) {
   with_noise->observation(o3.data());
   EXPECT_TRUE(bit_equal(o2, o3));  // re-reading gives the same noisy values
   double max_diff = 0;
-  for (std::size_t i = 0; i < o1.size(); ++i) max_diff = std::max(max_diff, std::abs(o1[i] - o2[i]));
+  for (std::size_t i = 0; i < o1.size(); ++i)
+    max_diff = std::max(max_diff, std::abs(o1[i] - o2[i]));
   EXPECT_GT(max_diff, 0.0);
   EXPECT_LT(max_diff, 0.5);
 }

@@ -22,16 +22,16 @@ using testing_support::write_task_file;
 
 // A valid HalfCheetah-like file whose lines the tests change.
 const char* const kBase =
-    "name: Base\n"                                        // 1
-    "model: MODELS/half_cheetah.xml\n"                    // 2
-    "frame_skip: 5\n"                                     // 3
-    "observation:\n"                                      // 4
-    "  - qpos: all\n"                                     // 5
-    "    exclude: [rootx]\n"                              // 6
-    "  - qvel: [bthigh, bshin]\n"                         // 7
-    "action: all\n"                                       // 8
-    "reward:\n"                                           // 9
-    "  - {name: forward, forward_velocity: rootx}\n"      // 10
+    "name: Base\n"                                             // 1
+    "model: MODELS/half_cheetah.xml\n"                         // 2
+    "frame_skip: 5\n"                                          // 3
+    "observation:\n"                                           // 4
+    "  - qpos: all\n"                                          // 5
+    "    exclude: [rootx]\n"                                   // 6
+    "  - qvel: [bthigh, bshin]\n"                              // 7
+    "action: all\n"                                            // 8
+    "reward:\n"                                                // 9
+    "  - {name: forward, forward_velocity: rootx}\n"           // 10
     "  - {name: ctrl, control_squared: all, weight: -0.1}\n";  // 11
 
 std::string replaced(const std::string& from, const std::string& to) {
@@ -113,8 +113,9 @@ TEST(TaskFileErrors, YamlSyntaxErrorsHaveTheirPosition) {
 TEST(TaskFileErrors, TheModelMustExistAndAgreeWithTheTask) {
   expect_contains(error_of(replaced("MODELS/half_cheetah.xml", "nope.xml")),
                   ":2:8: model 'nope.xml' not found");
-  expect_contains(error_of(replaced("qvel: [bthigh, bshin]", "qvel: [bthigh, bshin]\n    scale: [1, 2, 3]")),
-                  "scale has 3 values; the qvel term has 2 entries (give 1 or 2)");
+  expect_contains(
+      error_of(replaced("qvel: [bthigh, bshin]", "qvel: [bthigh, bshin]\n    scale: [1, 2, 3]")),
+      "scale has 3 values; the qvel term has 2 entries (give 1 or 2)");
   expect_contains(error_of(replaced("  - qpos: all\n    exclude: [rootx]",
                                     "  - qpos: [rootz]\n    transform: cos")),
                   "a cos or sin transform needs hinge joints; 'rootz' is not one");

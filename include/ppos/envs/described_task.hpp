@@ -64,11 +64,11 @@ class DescribedTask final : private detail::DescribedTaskModel, public Task {
   std::shared_ptr<const TaskPlan> plan_;
   bool randomise_ = false;
   std::vector<EpisodeParameter> parameters_;  ///< [plan.parameter_names.size()]
-  std::vector<double> fixed_;                  ///< [same]; NaN where drawn
-  std::vector<double> before_;                 ///< [plan.before_slots]
-  std::vector<double> action_;                 ///< the agent's clipped action of this step
-  std::vector<double> previous_action_;        ///< [nu]
-  std::vector<double> delay_line_;             ///< [max_delay x nu], ring buffer
+  std::vector<double> fixed_;                 ///< [same]; NaN where drawn
+  std::vector<double> before_;                ///< [plan.before_slots]
+  std::vector<double> action_;                ///< the agent's clipped action of this step
+  std::vector<double> previous_action_;       ///< [nu]
+  std::vector<double> delay_line_;            ///< [max_delay x nu], ring buffer
   int delay_ = 0, delay_head_ = 0;
   double observation_noise_ = 0, action_noise_ = 0;
   std::uint64_t observation_key_ = 0, action_key_ = 0;

@@ -20,16 +20,16 @@ using Origin = std::string;
 /// element (kDifference, kHeight, kDistance) is a body (its frame origin, xpos) or a site, and
 /// may be written "body:NAME" or "site:NAME" where a body and a site share the name.
 enum class ObservationSource {
-  kQpos,            ///< qpos entries of the joints `names` (empty: all), minus `exclude`
-  kQvel,            ///< qvel entries (dofs) of the joints `names` (empty: all), minus `exclude`
-  kSensor,          ///< sensordata of the sensors `names` (empty: all)
-  kBodyPosition,    ///< xpos of the bodies `names`, 3 each
-  kBodyOrientation, ///< xquat of the bodies `names`, 4 each (w, x, y, z)
-  kBodyVelocity,    ///< 6 per body: angular then linear velocity (mj_objectVelocity), world axes
-  kSitePosition,    ///< site_xpos of the sites `names`, 3 each
-  kDifference,      ///< position of names[0] minus position of names[1] (3 entries)
-  kPreviousAction,  ///< the action of the step that led here (act_dim; zeros after a reset)
-  kContactForces,   ///< cfrc_ext of the bodies `names` (empty: all, world included), 6 each
+  kQpos,             ///< qpos entries of the joints `names` (empty: all), minus `exclude`
+  kQvel,             ///< qvel entries (dofs) of the joints `names` (empty: all), minus `exclude`
+  kSensor,           ///< sensordata of the sensors `names` (empty: all)
+  kBodyPosition,     ///< xpos of the bodies `names`, 3 each
+  kBodyOrientation,  ///< xquat of the bodies `names`, 4 each (w, x, y, z)
+  kBodyVelocity,     ///< 6 per body: angular then linear velocity (mj_objectVelocity), world axes
+  kSitePosition,     ///< site_xpos of the sites `names`, 3 each
+  kDifference,       ///< position of names[0] minus position of names[1] (3 entries)
+  kPreviousAction,   ///< the action of the step that led here (act_dim; zeros after a reset)
+  kContactForces,    ///< cfrc_ext of the bodies `names` (empty: all, world included), 6 each
 };
 
 /// An element-wise function applied to an observation term (before clip and scale).
@@ -57,16 +57,16 @@ struct ObservationTerm {
 
 /// A scalar read from the simulation, for reward terms and termination ranges.
 enum class QuantityKind {
-  kAlive,             ///< 1 on every step (an alive bonus, with its weight)
-  kJointPosition,     ///< qpos of the hinge or slide joint names[0]
-  kJointVelocity,     ///< qvel of the hinge or slide joint names[0]
-  kForwardVelocity,   ///< (p_after - p_before) / dt over the step: p the qpos of the slide joint
-                      ///< names[0], or the position of the body or site names[0] along `axis`
-  kHeight,            ///< z of the body or site names[0]
-  kUpright,           ///< z component of the z axis of body names[0]: 1 upright, -1 upside down
-  kDistance,          ///< |p(names[0]) - p(names[1])|, bodies or sites
-  kControlSquared,    ///< sum of a_i^2 over the actuators `names` (empty: all), action as applied
-                      ///< to the reward (clipped unless TaskOptions::clamp_actions is false)
+  kAlive,            ///< 1 on every step (an alive bonus, with its weight)
+  kJointPosition,    ///< qpos of the hinge or slide joint names[0]
+  kJointVelocity,    ///< qvel of the hinge or slide joint names[0]
+  kForwardVelocity,  ///< (p_after - p_before) / dt over the step: p the qpos of the slide joint
+                     ///< names[0], or the position of the body or site names[0] along `axis`
+  kHeight,           ///< z of the body or site names[0]
+  kUpright,          ///< z component of the z axis of body names[0]: 1 upright, -1 upside down
+  kDistance,         ///< |p(names[0]) - p(names[1])|, bodies or sites
+  kControlSquared,   ///< sum of a_i^2 over the actuators `names` (empty: all), action as applied
+                     ///< to the reward (clipped unless TaskOptions::clamp_actions is false)
   kContactForceSquared,  ///< sum over the bodies `names` (empty: all) of clip(cfrc_ext, +-clip)^2
 };
 
@@ -74,8 +74,8 @@ enum class QuantityKind {
 struct Quantity {
   QuantityKind kind = QuantityKind::kAlive;
   std::vector<std::string> names;
-  int axis = 0;        ///< kForwardVelocity of a body or site: 0 x, 1 y, 2 z
-  double clip = 1.0;   ///< kContactForceSquared: the bound of each force entry
+  int axis = 0;       ///< kForwardVelocity of a body or site: 0 x, 1 y, 2 z
+  double clip = 1.0;  ///< kContactForceSquared: the bound of each force entry
   /// kControlSquared: accumulate with fused multiply-adds from the last entry to the first
   /// (a_0^2 + (a_1^2 + ...), one rounding per entry), the arithmetic GCC gave the C++ Reacher's
   /// -(a0*a0 + a1*a1). Default: each square rounded, summed from the first entry (the C++
@@ -178,9 +178,9 @@ struct TaskDescription {
   std::vector<RewardTerm> reward;
   bool terminate_when_not_finite = false;  ///< terminate when a qpos or qvel entry is not finite
   std::vector<TerminationRange> healthy_ranges;
-  std::vector<ResetNoise> qpos_noise;  ///< drawn first, in order
-  std::vector<TargetSampling> targets;  ///< then the targets
-  std::vector<ResetNoise> qvel_noise;  ///< then the qvel noise
+  std::vector<ResetNoise> qpos_noise;        ///< drawn first, in order
+  std::vector<TargetSampling> targets;       ///< then the targets
+  std::vector<ResetNoise> qvel_noise;        ///< then the qvel noise
   std::vector<Randomisation> randomisation;  ///< drawn before all of the above
 };
 

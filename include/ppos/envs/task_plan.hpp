@@ -49,9 +49,9 @@ struct TaskPlan {
                     ///< kForwardVelocity of a joint: qpos address
     Point a, b;     ///< positions (kForwardVelocity of a body or site: `a`, component `axis`)
     int axis = 0;
-    bool of_joint = false;     ///< kForwardVelocity: a joint's qpos (else a point)
-    int before_slot = -1;      ///< kForwardVelocity: where before_step records p_before
-    std::vector<int> elements; ///< kControlSquared: action indices; kContactForceSquared: bodies
+    bool of_joint = false;      ///< kForwardVelocity: a joint's qpos (else a point)
+    int before_slot = -1;       ///< kForwardVelocity: where before_step records p_before
+    std::vector<int> elements;  ///< kControlSquared: action indices; kContactForceSquared: bodies
     double clip = 1.0;
     bool fused = false;  ///< kControlSquared: Quantity::fused
   };
@@ -121,7 +121,7 @@ struct TaskPlan {
   std::vector<ParameterDraw> parameters;     ///< [parameter_names.size()]
   std::vector<ModelEdit> model_edits;        ///< the model parameters, in parameter order
   bool needs_set_const = false;  ///< masses or armatures change: mj_setConst after the edits
-  int observation_noise = -1;                ///< parameter index of each, -1 when absent
+  int observation_noise = -1;    ///< parameter index of each, -1 when absent
   int action_noise = -1;
   int action_delay = -1;
   int max_action_delay = 0;
