@@ -83,6 +83,7 @@ set(PPOS_SOURCE_MODEL_DIR "${PROJECT_SOURCE_DIR}/models")
 add_library(ppos_core
   src/core/clip.cpp
   src/core/closest_name.cpp
+  src/core/parse_number.cpp
   src/core/rng.cpp
   src/core/vector_math.cpp
   src/core/small_gemm.cpp
@@ -394,6 +395,7 @@ if(CATKIN_ENABLE_TESTING)
     test/taskfile/test_randomisation.cpp
   )
   target_link_libraries(test_taskfile ppos_taskfile)
+  target_include_directories(test_taskfile PRIVATE ${PROJECT_SOURCE_DIR}/test/envs)  # random actions
   target_compile_definitions(test_taskfile PRIVATE PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
     PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
   ppos_strict_warnings(test_taskfile)

@@ -29,6 +29,8 @@
   <depend>diagnostic_updater</depend>
   <depend>eigen</depend>
   <depend>mujoco</depend>
+  <!-- task files (ppos_taskfile) -->
+  <depend>yaml-cpp</depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
   <!-- ppos_sweep: grid files, the progress bar on a terminal -->

@@ -6,7 +6,10 @@
      training (/ppos_sim, /ppos_trainer) or a served policy (/ppos_policy) replaces none of them. -->
 <launch>
   <arg name="checkpoint"/>
-  <arg name="task" default="HalfCheetah"/>
+  <arg name="task" default="HalfCheetah" doc="the checkpoint's task: a name, or a task file (relative to the launching shell)"/>
+  <!-- The checkpoint names a task file by its absolute path; the node runs in $ROS_HOME. -->
+  <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
+  <arg name="randomise" default="false" doc="a task file's domain randomisation (default: the nominal model)"/>
   <arg name="episodes" default="10"/>
   <arg name="num_envs" default="1"/>
   <arg name="seed" default="1000"/>
@@ -20,7 +23,8 @@
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
   <group ns="$(arg ns)">
     <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
-      <param name="task" value="$(arg task)"/>
+      <param name="task" value="$(arg task_ref)"/>
+      <param name="randomise" value="$(arg randomise)"/>
       <param name="num_envs" value="$(arg num_envs)"/>
       <param name="seed" value="$(arg seed)"/>
       <param name="mode" value="$(eval 'realtime' if realtime else 'lockstep')"/>

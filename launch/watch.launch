@@ -5,6 +5,9 @@
 <launch>
   <arg name="checkpoint" doc="checkpoint written by ppos_trainer"/>
   <arg name="task" default="HalfCheetah" doc="the checkpoint's task"/>
+  <!-- The checkpoint names a task file by its absolute path; the node runs in $ROS_HOME. -->
+  <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
+  <arg name="randomise" default="false" doc="a task file's domain randomisation (default: the nominal model)"/>
   <arg name="seed" default="1000"/>
   <arg name="episodes" default="1000000" doc="episodes to play before stopping"/>
   <arg name="realtime_factor" default="1.0" doc="simulated seconds per wall-clock second"/>
@@ -19,7 +22,8 @@
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
   <group ns="$(arg ns)">
   <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" clear_params="true">
-    <param name="task" value="$(arg task)"/>
+    <param name="task" value="$(arg task_ref)"/>
+    <param name="randomise" value="$(arg randomise)"/>
     <param name="num_envs" value="1"/>
     <param name="num_threads" value="1"/>
     <param name="seed" value="$(arg seed)"/>

@@ -17,6 +17,8 @@ packages=(
   libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
   # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
+  # Task files (ppos_taskfile): YAML parsing with line numbers
+  libyaml-cpp-dev
   # Maths, tests, benchmarks, figures
   libeigen3-dev libgtest-dev libbenchmark-dev gnuplot-nox libbz2-dev
   # Watching the robot: RViz markers and RViz itself (watch.launch), MuJoCo rendering headless

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the ROS-free gtest suites with sanitizers, each kind in a build directory of its own, and
 # runs them; their JUnit files go to DIR/test_results, where count_test_results.py counts them:
-#   BUILD-asan  -fsanitize=address,undefined: test_core (but its long learning runs) and
-#               test_envs
+#   BUILD-asan  -fsanitize=address,undefined: test_core (but its long learning runs),
+#               test_envs and test_taskfile
 #   BUILD-tsan  -fsanitize=thread: the EnvPool tests (its worker threads) and
 #               test_immediate_callback_queue
 # (BUILD is $PPOS_BUILD_DIR, default build/). A sanitizer report aborts the binary; when that
@@ -66,7 +66,7 @@ PPOS_SANITIZER_CMAKE_ARGS=("$@")
 asan="${build}-asan"
 tsan="${build}-tsan"
 
-configure_and_build "$asan" address,undefined test_core test_envs
+configure_and_build "$asan" address,undefined test_core test_envs test_taskfile
 # halt_on_error: the first report ends the binary (the crash case above then names it).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
@@ -75,6 +75,7 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # already run, about 16 times slower here (minutes each) than in the Release build.
 run_suite "$asan" test_core '-*LqrLearning*:MultiBlock.LearnsInvertedPendulum*'
 run_suite "$asan" test_envs
+run_suite "$asan" test_taskfile
 
 configure_and_build "$tsan" thread test_core test_envs test_immediate_callback_queue
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"

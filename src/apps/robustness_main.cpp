@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/core/deterministic_policy.hpp"
+#include "ppos/core/parse_number.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
 #include "ppos/taskfile/task_file_loader.hpp"
 
@@ -37,17 +39,9 @@ struct Arguments {
 };
 
 double number(const std::string& flag, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    throw std::invalid_argument(flag + ": '" + text + "' is not a number");
-  }
-  return v;
+  const std::optional<double> value = ppos::core::parse_double(text);
+  if (!value) throw std::invalid_argument(flag + ": '" + text + "' is not a number");
+  return *value;
 }
 
 Arguments parse(int argc, char** argv) {

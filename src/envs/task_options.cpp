@@ -1,8 +1,11 @@
 #include "ppos/envs/task_options.hpp"
 
 #include <cstdio>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "ppos/core/parse_number.hpp"
 
 namespace ppos::envs {
 
@@ -60,19 +63,13 @@ TaskOptions parse_task_options(const std::string& text) {
       std::stringstream items(value);
       for (std::string item; items >> item;) {
         const auto colon = item.rfind(':');
-        std::size_t used = 0;
-        double number = 0;
-        try {
-          number = std::stod(item.substr(colon == std::string::npos ? 0 : colon + 1), &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (colon == std::string::npos || colon == 0 || used == 0 ||
-            colon + 1 + used != item.size()) {
+        const std::optional<double> number =
+            colon == std::string::npos ? std::nullopt : core::parse_double(item.substr(colon + 1));
+        if (colon == std::string::npos || colon == 0 || !number) {
           throw std::invalid_argument("task option 'fixed_parameters': '" + item +
                                       "' is not name:number");
         }
-        o.fixed_parameters[item.substr(0, colon)] = number;
+        o.fixed_parameters[item.substr(0, colon)] = *number;
       }
     } else if (key == "max_episode_steps") {
       std::size_t used = 0;

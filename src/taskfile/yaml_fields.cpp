@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "ppos/core/closest_name.hpp"
+#include "ppos/core/parse_number.hpp"
 
 namespace ppos::taskfile {
 
@@ -79,33 +80,19 @@ double YamlFile::as_double(const YAML::Node& node, const std::string& what) cons
   constexpr double kInf = std::numeric_limits<double>::infinity();
   if (text == ".inf" || text == "inf" || text == "+.inf" || text == "+inf") return kInf;
   if (text == "-.inf" || text == "-inf") return -kInf;
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || std::isnan(value)) {
-    fail(node, what + ": expected a number, got '" + text + "'");
-  }
-  return value;
+  const std::optional<double> value = core::parse_double(text);
+  if (!value) fail(node, what + ": expected a number, got '" + text + "'");
+  return *value;
 }
 
 int YamlFile::as_int(const YAML::Node& node, const std::string& what) const {
   if (!node.IsScalar()) fail(node, what + ": expected an integer, got " + type_name(node));
   const std::string& text = node.Scalar();
-  std::size_t used = 0;
-  long value = 0;
-  try {
-    value = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || value < -2147483647L || value > 2147483647L) {
+  const std::optional<long> value = core::parse_long(text);
+  if (!value || *value < -2147483647L || *value > 2147483647L) {
     fail(node, what + ": expected an integer, got '" + text + "'");
   }
-  return static_cast<int>(value);
+  return static_cast<int>(*value);
 }
 
 bool YamlFile::as_bool(const YAML::Node& node, const std::string& what) const {

@@ -282,37 +282,37 @@ TEST(HotPathAllocations, EnvPoolStepAllocatesNothingAlsoWhenEpisodesReset) {
   EXPECT_GT(resets, 0);
 }
 
+/// Allocations of kSteps steps of `task` after a warm-up step, with a reset every 20 steps and
+/// at the end.
+long allocations_of_steps(ppos::envs::Task& task) {
+  std::vector<double> obs(static_cast<std::size_t>(task.obs_dim()));
+  const std::vector<double> action(static_cast<std::size_t>(task.act_dim()), 0.05);
+  task.seed(1);
+  task.reset(obs.data());
+  task.step(action.data(), task.act_dim(), obs.data());
+  AllocationCounter counter;
+  for (int k = 1; k <= kSteps; ++k) {
+    task.step(action.data(), task.act_dim(), obs.data());
+    if (k % 20 == 0) task.reset(obs.data());
+  }
+  task.reset(obs.data());
+  return counter.stop();
+}
+
 TEST(HotPathAllocations, TaskStepAllocatesNothing) {
   for (const std::string& name : ppos::envs::task_names()) {
     const std::unique_ptr<ppos::envs::Task> task = ppos::envs::make_task(name);
-    std::vector<double> obs(static_cast<std::size_t>(task->obs_dim()));
-    const std::vector<double> action(static_cast<std::size_t>(task->act_dim()), 0.05);
-    task->seed(1);
-    task->reset(obs.data());
-    task->step(action.data(), task->act_dim(), obs.data());
-    AllocationCounter counter;
-    for (int k = 0; k < kSteps; ++k) task->step(action.data(), task->act_dim(), obs.data());
-    task->reset(obs.data());
-    EXPECT_EQ(counter.stop(), 0) << name;
+    EXPECT_EQ(allocations_of_steps(*task), 0) << name;
   }
 }
 
 TEST(HotPathAllocations, TaskFileStepAndResetAllocateNothing) {
   ppos::taskfile::install_task_file_loader();
   for (const char* file : {"HalfCheetah", "Reacher", "InvertedPendulum", "CartPoleSwingUp"}) {
+    // CartPoleSwingUp's resets draw its randomisation into a model copy and run mj_setConst.
     const std::unique_ptr<ppos::envs::Task> task =
         ppos::envs::make_task(std::string(PPOS_TEST_TASK_DIR) + "/" + file + ".yaml");
-    std::vector<double> obs(static_cast<std::size_t>(task->obs_dim()));
-    const std::vector<double> action(static_cast<std::size_t>(task->act_dim()), 0.05);
-    task->seed(1);
-    task->reset(obs.data());
-    task->step(action.data(), task->act_dim(), obs.data());
-    AllocationCounter counter;
-    for (int k = 0; k < kSteps; ++k) {
-      task->step(action.data(), task->act_dim(), obs.data());
-      if (k % 50 == 0) task->reset(obs.data());  // draws the randomisation, mj_setConst
-    }
-    EXPECT_EQ(counter.stop(), 0) << file;
+    EXPECT_EQ(allocations_of_steps(*task), 0) << file;
     EXPECT_EQ(task->episode_parameters().empty(), std::string(file) != "CartPoleSwingUp");
   }
 }

@@ -12,7 +12,7 @@
 #include "ppos/envs/task_registry.hpp"
 #include "ppos/taskfile/task_file.hpp"
 #include "ppos/taskfile/task_search.hpp"
-#include "test_support.hpp"
+#include "task_file_support.hpp"
 
 namespace ppos::taskfile {
 namespace {

@@ -14,12 +14,13 @@
 
 #include "ppos/envs/env_pool.hpp"
 #include "ppos/envs/task_registry.hpp"
+#include "task_file_support.hpp"
 #include "test_support.hpp"
 
 namespace ppos::taskfile {
 namespace {
 
-using testing_support::random_action;
+using envs::testing_support::random_action;
 using testing_support::task_file;
 using testing_support::write_task_file;
 

@@ -1,16 +1,11 @@
 #pragma once
 
-// Helpers shared by the taskfile tests.
+// Helpers shared by the taskfile tests (random actions: test/envs/test_support.hpp).
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
 #include <fstream>
-#include <random>
 #include <string>
-#include <vector>
-
-#include "ppos/envs/task.hpp"
 
 namespace ppos::taskfile::testing_support {
 
@@ -28,20 +23,6 @@ inline std::string write_task_file(const std::string& name, std::string text) {
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << text;
   return path;
-}
-
-/// Uniform action in [mid - overshoot x half, mid + overshoot x half] per entry, from the test's
-/// own stream.
-inline std::vector<double> random_action(const envs::Task& task, std::mt19937_64& gen,
-                                         double overshoot = 1.0) {
-  std::vector<double> a(static_cast<std::size_t>(task.act_dim()));
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const double u = static_cast<double>(gen() >> 11) * 0x1.0p-53;
-    const double lo = task.action_low()[i], hi = task.action_high()[i];
-    const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo) * overshoot;
-    a[i] = mid - half + 2.0 * half * u;
-  }
-  return a;
 }
 
 }  // namespace ppos::taskfile::testing_support
