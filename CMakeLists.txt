@@ -374,7 +374,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ppos_train test/apps/test_ppos_train.cpp)
   target_link_libraries(test_ppos_train ppos_core)
   target_compile_definitions(test_ppos_train PRIVATE
-    PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train")
+    PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train"
+    PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}" PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
   add_dependencies(test_ppos_train ppos_train)
   ppos_strict_warnings(test_ppos_train)
 

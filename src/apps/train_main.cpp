@@ -83,7 +83,8 @@ const char* kUsage =
                          it or --resume an existing checkpoint is an error
   --progress FILE        the progress CSV, a row per update and per evaluation (default: beside
                          the checkpoint, CHECKPOINT without .ckpt + .progress.csv)
-  --model-dir DIR        MJCF directory (default: the package's models/)
+  --model-dir DIR        MJCF directory of the C++ tasks (default: the package's models/; a task
+                         file names its own model)
   --help                 this text
 )";
 

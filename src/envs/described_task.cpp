@@ -27,6 +27,7 @@ TaskSpec spec_of(const TaskPlan& plan) {
   s.max_episode_steps = plan.time_limit;
   s.reward_term_names = plan.reward_term_names;
   s.uses_contact_forces = plan.uses_contact_forces;
+  s.randomised = !plan.parameter_names.empty();
   return s;
 }
 

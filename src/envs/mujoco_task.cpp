@@ -28,6 +28,11 @@ Task::Task(TaskSpec spec, LoadedModel model, const TaskOptions& options)
     throw std::runtime_error(spec_.name + ": model '" + model_.path +
                              "' does not match the task:" + mismatch.str());
   }
+  if (!options_.fixed_parameters.empty() && !spec_.randomised) {
+    throw std::invalid_argument(spec_.name + ": fixed_parameters given ('" +
+                                options_.fixed_parameters.begin()->first +
+                                "', ...), but the task randomises nothing");
+  }
   if (options_.max_episode_steps < 0) {
     throw std::invalid_argument(spec_.name + ": max_episode_steps is " +
                                 std::to_string(options_.max_episode_steps) + ", expected >= 0");

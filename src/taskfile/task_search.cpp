@@ -76,10 +76,11 @@ std::string find_task_file(const std::string& task) {
     for (const std::string& s : items) out += (out.empty() ? "" : ", ") + s;
     return out.empty() ? std::string("none") : out;
   };
+  const char* env = std::getenv("PPOS_TASK_PATH");
   throw std::invalid_argument(
       "unknown task '" + task + "' (did you mean '" + core::closest_name(task, all) +
       "'?) known tasks: " + join(registered) + "; task files: " + join(files) + " (searched " +
-      join(dirs) + ", and $PPOS_TASK_PATH)");
+      join(dirs) + (env == nullptr || *env == '\0' ? "; $PPOS_TASK_PATH is not set)" : ")"));
 }
 
 }  // namespace ppos::taskfile

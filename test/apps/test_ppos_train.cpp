@@ -1,6 +1,8 @@
 // ppos_train as a process: a signal in the middle of an evaluation leaves a checkpoint from
 // which the run goes on with that evaluation first; a checkpoint that cannot be read is exit
-// status 3 (a sweep sets it aside); an existing checkpoint is not overwritten by a new run.
+// status 3 (a sweep sets it aside); an existing checkpoint is not overwritten by a new run; a
+// task file trains (named by its path), a misspelled name in one is an error naming the file,
+// the line and the closest name, and a randomised run reproduces for a seed.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -8,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -135,6 +138,71 @@ TEST(PposTrain, ANewRunDoesNotOverwriteAnExistingCheckpointUnlessTold) {
       "--overwrite", "--checkpoint",     (dir.path / "run.ckpt").string()};
   EXPECT_EQ(wait_status(start(args, dir.path / "log")), 0) << read(dir.path / "log");
   EXPECT_NO_THROW(ppos::core::load_checkpoint((dir.path / "run.ckpt").string()));
+}
+
+/// tasks/CartPoleSwingUp.yaml copied to `path` with its model path made absolute and `from`
+/// (when given) replaced by `to`.
+void write_cart_pole(const fs::path& path, const std::string& from = "",
+                     const std::string& to = "") {
+  std::string text = read(fs::path(PPOS_TEST_TASK_DIR) / "CartPoleSwingUp.yaml");
+  text.replace(text.find("../models/"), 10, std::string(PPOS_TEST_MODEL_DIR) + "/");
+  if (!from.empty()) text.replace(text.find(from), from.size(), to);
+  std::ofstream(path) << text;
+}
+
+/// The columns of `progress` that a seed determines (not the timings), row by row.
+std::string learning_columns(const std::string& progress) {
+  std::stringstream in(progress);
+  std::vector<std::string> header;
+  std::string out;
+  const std::vector<std::string> keep = {"kind",    "env_steps",    "policy_loss", "value_loss",
+                                         "entropy", "train_return", "test_return", "test_returns"};
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    for (std::size_t i = 0; i < cells.size() && i < header.size(); ++i) {
+      if (std::find(keep.begin(), keep.end(), header[i]) != keep.end()) out += cells[i] + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+TEST(PposTrain, ATaskFileTrainsAndAMisspelledJointIsNamedWithItsLine) {
+  TempDir dir;
+  const fs::path bad = dir.path / "robot.yaml";
+  write_cart_pole(bad, "{qpos: hinge, transform: cos}", "{qpos: hinje, transform: cos}");
+  EXPECT_EQ(wait_status(start({"--task", bad.string()}, dir.path / "bad.log")), 1);
+  const std::string message = read(dir.path / "bad.log");
+  EXPECT_NE(message.find(bad.string() + ":13:12: no joint 'hinje' in model"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("(closest: 'hinge')"), std::string::npos) << message;
+
+  // The randomised task file, twice with one seed: the same learning, row for row.
+  const fs::path good = dir.path / "robot_ok.yaml";
+  write_cart_pole(good);
+  std::string runs[2];
+  for (int k = 0; k < 2; ++k) {
+    const fs::path ckpt = dir.path / ("run" + std::to_string(k) + ".ckpt");
+    const std::vector<std::string> args = {"--task",       good.string(), "--total-steps",   "4096",
+                                           "--epochs",     "2",           "--test-episodes", "2",
+                                           "--threads",    "1",           "--seed",          "5",
+                                           "--checkpoint", ckpt.string()};
+    ASSERT_EQ(wait_status(start(args, dir.path / "log")), 0) << read(dir.path / "log");
+    runs[k] = read(dir.path / ("run" + std::to_string(k) + ".progress.csv"));
+    EXPECT_NE(runs[k].find("# task: " + good.string()), std::string::npos) << runs[k];
+    EXPECT_NE(runs[k].find("# task.randomise_tests: false"), std::string::npos) << runs[k];
+    EXPECT_EQ(ppos::core::load_checkpoint(ckpt.string()).metadata["task"], good.string());
+  }
+  EXPECT_EQ(count_rows(runs[0], "update,"), 2);
+  EXPECT_EQ(learning_columns(runs[0]), learning_columns(runs[1]));
+  EXPECT_NE(learning_columns(runs[0]).find("evaluation,4096,"), std::string::npos);
 }
 
 int main(int argc, char** argv) {

@@ -206,6 +206,7 @@ TEST(Randomisation, FixedParametersHoldEveryEpisodeAndUnknownOnesAreNamed) {
               std::string::npos)
         << e.what();
   }
+  EXPECT_THROW(envs::make_task("InvertedPendulum", "", sweep), std::invalid_argument);
   // The options' text form carries both switches, and the defaults read as before them.
   const envs::TaskOptions back = envs::parse_task_options(envs::to_text(sweep));
   EXPECT_FALSE(back.randomise);

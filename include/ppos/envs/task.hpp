@@ -50,6 +50,9 @@ struct TaskSpec {
   std::vector<std::string> reward_term_names;
   /// Whether the task reads cfrc_ext (then mj_rnePostConstraint runs after the substeps).
   bool uses_contact_forces = false;
+  /// Whether the task has randomised parameters that TaskOptions::fixed_parameters may hold
+  /// (DescribedTask); a task without them refuses fixed parameters.
+  bool randomised = false;
 };
 
 /// One MuJoCo task instance (one mjData; the mjModel may be shared between instances).

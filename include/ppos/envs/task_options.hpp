@@ -26,7 +26,8 @@ struct TaskOptions {
   bool randomise = true;
   /// Randomised parameters held at a value every episode, by their EpisodeParameter name (e.g.
   /// "body_mass/pole" -> 1.5), with or without `randomise`: a sweep of one parameter. A name
-  /// the task does not randomise is an error when the task is built.
+  /// the task does not randomise is an error when the task is built (also for the C++ tasks,
+  /// which randomise nothing).
   std::map<std::string, double> fixed_parameters;
 };
 
