@@ -254,9 +254,8 @@ TEST_F(Checkpoint, ACraftedSmallFileAskingForHugeNetworksIsRefusedWithoutBuildin
   // allocated them before it read the payload, and died there.
   EXPECT_EXIT(
       {
-        struct rlimit limit {
-          std::size_t{1} << 31, std::size_t{1} << 31
-        };
+        struct rlimit limit;
+        limit.rlim_cur = limit.rlim_max = std::size_t{1} << 31;
         setrlimit(RLIMIT_AS, &limit);
         try {
           load_checkpoint(path_);
