@@ -70,7 +70,7 @@ catkin_add_env_hooks(50.ppos_loopback SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes
+  LIBRARIES ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ppos_nodes
   CATKIN_DEPENDS ${PPOS_CATKIN_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -85,6 +85,7 @@ set(PPOS_SOURCE_MODEL_DIR "${PROJECT_SOURCE_DIR}/models")
 add_library(ppos_core
   src/core/clip.cpp
   src/core/closest_name.cpp
+  src/core/parse_number.cpp
   src/core/rng.cpp
   src/core/vector_math.cpp
   src/core/small_gemm.cpp
@@ -118,12 +119,17 @@ target_compile_definitions(ppos_core PUBLIC PPOS_VERSION="${PROJECT_VERSION}")
 ppos_strict_warnings(ppos_core)
 
 # ---------------------------------------------------------------------------------------------------
-# ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only)
+# ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only;
+# ppos_core for its "did you mean" of unknown model names)
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_envs
   src/envs/mujoco_task.cpp
   src/envs/task_options.cpp
   src/envs/task_registry.cpp
+  src/envs/task_description.cpp
+  src/envs/task_plan.cpp
+  src/envs/described_task.cpp
+  src/envs/task_quantity.cpp
   src/envs/half_cheetah.cpp
   src/envs/ant.cpp
   src/envs/humanoid.cpp
@@ -137,10 +143,33 @@ add_library(ppos_envs
 )
 target_include_directories(ppos_envs PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads)
+target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads PRIVATE ppos_core)
+# A task file's rewards are rounded as their source says (no fused multiply-add where the
+# compiler finds one), so that they do not depend on the compiler's choices; see task_quantity.hpp.
+set_source_files_properties(src/envs/task_quantity.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_definitions(ppos_envs PRIVATE PPOS_SOURCE_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}"
   PPOS_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
 ppos_strict_warnings(ppos_envs)
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_taskfile: tasks from YAML files (docs/task_files.md) parsed into envs::TaskDescription, and
+# the task registry's loader for them (envs + yaml-cpp; ROS-free). The executables' mains install
+# the loader, so that every task name they take may be a task file.
+# ---------------------------------------------------------------------------------------------------
+find_package(yaml-cpp REQUIRED)
+set(PPOS_SOURCE_TASK_DIR "${PROJECT_SOURCE_DIR}/tasks")
+add_library(ppos_taskfile
+  src/taskfile/yaml_fields.cpp
+  src/taskfile/task_file.cpp
+  src/taskfile/task_search.cpp
+  src/taskfile/task_file_loader.cpp
+)
+target_include_directories(ppos_taskfile PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_taskfile PUBLIC ppos_envs yaml-cpp PRIVATE ppos_core)
+target_compile_definitions(ppos_taskfile PRIVATE PPOS_SOURCE_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
+  PPOS_INSTALL_TASK_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/tasks")
+ppos_strict_warnings(ppos_taskfile)
 
 # ---------------------------------------------------------------------------------------------------
 # ppos_evaluation: deterministic test episodes of a policy (core + envs; ROS-free)
@@ -191,7 +220,7 @@ target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # catkin's include directories are system ones: their headers are not ours to warn about.
 target_include_directories(ppos_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_evaluation ppos_training ${catkin_LIBRARIES})
+target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ${catkin_LIBRARIES})
 add_dependencies(ppos_nodes ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_nodes)
 
@@ -287,6 +316,12 @@ if(CATKIN_ENABLE_TESTING)
   ppos_strict_warnings(test_analysis)
 endif()
 
+# A trained policy across a sweep of one randomised parameter of its task file (ROS-free).
+add_executable(ppos_robustness src/apps/robustness_main.cpp)
+target_link_libraries(ppos_robustness ppos_evaluation ppos_taskfile)
+ppos_strict_warnings(ppos_robustness)
+install(TARGETS ppos_robustness RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
 add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
 target_link_libraries(ppos_train_lqr ppos_core)
@@ -303,6 +338,11 @@ if(benchmark_FOUND)
   target_link_libraries(ppos_bench_envs ppos_envs)
   ppos_strict_warnings(ppos_bench_envs)
 endif()
+# A task file's step against the C++ task's (docs/task_files.md, Speed).
+add_executable(ppos_bench_task_files benchmark/bench_task_files.cpp)
+target_link_libraries(ppos_bench_task_files ppos_taskfile)
+target_compile_definitions(ppos_bench_task_files PRIVATE PPOS_BENCH_TASK_DIR="${PPOS_SOURCE_TASK_DIR}")
+ppos_strict_warnings(ppos_bench_task_files)
 add_executable(ppos_bench_evaluation benchmark/bench_evaluation.cpp)
 target_link_libraries(ppos_bench_evaluation ppos_evaluation)
 ppos_strict_warnings(ppos_bench_evaluation)
@@ -349,7 +389,9 @@ if(CATKIN_ENABLE_TESTING)
 
   # The per-step functions allocate nothing: malloc is replaced by a counter in this binary only.
   catkin_add_gtest(test_hot_path_allocations test/core/test_hot_path_allocations.cpp)
-  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs)
+  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs ppos_taskfile)
+  target_compile_definitions(test_hot_path_allocations PRIVATE
+    PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}")
   ppos_strict_warnings(test_hot_path_allocations)
 
   catkin_add_gtest(test_training test/training/test_training_main.cpp
@@ -363,7 +405,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ppos_train test/apps/test_ppos_train.cpp)
   target_link_libraries(test_ppos_train ppos_core)
   target_compile_definitions(test_ppos_train PRIVATE
-    PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train")
+    PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train"
+    PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}" PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
   add_dependencies(test_ppos_train ppos_train)
   ppos_strict_warnings(test_ppos_train)
 
@@ -371,9 +414,23 @@ if(CATKIN_ENABLE_TESTING)
     test/envs/test_envs_main.cpp
     test/envs/test_tasks.cpp
     test/envs/test_env_pool.cpp
+    test/envs/test_described_task.cpp
   )
   target_link_libraries(test_envs ppos_envs)
   ppos_strict_warnings(test_envs)
+
+  # Task files: the schema's errors, the search path, parity with the C++ tasks, randomisation.
+  catkin_add_gtest(test_taskfile
+    test/taskfile/test_taskfile_main.cpp
+    test/taskfile/test_task_file_parity.cpp
+    test/taskfile/test_task_file_errors.cpp
+    test/taskfile/test_randomisation.cpp
+  )
+  target_link_libraries(test_taskfile ppos_taskfile)
+  target_include_directories(test_taskfile PRIVATE ${PROJECT_SOURCE_DIR}/test/envs)  # random actions
+  target_compile_definitions(test_taskfile PRIVATE PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
+    PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
+  ppos_strict_warnings(test_taskfile)
 
   # The ROS wrappers' own pieces, without a roscore.
   catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)
@@ -453,14 +510,14 @@ endif()
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes ppos_nodelets ppos_loopback_bind
+install(TARGETS ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ppos_nodes ppos_nodelets ppos_loopback_bind
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train ppos_train_lqr
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY models tasks config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------------
@@ -483,7 +540,7 @@ ppos_strict_warnings(ppos_render_core)
 
 # The episode bags it reads are ppos_nodes' (src/ros/episode_bag.cpp).
 add_executable(ppos_render src/apps/render_main.cpp)
-target_link_libraries(ppos_render ppos_render_core ppos_nodes)
+target_link_libraries(ppos_render ppos_render_core ppos_nodes ppos_taskfile)
 ppos_strict_warnings(ppos_render)
 install(TARGETS ppos_render_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

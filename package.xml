@@ -31,6 +31,8 @@
   <depend>mujoco</depend>
   <!-- ppos_analyze: Student t and noncentral t distributions (Boost.Math, header-only) -->
   <build_depend>libboost-math-dev</build_depend>
+  <!-- task files (ppos_taskfile) -->
+  <depend>yaml-cpp</depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>rviz</exec_depend>
   <!-- ppos_sweep: grid files, the progress bar on a terminal -->

@@ -1,7 +1,11 @@
 #include "ppos/envs/task_options.hpp"
 
+#include <cstdio>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "ppos/core/parse_number.hpp"
 
 namespace ppos::envs {
 
@@ -22,9 +26,21 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 std::string to_text(const TaskOptions& o) {
-  return std::string("zero_contact_forces = ") + (o.zero_contact_forces ? "true" : "false") +
-         "\nmax_episode_steps = " + std::to_string(o.max_episode_steps) +
-         "\nclamp_actions = " + (o.clamp_actions ? "true" : "false") + "\n";
+  std::string text = std::string("zero_contact_forces = ") +
+                     (o.zero_contact_forces ? "true" : "false") +
+                     "\nmax_episode_steps = " + std::to_string(o.max_episode_steps) +
+                     "\nclamp_actions = " + (o.clamp_actions ? "true" : "false") + "\n";
+  if (!o.randomise) text += "randomise = false\n";
+  if (!o.fixed_parameters.empty()) {
+    text += "fixed_parameters =";
+    for (const auto& [name, value] : o.fixed_parameters) {
+      char number[32];
+      std::snprintf(number, sizeof(number), "%.17g", value);
+      text += " " + name + ":" + number;
+    }
+    text += "\n";
+  }
+  return text;
 }
 
 TaskOptions parse_task_options(const std::string& text) {
@@ -41,6 +57,20 @@ TaskOptions parse_task_options(const std::string& text) {
       o.zero_contact_forces = parse_bool(key, value);
     } else if (key == "clamp_actions") {
       o.clamp_actions = parse_bool(key, value);
+    } else if (key == "randomise") {
+      o.randomise = parse_bool(key, value);
+    } else if (key == "fixed_parameters") {
+      std::stringstream items(value);
+      for (std::string item; items >> item;) {
+        const auto colon = item.rfind(':');
+        const std::optional<double> number =
+            colon == std::string::npos ? std::nullopt : core::parse_double(item.substr(colon + 1));
+        if (colon == std::string::npos || colon == 0 || !number) {
+          throw std::invalid_argument("task option 'fixed_parameters': '" + item +
+                                      "' is not name:number");
+        }
+        o.fixed_parameters[item.substr(0, colon)] = *number;
+      }
     } else if (key == "max_episode_steps") {
       std::size_t used = 0;
       int steps = -1;

@@ -42,10 +42,14 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   envs::TaskOptions options;
   options.zero_contact_forces = pnh_.param("zero_contact_forces", false);
   options.clamp_actions = pnh_.param("clamp_actions", true);
+  options.randomise = pnh_.param("randomise", true);  // a task file's domain randomisation
   task_options_ = envs::to_text(options);
   model_dir_ = pnh_.param<std::string>("model_dir", "");
   pool_ = std::make_unique<envs::EnvPool>(task_name_, num_envs, num_threads, seed_, model_dir_,
                                           options);
+  // A task file by its absolute path (or its name in the task search path): what the trainer
+  // builds its test environments from and checks every observation against.
+  task_name_ = pool_->task_reference();
   pnh_.getParam("worker_cpus", worker_cpus_);
   pin_workers();
   use_sim_time_ = ros::param::param("/use_sim_time", false);

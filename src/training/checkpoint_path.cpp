@@ -11,6 +11,13 @@
 
 namespace ppos::training {
 
+std::string task_label(const std::string& task) {
+  const std::filesystem::path path(task);
+  const bool file = task.find('/') != std::string::npos || path.extension() == ".yaml" ||
+                    path.extension() == ".yml";
+  return file ? path.stem().string() : task;
+}
+
 std::string default_checkpoint_path(const std::string& task, const std::string& method,
                                     std::uint64_t seed, const std::string& preset,
                                     const std::string& alpha) {
@@ -18,7 +25,7 @@ std::string default_checkpoint_path(const std::string& task, const std::string& 
   const char* home = std::getenv("HOME");
   const std::string dir =
       ros_home && *ros_home ? ros_home : std::string(home ? home : ".") + "/.ros";
-  std::string name = "ppos_" + task + "_" + method + "_" + std::to_string(seed);
+  std::string name = "ppos_" + task_label(task) + "_" + method + "_" + std::to_string(seed);
   if (preset != "default") name += "_" + preset;
   if (alpha != "default" && method != "ppo") name += "_a" + alpha;
   return dir + "/" + name + ".ckpt";

@@ -15,7 +15,7 @@ EnvPoolStream::EnvPoolStream(envs::EnvPool& pool) : pool_(pool) {
   batch_.truncated.assign(n, 0);
   batch_.reward_terms.assign(n * static_cast<std::size_t>(pool_.num_reward_terms()), 0.0);
   view_.session = 1;
-  view_.task = pool_.task(0).name();
+  view_.task = pool_.task_reference();  // a task file's path, as the simulator names it
   view_.num_envs = static_cast<std::uint32_t>(n);
   view_.obs_dim = static_cast<std::uint32_t>(d);
   view_.observations = batch_.obs;

@@ -317,6 +317,7 @@ std::unique_ptr<TrainingRun> make_run(const TrainerSettings& s, const RunSource&
   run.update_threads = source.update_threads;
   run.model_dir = s.model_dir;
   run.test_policy = evaluation::parse_test_policy(s.test_policy);
+  run.randomise_tests = s.randomise_tests;
   run.log_name = source.log_name;
   try {
     run.task_options = envs::parse_task_options(sim.task_options);

@@ -34,13 +34,21 @@ enum SettingPlace : unsigned {
 /// parameters.
 #define PPOS_TRAINING_TRAINER_SETTINGS(X)                                                          \
   X(std::string, task, "HalfCheetah", task, kTrainFlag, "--task",                                  \
-    "the task: HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d or "                 \
-    "InvertedPendulum (the node trains its simulator's)")                                          \
+    "the task: HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum, " \
+    "a task file (path/to/robot.yaml) or the name of one in $PPOS_TASK_PATH or the package's "     \
+    "tasks/ (CartPoleSwingUp); the node trains its simulator's")                                   \
+  X(bool, randomise, true, boolean, kTrainFlag, "--randomise",                                     \
+    "a task file's domain randomisation in the training environments (--randomise=false: the "     \
+    "nominal model; the node's simulator has its own ~randomise)")                                 \
+  X(bool, randomise_tests, false, boolean, kNodeParameter | kTrainFlag, "--test-randomise",        \
+    "a task file's domain randomisation in the test environments too (default: the nominal "       \
+    "model)")                                                                                      \
   X(std::string, method, "ppos", text, kTrainFlag, "--method", "ppo, pporb or ppos")               \
   X(std::uint64_t, seed, 0, seed, kTrainFlag, "--seed",                                            \
     "the learner's seed; ppos_train seeds its environments as ppos_sim seeds them")                \
   X(std::string, preset, "default", preset, kTrainFlag, "--preset",                                \
-    "default (config/base.yaml + config/TASK.yaml) or paper (config/paper/)")                      \
+    "default (config/base.yaml + config/TASK.yaml) or paper (config/paper/); a task file's "       \
+    "config/NAME.yaml (NAME: its file's stem) is read if it exists")                               \
   X(std::string, config, "", text, kTrainFlag, "--config",                                         \
     "a YAML file of your own (flat `key: value`, keys as config/base.yaml), loaded after the "     \
     "preset's two; not read with --resume")                                                        \
