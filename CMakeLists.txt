@@ -12,13 +12,24 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Eigen's speed depends on the vector instructions it may use. x86-64-v3 (AVX2 + FMA, 2013+ CPUs)
-# is the deliberate default: every machine this project runs on has it, and results stay
-# bit-identical between machines of that level. Set PPOS_MARCH to "native", "x86-64-v4" or
-# "x86-64" (SSE2 only) to override; an empty value adds no -march flag.
-set(PPOS_MARCH "x86-64-v3" CACHE STRING "Value passed to -march for the project's code")
+# Eigen's speed depends on the vector instructions it may use. On x86-64, x86-64-v3 (AVX2 + FMA,
+# 2013+ CPUs) is the deliberate default: every x86-64 machine this project runs on has it, and
+# results stay bit-identical between machines of that level (every seed's numbers depend on it).
+# On any other processor (an ARM robot computer) no -march flag is added: the compiler's default
+# for the target. Set PPOS_MARCH to "native", "x86-64-v4", "x86-64" (SSE2 only), "armv8.2-a", ...
+# to override; an empty value adds no -march flag (the portable build of scripts/run_tests.sh).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(PPOS_MARCH_DEFAULT "x86-64-v3")
+else()
+  set(PPOS_MARCH_DEFAULT "")
+endif()
+set(PPOS_MARCH "${PPOS_MARCH_DEFAULT}" CACHE STRING
+  "Value passed to -march for the project's code (empty: no -march flag)")
 if(PPOS_MARCH)
   add_compile_options(-march=${PPOS_MARCH})
+  message(STATUS "ppos: -march=${PPOS_MARCH} (processor ${CMAKE_SYSTEM_PROCESSOR})")
+else()
+  message(STATUS "ppos: no -march flag (processor ${CMAKE_SYSTEM_PROCESSOR})")
 endif()
 # No -ffast-math: it would let the compiler reorder sums, and seeds must reproduce bit for bit.
 
@@ -62,7 +73,7 @@ catkin_python_setup()
 generate_messages(DEPENDENCIES std_msgs)
 
 # Sourcing the workspace keeps the master, roslaunch and every node on loopback by default
-# (README, docs/security.md): ROS_HOSTNAME=localhost unless the user set an address, and the
+# (docs/security.md): ROS_HOSTNAME=localhost unless the user set an address, and the
 # loopback shim preloaded for the processes that are not the package's.
 catkin_add_env_hooks(50.ppos_loopback SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 
@@ -414,7 +425,35 @@ install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes ppo
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train ppos_train_lqr
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+# Public headers: what a user's own code includes (the ROS-free core, tasks, evaluation and
+# training run; the node classes for nodelet users and their message conversion) and every header
+# they include. The rest (kernels, file helpers, the analysis, rendering, node internals, test
+# helpers) stays in the source tree. The message and service headers are generated and installed
+# by generate_messages(). test/packaging/check_public_headers.py (a test) checks that no public
+# header includes one that is not installed.
+set(PPOS_PUBLIC_HEADERS
+  core/adam.hpp core/binary_io.hpp core/checkpoint.hpp core/clip.hpp
+  core/deterministic_policy.hpp core/episode_rollout_buffer.hpp core/episode_tracker.hpp
+  core/gae.hpp core/gaussian_policy.hpp core/mlp.hpp core/online_trainer.hpp core/ppo_agent.hpp
+  core/ppo_config.hpp core/ppo_loss.hpp core/reward_scaler.hpp core/rng.hpp
+  core/rollout_buffer.hpp core/running_mean_std.hpp core/sample_rollout_buffer.hpp
+  core/thread_team.hpp core/types.hpp
+  envs/env_pool.hpp envs/random.hpp envs/task.hpp envs/task_options.hpp envs/task_registry.hpp
+  envs/thread_affinity.hpp
+  evaluation/policy_evaluator.hpp
+  training/alpha_setting.hpp training/checkpoint_path.hpp training/env_pool_stream.hpp
+  training/log_sink.hpp training/progress_file.hpp training/progress_format.hpp
+  training/resume.hpp training/training_run.hpp
+  ros/sim_node.hpp ros/trainer_node.hpp ros/policy_node.hpp ros/message_conversion.hpp
+  ros/immediate_callback_queue.hpp ros/lockstep_stream.hpp ros/sim_health.hpp
+  ros/trainer_health.hpp
+)
+foreach(header ${PPOS_PUBLIC_HEADERS})
+  get_filename_component(header_dir "${header}" DIRECTORY)
+  install(FILES include/ppos/${header} DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}/${header_dir})
+endforeach()
+string(REPLACE ";" "\n" ppos_public_header_lines "${PPOS_PUBLIC_HEADERS}")
+file(WRITE "${PROJECT_BINARY_DIR}/public_headers.txt" "${ppos_public_header_lines}\n")
 install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -503,6 +542,9 @@ if(CATKIN_ENABLE_TESTING)
   # sim.launch in the other, training through the veth. It fails, saying why, where namespaces
   # cannot be made. A unittest module run by test/sweep/junit_runner.py, which writes its JUnit
   # file.
+  # The installed headers are self-contained: none includes a header that is not installed.
+  catkin_run_tests_target(python public_headers python-public_headers.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/packaging/check_public_headers.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-public_headers.xml ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/public_headers.txt")
   catkin_run_tests_target(python network_two_hosts python-network_two_hosts.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-network_two_hosts.xml ${PROJECT_SOURCE_DIR}/test/network/test_two_hosts.py"
     DEPENDENCIES ppos_sim ppos_trainer ppos_loopback_bind)
