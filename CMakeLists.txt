@@ -515,7 +515,10 @@ endif()
 # ppos_sweep: a grid of ppos_train runs, here K at a time or as a Slurm job array: the Python
 # package ppos.sweep (src/ppos/sweep; python3-yaml, python3-tqdm) behind the thin script
 # scripts/ppos_sweep. `rosrun ppos ppos_sweep` runs it from devel or install space, and
-# scripts/ppos_sweep from the source tree.
+# `python3 scripts/ppos_sweep` from the source tree. The script is not executable in the source
+# tree on purpose: rosrun searches the package directory, which holds the devel space (devel/),
+# and an executable source script beside the devel relay makes `rosrun ppos ppos_sweep` ask which
+# one to run instead of running it (install(PROGRAMS) makes the installed copy executable).
 # ---------------------------------------------------------------------------------------------------
 catkin_install_python(PROGRAMS scripts/ppos_sweep DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
