@@ -53,6 +53,7 @@
   <exec_depend>ffmpeg</exec_depend>
   <!-- ppos_sweep: grid files, the progress bar on a terminal -->
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>gtest</test_depend>
