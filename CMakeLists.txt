@@ -12,13 +12,24 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Eigen's speed depends on the vector instructions it may use. x86-64-v3 (AVX2 + FMA, 2013+ CPUs)
-# is the deliberate default: every machine this project runs on has it, and results stay
-# bit-identical between machines of that level. Set PPOS_MARCH to "native", "x86-64-v4" or
-# "x86-64" (SSE2 only) to override; an empty value adds no -march flag.
-set(PPOS_MARCH "x86-64-v3" CACHE STRING "Value passed to -march for the project's code")
+# Eigen's speed depends on the vector instructions it may use. On x86-64, x86-64-v3 (AVX2 + FMA,
+# 2013+ CPUs) is the deliberate default: every x86-64 machine this project runs on has it, and
+# results stay bit-identical between machines of that level (every seed's numbers depend on it).
+# On any other processor (an ARM robot computer) no -march flag is added: the compiler's default
+# for the target. Set PPOS_MARCH to "native", "x86-64-v4", "x86-64" (SSE2 only), "armv8.2-a", ...
+# to override; an empty value adds no -march flag (the portable build of scripts/run_tests.sh).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(PPOS_MARCH_DEFAULT "x86-64-v3")
+else()
+  set(PPOS_MARCH_DEFAULT "")
+endif()
+set(PPOS_MARCH "${PPOS_MARCH_DEFAULT}" CACHE STRING
+  "Value passed to -march for the project's code (empty: no -march flag)")
 if(PPOS_MARCH)
   add_compile_options(-march=${PPOS_MARCH})
+  message(STATUS "ppos: -march=${PPOS_MARCH} (processor ${CMAKE_SYSTEM_PROCESSOR})")
+else()
+  message(STATUS "ppos: no -march flag (processor ${CMAKE_SYSTEM_PROCESSOR})")
 endif()
 # No -ffast-math: it would let the compiler reorder sums, and seeds must reproduce bit for bit.
 
@@ -64,13 +75,13 @@ catkin_python_setup()
 generate_messages(DEPENDENCIES std_msgs)
 
 # Sourcing the workspace keeps the master, roslaunch and every node on loopback by default
-# (README, docs/security.md): ROS_HOSTNAME=localhost unless the user set an address, and the
+# (docs/security.md): ROS_HOSTNAME=localhost unless the user set an address, and the
 # loopback shim preloaded for the processes that are not the package's.
 catkin_add_env_hooks(50.ppos_loopback SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes
+  LIBRARIES ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ppos_nodes
   CATKIN_DEPENDS ${PPOS_CATKIN_COMPONENTS} message_runtime
   DEPENDS EIGEN3
 )
@@ -85,6 +96,7 @@ set(PPOS_SOURCE_MODEL_DIR "${PROJECT_SOURCE_DIR}/models")
 add_library(ppos_core
   src/core/clip.cpp
   src/core/closest_name.cpp
+  src/core/parse_number.cpp
   src/core/rng.cpp
   src/core/vector_math.cpp
   src/core/small_gemm.cpp
@@ -118,12 +130,17 @@ target_compile_definitions(ppos_core PUBLIC PPOS_VERSION="${PROJECT_VERSION}")
 ppos_strict_warnings(ppos_core)
 
 # ---------------------------------------------------------------------------------------------------
-# ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only)
+# ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only;
+# ppos_core for its "did you mean" of unknown model names)
 # ---------------------------------------------------------------------------------------------------
 add_library(ppos_envs
   src/envs/mujoco_task.cpp
   src/envs/task_options.cpp
   src/envs/task_registry.cpp
+  src/envs/task_description.cpp
+  src/envs/task_plan.cpp
+  src/envs/described_task.cpp
+  src/envs/task_quantity.cpp
   src/envs/half_cheetah.cpp
   src/envs/ant.cpp
   src/envs/humanoid.cpp
@@ -137,10 +154,33 @@ add_library(ppos_envs
 )
 target_include_directories(ppos_envs PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads)
+target_link_libraries(ppos_envs PUBLIC mujoco::mujoco Threads::Threads PRIVATE ppos_core)
+# A task file's rewards are rounded as their source says (no fused multiply-add where the
+# compiler finds one), so that they do not depend on the compiler's choices; see task_quantity.hpp.
+set_source_files_properties(src/envs/task_quantity.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_compile_definitions(ppos_envs PRIVATE PPOS_SOURCE_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}"
   PPOS_INSTALL_MODEL_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
 ppos_strict_warnings(ppos_envs)
+
+# ---------------------------------------------------------------------------------------------------
+# ppos_taskfile: tasks from YAML files (docs/task_files.md) parsed into envs::TaskDescription, and
+# the task registry's loader for them (envs + yaml-cpp; ROS-free). The executables' mains install
+# the loader, so that every task name they take may be a task file.
+# ---------------------------------------------------------------------------------------------------
+find_package(yaml-cpp REQUIRED)
+set(PPOS_SOURCE_TASK_DIR "${PROJECT_SOURCE_DIR}/tasks")
+add_library(ppos_taskfile
+  src/taskfile/yaml_fields.cpp
+  src/taskfile/task_file.cpp
+  src/taskfile/task_search.cpp
+  src/taskfile/task_file_loader.cpp
+)
+target_include_directories(ppos_taskfile PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_taskfile PUBLIC ppos_envs yaml-cpp PRIVATE ppos_core)
+target_compile_definitions(ppos_taskfile PRIVATE PPOS_SOURCE_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
+  PPOS_INSTALL_TASK_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/tasks")
+ppos_strict_warnings(ppos_taskfile)
 
 # ---------------------------------------------------------------------------------------------------
 # ppos_evaluation: deterministic test episodes of a policy (core + envs; ROS-free)
@@ -191,7 +231,7 @@ target_include_directories(ppos_nodes PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 # catkin's include directories are system ones: their headers are not ours to warn about.
 target_include_directories(ppos_nodes SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_evaluation ppos_training ${catkin_LIBRARIES})
+target_link_libraries(ppos_nodes PUBLIC ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ${catkin_LIBRARIES})
 add_dependencies(ppos_nodes ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_nodes)
 
@@ -287,6 +327,12 @@ if(CATKIN_ENABLE_TESTING)
   ppos_strict_warnings(test_analysis)
 endif()
 
+# A trained policy across a sweep of one randomised parameter of its task file (ROS-free).
+add_executable(ppos_robustness src/apps/robustness_main.cpp)
+target_link_libraries(ppos_robustness ppos_evaluation ppos_taskfile)
+ppos_strict_warnings(ppos_robustness)
+install(TARGETS ppos_robustness RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
 add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
 target_link_libraries(ppos_train_lqr ppos_core)
@@ -303,6 +349,11 @@ if(benchmark_FOUND)
   target_link_libraries(ppos_bench_envs ppos_envs)
   ppos_strict_warnings(ppos_bench_envs)
 endif()
+# A task file's step against the C++ task's (docs/task_files.md, Speed).
+add_executable(ppos_bench_task_files benchmark/bench_task_files.cpp)
+target_link_libraries(ppos_bench_task_files ppos_taskfile)
+target_compile_definitions(ppos_bench_task_files PRIVATE PPOS_BENCH_TASK_DIR="${PPOS_SOURCE_TASK_DIR}")
+ppos_strict_warnings(ppos_bench_task_files)
 add_executable(ppos_bench_evaluation benchmark/bench_evaluation.cpp)
 target_link_libraries(ppos_bench_evaluation ppos_evaluation)
 ppos_strict_warnings(ppos_bench_evaluation)
@@ -349,7 +400,9 @@ if(CATKIN_ENABLE_TESTING)
 
   # The per-step functions allocate nothing: malloc is replaced by a counter in this binary only.
   catkin_add_gtest(test_hot_path_allocations test/core/test_hot_path_allocations.cpp)
-  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs)
+  target_link_libraries(test_hot_path_allocations ppos_core ppos_envs ppos_taskfile)
+  target_compile_definitions(test_hot_path_allocations PRIVATE
+    PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}")
   ppos_strict_warnings(test_hot_path_allocations)
 
   catkin_add_gtest(test_training test/training/test_training_main.cpp
@@ -363,7 +416,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ppos_train test/apps/test_ppos_train.cpp)
   target_link_libraries(test_ppos_train ppos_core)
   target_compile_definitions(test_ppos_train PRIVATE
-    PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train")
+    PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train"
+    PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}" PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
   add_dependencies(test_ppos_train ppos_train)
   ppos_strict_warnings(test_ppos_train)
 
@@ -371,9 +425,23 @@ if(CATKIN_ENABLE_TESTING)
     test/envs/test_envs_main.cpp
     test/envs/test_tasks.cpp
     test/envs/test_env_pool.cpp
+    test/envs/test_described_task.cpp
   )
   target_link_libraries(test_envs ppos_envs)
   ppos_strict_warnings(test_envs)
+
+  # Task files: the schema's errors, the search path, parity with the C++ tasks, randomisation.
+  catkin_add_gtest(test_taskfile
+    test/taskfile/test_taskfile_main.cpp
+    test/taskfile/test_task_file_parity.cpp
+    test/taskfile/test_task_file_errors.cpp
+    test/taskfile/test_randomisation.cpp
+  )
+  target_link_libraries(test_taskfile ppos_taskfile)
+  target_include_directories(test_taskfile PRIVATE ${PROJECT_SOURCE_DIR}/test/envs)  # random actions
+  target_compile_definitions(test_taskfile PRIVATE PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
+    PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
+  ppos_strict_warnings(test_taskfile)
 
   # The ROS wrappers' own pieces, without a roscore.
   catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)
@@ -453,14 +521,46 @@ endif()
 # ---------------------------------------------------------------------------------------------------
 # Install
 # ---------------------------------------------------------------------------------------------------
-install(TARGETS ppos_core ppos_envs ppos_evaluation ppos_training ppos_nodes ppos_nodelets ppos_loopback_bind
+install(TARGETS ppos_core ppos_envs ppos_taskfile ppos_evaluation ppos_training ppos_nodes ppos_nodelets ppos_loopback_bind
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS ppos_sim ppos_trainer ppos_policy ppos_train ppos_train_lqr
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY include/ppos/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY models config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# Public headers: what a user's own code includes (the ROS-free core, tasks, evaluation and
+# training run; the node classes for nodelet users and their message conversion) and every header
+# they include. The rest (kernels, file helpers, the analysis, rendering, node internals, test
+# helpers) stays in the source tree. The message and service headers are generated and installed
+# by generate_messages(). test/packaging/check_public_headers.py (a test) checks that no public
+# header includes one that is not installed.
+set(PPOS_PUBLIC_HEADERS
+  core/adam.hpp core/binary_io.hpp core/checkpoint.hpp core/clip.hpp
+  core/deterministic_policy.hpp core/episode_rollout_buffer.hpp core/episode_tracker.hpp
+  core/gae.hpp core/gaussian_policy.hpp core/mlp.hpp core/online_trainer.hpp core/ppo_agent.hpp
+  core/ppo_config.hpp core/ppo_loss.hpp core/reward_scaler.hpp core/rng.hpp
+  core/rollout_buffer.hpp core/running_mean_std.hpp core/sample_rollout_buffer.hpp
+  core/thread_team.hpp core/types.hpp
+  envs/env_pool.hpp envs/random.hpp envs/task.hpp envs/task_options.hpp envs/task_registry.hpp
+  envs/thread_affinity.hpp
+  evaluation/policy_evaluator.hpp
+  training/alpha_setting.hpp training/checkpoint_path.hpp training/env_pool_stream.hpp
+  training/log_sink.hpp training/progress_file.hpp training/progress_format.hpp
+  training/resume.hpp training/training_run.hpp
+  ros/sim_node.hpp ros/trainer_node.hpp ros/policy_node.hpp ros/message_conversion.hpp
+  ros/immediate_callback_queue.hpp ros/sim_health.hpp ros/simulator_link.hpp ros/run_bag.hpp
+  ros/run_bag_topics.hpp ros/episode_bag.hpp render/recorded_episode.hpp
+  training/episode_recording.hpp training/lockstep_stream.hpp training/stream_driver.hpp
+  training/trainer_health.hpp training/trainer_settings.hpp
+  envs/described_task.hpp envs/task_description.hpp envs/task_plan.hpp envs/task_quantity.hpp
+  taskfile/task_file.hpp taskfile/task_file_loader.hpp taskfile/task_search.hpp
+)
+foreach(header ${PPOS_PUBLIC_HEADERS})
+  get_filename_component(header_dir "${header}" DIRECTORY)
+  install(FILES include/ppos/${header} DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}/${header_dir})
+endforeach()
+string(REPLACE ";" "\n" ppos_public_header_lines "${PPOS_PUBLIC_HEADERS}")
+file(WRITE "${PROJECT_BINARY_DIR}/public_headers.txt" "${ppos_public_header_lines}\n")
+install(DIRECTORY models tasks config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------------
@@ -483,7 +583,7 @@ ppos_strict_warnings(ppos_render_core)
 
 # The episode bags it reads are ppos_nodes' (src/ros/episode_bag.cpp).
 add_executable(ppos_render src/apps/render_main.cpp)
-target_link_libraries(ppos_render ppos_render_core ppos_nodes)
+target_link_libraries(ppos_render ppos_render_core ppos_nodes ppos_taskfile)
 ppos_strict_warnings(ppos_render)
 install(TARGETS ppos_render_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -516,7 +616,10 @@ endif()
 # ppos_sweep: a grid of ppos_train runs, here K at a time or as a Slurm job array: the Python
 # package ppos.sweep (src/ppos/sweep; python3-yaml, python3-tqdm) behind the thin script
 # scripts/ppos_sweep. `rosrun ppos ppos_sweep` runs it from devel or install space, and
-# scripts/ppos_sweep from the source tree.
+# `python3 scripts/ppos_sweep` from the source tree. The script is not executable in the source
+# tree on purpose: rosrun searches the package directory, which holds the devel space (devel/),
+# and an executable source script beside the devel relay makes `rosrun ppos ppos_sweep` ask which
+# one to run instead of running it (install(PROGRAMS) makes the installed copy executable).
 # ---------------------------------------------------------------------------------------------------
 catkin_install_python(PROGRAMS scripts/ppos_sweep DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # rospy examples (docs/interfaces.md): `rosrun ppos get_action_client.py`, `episode_listener.py`.
@@ -553,6 +656,9 @@ if(CATKIN_ENABLE_TESTING)
   # scripts/main_job.sh runs its master on a port of its own unless ROS_MASTER_URI is set.
   catkin_run_tests_target(python main_job_port python-main_job_port.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-main_job_port.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_main_job.py")
+  # The installed headers are self-contained: none includes a header that is not installed.
+  catkin_run_tests_target(python public_headers python-public_headers.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/packaging/check_public_headers.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-public_headers.xml ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/public_headers.txt")
   catkin_run_tests_target(python network_two_hosts python-network_two_hosts.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-network_two_hosts.xml ${PROJECT_SOURCE_DIR}/test/network/test_two_hosts.py"
     DEPENDENCIES ppos_sim ppos_trainer ppos_loopback_bind)

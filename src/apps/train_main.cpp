@@ -27,8 +27,10 @@
 
 #include "ppos/core/closest_name.hpp"
 #include "ppos/envs/env_pool.hpp"
+#include "ppos/envs/task_registry.hpp"
 #include "ppos/ros/episode_bag.hpp"
 #include "ppos/ros/run_bag.hpp"
+#include "ppos/taskfile/task_file_loader.hpp"
 #include "ppos/training/checkpoint_path.hpp"
 #include "ppos/training/env_pool_stream.hpp"
 #include "ppos/training/resume.hpp"
@@ -162,9 +164,13 @@ TrainerSettings merge_settings(const Command& command, std::map<std::string, std
   known.insert(known.end(), run_keys.begin(), run_keys.end());
   const std::string dir = config_dir() + (flags.preset == "default" ? "" : "/" + flags.preset);
   std::map<std::string, std::string> values;
-  for (const std::string& file :
-       {dir + "/base.yaml", dir + "/" + flags.task + ".yaml", flags.config}) {
+  const std::string task_file = dir + "/" + training::task_label(flags.task) + ".yaml";
+  const std::vector<std::string> tasks = envs::task_names();
+  const bool registered = std::find(tasks.begin(), tasks.end(), flags.task) != tasks.end();
+  for (const std::string& file : {dir + "/base.yaml", task_file, flags.config}) {
     if (file.empty()) continue;
+    // A task file's own config is optional; a C++ task's is part of the preset.
+    if (file == task_file && !registered && !std::filesystem::exists(file)) continue;
     for (const auto& [k, v] : read_flat_yaml(file)) values[k] = v;
   }
   for (const auto& [key, value] : values) {
@@ -187,7 +193,8 @@ int run(const Command& command) {
   };
   std::map<std::string, std::string> config;
   const TrainerSettings s = merge_settings(command, config);
-  const envs::TaskOptions task_options = read_task_options(s.preset);
+  envs::TaskOptions task_options = read_task_options(s.preset);
+  task_options.randomise = s.randomise;
   envs::EnvPool pool(s.task, s.num_envs, s.threads, s.seed, s.model_dir,
                      task_options);  // as ppos_sim's
   const envs::Task& task = pool.task(0);
@@ -205,7 +212,8 @@ int run(const Command& command) {
 
   training::DriverSource source;
   source.simulators = {"/ppos_sim"};  // train.launch's: its episodes name it (train_parity.test)
-  source.first.task = s.task;
+  // A task file by its absolute path (or its name in the task search path), as ppos_sim names it.
+  source.first.task = pool.task_reference();
   source.first.obs_dim = pool.obs_dim();
   source.first.act_dim = pool.act_dim();
   source.first.num_envs = pool.num_envs();
@@ -293,6 +301,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     ros::Time::init();  // wall-clock stamps, no master
+    taskfile::install_task_file_loader();  // --task may name a task file
     return run(command);
   } catch (const training::UnreadableCheckpoint& e) {
     std::cerr << "ppos_train: " << e.what() << "\n";

@@ -382,7 +382,10 @@ void StreamDriver::evaluate(long epoch) {
   report_.evaluation.env_steps = agent.env_steps();
   report_.evaluation.gradient_steps = agent.gradient_steps();
   report_.evaluation.result = std::move(r);
-  if (record) report_.recording = &recording_;
+  if (record) {
+    recording_.task = run_->settings().task;  // the simulator's name of it: a task file's path
+    report_.recording = &recording_;
+  }
 }
 
 void StreamDriver::finish() {

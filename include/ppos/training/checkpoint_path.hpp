@@ -7,8 +7,12 @@
 
 namespace ppos::training {
 
+/// The name a task goes by in file names (checkpoints, config/NAME.yaml): a task file's stem
+/// ("/home/me/robot.yaml" -> "robot"), or the task's name.
+std::string task_label(const std::string& task);
+
 /// $ROS_HOME (else $HOME/.ros, else ./.ros) /ppos_<task>_<method>_<seed>[_<preset>][_a<alpha>]
-/// .ckpt: the default of the trainer node and of ppos_train, and train.launch's. The preset
+/// .ckpt (task: task_label()): the default of the trainer node and of ppos_train, and train.launch's. The preset
 /// (unless "default") and the alpha setting (unless "default", and not for ppo, which has none)
 /// are part of the name, so that runs of one task, method and seed under other settings do not
 /// share a checkpoint.
