@@ -648,17 +648,17 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python python_policy python-policy.xml
     COMMAND "PPOS_BIN_DIR=${CATKIN_DEVEL_PREFIX}/lib/ppos /usr/bin/python3 -m pytest -p no:cacheprovider -q --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-policy.xml ${PROJECT_SOURCE_DIR}/test/python/test_policy.py"
     DEPENDENCIES ppos_train ppos_policy)
-  # Two network hosts on this machine: network namespaces joined by a veth pair, made by the
-  # test (root; iproute2, util-linux's nsenter), train.launch local_sim:=false in one and
-  # sim.launch in the other, training through the veth. It fails, saying why, where namespaces
-  # cannot be made. A unittest module run by test/sweep/junit_runner.py, which writes its JUnit
-  # file.
   # scripts/main_job.sh runs its master on a port of its own unless ROS_MASTER_URI is set.
   catkin_run_tests_target(python main_job_port python-main_job_port.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-main_job_port.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_main_job.py")
   # The installed headers are self-contained: none includes a header that is not installed.
   catkin_run_tests_target(python public_headers python-public_headers.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/packaging/check_public_headers.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-public_headers.xml ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/public_headers.txt")
+  # Two network hosts on this machine: network namespaces joined by a veth pair, made by the
+  # test (root; iproute2, util-linux's nsenter), train.launch local_sim:=false in one and
+  # sim.launch in the other, training through the veth. It fails, saying why, where namespaces
+  # cannot be made. A unittest module run by test/sweep/junit_runner.py, which writes its JUnit
+  # file.
   catkin_run_tests_target(python network_two_hosts python-network_two_hosts.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-network_two_hosts.xml ${PROJECT_SOURCE_DIR}/test/network/test_two_hosts.py"
     DEPENDENCIES ppos_sim ppos_trainer ppos_loopback_bind)

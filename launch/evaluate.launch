@@ -16,7 +16,7 @@
   <arg name="realtime" default="false"/>
   <arg name="ns" default="ppos_evaluate" doc="namespace of the simulator, the policy node and their topics"/>
   <arg name="output" default="screen"/>
-  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+  <!-- Loopback by default (ROS 1 has no authentication; docs/security.md): the nodes advertise
        ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
        server listen on loopback too when that address is a loopback one. -->
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>

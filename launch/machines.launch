@@ -1,7 +1,7 @@
 <!-- EXAMPLE, to copy and adapt: not run by the tests (they only parse it: no second host here).
      A training whose simulator runs on another host, started from this one with roslaunch's
      <machine> support (ssh): the master (roslaunch starts it when none runs) and the trainer
-     (which writes the bag) here, the simulator on SIM_HOST (README "Several hosts").
+     (which writes the bag) here, the simulator on SIM_HOST (docs/scaling.md).
        export ROS_MASTER_URI=http://THIS_HOST_ADDRESS:11311 ROS_IP=THIS_HOST_ADDRESS
        roslaunch ppos machines.launch sim_host:=10.0.0.12 sim_env_loader:=/home/me/ppos_env.sh task:=HalfCheetah bag:=/tmp/run.bag
      What SIM_HOST needs:

@@ -1,5 +1,5 @@
 <!-- One simulator (ppos_sim) for a trainer that runs elsewhere: on another host, against that
-     host's master (README "Several hosts"), or on this one. It starts no trainer and no master
+     host's master (docs/scaling.md), or on this one. It starts no trainer and no master
      of its own when ROS_MASTER_URI names a running one.
        host A:  roslaunch ppos train.launch local_sim:=false task:=HalfCheetah seed:=0 ...
        host B:  ROS_MASTER_URI=http://A:11311 ROS_IP=B roslaunch ppos sim.launch task:=HalfCheetah seed:=0

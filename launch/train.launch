@@ -9,7 +9,7 @@
      anything starts (exit status 1); a simulator or trainer that fails at start ends it too
      (both are required), with the node's error in the output.
      local_sim:=false starts no simulator: one started by sim.launch, on this host or another
-     against this launch's master, takes its place (README "Several hosts").
+     against this launch's master, takes its place (docs/scaling.md).
      num_sims:=K (K > 1) starts K simulators ppos_sim_0..ppos_sim_K-1 instead of ppos_sim, each
      of num_envs environments, seed + k and its own topics ppos_sim_k/observations and
      ppos_sim_k/actions (launch/include/simulators.launch), and gives the trainer their list
@@ -63,7 +63,7 @@
   <arg name="sims" value="$(eval '[' + ', '.join('ppos_sim_%d' % k for k in range(int(num_sims))) + ']')"/>
   <arg name="check_total_steps" value="$(eval 1 if total_steps == '' or str(total_steps).isdigit() and int(total_steps) > 0 else int('train.launch: total_steps:=%s must be a positive integer (or empty: the config\'s)' % total_steps))"/>
 
-  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+  <!-- Loopback by default (ROS 1 has no authentication; docs/security.md): the nodes advertise
        ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
        server listen on loopback too when that address is a loopback one. -->
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>

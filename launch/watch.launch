@@ -15,7 +15,7 @@
   <arg name="rviz_config" default="$(find ppos)/rviz/ppos.rviz"/>
   <arg name="output" default="screen"/>
   <arg name="ns" default="ppos_watch" doc="namespace of the simulator, the policy node and RViz (names never collide with a training's)"/>
-  <!-- Loopback by default (ROS 1 has no authentication; README "Security"): the nodes advertise
+  <!-- Loopback by default (ROS 1 has no authentication; docs/security.md): the nodes advertise
        ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
        server listen on loopback too when that address is a loopback one. -->
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>

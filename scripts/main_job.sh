@@ -66,7 +66,7 @@ dim=$(rosservice call /ppos_policy/env_info | sed -n 's/^obs_dim: //p')
 obs="[$(python3 -c "print(', '.join(['0.0'] * int('$dim')))")]"
 echo "rosservice call /ppos_policy/get_action \"observation: $obs\""
 rosservice call /ppos_policy/get_action "observation: $obs"
-echo "== next steps (README: Configuration, Sweeps; docs/RESULTS.md)"
+echo "== next steps (docs/training.md, docs/sweeps.md, docs/RESULTS.md)"
 echo "the paper's protocol (config/paper/: 250,000 gradient steps of 10-episode rollouts, about"
 echo "16M environment steps for HalfCheetah): roslaunch ppos train.launch task:=$task preset:=paper"
 echo "  or, without a roscore: rosrun ppos ppos_train --task $task --preset paper --bag /tmp/paper.bag"

@@ -6,7 +6,7 @@ set key bottom right
 set grid
 set xlabel "environment steps"
 set ylabel "test return (5 deterministic episodes)"
-set title "CartPoleSwingUp: ppos_train --task CartPoleSwingUp --randomise false --seed 0"
+set title "CartPoleSwingUp: ppos_train --task CartPoleSwingUp --randomise=false --seed 0"
 set yrange [-250:260]
 plot "cartpole_swingup_nominal_s0_evaluations.csv" every ::1 using 1:2:3 with yerrorlines lw 2 pt 7 ps 0.6 title "PPOS, mean +- std over the episodes", \
      250 with lines dt 2 lc rgb "gray" title "bound: upright and centred from the first step"

@@ -1,5 +1,5 @@
 """Two network hosts on this machine: a training whose trainer and simulator talk through a
-network, not loopback (README "Several hosts").
+network, not loopback (docs/scaling.md).
 
 The test makes two network namespaces of its own, A and B, joined by a veth pair whose ends
 alone carry addresses (10.213.7.1/24 in A, 10.213.7.2/24 in B; `lo` up in each). In A: the

@@ -27,7 +27,7 @@ def parse_args(argv):
     p = argparse.ArgumentParser(
         prog="ppos_sweep", description=ppos.sweep.__doc__.split("\n\n")[0],
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="Presets: config/sweep/{paper,recommended,alpha,smoke}.yaml. README, 'Sweeps'.")
+        epilog="Presets: config/sweep/{paper,recommended,alpha,smoke}.yaml. docs/sweeps.md.")
     p.add_argument("grid", nargs="?", help="grid YAML file (or --preset NAME)")
     p.add_argument("--preset", help="a grid of config/sweep: paper, recommended, alpha, smoke")
     p.add_argument("--out", help="results directory (default $ROS_HOME/ppos_sweep/GRID_NAME, "
