@@ -300,7 +300,7 @@ int main(int argc, char** argv) {
       std::cout << command.print;
       return 0;
     }
-    ros::Time::init();  // wall-clock stamps, no master
+    ros::Time::init();                     // wall-clock stamps, no master
     taskfile::install_task_file_loader();  // --task may name a task file
     return run(command);
   } catch (const training::UnreadableCheckpoint& e) {

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <numeric>
 #include <vector>
 
@@ -20,20 +21,34 @@ using ppos::test::spin_until;
 
 namespace {
 
+/// The trainer's messages, appended by the spinner's threads (under `mutex`) and read by the
+/// test once the counts it waits for have arrived.
 struct Recorder {
+  mutable std::mutex mutex;
   std::vector<ppos::UpdateStats> updates;
   std::vector<ppos::Episode> episodes;
   ros::Subscriber update_sub, episode_sub;
   explicit Recorder(const std::string& ns) {
     ros::NodeHandle nh;
-    update_sub = nh.subscribe<ppos::UpdateStats>(
-        ns + "/updates", 1000,
-        [this](const ppos::UpdateStats::ConstPtr& m) { updates.push_back(*m); });
-    episode_sub = nh.subscribe<ppos::Episode>(
-        ns + "/episodes", 10000,
-        [this](const ppos::Episode::ConstPtr& m) { episodes.push_back(*m); });
+    update_sub = nh.subscribe<ppos::UpdateStats>(ns + "/updates", 1000,
+                                                 [this](const ppos::UpdateStats::ConstPtr& m) {
+                                                   std::lock_guard<std::mutex> lock(mutex);
+                                                   updates.push_back(*m);
+                                                 });
+    episode_sub = nh.subscribe<ppos::Episode>(ns + "/episodes", 10000,
+                                              [this](const ppos::Episode::ConstPtr& m) {
+                                                std::lock_guard<std::mutex> lock(mutex);
+                                                episodes.push_back(*m);
+                                              });
   }
-  long steps() const { return updates.empty() ? 0 : static_cast<long>(updates.back().env_steps); }
+  long steps() const {
+    std::lock_guard<std::mutex> lock(mutex);
+    return updates.empty() ? 0 : static_cast<long>(updates.back().env_steps);
+  }
+  std::size_t num_updates() const {
+    std::lock_guard<std::mutex> lock(mutex);
+    return updates.size();
+  }
   double mean_return(std::size_t begin, std::size_t end) const {
     double sum = 0.0;
     for (std::size_t k = begin; k < end; ++k) sum += episodes.at(k).episode_return;
@@ -82,8 +97,11 @@ TEST(ResumeRestart, SurvivesASimulatorKillAndResumesFromTheCheckpoint) {
     ASSERT_EQ(::kill(pid, SIGKILL), 0) << "could not kill the simulator (pid " << pid << ")";
     ASSERT_TRUE(spin_until([&] { return trainer.finished(); }, 200.0))
         << "stopped at " << a.steps();
-    ros::WallDuration(0.5).sleep();  // let the last messages arrive
-    ASSERT_EQ(a.updates.size(), 20u);
+    // The last update's message goes out after the step that finished the run: wait for it
+    // (a fixed half second was too short on a loaded machine), then for stragglers.
+    spin_until([&] { return a.num_updates() >= 20; }, 30.0);
+    ros::WallDuration(0.5).sleep();
+    ASSERT_EQ(a.num_updates(), 20u);
     for (std::size_t k = 0; k < a.updates.size(); ++k) {
       // Every rollout is whole and the count goes on across the restart: nothing was lost.
       EXPECT_EQ(a.updates[k].update, k + 1);
@@ -107,6 +125,7 @@ TEST(ResumeRestart, SurvivesASimulatorKillAndResumesFromTheCheckpoint) {
     ppos::nodes::TrainerNode trainer(ros::NodeHandle(), ros::NodeHandle("/trainer_b"));
     ASSERT_TRUE(spin_until([&] { return trainer.finished(); }, 200.0))
         << "stopped at " << b.steps();
+    spin_until([&] { return b.num_updates() >= 10; }, 30.0);
     ros::WallDuration(0.5).sleep();
   }
   ASSERT_EQ(b.updates.size(), 10u);

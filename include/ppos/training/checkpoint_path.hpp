@@ -12,10 +12,10 @@ namespace ppos::training {
 std::string task_label(const std::string& task);
 
 /// $ROS_HOME (else $HOME/.ros, else ./.ros) /ppos_<task>_<method>_<seed>[_<preset>][_a<alpha>]
-/// .ckpt (task: task_label()): the default of the trainer node and of ppos_train, and train.launch's. The preset
-/// (unless "default") and the alpha setting (unless "default", and not for ppo, which has none)
-/// are part of the name, so that runs of one task, method and seed under other settings do not
-/// share a checkpoint.
+/// .ckpt (task: task_label()): the default of the trainer node and of ppos_train, and
+/// train.launch's. The preset (unless "default") and the alpha setting (unless "default", and not
+/// for ppo, which has none) are part of the name, so that runs of one task, method and seed under
+/// other settings do not share a checkpoint.
 std::string default_checkpoint_path(const std::string& task, const std::string& method,
                                     std::uint64_t seed, const std::string& preset = "default",
                                     const std::string& alpha = "default");
