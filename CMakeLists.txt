@@ -396,6 +396,12 @@ if(CATKIN_ENABLE_TESTING)
   # runs the first rollout of each method on one HalfCheetah pool per seed.
   target_link_libraries(test_core ppos_core ppos_envs)
   target_compile_definitions(test_core PRIVATE PPOS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/test/core/data")
+  # The golden hashes are those of one arithmetic: the default build's (Release, -march as on
+  # x86-64 by default, no sanitizers). Other flags (a portable build's, -O1 under a sanitizer)
+  # contract other multiply-adds and round elsewhere: test_golden_bits skips there.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release" AND PPOS_MARCH STREQUAL "x86-64-v3" AND NOT PPOS_SANITIZE)
+    target_compile_definitions(test_core PRIVATE PPOS_GOLDEN_ARITHMETIC=1)
+  endif()
   ppos_strict_warnings(test_core)
 
   # The per-step functions allocate nothing: malloc is replaced by a counter in this binary only.

@@ -67,7 +67,11 @@ PPOS_SANITIZER_CMAKE_ARGS=("$@")
 asan="${build}-asan"
 tsan="${build}-tsan"
 
+# Also the portable build: no -march flag (an ARM robot computer's build takes none), so that
+# the core's tests pass without the x86-64-v3 instructions of the default build.
+PPOS_SANITIZER_CMAKE_ARGS=(-DPPOS_MARCH= "${PPOS_SANITIZER_CMAKE_ARGS[@]}")
 configure_and_build "$asan" address,undefined test_core test_envs test_training test_taskfile
+PPOS_SANITIZER_CMAKE_ARGS=("${PPOS_SANITIZER_CMAKE_ARGS[@]:1}")
 # halt_on_error: the first report ends the binary (the crash case above then names it).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

@@ -147,6 +147,10 @@ std::uint64_t blocks_run() {
 }  // namespace
 
 TEST(GoldenBits, ScriptedRunsKeepEveryBitOfTheirActionsAndState) {
+#ifndef PPOS_GOLDEN_ARITHMETIC
+  GTEST_SKIP() << "the hashes are the default build's (Release, -march=x86-64-v3, no "
+                  "sanitizers); this build's flags round otherwise";
+#endif
   const std::uint64_t lockstep = lockstep_run(0), episodes = lockstep_run(3), blocks = blocks_run();
   std::printf("golden: lockstep %016llx episodes %016llx blocks %016llx\n",
               static_cast<unsigned long long>(lockstep), static_cast<unsigned long long>(episodes),
