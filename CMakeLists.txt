@@ -204,8 +204,10 @@ add_library(ppos_training
   src/training/checkpoint_path.cpp
   src/training/alpha_setting.cpp
   src/training/env_pool_stream.cpp
+  src/training/config_file.cpp
 )
-target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation)
+# yaml-cpp reads the config files (config/*.yaml, ppos_train --config) as rosparam does.
+target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation PRIVATE yaml-cpp)
 ppos_strict_warnings(ppos_training)
 
 # ---------------------------------------------------------------------------------------------------
@@ -407,7 +409,7 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_training test/training/test_training_main.cpp
     test/training/test_training_run.cpp test/training/test_stream_driver.cpp
-    test/training/test_trainer_settings.cpp)
+    test/training/test_trainer_settings.cpp test/training/test_config_file.cpp)
   target_compile_definitions(test_training PRIVATE PPOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_training ppos_training)
   ppos_strict_warnings(test_training)
@@ -509,6 +511,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_train_parity ppos_nodes ppos_analysis)
   add_dependencies(test_train_parity ppos_train ppos_trainer ppos_sim)
   ppos_strict_warnings(test_train_parity)
+  # One user config file, the same configuration through train.launch and ppos_train.
+  add_rostest_gtest(test_config_file_parity test/ros/config_file_parity.test
+    test/ros/test_config_file_parity.cpp)
+  target_link_libraries(test_config_file_parity ppos_nodes)
+  add_dependencies(test_config_file_parity ppos_train ppos_trainer ppos_sim)
+  ppos_strict_warnings(test_config_file_parity)
   # sim_node.test's "other node": a process of its own, with a caller id of its own.
   add_executable(rogue_action_publisher test/ros/rogue_action_publisher.cpp)
   target_link_libraries(rogue_action_publisher ppos_nodes)
@@ -545,7 +553,7 @@ set(PPOS_PUBLIC_HEADERS
   evaluation/policy_evaluator.hpp
   training/alpha_setting.hpp training/checkpoint_path.hpp training/env_pool_stream.hpp
   training/log_sink.hpp training/progress_file.hpp training/progress_format.hpp
-  training/resume.hpp training/training_run.hpp
+  training/resume.hpp training/training_run.hpp training/config_file.hpp
   ros/sim_node.hpp ros/trainer_node.hpp ros/policy_node.hpp ros/message_conversion.hpp
   ros/immediate_callback_queue.hpp ros/sim_health.hpp ros/simulator_link.hpp ros/run_bag.hpp
   ros/run_bag_topics.hpp ros/episode_bag.hpp render/recorded_episode.hpp

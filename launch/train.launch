@@ -38,7 +38,9 @@
   <arg name="bag" default="" doc="the run's bag (run_info, episodes, updates, evaluations), written by the trainer (empty: no bag)"/>
   <arg name="record_topics" default="" doc="topics of your own to record with rosbag record, space separated (empty: no recorder)"/>
   <arg name="record_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_topics.bag' if bag != '' else 'ppos_topics.bag')" doc="the bag of record_topics (default: BAG_topics.bag; a relative path is in ROS_HOME)"/>
-  <arg name="epochs" default="100" doc="evaluations over the budget (the paper: 100 epochs)"/>
+  <!-- Empty unless given, like test_episodes: an epochs key of config:=FILE then holds, as it
+       does for ppos_train's config file. -->
+  <arg name="epochs" default="" doc="evaluations over the budget; empty: the config's, else 100 (the paper's epochs)"/>
   <arg name="test_episodes" default="" doc="test episodes per evaluation; empty: the preset's (default: 2; paper: 100, played by the policy's samples)"/>
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
@@ -97,7 +99,7 @@
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
       <param name="resume" value="$(arg resume)"/>
-      <param name="epochs" value="$(arg epochs)"/>
+      <param if="$(eval epochs != '')" name="epochs" value="$(arg epochs)"/>
       <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
       <param name="overwrite" value="$(arg overwrite)"/>
       <param name="bag" value="$(arg bag)"/>
@@ -134,7 +136,7 @@
       <param name="checkpoint" value="$(arg checkpoint)"/>
       <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
       <param name="resume" value="$(arg resume)"/>
-      <param name="epochs" value="$(arg epochs)"/>
+      <param if="$(eval epochs != '')" name="epochs" value="$(arg epochs)"/>
       <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
       <param name="overwrite" value="$(arg overwrite)"/>
       <param name="bag" value="$(arg bag)"/>

@@ -12,15 +12,15 @@
 
 #include <ros/time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <optional>
-#include <sstream>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +32,7 @@
 #include "ppos/ros/run_bag.hpp"
 #include "ppos/taskfile/task_file_loader.hpp"
 #include "ppos/training/checkpoint_path.hpp"
+#include "ppos/training/config_file.hpp"
 #include "ppos/training/env_pool_stream.hpp"
 #include "ppos/training/resume.hpp"
 #include "ppos/training/stream_driver.hpp"
@@ -98,53 +99,12 @@ std::string config_dir() {
   return PPOS_INSTALL_CONFIG_DIR;
 }
 
-/// The flat YAML of config/*.yaml: `key: value` lines (a value may be a list `[a, b]`), '#'
-/// comments. Values as PpoConfig::set() takes them (lists as "a,b"). yaml-cpp is not a
-/// dependency of the package; these files use no other YAML.
-std::map<std::string, std::string> read_flat_yaml(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot read the config file '" + path + "'");
-  std::map<std::string, std::string> out;
-  const auto trim = [](std::string s) {
-    const std::size_t b = s.find_first_not_of(" \t\r");
-    const std::size_t e = s.find_last_not_of(" \t\r");
-    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-  };
-  int number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++number;
-    const std::size_t hash = line.find('#');
-    if (hash != std::string::npos) line = line.substr(0, hash);
-    line = trim(line);
-    if (line.empty() || line == "---") continue;
-    const std::size_t colon = line.find(':');
-    if (colon == std::string::npos || colon == 0) {
-      throw std::invalid_argument(path + ":" + std::to_string(number) +
-                                  ": expected `key: value`, got '" + line + "'");
-    }
-    const std::string key = trim(line.substr(0, colon));
-    std::string value = trim(line.substr(colon + 1));
-    if (value.size() >= 2 && value.front() == '[' && value.back() == ']') {
-      std::string items;
-      std::stringstream list(value.substr(1, value.size() - 2));
-      for (std::string item; std::getline(list, item, ',');)
-        items += (items.empty() ? "" : ",") + trim(item);
-      value = items;
-    } else if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') &&
-               value.back() == value.front()) {
-      value = value.substr(1, value.size() - 2);
-    }
-    out[key] = value;
-  }
-  return out;
-}
-
 /// The simulator options of the preset (`<preset>/sim.yaml`, what train.launch gives ppos_sim).
 envs::TaskOptions read_task_options(const std::string& preset) {
   const std::string path = config_dir() + (preset == "default" ? "" : "/" + preset) + "/sim.yaml";
   std::string text;
   if (std::filesystem::exists(path)) {
-    for (const auto& [k, v] : read_flat_yaml(path)) text += k + " = " + v + "\n";
+    for (const auto& [k, v] : training::read_config_file(path)) text += k + " = " + v.text + "\n";
   }
   try {
     return envs::parse_task_options(text);
@@ -154,16 +114,18 @@ envs::TaskOptions read_task_options(const std::string& preset) {
 }
 
 /// The settings of the flags over those of the preset's files and the user's (later keys
-/// win), and the learner's settings the files give (PpoConfig keys, as text). An unknown key is
-/// an error naming the closest known one.
-TrainerSettings merge_settings(const Command& command, std::map<std::string, std::string>& config) {
+/// win), and the learner's settings the files give (PpoConfig keys, as text) with where each is
+/// ("FILE:LINE:COLUMN", for the errors of later checks). An unknown key or a bad value of the
+/// trainer's is an error naming the file, the line and the key (and the closest known key).
+TrainerSettings merge_settings(const Command& command, std::map<std::string, std::string>& config,
+                               std::map<std::string, std::string>& origins) {
   const TrainerSettings& flags = command.flags;
   TrainerSettings s;
   const std::set<std::string> run_keys = TrainerSettings::keys(training::kConfigFile);
   std::vector<std::string> known = core::PpoConfig::keys();
   known.insert(known.end(), run_keys.begin(), run_keys.end());
   const std::string dir = config_dir() + (flags.preset == "default" ? "" : "/" + flags.preset);
-  std::map<std::string, std::string> values;
+  std::map<std::string, training::ConfigValue> values;
   const std::string task_file = dir + "/" + training::task_label(flags.task) + ".yaml";
   const std::vector<std::string> tasks = envs::task_names();
   const bool registered = std::find(tasks.begin(), tasks.end(), flags.task) != tasks.end();
@@ -171,16 +133,18 @@ TrainerSettings merge_settings(const Command& command, std::map<std::string, std
     if (file.empty()) continue;
     // A task file's own config is optional; a C++ task's is part of the preset.
     if (file == task_file && !registered && !std::filesystem::exists(file)) continue;
-    for (const auto& [k, v] : read_flat_yaml(file)) values[k] = v;
+    for (const auto& [k, v] : training::read_config_file(file)) values[k] = v;
   }
   for (const auto& [key, value] : values) {
+    const std::string what = value.origin + ": config key '" + key + "'";
     if (run_keys.count(key)) {
-      s.set(key, value, "config key '" + key + "'");
+      s.set(key, value.text, what);
     } else if (std::find(known.begin(), known.end(), key) != known.end()) {
-      config[key] = value;
+      config[key] = value.text;
+      origins[key] = what;
     } else {
-      throw std::invalid_argument("unknown config key '" + key + "' (did you mean " +
-                                  core::closest_name(key, known) + "?)");
+      throw std::invalid_argument(value.origin + ": unknown config key '" + key +
+                                  "' (did you mean " + core::closest_name(key, known) + "?)");
     }
   }
   for (const auto& [key, value] : command.given) s.set(key, value, "--" + key);
@@ -191,18 +155,21 @@ int run(const Command& command) {
   const training::LogSink log = [](training::LogLevel level, const std::string& line) {
     (level == training::LogLevel::kInfo ? std::cout : std::cerr) << line << std::endl;
   };
-  std::map<std::string, std::string> config;
-  const TrainerSettings s = merge_settings(command, config);
+  std::map<std::string, std::string> config, origins;
+  const TrainerSettings s = merge_settings(command, config, origins);
   envs::TaskOptions task_options = read_task_options(s.preset);
   task_options.randomise = s.randomise;
   envs::EnvPool pool(s.task, s.num_envs, s.threads, s.seed, s.model_dir,
                      task_options);  // as ppos_sim's
   const envs::Task& task = pool.task(0);
   training::SettingNames names;
-  names.what = [](const std::string& key) {
+  // A learner's setting by its flag when one gave it, else by its place in the config files.
+  names.what = [&origins, &s](const std::string& key) {
     const training::TrainerSettingField* f = nullptr;
     for (const auto& field : TrainerSettings::fields()) f = field.name == key ? &field : f;
-    return f && !f->flag.empty() ? f->flag : "config key '" + key + "'";
+    const bool flagged = f && !f->flag.empty();
+    if (origins.count(key) && !(flagged && s.given(key))) return origins.at(key);
+    return flagged ? f->flag : "config key '" + key + "'";
   };
   names.how = [](const std::string& key, const std::string& value) {
     const bool boolean = key == "resume" || key == "overwrite";
@@ -300,7 +267,7 @@ int main(int argc, char** argv) {
       std::cout << command.print;
       return 0;
     }
-    ros::Time::init();  // wall-clock stamps, no master
+    ros::Time::init();                     // wall-clock stamps, no master
     taskfile::install_task_file_loader();  // --task may name a task file
     return run(command);
   } catch (const training::UnreadableCheckpoint& e) {
