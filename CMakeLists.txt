@@ -130,6 +130,19 @@ target_compile_definitions(ppos_core PUBLIC PPOS_VERSION="${PROJECT_VERSION}")
 ppos_strict_warnings(ppos_core)
 
 # ---------------------------------------------------------------------------------------------------
+# ppos_cli: the command-line tools' flags and help (CLI11, header-only: libcli11-dev), one way for
+# ppos_train, ppos_render, ppos_robustness, ppos_train_lqr and ppos_analyze. Static: it is part of
+# whichever library or tool uses it.
+# ---------------------------------------------------------------------------------------------------
+find_package(CLI11 2.1 CONFIG REQUIRED)
+add_library(ppos_cli STATIC src/cli/command_line.cpp)
+set_target_properties(ppos_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(ppos_cli PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_cli PUBLIC CLI11::CLI11 PRIVATE ppos_core)
+ppos_strict_warnings(ppos_cli)
+
+# ---------------------------------------------------------------------------------------------------
 # ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only;
 # ppos_core for its "did you mean" of unknown model names)
 # ---------------------------------------------------------------------------------------------------
@@ -205,9 +218,11 @@ add_library(ppos_training
   src/training/alpha_setting.cpp
   src/training/env_pool_stream.cpp
   src/training/config_file.cpp
+  src/training/train_command_line.cpp
 )
-# yaml-cpp reads the config files (config/*.yaml, ppos_train --config) as rosparam does.
-target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation PRIVATE yaml-cpp)
+# yaml-cpp reads the config files (config/*.yaml, ppos_train --config) as rosparam does; ppos_cli
+# parses ppos_train's flags.
+target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation PRIVATE yaml-cpp ppos_cli)
 ppos_strict_warnings(ppos_training)
 
 # ---------------------------------------------------------------------------------------------------
@@ -554,6 +569,7 @@ set(PPOS_PUBLIC_HEADERS
   training/alpha_setting.hpp training/checkpoint_path.hpp training/env_pool_stream.hpp
   training/log_sink.hpp training/progress_file.hpp training/progress_format.hpp
   training/resume.hpp training/training_run.hpp training/config_file.hpp
+  training/train_command_line.hpp
   ros/sim_node.hpp ros/trainer_node.hpp ros/policy_node.hpp ros/message_conversion.hpp
   ros/immediate_callback_queue.hpp ros/sim_health.hpp ros/simulator_link.hpp ros/run_bag.hpp
   ros/run_bag_topics.hpp ros/episode_bag.hpp render/recorded_episode.hpp

@@ -32,8 +32,10 @@
   <depend>mujoco</depend>
   <!-- ppos_analyze: Student t and noncentral t distributions (Boost.Math, header-only) -->
   <build_depend>libboost-math-dev</build_depend>
-  <!-- task files (ppos_taskfile) -->
+  <!-- task files (ppos_taskfile) and config files (ppos_train) -->
   <depend>yaml-cpp</depend>
+  <!-- the command-line tools' flags (header-only) -->
+  <build_depend>cli11</build_depend>
   <!-- Debian's MuJoCo CMake configuration needs the reentrant qhull library's headers -->
   <build_depend>libqhull</build_depend>
   <!-- boost::make_shared for roscpp's message and callback pointers (header only) -->

@@ -17,8 +17,9 @@ packages=(
   libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
   # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
-  # Task files (ppos_taskfile): YAML parsing with line numbers
-  libyaml-cpp-dev
+  # Task files (ppos_taskfile) and config files (ppos_train): YAML parsing with line numbers;
+  # the command-line tools' flags (CLI11, header-only)
+  libyaml-cpp-dev libcli11-dev
   # Maths, tests, benchmarks, figures
   libeigen3-dev libgtest-dev libbenchmark-dev gnuplot-nox libbz2-dev
   # ppos_analyze's distributions (Boost.Math) and the reference values of its tests (SciPy)

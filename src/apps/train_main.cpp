@@ -36,6 +36,7 @@
 #include "ppos/training/env_pool_stream.hpp"
 #include "ppos/training/resume.hpp"
 #include "ppos/training/stream_driver.hpp"
+#include "ppos/training/train_command_line.hpp"
 #include "ppos/training/trainer_settings.hpp"
 
 namespace {
@@ -46,50 +47,6 @@ using training::TrainerSettings;
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) {
   g_signal.store(sig);
-}
-
-/// What the command line asks for: its flags (setting and text, in order, each checked), or a
-/// page to print.
-struct Command {
-  TrainerSettings flags;
-  std::vector<std::pair<std::string, std::string>> given;
-  std::string print;  ///< --help or --settings: the text to print instead of a run
-};
-
-Command parse_flags(int argc, char** argv) {
-  Command c;
-  std::vector<std::string> flags = {"--help", "--settings"};
-  for (const training::TrainerSettingField& f : TrainerSettings::fields()) {
-    if (!f.flag.empty()) flags.push_back(f.flag);
-  }
-  for (int i = 1; i < argc; ++i) {
-    std::string flag = argv[i], value;
-    const std::size_t eq = flag.find('=');
-    bool inline_value = false;
-    if (flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-      inline_value = true;
-    }
-    if (flag == "--help" || flag == "-h") return {{}, {}, TrainerSettings::usage()};
-    if (flag == "--settings") return {{}, {}, TrainerSettings::reference()};
-    const training::TrainerSettingField* field = TrainerSettings::of_flag(flag);
-    if (field == nullptr) {
-      throw std::invalid_argument("unknown flag '" + flag + "' (did you mean " +
-                                  core::closest_name(flag, flags) + "?)");
-    }
-    if (field->boolean) {
-      value = inline_value ? value : "true";
-    } else if (!inline_value) {
-      if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-      value = argv[++i];
-    }
-    c.flags.set(field->name, value, flag);
-    c.given.emplace_back(field->name, value);
-  }
-  if (c.flags.resume && c.flags.overwrite)
-    throw std::invalid_argument("--resume and --overwrite: give one (continue, or start afresh)");
-  return c;
 }
 
 /// The package's config directory: the source tree's, else the installed one.
@@ -117,7 +74,8 @@ envs::TaskOptions read_task_options(const std::string& preset) {
 /// win), and the learner's settings the files give (PpoConfig keys, as text) with where each is
 /// ("FILE:LINE:COLUMN", for the errors of later checks). An unknown key or a bad value of the
 /// trainer's is an error naming the file, the line and the key (and the closest known key).
-TrainerSettings merge_settings(const Command& command, std::map<std::string, std::string>& config,
+TrainerSettings merge_settings(const training::TrainCommand& command,
+                               std::map<std::string, std::string>& config,
                                std::map<std::string, std::string>& origins) {
   const TrainerSettings& flags = command.flags;
   TrainerSettings s;
@@ -151,7 +109,7 @@ TrainerSettings merge_settings(const Command& command, std::map<std::string, std
   return s;
 }
 
-int run(const Command& command) {
+int run(const training::TrainCommand& command) {
   const training::LogSink log = [](training::LogLevel level, const std::string& line) {
     (level == training::LogLevel::kInfo ? std::cout : std::cerr) << line << std::endl;
   };
@@ -262,7 +220,7 @@ int run(const Command& command) {
 
 int main(int argc, char** argv) {
   try {
-    const Command command = parse_flags(argc, argv);
+    const training::TrainCommand command = training::parse_train_command_line(argc, argv);
     if (!command.print.empty()) {
       std::cout << command.print;
       return 0;

@@ -203,20 +203,6 @@ const std::vector<Row>& rows() {
   return table;
 }
 
-/// `text` broken into lines of at most `width` characters, each after `indent`.
-std::string wrapped(const std::string& text, std::size_t width, const std::string& indent) {
-  std::istringstream words(text);
-  std::string out, line;
-  for (std::string w; words >> w;) {
-    if (!line.empty() && line.size() + 1 + w.size() > width) {
-      out += line + "\n" + indent;
-      line.clear();
-    }
-    line += (line.empty() ? "" : " ") + w;
-  }
-  return out + line;
-}
-
 }  // namespace
 
 void TrainerSettings::set(const std::string& key, const std::string& value,
@@ -280,27 +266,6 @@ std::string TrainerSettings::reference() {
            ((f.places & kConfigFile) ? "yes" : "") + " | " +
            (f.default_value.empty() ? "" : "`" + f.default_value + "`") + " | " + f.doc + " |\n";
   }
-  return out;
-}
-
-std::string TrainerSettings::usage() {
-  std::string out =
-      "Usage: ppos_train [--flag value ...]   one training run in one process (no roscore)\n"
-      "Settings as train.launch: the preset's base.yaml and <task>.yaml, then --config FILE, "
-      "then the\nflags. Exit status 0 at the end of the budget, 1 on bad input, 3 when the "
-      "checkpoint to resume\ncannot be read, 130 / 143 after SIGINT / SIGTERM.\n";
-  const std::string indent(25, ' ');
-  for (const TrainerSettingField& f : fields()) {
-    if (f.flag.empty()) continue;
-    std::string head = "  " + f.flag + (f.boolean ? "" : " VALUE");
-    head.resize(std::max<std::size_t>(head.size() + 1, indent.size()), ' ');
-    std::string doc = f.doc;
-    if (!f.boolean && !f.default_value.empty()) doc += " [" + f.default_value + "]";
-    out += head + wrapped(doc, 72, indent) + "\n";
-  }
-  out +=
-      "  --settings             the reference of every setting (docs/trainer_settings.md)\n"
-      "  --help                 this text\n";
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "ppos/training/train_command_line.hpp"
 #include "ppos/training/trainer_settings.hpp"
 
 using namespace ppos;
@@ -66,7 +67,7 @@ TEST(TrainerSettings, TheNodesParametersAndPposTrainsFlagsComeFromTheTable) {
   }
   EXPECT_FALSE(node.count("preset"));  // ppos_train's only
   std::set<std::string> flags;
-  const std::string usage = TrainerSettings::usage();
+  const std::string usage = training::train_usage();
   for (const training::TrainerSettingField& f : TrainerSettings::fields()) {
     if (f.flag.empty()) continue;
     EXPECT_TRUE(flags.insert(f.flag).second) << f.flag << " twice";

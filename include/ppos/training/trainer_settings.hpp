@@ -50,8 +50,9 @@ enum SettingPlace : unsigned {
     "default (config/base.yaml + config/TASK.yaml) or paper (config/paper/); a task file's "       \
     "config/NAME.yaml (NAME: its file's stem) is read if it exists")                               \
   X(std::string, config, "", text, kTrainFlag, "--config",                                         \
-    "a YAML file of your own (flat `key: value`, keys as config/base.yaml), loaded after the "     \
-    "preset's two; not read with --resume")                                                        \
+    "a YAML file of your own, keys as config/base.yaml, each a scalar or a list (block or flow), " \
+    "read as train.launch's rosparam load reads it; loaded after the preset's two; not read with " \
+    "--resume")                                                                                    \
   X(long, total_steps, 0, long_positive, kTrainFlag, "--total-steps",                              \
     "the budget (unset: the config's; on resume the checkpoint's)")                                \
   X(int, num_envs, 8, positive, kTrainFlag, "--num-envs", "training environments")                 \
@@ -164,8 +165,6 @@ struct TrainerSettings {
   static const TrainerSettingField* of_flag(const std::string& flag);
   /// The reference documentation (docs/trainer_settings.md): a table of every setting.
   static std::string reference();
-  /// ppos_train's --help text.
-  static std::string usage();
 
   /// The run's evaluation schedule (epochs, steps_per_epoch, epoch_counting).
   core::EpochSchedule schedule() const;
