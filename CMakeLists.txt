@@ -309,7 +309,7 @@ add_library(ppos_analysis
 target_include_directories(ppos_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ppos_analysis SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} Boost::headers)
+target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} Boost::headers PRIVATE ppos_cli)
 add_dependencies(ppos_analysis ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_analysis)
 
@@ -346,13 +346,13 @@ endif()
 
 # A trained policy across a sweep of one randomised parameter of its task file (ROS-free).
 add_executable(ppos_robustness src/apps/robustness_main.cpp)
-target_link_libraries(ppos_robustness ppos_evaluation ppos_taskfile)
+target_link_libraries(ppos_robustness ppos_evaluation ppos_taskfile ppos_cli)
 ppos_strict_warnings(ppos_robustness)
 install(TARGETS ppos_robustness RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
 add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
-target_link_libraries(ppos_train_lqr ppos_core)
+target_link_libraries(ppos_train_lqr ppos_core ppos_cli)
 ppos_strict_warnings(ppos_train_lqr)
 
 # ---------------------------------------------------------------------------------------------------
@@ -424,7 +424,8 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_training test/training/test_training_main.cpp
     test/training/test_training_run.cpp test/training/test_stream_driver.cpp
-    test/training/test_trainer_settings.cpp test/training/test_config_file.cpp)
+    test/training/test_trainer_settings.cpp test/training/test_config_file.cpp
+    test/training/test_train_command_line.cpp)
   target_compile_definitions(test_training PRIVATE PPOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_training ppos_training)
   ppos_strict_warnings(test_training)
@@ -607,7 +608,7 @@ ppos_strict_warnings(ppos_render_core)
 
 # The episode bags it reads are ppos_nodes' (src/ros/episode_bag.cpp).
 add_executable(ppos_render src/apps/render_main.cpp)
-target_link_libraries(ppos_render ppos_render_core ppos_nodes ppos_taskfile)
+target_link_libraries(ppos_render ppos_render_core ppos_nodes ppos_taskfile ppos_cli)
 ppos_strict_warnings(ppos_render)
 install(TARGETS ppos_render_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

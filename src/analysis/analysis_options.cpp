@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstdlib>
 
+#include "ppos/cli/command_line.hpp"
+
 namespace ppos::analysis {
 
 namespace {
@@ -20,105 +22,111 @@ std::size_t positive_integer(const std::string& option, const std::string& text)
 
 }  // namespace
 
+namespace {
+
+/// ppos_analyze's command line on CLI11: the runs (positional) and the options, as text.
+struct AnalyzeFlags {
+  CLI::App app;
+  std::vector<std::string> runs;
+  std::string out, window, bins, x, gnuplot;
+  bool no_figures = false;
+  CLI::Option *out_option, *window_option, *bins_option, *x_option, *gnuplot_option;
+
+  AnalyzeFlags() {
+    app.description(
+        "Reads ppos training runs, each a bag or a progress file (FILE.csv, the progress CSV\n"
+        "of ppos_train and the trainer node: the run without its individual training\n"
+        "episodes), any mix of tasks, methods, alpha values and seeds (each says what it is),\n"
+        "prints the paper's Table 1 as Markdown and writes the statistics, the curves (CSV)\n"
+        "and figures (PNG, with gnuplot) below the output directory. A RUN after -- may\n"
+        "begin with '-'.");
+    app.add_option("RUN", runs, "a bag or a progress file");
+    out_option = app.add_option("--out", out, "output directory (default ./ppos_analysis)")
+                     ->type_name("DIR");
+    window_option = app.add_option("--window", window,
+                                   "evaluations (epochs) averaged around each run's best one for "
+                                   "Table 1 (default 50, the paper's)")
+                        ->type_name("N");
+    bins_option = app.add_option("--bins", bins,
+                                 "environment-step bins of the aggregated curves, per task "
+                                 "(default 100)")
+                      ->type_name("N");
+    x_option = app.add_option("--x", x,
+                              "env_steps (default) or gradient_steps: the counter the aggregated "
+                              "curves and figures are drawn against")
+                   ->type_name("AXIS");
+    app.add_flag("--no-figures", no_figures, "write the table and CSV files only")
+        ->disable_flag_override();
+    gnuplot_option =
+        app.add_option("--gnuplot", gnuplot, "gnuplot executable (default: gnuplot from PATH)")
+            ->type_name("PATH");
+    for (CLI::Option* opt : app.get_options()) {
+      opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    }
+    app.get_option("RUN")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    app.footer(
+        "Files below the output directory:\n"
+        "  table1.md, table1.csv     Table 1 (per run: the mean test return over the --window\n"
+        "                            evaluations around its best; mean ± sample std over seeds)\n"
+        "  run_scores.csv            every run's score and window\n"
+        "  comparison.md/.csv        each cell's mean with its 95% t interval beside the\n"
+        "                            paper's; PPOS against PPO and PPORB, unpaired (Welch)\n"
+        "  paired_tests.md/.csv      PPOS against PPO and PPORB paired by seed: mean\n"
+        "                            difference, 95% interval, t, dof, p, Holm-adjusted p over\n"
+        "                            the table, Hedges' g_z with its noncentral-t interval;\n"
+        "                            paired_tests.md and cell_bootstrap.csv also every cell's\n"
+        "                            mean with its 95% percentile-bootstrap interval\n"
+        "  readings.md/.csv          the Table 1 statistic in each reading of the paper's\n"
+        "                            sentence: test or training returns, evaluations or updates\n"
+        "                            as iterations, std with n - 1 or n; beside the paper's\n"
+        "  claims.md/.csv            max |r-1| and clip fraction (all updates, last 10%),\n"
+        "                            entropy (final, mean) per cell with bootstrap intervals\n"
+        "  runs/, aggregate/         per-run series; per group the mean curve with its 60%\n"
+        "                            band and every seed's curve (CSV)\n"
+        "  figures/                  the PNGs and their gnuplot scripts\n"
+        "\n"
+        "Exit status: 0 when every bag was analysed and every output written, 1 when a bag\n"
+        "could not be analysed (the others still are) or an output failed, 2 on a usage\n"
+        "error. Truncated or unindexed bags are recovered up to their last whole message,\n"
+        "with a warning. Bags of older message definitions are read by the definition they\n"
+        "recorded, with a warning naming the fields they lack (read as empty or 0).");
+    cli::set_up_help(app, "ppos_analyze [options] RUN...", 19, 88);
+  }
+};
+
+}  // namespace
+
 std::string usage_text() {
-  return "Usage: ppos_analyze [options] RUN...\n"
-         "Reads ppos training runs, each a bag or a progress file (FILE.csv, the progress CSV\n"
-         "of ppos_train and the trainer node: the run without its individual training\n"
-         "episodes), any mix of tasks, methods, alpha values and seeds (each says what it is),\n"
-         "prints the paper's Table 1 as Markdown and writes the statistics, the curves (CSV)\n"
-         "and figures (PNG, with gnuplot) below the output directory.\n"
-         "\n"
-         "Options:\n"
-         "  --out DIR        output directory (default ./ppos_analysis)\n"
-         "  --window N       evaluations (epochs) averaged around each run's best one for\n"
-         "                   Table 1 (default 50, the paper's)\n"
-         "  --bins N         environment-step bins of the aggregated curves, per task\n"
-         "                   (default 100)\n"
-         "  --x AXIS         env_steps (default) or gradient_steps: the counter the aggregated\n"
-         "                   curves and figures are drawn against\n"
-         "  --no-figures     write the table and CSV files only\n"
-         "  --gnuplot PATH   gnuplot executable (default: gnuplot from PATH)\n"
-         "  -h, --help       this text\n"
-         "\n"
-         "Files below the output directory:\n"
-         "  table1.md, table1.csv     Table 1 (per run: the mean test return over the --window\n"
-         "                            evaluations around its best; mean ± sample std over seeds)\n"
-         "  run_scores.csv            every run's score and window\n"
-         "  comparison.md/.csv        each cell's mean with its 95% t interval beside the\n"
-         "                            paper's; PPOS against PPO and PPORB, unpaired (Welch)\n"
-         "  paired_tests.md/.csv      PPOS against PPO and PPORB paired by seed: mean\n"
-         "                            difference, 95% interval, t, dof, p, Holm-adjusted p over\n"
-         "                            the table, Hedges' g_z with its noncentral-t interval;\n"
-         "                            paired_tests.md and cell_bootstrap.csv also every cell's\n"
-         "                            mean with its 95% percentile-bootstrap interval\n"
-         "  readings.md/.csv          the Table 1 statistic in each reading of the paper's\n"
-         "                            sentence: test or training returns, evaluations or updates\n"
-         "                            as iterations, std with n - 1 or n; beside the paper's\n"
-         "  claims.md/.csv            max |r-1| and clip fraction (all updates, last 10%),\n"
-         "                            entropy (final, mean) per cell with bootstrap intervals\n"
-         "  runs/, aggregate/         per-run series; per group the mean curve with its 60%\n"
-         "                            band and every seed's curve (CSV)\n"
-         "  figures/                  the PNGs and their gnuplot scripts\n"
-         "\n"
-         "Exit status: 0 when every bag was analysed and every output written, 1 when a bag\n"
-         "could not be analysed (the others still are) or an output failed, 2 on a usage\n"
-         "error. Truncated or unindexed bags are recovered up to their last whole message,\n"
-         "with a warning. Bags of older message definitions are read by the definition they\n"
-         "recorded, with a warning naming the fields they lack (read as empty or 0).\n";
+  return AnalyzeFlags().app.help();
 }
 
 AnalysisOptions parse_command_line(int argc, const char* const* argv) {
+  AnalyzeFlags flags;
+  try {
+    if (!cli::parse(flags.app, argc, argv).empty()) throw HelpRequested();
+  } catch (const cli::UsageError& e) {
+    throw UsageError(e.what());
+  }
   AnalysisOptions options;
-  bool only_bags = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (only_bags || arg.empty() || arg[0] != '-' || arg == "-") {
-      options.bags.push_back(arg);
-      continue;
-    }
-    if (arg == "--") {
-      only_bags = true;
-      continue;
-    }
-    // --name=value or --name value
-    std::string name = arg, value;
-    bool has_value = false;
-    if (const std::size_t equals = arg.find('=');
-        arg.rfind("--", 0) == 0 && equals != std::string::npos) {
-      name = arg.substr(0, equals);
-      value = arg.substr(equals + 1);
-      has_value = true;
-    }
-    const auto take_value = [&]() {
-      if (has_value) return value;
-      if (i + 1 >= argc) throw UsageError(name + " needs a value");
-      return std::string(argv[++i]);
-    };
-    if (name == "-h" || name == "--help") {
-      throw HelpRequested();
-    } else if (name == "--out") {
-      options.out_dir = take_value();
-      if (options.out_dir.empty()) throw UsageError("--out needs a directory");
-    } else if (name == "--window") {
-      options.window = positive_integer(name, take_value());
-    } else if (name == "--bins") {
-      options.bins = positive_integer(name, take_value());
-    } else if (name == "--x") {
-      const std::string axis = take_value();
-      try {
-        options.x_axis = parse_axis(axis);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError("--x " + axis + ": expected env_steps or gradient_steps");
-      }
-    } else if (name == "--gnuplot") {
-      options.gnuplot = take_value();
-      if (options.gnuplot.empty()) throw UsageError("--gnuplot needs a program");
-    } else if (name == "--no-figures" && !has_value) {
-      options.figures = false;
-    } else {
-      throw UsageError("unknown option '" + arg + "'");
+  options.bags = flags.runs;
+  if (flags.out_option->count() > 0) {
+    options.out_dir = flags.out;
+    if (options.out_dir.empty()) throw UsageError("--out needs a directory");
+  }
+  if (flags.window_option->count() > 0) options.window = positive_integer("--window", flags.window);
+  if (flags.bins_option->count() > 0) options.bins = positive_integer("--bins", flags.bins);
+  if (flags.x_option->count() > 0) {
+    try {
+      options.x_axis = parse_axis(flags.x);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError("--x " + flags.x + ": expected env_steps or gradient_steps");
     }
   }
+  if (flags.gnuplot_option->count() > 0) {
+    options.gnuplot = flags.gnuplot;
+    if (options.gnuplot.empty()) throw UsageError("--gnuplot needs a program");
+  }
+  options.figures = !flags.no_figures;
   if (options.bags.empty()) throw UsageError("no bag given");
   return options;
 }

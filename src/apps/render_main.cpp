@@ -1,15 +1,17 @@
 // ppos_render: videos of a robot, drawn by MuJoCo offscreen (EGL, no display) and encoded by
-// FFmpeg. See usage() and README "Watching the robot".
+// FFmpeg. See its --help (RenderFlags) and docs/watching.md.
 
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ppos/cli/command_line.hpp"
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/envs/task_registry.hpp"
 #include "ppos/render/checkpoint_rollout.hpp"
@@ -19,30 +21,93 @@
 
 namespace {
 
-const char* kUsage =
-    "usage:\n"
-    "  ppos_render EPISODE_BAG --out DIR [--episode N] [options]\n"
-    "      every recorded test episode of a bag (BAG_episodes.bag of record_episodes:=true),\n"
-    "      or episode N (0 = first, -1 = last), to DIR/<bag>_episode<N>.mp4 and .gif\n"
-    "  ppos_render --checkpoint CKPT --task TASK [--episodes N] [--seed S] --out DIR [options]\n"
-    "      N deterministic episodes of a saved policy, played headless (no ROS master)\n"
-    "  ppos_render --side-by-side A B --out DIR [--labels A,B] [--episode N] [options]\n"
-    "      one episode of each of two episode bags (default: the last, the most trained), or of\n"
-    "      two checkpoints (FILE.ckpt: played headless from one seed, labelled with their method,\n"
-    "      seed and training steps), next to each other on the same time axis, to\n"
-    "      DIR/<name>.mp4 and .gif (--name NAME)\n"
-    "options:\n"
-    "  --width W --height H   size of one panel in pixels (640 x 360; even)\n"
-    "  --fps F                frames per second (default: 1 / the task's dt, real time)\n"
-    "  --max-seconds S        stop after S seconds of episode time\n"
-    "  --gif-width W          width of the GIF in pixels per panel (640); --gif-fps F (8);\n"
-    "                         --gif-colours N (32); --gif-seconds S (6; 0: all)\n"
-    "  --no-gif               MP4 only\n"
-    "  --model-dir DIR        MJCF directory (the package's models/)\n"
-    "  --distance M --azimuth DEG --elevation DEG   tracking camera\n";
+/// One value flag of ppos_render: its name, its value's name in the help, its meaning, its group.
+struct Flag {
+  const char* name;
+  const char* value;
+  const char* doc;
+  const char* group;
+};
+
+const char* const kRun = "Options";
+const char* const kVideo = "Video options";
+
+const Flag kFlags[] = {
+    {"--out", "DIR", "the directory of the videos (required; created if missing)", kRun},
+    {"--episode", "N", "the episode of a bag: 0 = first, -1 = last (side by side: default -1)",
+     kRun},
+    {"--checkpoint", "CKPT", "a saved policy to play headless (needs --task)", kRun},
+    {"--task", "TASK",
+     "the checkpoint's task (a name or a task file); side by side: default each checkpoint's",
+     kRun},
+    {"--episodes", "N", "deterministic episodes of --checkpoint (1)", kRun},
+    {"--seed", "S", "the seed of a checkpoint's initial states (1000)", kRun},
+    {"--labels", "A,B",
+     "the panels' labels (default: the bags' names; a checkpoint's method, seed "
+     "and training steps)",
+     kRun},
+    {"--name", "NAME", "the side-by-side video's name (default: A_vs_B)", kRun},
+    {"--width", "W", "width of one panel in pixels (640; even)", kVideo},
+    {"--height", "H", "height of one panel in pixels (360; even)", kVideo},
+    {"--fps", "F", "frames per second (default: 1 / the task's dt, real time, at most 60)", kVideo},
+    {"--max-seconds", "S", "stop after S seconds of episode time (0: the whole episode)", kVideo},
+    {"--gif-width", "W", "width of the GIF in pixels per panel (640)", kVideo},
+    {"--gif-fps", "F", "the GIF's frames per second (8)", kVideo},
+    {"--gif-colours", "N", "the GIF's palette (32)", kVideo},
+    {"--gif-seconds", "S", "the GIF's length from the start (6; 0: all)", kVideo},
+    {"--model-dir", "DIR", "MJCF directory (the package's models/)", kVideo},
+    {"--distance", "M", "the tracking camera's distance (0: 1.2 x the model's extent, at least 2)",
+     kVideo},
+    {"--azimuth", "DEG", "the tracking camera's azimuth (90: from the robot's side)", kVideo},
+    {"--elevation", "DEG", "the tracking camera's elevation (-20; negative looks down)", kVideo},
+};
+
+/// ppos_render's command line on CLI11: the bags (positional), the value flags as text, the
+/// switches.
+struct RenderFlags {
+  CLI::App app;
+  std::vector<std::string> bags;
+  std::map<std::string, std::string> values;
+  std::map<std::string, CLI::Option*> options;
+  bool side_by_side = false, no_gif = false;
+
+  RenderFlags() {
+    app.description(
+        "Videos of a robot, drawn by MuJoCo offscreen (EGL, no display) and encoded by FFmpeg:\n"
+        "  EPISODE_BAG     every recorded test episode of a bag (BAG_episodes.bag of\n"
+        "                  record_episodes:=true), or episode N, to DIR/<bag>_episode<N>.mp4 and\n"
+        "                  .gif\n"
+        "  --checkpoint    N deterministic episodes of a saved policy, played headless (no ROS\n"
+        "                  master), to DIR/<task>_<checkpoint>_episode<K>.mp4 and .gif\n"
+        "  --side-by-side  one episode of each of two episode bags (default: the last, the most\n"
+        "                  trained), or of two checkpoints (FILE.ckpt: played headless from one\n"
+        "                  seed, labelled with their method, seed and training steps), next to\n"
+        "                  each other on the same time axis, to DIR/<name>.mp4 and .gif");
+    app.add_option("BAG", bags, "an episode bag (side by side: two bags or checkpoints)");
+    for (const Flag& f : kFlags) {
+      options[f.name] =
+          app.add_option(f.name, values[f.name], f.doc)->type_name(f.value)->group(f.group);
+      options[f.name]->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    }
+    app.add_flag("--side-by-side", side_by_side,
+                 "two episode bags or checkpoints (A B) next to each other")
+        ->group(kRun)
+        ->disable_flag_override();
+    app.add_flag("--no-gif", no_gif, "MP4 only")->group(kVideo)->disable_flag_override();
+    ppos::cli::set_up_help(app,
+                           "ppos_render EPISODE_BAG --out DIR [--episode N] [options]\n"
+                           "       ppos_render --checkpoint CKPT --task TASK [--episodes N] "
+                           "[--seed S] --out DIR [options]\n"
+                           "       ppos_render --side-by-side A B --out DIR [--labels A,B] "
+                           "[--episode N] [options]",
+                           24, 100);
+  }
+  bool given(const std::string& flag) const { return options.at(flag)->count() > 0; }
+  const std::string& value(const std::string& flag) const { return values.at(flag); }
+};
 
 [[noreturn]] void usage_error(const std::string& message) {
-  throw std::invalid_argument(message + "\n" + kUsage);
+  throw ppos::cli::UsageError(message + " (ppos_render --help: the usage)");
 }
 
 struct Arguments {
@@ -73,70 +138,53 @@ int to_int(const std::string& flag, const std::string& value) {
   return static_cast<int>(x);
 }
 
-Arguments parse(int argc, char** argv) {
-  Arguments a;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& s = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) usage_error(s + " needs a value");
-      return args[++i];
-    };
-    if (s == "-h" || s == "--help") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    } else if (s == "--out") {
-      a.out = value();
-    } else if (s == "--episode") {
-      a.episode = to_int(s, value());
-      a.episode_given = true;
-    } else if (s == "--episodes") {
-      a.episodes = to_int(s, value());
-    } else if (s == "--seed") {
-      a.seed = to_int(s, value());
-    } else if (s == "--checkpoint") {
-      a.checkpoint = value();
-    } else if (s == "--task") {
-      a.task = value();
-    } else if (s == "--side-by-side") {
-      a.side_by_side = true;
-    } else if (s == "--labels") {
-      std::stringstream list(value());
-      for (std::string l; std::getline(list, l, ',');) a.labels.push_back(l);
-    } else if (s == "--name") {
-      a.name = value();
-    } else if (s == "--width") {
-      a.video.width = to_int(s, value());
-    } else if (s == "--height") {
-      a.video.height = to_int(s, value());
-    } else if (s == "--fps") {
-      a.video.fps = to_number(s, value());
-    } else if (s == "--max-seconds") {
-      a.video.max_seconds = to_number(s, value());
-    } else if (s == "--gif-width") {
-      a.video.gif_options.width = to_int(s, value());
-    } else if (s == "--gif-fps") {
-      a.video.gif_options.fps = to_number(s, value());
-    } else if (s == "--gif-colours") {
-      a.video.gif_options.colours = to_int(s, value());
-    } else if (s == "--gif-seconds") {
-      a.video.gif_options.max_seconds = to_number(s, value());
-    } else if (s == "--no-gif") {
-      a.video.gif = false;
-    } else if (s == "--model-dir") {
-      a.video.model_dir = value();
-    } else if (s == "--distance") {
-      a.video.camera.distance = to_number(s, value());
-    } else if (s == "--azimuth") {
-      a.video.camera.azimuth = to_number(s, value());
-    } else if (s == "--elevation") {
-      a.video.camera.elevation = to_number(s, value());
-    } else if (!s.empty() && s[0] == '-') {
-      usage_error("unknown option '" + s + "'");
-    } else {
-      a.bags.push_back(s);
-    }
+/// The command line, or nothing when it asked for --help (printed).
+std::optional<Arguments> parse(int argc, char** argv) {
+  RenderFlags flags;
+  const std::string help = ppos::cli::parse(flags.app, argc, argv);
+  if (!help.empty()) {
+    std::fputs(help.c_str(), stdout);
+    return std::nullopt;
   }
+  Arguments a;
+  a.bags = flags.bags;
+  a.side_by_side = flags.side_by_side;
+  a.video.gif = !flags.no_gif;
+  // Each value as the flag says, checked as given (the number of an integer flag may be 1e3).
+  const auto text = [&](const char* flag, std::string& target) {
+    if (flags.given(flag)) target = flags.value(flag);
+  };
+  const auto integer = [&](const char* flag, int& target) {
+    if (flags.given(flag)) target = to_int(flag, flags.value(flag));
+  };
+  const auto number = [&](const char* flag, double& target) {
+    if (flags.given(flag)) target = to_number(flag, flags.value(flag));
+  };
+  text("--out", a.out);
+  integer("--episode", a.episode);
+  a.episode_given = flags.given("--episode");
+  integer("--episodes", a.episodes);
+  if (flags.given("--seed")) a.seed = to_int("--seed", flags.value("--seed"));
+  text("--checkpoint", a.checkpoint);
+  text("--task", a.task);
+  if (flags.given("--labels")) {
+    std::stringstream list(flags.value("--labels"));
+    for (std::string l; std::getline(list, l, ',');) a.labels.push_back(l);
+  }
+  text("--name", a.name);
+  integer("--width", a.video.width);
+  integer("--height", a.video.height);
+  number("--fps", a.video.fps);
+  number("--max-seconds", a.video.max_seconds);
+  integer("--gif-width", a.video.gif_options.width);
+  number("--gif-fps", a.video.gif_options.fps);
+  integer("--gif-colours", a.video.gif_options.colours);
+  number("--gif-seconds", a.video.gif_options.max_seconds);
+  text("--model-dir", a.video.model_dir);
+  number("--distance", a.video.camera.distance);
+  number("--azimuth", a.video.camera.azimuth);
+  number("--elevation", a.video.camera.elevation);
+
   if (a.out.empty()) usage_error("--out DIR is required");
   if (a.video.width % 2 || a.video.height % 2 || a.video.width < 16 || a.video.height < 16) {
     usage_error("--width and --height must be even and at least 16");
@@ -189,7 +237,9 @@ void write(std::vector<ppos::render::RecordedEpisode> panels, const std::string&
 }
 
 int run(int argc, char** argv) {
-  Arguments a = parse(argc, argv);
+  const std::optional<Arguments> parsed = parse(argc, argv);
+  if (!parsed) return 0;  // --help
+  Arguments a = *parsed;
   std::filesystem::create_directories(a.out);
   const std::string dir = a.out + "/";
   if (!a.checkpoint.empty()) {

@@ -8,13 +8,13 @@
 /// its value is what the randomisation would draw (a scale or an offset).
 
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ppos/cli/command_line.hpp"
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/parse_number.hpp"
@@ -22,14 +22,6 @@
 #include "ppos/taskfile/task_file_loader.hpp"
 
 namespace {
-
-const char* kUsage =
-    R"(Usage: ppos_robustness --task TASK --checkpoint FILE --parameter NAME --values V1,V2,...
-                       [--episodes N (10)] [--seed S (0)] [--threads T (2)]
-  One CSV row per value: parameter,value,mean_return,std_return,mean_length,returns
-  (the test episodes of the checkpoint's deterministic policy, the task's other randomised
-  parameters at their nominal values, initial states seeded from S as in training's tests).
-)";
 
 struct Arguments {
   std::string task, checkpoint, parameter;
@@ -40,45 +32,59 @@ struct Arguments {
 
 double number(const std::string& flag, const std::string& text) {
   const std::optional<double> value = ppos::core::parse_double(text);
-  if (!value) throw std::invalid_argument(flag + ": '" + text + "' is not a number");
+  if (!value) throw ppos::cli::UsageError(flag + ": '" + text + "' is not a number");
   return *value;
 }
 
-Arguments parse(int argc, char** argv) {
+/// The command line, or nothing when it asked for --help (printed).
+std::optional<Arguments> parse(int argc, char** argv) {
+  CLI::App app;
+  app.description(
+      "One CSV row per value: parameter,value,mean_return,std_return,mean_length,returns\n"
+      "(the test episodes of the checkpoint's deterministic policy, the task's other randomised\n"
+      "parameters at their nominal values, initial states seeded from S as in training's tests).");
+  std::string task, checkpoint, parameter, values, episodes, threads, seed;
+  const auto add = [&](const char* flag, std::string& target, const char* value, const char* doc) {
+    return app.add_option(flag, target, doc)
+        ->type_name(value)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  };
+  add("--task", task, "TASK", "the task file (or its name) the checkpoint was trained on");
+  add("--checkpoint", checkpoint, "FILE", "the trained policy");
+  add("--parameter", parameter, "NAME",
+      "a parameter the task file randomises (an episode parameter: body_mass/pole)");
+  add("--values", values, "V1,V2,...",
+      "the parameter's values, as the randomisation would draw them (a scale or an offset)");
+  CLI::Option* episodes_flag = add("--episodes", episodes, "N", "test episodes per value (10)");
+  CLI::Option* threads_flag = add("--threads", threads, "T", "threads stepping them (2)");
+  CLI::Option* seed_flag = add("--seed", seed, "S", "the seed of their initial states (0)");
+  ppos::cli::set_up_help(app,
+                         "ppos_robustness --task TASK --checkpoint FILE --parameter NAME "
+                         "--values V1,V2,... [options]",
+                         24, 100);
+  const std::string help = ppos::cli::parse(app, argc, argv);
+  if (!help.empty()) {
+    std::fputs(help.c_str(), stdout);
+    return std::nullopt;
+  }
   Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") {
-      std::fputs(kUsage, stdout);
-      std::exit(0);
-    }
-    if (i + 1 >= argc) throw std::invalid_argument(flag + " needs a value");
-    const std::string value = argv[++i];
-    if (flag == "--task") {
-      a.task = value;
-    } else if (flag == "--checkpoint") {
-      a.checkpoint = value;
-    } else if (flag == "--parameter") {
-      a.parameter = value;
-    } else if (flag == "--values") {
-      std::stringstream list(value);
-      for (std::string item; std::getline(list, item, ',');) a.values.push_back(number(flag, item));
-    } else if (flag == "--episodes") {
-      a.episodes = static_cast<int>(number(flag, value));
-    } else if (flag == "--threads") {
-      a.threads = static_cast<int>(number(flag, value));
-    } else if (flag == "--seed") {
-      a.seed = static_cast<std::uint64_t>(number(flag, value));
-    } else {
-      throw std::invalid_argument("unknown flag '" + flag + "'\n" + kUsage);
-    }
-  }
+  a.task = task;
+  a.checkpoint = checkpoint;
+  a.parameter = parameter;
+  std::stringstream list(values);
+  for (std::string item; std::getline(list, item, ',');)
+    a.values.push_back(number("--values", item));
+  if (episodes_flag->count() > 0) a.episodes = static_cast<int>(number("--episodes", episodes));
+  if (threads_flag->count() > 0) a.threads = static_cast<int>(number("--threads", threads));
+  if (seed_flag->count() > 0) a.seed = static_cast<std::uint64_t>(number("--seed", seed));
   if (a.task.empty() || a.checkpoint.empty() || a.parameter.empty() || a.values.empty()) {
-    throw std::invalid_argument(std::string("--task, --checkpoint, --parameter and --values are "
-                                            "required\n") +
-                                kUsage);
+    throw ppos::cli::UsageError(
+        "--task, --checkpoint, --parameter and --values are required (ppos_robustness --help: "
+        "the usage)");
   }
-  if (a.episodes < 1 || a.threads < 1) throw std::invalid_argument("--episodes, --threads >= 1");
+  if (a.episodes < 1 || a.threads < 1) {
+    throw ppos::cli::UsageError("--episodes, --threads >= 1");
+  }
   return a;
 }
 
@@ -112,7 +118,8 @@ int run(const Arguments& a) {
 int main(int argc, char** argv) {
   try {
     ppos::taskfile::install_task_file_loader();
-    return run(parse(argc, argv));
+    const std::optional<Arguments> arguments = parse(argc, argv);
+    return arguments ? run(*arguments) : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ppos_robustness: %s\n", e.what());
     return 1;

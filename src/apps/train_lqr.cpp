@@ -1,25 +1,31 @@
 // Trains PPO, PPORB or PPOS on the linear-quadratic regulator with the learning core alone
 // (no simulator, no ROS) and compares the result with the Riccati optimum.
 //
-//   ppos_train_lqr [--method ppos] [--steps 200000] [--seed 0] [--checkpoint PATH]
+//   ppos_train_lqr [--method ppos] [--steps 200000] [--seed 0] [--alpha auto] [--checkpoint PATH]
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <exception>
 #include <string>
 
+#include "ppos/cli/command_line.hpp"
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/core/linear_quadratic_regulator.hpp"
 
 namespace {
-int usage() {
-  std::fprintf(stderr,
-               "usage: ppos_train_lqr [--method ppo|pporb|ppos] [--steps N] [--seed S] "
-               "[--alpha A|auto] [--checkpoint PATH]\n");
-  return 2;
+
+/// Sets `key` of `config` from `flag`'s value, when given: PpoConfig's own check, the flag named.
+void set_from(ppos::core::PpoConfig& config, const CLI::Option* flag, const std::string& key,
+              const std::string& value) {
+  if (flag->count() == 0) return;
+  try {
+    config.set(key, value);
+  } catch (const std::invalid_argument& e) {
+    throw ppos::cli::UsageError(flag->get_name() + ": " + e.what());
+  }
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,23 +40,33 @@ int main(int argc, char** argv) {
   config.total_steps = 200000;
   std::string checkpoint;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (i + 1 >= argc) return usage();
-      const std::string value = argv[++i];
-      if (arg == "--method")
-        config.set("method", value);
-      else if (arg == "--steps")
-        config.set("total_steps", value);
-      else if (arg == "--seed")
-        config.set("seed", value);
-      else if (arg == "--alpha")
-        config.set("alpha", value);
-      else if (arg == "--checkpoint")
-        checkpoint = value;
-      else
-        return usage();
+    CLI::App app;
+    app.description(
+        "Trains PPO, PPORB or PPOS on the linear-quadratic regulator with the learning core "
+        "alone\n(no simulator, no ROS) and compares the result with the Riccati optimum.");
+    std::string method, steps, seed, alpha;
+    const auto add = [&](const char* flag, std::string& target, const char* value,
+                         const char* doc) {
+      return app.add_option(flag, target, doc)
+          ->type_name(value)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+    };
+    const CLI::Option* method_flag = add("--method", method, "M", "ppo, pporb or ppos (ppos)");
+    const CLI::Option* steps_flag = add("--steps", steps, "N", "environment steps (200000)");
+    const CLI::Option* seed_flag = add("--seed", seed, "S", "the learner's seed (0)");
+    const CLI::Option* alpha_flag =
+        add("--alpha", alpha, "A", "auto (alpha(|O|) rule) or a number (auto)");
+    add("--checkpoint", checkpoint, "PATH", "write the trained agent there (default: nowhere)");
+    ppos::cli::set_up_help(app, "ppos_train_lqr [options]", 22, 100);
+    const std::string help = ppos::cli::parse(app, argc, argv);
+    if (!help.empty()) {
+      std::fputs(help.c_str(), stdout);
+      return 0;
     }
+    set_from(config, method_flag, "method", method);
+    set_from(config, steps_flag, "total_steps", steps);
+    set_from(config, seed_flag, "seed", seed);
+    set_from(config, alpha_flag, "alpha", alpha);
     PpoAgent agent(config, LinearQuadraticRegulator::kObsDim, LinearQuadraticRegulator::kActDim,
                    Vector::Constant(1, -5.0), Vector::Constant(1, 5.0));
     const double optimum = LinearQuadraticRegulator(0).optimal_expected_return();

@@ -20,11 +20,24 @@ class Formatter : public CLI::Formatter {
  public:
   Formatter(std::string usage, std::size_t width) : usage_(std::move(usage)), width_(width) {}
 
-  std::string make_help(const CLI::App* app, std::string, CLI::AppFormatMode mode) const override {
+  std::string make_help(const CLI::App* app, std::string, CLI::AppFormatMode) const override {
     std::string out = "Usage: " + usage_ + "\n";
     if (!app->get_description().empty()) out += app->get_description() + "\n";
-    out += make_groups(app, mode);
+    out += groups_text(app);
     if (!app->get_footer().empty()) out += "\n" + app->get_footer() + "\n";
+    return out;
+  }
+
+  // Each group after one blank line (CLI11's own puts two between groups).
+  std::string groups_text(const CLI::App* app) const {
+    std::string out;
+    for (const std::string& group : app->get_groups()) {
+      const std::vector<const CLI::Option*> options =
+          app->get_options([&group](const CLI::Option* opt) {
+            return opt->get_group() == group && opt->nonpositional();
+          });
+      if (!group.empty() && !options.empty()) out += make_group(group, false, options);
+    }
     return out;
   }
 
@@ -99,19 +112,28 @@ std::string parse(CLI::App& app, int argc, const char* const* argv) {
   } catch (const CLI::CallForHelp&) {
     return app.help();
   } catch (const CLI::ArgumentMismatch& e) {
-    // "--epochs: 1 required VALUE missing"
+    // "--epochs: 1 required VALUE missing", "no-figures was given a disallowed flag override"
     const std::string message = e.what();
+    const auto ends_with = [&](const std::string& tail) {
+      return message.size() > tail.size() &&
+             message.compare(message.size() - tail.size(), tail.size(), tail) == 0;
+    };
     const std::size_t colon = message.find(": ");
-    const std::string tail = " missing";
-    if (colon != std::string::npos && message.size() > tail.size() &&
-        message.compare(message.size() - tail.size(), tail.size(), tail) == 0) {
+    if (colon != std::string::npos && ends_with(" missing")) {
       throw UsageError(message.substr(0, colon) + " needs a value");
+    }
+    const std::string override_tail = " was given a disallowed flag override";
+    if (ends_with(override_tail)) {
+      throw UsageError("--" + message.substr(0, message.size() - override_tail.size()) +
+                       " takes no value");
     }
     throw UsageError(message);
   } catch (const CLI::ParseError& e) {
     throw UsageError(e.what());
   }
-  const std::vector<std::string> extra = app.remaining();
+  // CLI11 keeps the "--" that ends the flags among the words it did not take.
+  std::vector<std::string> extra = app.remaining();
+  extra.erase(std::remove(extra.begin(), extra.end(), "--"), extra.end());
   if (!extra.empty()) {
     const std::string& word = extra.front();
     if (word.size() > 1 && word[0] == '-') {
