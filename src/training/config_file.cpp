@@ -311,6 +311,10 @@ std::map<std::string, ConfigValue> read_config_file(const std::string& path) {
                                "': a nested or global parameter's name, no setting (settings "
                                "are plain names, as in config/base.yaml)");
     }
+    // An empty value has no position of its own (yaml-cpp's is the next line's): its key's.
+    if (item.second.IsNull()) {
+      where.fail(key_node, key + ": no value (train.launch cannot load a null)");
+    }
     // The last of a key given twice wins, as in rosparam's dictionary.
     out[key] = ConfigValue{value_text(item.second, where, key), where.at(key_node.Mark())};
   }

@@ -2,7 +2,8 @@
 // which the run goes on with that evaluation first; a checkpoint that cannot be read is exit
 // status 3 (a sweep sets it aside); an existing checkpoint is not overwritten by a new run; a
 // task file trains (named by its path), a misspelled name in one is an error naming the file,
-// the line and the closest name, and a randomised run reproduces for a seed.
+// the line and the closest name, and a randomised run reproduces for a seed; a config file's
+// errors name the file, the line and the key.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -203,6 +204,36 @@ TEST(PposTrain, ATaskFileTrainsAndAMisspelledJointIsNamedWithItsLine) {
   EXPECT_EQ(count_rows(runs[0], "update,"), 2);
   EXPECT_EQ(learning_columns(runs[0]), learning_columns(runs[1]));
   EXPECT_NE(learning_columns(runs[0]).find("evaluation,4096,"), std::string::npos);
+}
+
+TEST(PposTrain, AConfigFileErrorNamesTheFileTheLineAndTheKey) {
+  TempDir dir;
+  const fs::path config = dir.path / "mine.yaml";
+  const std::vector<std::string> args = {"--task",       "InvertedPendulum",
+                                         "--config",     config.string(),
+                                         "--checkpoint", (dir.path / "run.ckpt").string()};
+  const auto message_of = [&](const std::string& yaml) {
+    std::ofstream(config) << yaml;
+    EXPECT_EQ(wait_status(start(args, dir.path / "log")), 1) << read(dir.path / "log");
+    return read(dir.path / "log");
+  };
+  const std::string where = config.string() + ":";
+  std::string log = message_of("# mine\nactor_hidden:\n  - 32\nlearnig_rate: 1.0e-3\n");
+  EXPECT_NE(
+      log.find(where + "4:1: unknown config key 'learnig_rate' (did you mean learning_rate?)"),
+      std::string::npos)
+      << log;
+  log = message_of("actor_hidden: [32, 16]\nepochs: -1\n");
+  EXPECT_NE(log.find(where + "2:1: config key 'epochs' must be >= 0, got -1"), std::string::npos)
+      << log;
+  log = message_of("repeat: 2\n\neps: [0.1, 0.2]\n");  // checked with the learner's settings
+  EXPECT_NE(log.find(where + "3:1: config key 'eps': "), std::string::npos) << log;
+  EXPECT_NE(log.find("'0.10000000000000001,0.20000000000000001' is not a number"),
+            std::string::npos)
+      << log;
+  log = message_of("repeat:\n");
+  EXPECT_NE(log.find(where + "1:1: repeat: no value"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir.path / "run.ckpt"));
 }
 
 int main(int argc, char** argv) {

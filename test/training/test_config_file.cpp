@@ -145,9 +145,9 @@ TEST(ConfigFile, EachValueSaysWhereItsKeyIs) {
 
 TEST(ConfigFile, WhatTrainLaunchCannotLoadIsAnErrorNamingTheFileTheLineAndTheKey) {
   EXPECT_EQ(error_of("epochs: 1\nrepeat:\n"),
-            "FILE:3:1: repeat: no value (train.launch cannot load a null)");
+            "FILE:2:1: repeat: no value (train.launch cannot load a null)");
   EXPECT_EQ(error_of("repeat: ~\n"),
-            "FILE:1:9: repeat: no value (train.launch cannot load a null)");
+            "FILE:1:1: repeat: no value (train.launch cannot load a null)");
   EXPECT_EQ(error_of("total_steps: 5000000000\n"),
             "FILE:1:14: total_steps: 5000000000 does not fit the parameter server's 32-bit "
             "integers (train.launch cannot load it; a number with a decimal point can be larger: "
