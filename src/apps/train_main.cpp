@@ -4,11 +4,12 @@
 /// checkpoints and progress log), writing the run bag and the episode bag as the node does
 /// (same topics, types and contents: ppos/ros/run_bag.hpp, episode_bag.hpp).
 ///     ppos_train --task HalfCheetah --method ppos --seed 0 --bag /tmp/run.bag
-/// Settings as train.launch: the preset's base.yaml and <task>.yaml, then --config FILE, then
-/// the flags (training::TrainerSettings; --help, --settings). Exit status 0 at the end of the
-/// budget, 1 on bad input, 3 when the checkpoint to resume cannot be read, 130 / 143 after
-/// SIGINT / SIGTERM (the checkpoint and the bags are written first, also in the middle of an
-/// evaluation, which the resumed run then runs first).
+/// Settings as train.launch: the preset's base.yaml and <task>.yaml, then --config FILE (each
+/// read as rosparam load reads it: ppos/training/config_file.hpp), then the flags (the
+/// training::TrainerSettings table's: ppos/training/train_command_line.hpp; --help, --settings).
+/// Exit status 0 at the end of the budget, 1 on bad input, 3 when the checkpoint to resume cannot
+/// be read, 130 / 143 after SIGINT / SIGTERM (the checkpoint and the bags are written first, also
+/// in the middle of an evaluation, which the resumed run then runs first).
 
 #include <ros/time.h>
 
@@ -71,9 +72,10 @@ envs::TaskOptions read_task_options(const std::string& preset) {
 }
 
 /// The settings of the flags over those of the preset's files and the user's (later keys
-/// win), and the learner's settings the files give (PpoConfig keys, as text) with where each is
-/// ("FILE:LINE:COLUMN", for the errors of later checks). An unknown key or a bad value of the
-/// trainer's is an error naming the file, the line and the key (and the closest known key).
+/// win), and the learner's settings the files give (PpoConfig keys, as text) with how the errors
+/// of their later checks name each ("FILE:LINE:COLUMN: config key 'eps'"). An unknown key or a bad
+/// value of the trainer's is an error naming the file, the line and the key (and the closest known
+/// key).
 TrainerSettings merge_settings(const training::TrainCommand& command,
                                std::map<std::string, std::string>& config,
                                std::map<std::string, std::string>& origins) {
