@@ -97,10 +97,12 @@ std::string parse(CLI::App& app, int argc, const char* const* argv) {
       args.push_back(word.substr(0, word.size() - 1));
       args.emplace_back();
     } else if (opt != nullptr) {
-      // CLI11 would read a flag's empty value as the flag alone.
+      // CLI11 would read a switch's empty value as the switch alone.
       const std::string flag = word.substr(0, word.size() - 1);
-      throw UsageError(word + " has no value: give " + flag + " alone, or " + flag + "=true or " +
-                       flag + "=false");
+      throw UsageError(word + " has no value: give " + flag + " alone" +
+                       (opt->get_disable_flag_override()
+                            ? std::string()
+                            : ", or " + flag + "=true or " + flag + "=false"));
     } else {
       args.push_back(word);
     }
