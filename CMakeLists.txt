@@ -130,6 +130,19 @@ target_compile_definitions(ppos_core PUBLIC PPOS_VERSION="${PROJECT_VERSION}")
 ppos_strict_warnings(ppos_core)
 
 # ---------------------------------------------------------------------------------------------------
+# ppos_cli: the command-line tools' flags and help (CLI11, header-only: libcli11-dev), one way for
+# ppos_train, ppos_render, ppos_robustness, ppos_train_lqr and ppos_analyze. Static: it is part of
+# whichever library or tool uses it.
+# ---------------------------------------------------------------------------------------------------
+find_package(CLI11 2.1 CONFIG REQUIRED)
+add_library(ppos_cli STATIC src/cli/command_line.cpp)
+set_target_properties(ppos_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(ppos_cli PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ppos_cli PUBLIC CLI11::CLI11 PRIVATE ppos_core)
+ppos_strict_warnings(ppos_cli)
+
+# ---------------------------------------------------------------------------------------------------
 # ppos_envs: the MuJoCo task suite and the environment pool (MuJoCo and the standard library only;
 # ppos_core for its "did you mean" of unknown model names)
 # ---------------------------------------------------------------------------------------------------
@@ -204,8 +217,12 @@ add_library(ppos_training
   src/training/checkpoint_path.cpp
   src/training/alpha_setting.cpp
   src/training/env_pool_stream.cpp
+  src/training/config_file.cpp
+  src/training/train_command_line.cpp
 )
-target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation)
+# yaml-cpp reads the config files (config/*.yaml, ppos_train --config) as rosparam does; ppos_cli
+# parses ppos_train's flags.
+target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation PRIVATE yaml-cpp ppos_cli)
 ppos_strict_warnings(ppos_training)
 
 # ---------------------------------------------------------------------------------------------------
@@ -292,7 +309,7 @@ add_library(ppos_analysis
 target_include_directories(ppos_analysis PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(ppos_analysis SYSTEM PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
-target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} Boost::headers)
+target_link_libraries(ppos_analysis PUBLIC ${catkin_LIBRARIES} Boost::headers PRIVATE ppos_cli)
 add_dependencies(ppos_analysis ${PROJECT_NAME}_generate_messages_cpp)
 ppos_strict_warnings(ppos_analysis)
 
@@ -329,13 +346,13 @@ endif()
 
 # A trained policy across a sweep of one randomised parameter of its task file (ROS-free).
 add_executable(ppos_robustness src/apps/robustness_main.cpp)
-target_link_libraries(ppos_robustness ppos_evaluation ppos_taskfile)
+target_link_libraries(ppos_robustness ppos_evaluation ppos_taskfile ppos_cli)
 ppos_strict_warnings(ppos_robustness)
 install(TARGETS ppos_robustness RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Training demo of the core alone on a linear-quadratic regulator (no simulator, no ROS).
 add_executable(ppos_train_lqr src/apps/train_lqr.cpp)
-target_link_libraries(ppos_train_lqr ppos_core)
+target_link_libraries(ppos_train_lqr ppos_core ppos_cli)
 ppos_strict_warnings(ppos_train_lqr)
 
 # ---------------------------------------------------------------------------------------------------
@@ -413,7 +430,8 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_training test/training/test_training_main.cpp
     test/training/test_training_run.cpp test/training/test_stream_driver.cpp
-    test/training/test_trainer_settings.cpp)
+    test/training/test_trainer_settings.cpp test/training/test_config_file.cpp
+    test/training/test_train_command_line.cpp)
   target_compile_definitions(test_training PRIVATE PPOS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_training ppos_training)
   ppos_strict_warnings(test_training)
@@ -515,6 +533,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_train_parity ppos_nodes ppos_analysis)
   add_dependencies(test_train_parity ppos_train ppos_trainer ppos_sim)
   ppos_strict_warnings(test_train_parity)
+  # One user config file, the same configuration through train.launch and ppos_train.
+  add_rostest_gtest(test_config_file_parity test/ros/config_file_parity.test
+    test/ros/test_config_file_parity.cpp)
+  target_link_libraries(test_config_file_parity ppos_nodes)
+  add_dependencies(test_config_file_parity ppos_train ppos_trainer ppos_sim)
+  ppos_strict_warnings(test_config_file_parity)
   # sim_node.test's "other node": a process of its own, with a caller id of its own.
   add_executable(rogue_action_publisher test/ros/rogue_action_publisher.cpp)
   target_link_libraries(rogue_action_publisher ppos_nodes)
@@ -551,7 +575,8 @@ set(PPOS_PUBLIC_HEADERS
   evaluation/policy_evaluator.hpp
   training/alpha_setting.hpp training/checkpoint_path.hpp training/env_pool_stream.hpp
   training/log_sink.hpp training/progress_file.hpp training/progress_format.hpp
-  training/resume.hpp training/training_run.hpp
+  training/resume.hpp training/training_run.hpp training/config_file.hpp
+  training/train_command_line.hpp
   ros/sim_node.hpp ros/trainer_node.hpp ros/policy_node.hpp ros/message_conversion.hpp
   ros/immediate_callback_queue.hpp ros/sim_health.hpp ros/simulator_link.hpp ros/run_bag.hpp
   ros/run_bag_topics.hpp ros/episode_bag.hpp render/recorded_episode.hpp
@@ -589,7 +614,7 @@ ppos_strict_warnings(ppos_render_core)
 
 # The episode bags it reads are ppos_nodes' (src/ros/episode_bag.cpp).
 add_executable(ppos_render src/apps/render_main.cpp)
-target_link_libraries(ppos_render ppos_render_core ppos_nodes ppos_taskfile)
+target_link_libraries(ppos_render ppos_render_core ppos_nodes ppos_taskfile ppos_cli)
 ppos_strict_warnings(ppos_render)
 install(TARGETS ppos_render_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
