@@ -97,6 +97,7 @@ add_library(ppos_core
   src/core/clip.cpp
   src/core/closest_name.cpp
   src/core/parse_number.cpp
+  src/core/number_text.cpp
   src/core/rng.cpp
   src/core/vector_math.cpp
   src/core/small_gemm.cpp
@@ -407,6 +408,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_multi_block.cpp
     test/core/test_seed_pairing.cpp
     test/core/test_golden_bits.cpp
+    test/core/test_number_text.cpp
     test/concurrency/test_spin_until.cpp
   )
   # ppos_envs: test_multi_block learns InvertedPendulum from two in-process pools; test_seed_pairing

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "ppos/core/closest_name.hpp"
+#include "ppos/core/number_text.hpp"
 
 namespace ppos::nodes {
 
@@ -21,12 +22,10 @@ std::string param_to_text(const XmlRpc::XmlRpcValue& value) {
       return static_cast<bool>(v) ? "true" : "false";
     case XmlRpc::XmlRpcValue::TypeInt:
       return std::to_string(static_cast<int>(v));
-    case XmlRpc::XmlRpcValue::TypeDouble: {
-      std::ostringstream out;
-      out.precision(17);
-      out << static_cast<double>(v);
-      return out.str();
-    }
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      // The shortest text of the same double: 0.3 reads "0.3" as the user wrote it (and as
+      // ppos_train's config reader prints it), not "0.29999999999999999".
+      return core::shortest_text(static_cast<double>(v));
     case XmlRpc::XmlRpcValue::TypeString:
       return static_cast<std::string>(v);
     case XmlRpc::XmlRpcValue::TypeArray: {

@@ -17,6 +17,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "ppos/core/number_text.hpp"
+
 namespace ppos::training {
 
 namespace {
@@ -179,12 +181,10 @@ bool explicit_float(const std::string& text) {
   return *end == '\0';
 }
 
-/// A double as the node prints the parameter server's XML-RPC double: 17 significant digits
-/// (std::ostream's precision 17), which reads back as the same double.
+/// A double as the node prints the parameter server's XML-RPC double (param_to_text): the
+/// shortest text that reads back as the same double.
 std::string double_text(double x) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", x);
-  return text;
+  return core::shortest_text(x);
 }
 
 /// The YAML 1.1 type PyYAML gives a plain scalar: "bool", "int", "float", "null", "timestamp",
