@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -25,6 +26,6 @@ TEST(NumberText, IsTheShortestTextOfTheSameDouble) {
     double x;
     std::memcpy(&x, &b, sizeof x);
     if (!std::isfinite(x)) continue;
-    EXPECT_EQ(std::stod(shortest_text(x)), x) << shortest_text(x);
+    EXPECT_EQ(std::strtod(shortest_text(x).c_str(), nullptr), x) << shortest_text(x);
   }
 }
