@@ -141,6 +141,8 @@ add_library(ppos_envs
   src/envs/task_plan.cpp
   src/envs/described_task.cpp
   src/envs/task_quantity.cpp
+  src/envs/observed_joints.cpp
+  src/envs/measured_observation.cpp
   src/envs/half_cheetah.cpp
   src/envs/ant.cpp
   src/envs/humanoid.cpp
@@ -426,6 +428,7 @@ if(CATKIN_ENABLE_TESTING)
     test/envs/test_tasks.cpp
     test/envs/test_env_pool.cpp
     test/envs/test_described_task.cpp
+    test/envs/test_measured_observation.cpp
   )
   target_link_libraries(test_envs ppos_envs)
   ppos_strict_warnings(test_envs)
@@ -552,6 +555,7 @@ set(PPOS_PUBLIC_HEADERS
   training/episode_recording.hpp training/lockstep_stream.hpp training/stream_driver.hpp
   training/trainer_health.hpp training/trainer_settings.hpp
   envs/described_task.hpp envs/task_description.hpp envs/task_plan.hpp envs/task_quantity.hpp
+  envs/observed_joints.hpp envs/measured_observation.hpp
   taskfile/task_file.hpp taskfile/task_file_loader.hpp taskfile/task_search.hpp
 )
 foreach(header ${PPOS_PUBLIC_HEADERS})

@@ -337,6 +337,14 @@ void DescribedTask::observe(double* obs) const {
   }
 }
 
+void DescribedTask::set_previous_action(const double* action) {
+  if (action == nullptr) {
+    std::fill(previous_action_.begin(), previous_action_.end(), 0.0);
+  } else {
+    std::copy(action, action + plan_->nu, previous_action_.begin());
+  }
+}
+
 std::unique_ptr<Task> make_described_task(const TaskDescription& description,
                                           const LoadedModel& model, const TaskOptions& options) {
   return std::make_unique<DescribedTask>(

@@ -115,6 +115,22 @@ void Task::set_state(const double* qpos, const double* qvel) {
   mj_forward(m, d);
 }
 
+void Task::observe_state(const double* qpos, const double* qvel, const double* previous_action,
+                         double* obs_out) {
+  set_state(qpos, qvel);
+  if (spec_.uses_contact_forces) {
+    const mjModel* m = model();
+    mjData* d = data_.get();
+    if (options_.zero_contact_forces) {
+      mju_zero(d->cfrc_ext, 6 * m->nbody);
+    } else {
+      mj_rnePostConstraint(m, d);  // of the state just set, after its mj_forward
+    }
+  }
+  set_previous_action(previous_action);
+  observe(obs_out);
+}
+
 StepOutcome Task::step(const double* action, int action_size, double* obs_out) {
   validate_action(action, action_size);  // throws before anything is touched
   return step_validated(action, obs_out);

@@ -56,6 +56,7 @@ class DescribedTask final : private detail::DescribedTaskModel, public Task {
   void before_step(const double* ctrl, double* terms) override;
   bool after_step(const double* ctrl, double* terms) override;
   void observe(double* obs) const override;
+  void set_previous_action(const double* action) override;
 
   void draw_parameters(TaskRng& rng);
   void apply_model_edits();

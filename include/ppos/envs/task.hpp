@@ -113,6 +113,17 @@ class Task {
   /// Sets qpos [nq] and qvel [nv] and runs mj_forward (Gym's set_state); elapsed_steps() is kept.
   void set_state(const double* qpos, const double* qvel);
 
+  /// The observation of a given state, as a controller computes it from a robot's measurements:
+  /// set_state(qpos, qvel) (mj_forward), the contact forces of that state where the task reads
+  /// them (as step() computes or zeroes them), `previous_action` [act_dim] where the observation
+  /// holds the previous action (null: zeros), then the task's own observation into `obs_out`
+  /// [obs_dim]. For an observation of qpos, qvel and the previous action this is, bit for bit,
+  /// what step() wrote for that state and action. Terms read from the kinematics (body and site
+  /// positions, sensors, contact forces) are those of this state; step()'s are left by the last
+  /// substep's mj_forward, one timestep older, as in Gym (no mj_forward after the substeps).
+  void observe_state(const double* qpos, const double* qvel, const double* previous_action,
+                     double* obs_out);
+
   /// Read-only access, e.g. for tf body poses.
   const mjModel* model() const { return model_.model.get(); }
   const mjData* data() const { return data_.get(); }
@@ -145,6 +156,10 @@ class Task {
 
   /// Writes the observation of the current mjData to `obs` [obs_dim].
   virtual void observe(double* obs) const = 0;
+
+  /// observe_state(): the action [act_dim] (null: zeros) that the next observe() reports as the
+  /// previous one. Only a task whose observation holds the previous action keeps it.
+  virtual void set_previous_action(const double* action) { (void)action; }
 
   /// Writable mjData, for a task that changes the state or the controls in its hooks (reset_model
   /// may also reset it with mj_resetData; before_step may rewrite ctrl).
