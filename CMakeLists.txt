@@ -54,7 +54,7 @@ endfunction()
 # ---------------------------------------------------------------------------------------------------
 set(PPOS_CATKIN_COMPONENTS
   roscpp std_msgs geometry_msgs rosgraph_msgs tf2_msgs tf2_ros nodelet pluginlib rosbag
-  visualization_msgs diagnostic_msgs diagnostic_updater)
+  visualization_msgs diagnostic_msgs diagnostic_updater sensor_msgs nav_msgs std_srvs)
 find_package(catkin REQUIRED COMPONENTS ${PPOS_CATKIN_COMPONENTS} message_generation)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
@@ -222,8 +222,11 @@ add_library(ppos_nodes
   src/ros/simulator_link.cpp
   src/ros/diagnostic_conversion.cpp
   src/ros/body_transforms.cpp
+  src/ros/robot_state_messages.cpp
   src/ros/sim_node.cpp
   src/ros/trainer_node.cpp
+  src/ros/command_watchdog.cpp
+  src/ros/policy_controller.cpp
   src/ros/policy_node.cpp
   src/ros/immediate_callback_queue.cpp
   src/ros/robot_markers.cpp
@@ -462,6 +465,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_parameters test/ros/test_parameters.cpp)
   target_link_libraries(test_parameters ppos_nodes)
   ppos_strict_warnings(test_parameters)
+  catkin_add_gtest(test_command_watchdog test/ros/test_command_watchdog.cpp)
+  target_link_libraries(test_command_watchdog ppos_nodes)
+  ppos_strict_warnings(test_command_watchdog)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)
@@ -512,6 +518,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_train_parity ppos_nodes ppos_analysis)
   add_dependencies(test_train_parity ppos_train ppos_trainer ppos_sim)
   ppos_strict_warnings(test_train_parity)
+  # ppos_policy's controller mode driving ppos_sim's robot mode over a robot's topics, against
+  # the lockstep evaluation of the same checkpoint (trained in the test by ppos_train).
+  add_rostest_gtest(test_controller test/ros/controller.test test/ros/test_controller.cpp)
+  target_link_libraries(test_controller ppos_nodes)
+  add_dependencies(test_controller ppos_train ppos_sim ppos_policy ppos_loopback_bind)
+  ppos_strict_warnings(test_controller)
   # sim_node.test's "other node": a process of its own, with a caller id of its own.
   add_executable(rogue_action_publisher test/ros/rogue_action_publisher.cpp)
   target_link_libraries(rogue_action_publisher ppos_nodes)
@@ -552,6 +564,8 @@ set(PPOS_PUBLIC_HEADERS
   ros/sim_node.hpp ros/trainer_node.hpp ros/policy_node.hpp ros/message_conversion.hpp
   ros/immediate_callback_queue.hpp ros/sim_health.hpp ros/simulator_link.hpp ros/run_bag.hpp
   ros/run_bag_topics.hpp ros/episode_bag.hpp render/recorded_episode.hpp
+  ros/policy_controller.hpp ros/command_watchdog.hpp ros/controller_health.hpp
+  ros/robot_state_messages.hpp
   training/episode_recording.hpp training/lockstep_stream.hpp training/stream_driver.hpp
   training/trainer_health.hpp training/trainer_settings.hpp
   envs/described_task.hpp envs/task_description.hpp envs/task_plan.hpp envs/task_quantity.hpp

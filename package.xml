@@ -27,6 +27,10 @@
   <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <!-- the robot's topics: ppos_sim's robot mode and ppos_policy's controller mode -->
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>std_srvs</depend>
   <depend>eigen</depend>
   <!-- mujoco, libegl-dev, libegl-mesa0, slurm-wlm and munge: keys of rosdep/ppos.yaml -->
   <depend>mujoco</depend>

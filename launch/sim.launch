@@ -11,14 +11,19 @@
      The arguments are those that train.launch gives its own simulator, with the same names and
      defaults; give the same task and seed as the trainer's launch (a trainer refuses a
      simulator of another task). Bad num_envs / num_threads end the launch before anything
-     starts (exit status 1). The node clears its private parameters first (clear_params). -->
+     starts (exit status 1). The node clears its private parameters first (clear_params).
+     With mode:=robot it is a robot instead, for ppos_policy's controller mode (control.launch):
+     one environment stepped in real time, publishing joint_states (and odom for a model with
+     a free joint), taking Float64MultiArray commands on `command`, its episodes' returns on
+     ~episodes (docs/interfaces.md, "Controller mode"):
+       roslaunch ppos sim.launch mode:=robot task:=CartPoleSwingUp randomise:=false -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum; a task file (path/to/robot.yaml, relative to the launching shell's directory), or the name of one in $PPOS_TASK_PATH or the package's tasks/"/>
   <!-- The node runs in $ROS_HOME: a relative task file path is made absolute here. -->
   <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
   <arg name="randomise" default="true" doc="a task file's domain randomisation in the environments"/>
   <arg name="seed" default="0" doc="the environments' seed stream; the trainer's seed for the run train.launch would make"/>
-  <arg name="num_envs" default="8"/>
+  <arg name="num_envs" default="8" doc="mode:=robot: always 1"/>
   <arg name="num_threads" default="2" doc="threads stepping the environments"/>
   <arg name="index" default="" doc="empty: the one simulator of a training (ppos_sim, topics /observations and /actions); k: simulator k of several (ppos_sim_k, topics ppos_sim_k/observations and ppos_sim_k/actions, seed + k)"/>
   <arg name="check_index" value="$(eval 1 if str(index) == '' or str(index).isdigit() else int('sim.launch: index:=%s must be empty or an integer >= 0' % index))"/>
@@ -29,6 +34,11 @@
   <arg name="tf_rate" default="20.0"/>
   <arg name="preset" default="default" doc="the training's preset: its sim.yaml (default: actions clamped into the control ranges; paper: Gym -v2's raw actions and zero contact forces)"/>
   <arg name="preset_dir" default="$(eval find('ppos') + '/config' + ('' if preset == 'default' else '/' + preset))"/>
+  <arg name="mode" default="lockstep" doc="lockstep (for a trainer) or robot (a robot's topics, in real time)"/>
+  <arg name="check_mode" value="$(eval 1 if mode in ('lockstep', 'robot') else int('sim.launch: mode:=%s must be lockstep or robot' % mode))"/>
+  <arg name="joint_states" default="joint_states" doc="mode:=robot: the sensor_msgs/JointState topic it publishes"/>
+  <arg name="odom" default="odom" doc="mode:=robot: the nav_msgs/Odometry topic of a floating base"/>
+  <arg name="command" default="command" doc="mode:=robot: the std_msgs/Float64MultiArray topic of the commands it takes"/>
   <arg name="output" default="screen"/>
   <arg name="address" default="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))" doc="the address the node advertises (its ROS_HOSTNAME): by default the launching shell's ROS_HOSTNAME, else ROS_IP, else localhost; machines.launch gives the remote host's own"/>
 
@@ -47,13 +57,17 @@
     <!-- One of several: its own topics, named after it, which its env_info tells the trainer. -->
     <remap if="$(eval str(index) != '')" from="observations" to="$(arg ns)/observations"/>
     <remap if="$(eval str(index) != '')" from="actions" to="$(arg ns)/actions"/>
+    <!-- A robot: its topics, remappable (a real robot's names, the controller's). -->
+    <remap if="$(eval mode == 'robot')" from="joint_states" to="$(arg joint_states)"/>
+    <remap if="$(eval mode == 'robot')" from="odom" to="$(arg odom)"/>
+    <remap if="$(eval mode == 'robot')" from="command" to="$(arg command)"/>
     <param name="task" value="$(arg task_ref)"/>
     <param name="randomise" value="$(arg randomise)"/>
-    <param name="num_envs" value="$(arg num_envs)"/>
+    <param name="num_envs" value="$(eval 1 if mode == 'robot' else num_envs)"/>
     <param name="num_threads" value="$(arg num_threads)"/>
     <param name="seed" value="$(eval seed if str(index) == '' else int(seed) + int(index))"/>
     <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
-    <param name="mode" value="lockstep"/>
+    <param name="mode" value="$(arg mode)"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>
     <param name="trainer" value="$(arg trainer)"/>
     <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="$(arg first_cpu)"/>

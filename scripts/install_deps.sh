@@ -15,6 +15,9 @@ packages=(
   python3-rostopic ros-std-msgs
   # Node health on /diagnostics (diagnostic_updater, diagnostic_msgs; Python: rostopic echo)
   libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
+  # A robot's topics (ppos_sim's robot mode, ppos_policy's controller mode): joint states,
+  # odometry, the enable service (std_srvs/SetBool)
+  libsensor-msgs-dev libnav-msgs-dev libstd-srvs-dev
   # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
   # Task files (ppos_taskfile): YAML parsing with line numbers

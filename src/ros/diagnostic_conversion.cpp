@@ -2,6 +2,7 @@
 
 #include <diagnostic_msgs/KeyValue.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -72,7 +73,7 @@ void fill_status(const SimHealth& h, DiagnosticStatus& status) {
   }
   Values(status)
       .add("task", h.task)
-      .add("mode", h.lockstep ? "lockstep" : "realtime")
+      .add("mode", h.lockstep ? "lockstep" : (h.robot ? "robot" : "realtime"))
       .add("environments", h.num_envs)
       .add("session", hex(h.session))
       .add("step", h.step)
@@ -87,6 +88,45 @@ void fill_status(const SimHealth& h, DiagnosticStatus& status) {
       .add("refused invalid total", h.total.refused_invalid)
       .add("refused foreign total", h.total.refused_foreign)
       .add("pool error", h.pool_error);
+}
+
+void fill_status(const ControllerHealth& h, DiagnosticStatus& status) {
+  status.hardware_id = h.task + " in " + h.node;
+  const std::string age = std::isfinite(h.state_age) ? fixed(h.state_age, 3) : "none";
+  const std::string holding = "holding the " + to_string(h.safe) + " command: ";
+  if (!h.error.empty()) {
+    set(status, DiagnosticStatus::ERROR,
+        h.error + (h.state == WatchdogState::kStale ? "; " + holding + "state " + age + " s old"
+                                                    : "; no command from it"));
+  } else if (h.state == WatchdogState::kStale) {
+    set(status, DiagnosticStatus::WARN,
+        holding + "state " + age + " s old (state_timeout " + fixed(h.state_timeout, 3) + " s)");
+  } else if (h.state == WatchdogState::kNotFinite) {
+    set(status, DiagnosticStatus::WARN, holding + "the state is not finite");
+  } else if (h.state == WatchdogState::kWaiting) {
+    set(status, DiagnosticStatus::WARN,
+        "enabled, waiting for a first state on " + h.joint_states +
+            (h.odometry.empty() ? "" : " and " + h.odometry));
+  } else if (h.state == WatchdogState::kRunning) {
+    set(status, DiagnosticStatus::OK, "commanding at " + fixed(h.rate, 1) + " Hz");
+  } else {
+    set(status, DiagnosticStatus::OK, "disabled: no command sent");
+  }
+  Values(status)
+      .add("task", h.task)
+      .add("state", to_string(h.state))
+      .add("enabled", h.enabled ? "true" : "false")
+      .add("seconds since state", age)
+      .add("state timeout s", fixed(h.state_timeout, 3))
+      .add("safe command", to_string(h.safe))
+      .add("rate Hz", fixed(h.rate, 2))
+      .add("policy commands", h.policy_commands)
+      .add("safe commands", h.safe_commands)
+      .add("holds", h.holds)
+      .add("joint states topic", h.joint_states)
+      .add("odometry topic", h.odometry.empty() ? std::string("none") : h.odometry)
+      .add("command topic", h.command)
+      .add("error", h.error);
 }
 
 void fill_status(const training::SimulatorHealth& h, DiagnosticStatus& status) {

@@ -46,6 +46,14 @@ PolicyNode::PolicyNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(
   get_action_srv_ = pnh_.advertiseService("get_action", &PolicyNode::on_get_action, this);
   info_srv_ = pnh_.advertiseService("env_info", &PolicyNode::on_env_info, this);
 
+  const bool controller = pnh_.param("controller", false);
+  if (controller && pnh_.param("evaluate", false)) {
+    throw std::invalid_argument("parameters '" + pnh_.resolveName("controller") + "' and '" +
+                                pnh_.resolveName("evaluate") + "': one mode at a time");
+  }
+  if (controller) {
+    controller_ = std::make_unique<PolicyController>(nh_, pnh_, policy_, info_.task, checkpoint_);
+  }
   if (pnh_.param("evaluate", false)) {
     episodes_wanted_ = std::max(1, pnh_.param("episodes", 10));
     shutdown_when_done_ = pnh_.param("shutdown_when_done", true);

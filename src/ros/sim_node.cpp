@@ -34,11 +34,17 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   const int num_threads = pnh_.param("num_threads", 2);
   seed_ = static_cast<std::uint64_t>(pnh_.param("seed", 0));
   const std::string mode = pnh_.param<std::string>("mode", "lockstep");
-  if (mode != "lockstep" && mode != "realtime") {
+  if (mode != "lockstep" && mode != "realtime" && mode != "robot") {
     throw std::invalid_argument("parameter '" + pnh_.resolveName("mode") +
-                                "' must be lockstep or realtime, got '" + mode + "'");
+                                "' must be lockstep, realtime or robot, got '" + mode + "'");
   }
   lockstep_ = mode == "lockstep";
+  robot_ = mode == "robot";
+  if (robot_ && num_envs != 1) {
+    throw std::invalid_argument("parameter '" + pnh_.resolveName("num_envs") + "' is " +
+                                std::to_string(num_envs) +
+                                ": robot mode simulates one environment (num_envs 1)");
+  }
   envs::TaskOptions options;
   options.zero_contact_forces = pnh_.param("zero_contact_forces", false);
   options.clamp_actions = pnh_.param("clamp_actions", true);
@@ -95,18 +101,40 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("robot_markers", 1, true);
   markers_pub_.publish(markers);
 
-  obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
   if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
-  ros::SubscribeOptions actions;
-  // The whole event: its publisher's caller id decides whether the action is the owner's.
-  actions.initByFullCallbackType<const ros::MessageEvent<const EnvAction>&>(
-      "actions", 32, [this](const ros::MessageEvent<const EnvAction>& event) { on_action(event); });
-  actions.transport_hints = ros::TransportHints().tcpNoDelay();
-  if (lockstep_ && lockstep_thread == LockstepThread::kDelivering) {
-    action_queue_ = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue());
-    actions.callback_queue = action_queue_.get();
+  if (robot_) {
+    // A robot's topics: its joint state and base pose out, a joint-group command in.
+    robot_messages_ =
+        std::make_unique<RobotStateMessages>(pool_->task(0).model(), world_frame_, "env0/");
+    for (const std::string& joint : robot_messages_->skipped()) {
+      ROS_WARN("ppos_sim: joint '%s' (ball, or a second free joint) is not published",
+               joint.c_str());
+    }
+    joint_state_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 4);
+    if (robot_messages_->has_base()) odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 4);
+    episode_pub_ = pnh_.advertise<Episode>("episodes", 16);
+    robot_episode_ = core::EpisodeTracker(1, pool_->num_reward_terms());
+    ros::SubscribeOptions commands;
+    commands.initByFullCallbackType<const ros::MessageEvent<const std_msgs::Float64MultiArray>&>(
+        "command", 4, [this](const ros::MessageEvent<const std_msgs::Float64MultiArray>& event) {
+          on_command(event);
+        });
+    commands.transport_hints = ros::TransportHints().tcpNoDelay();
+    command_sub_ = nh_.subscribe(commands);
+  } else {
+    obs_pub_ = nh_.advertise<EnvObservation>("observations", 4);
+    ros::SubscribeOptions actions;
+    // The whole event: its publisher's caller id decides whether the action is the owner's.
+    actions.initByFullCallbackType<const ros::MessageEvent<const EnvAction>&>(
+        "actions", 32,
+        [this](const ros::MessageEvent<const EnvAction>& event) { on_action(event); });
+    actions.transport_hints = ros::TransportHints().tcpNoDelay();
+    if (lockstep_ && lockstep_thread == LockstepThread::kDelivering) {
+      action_queue_ = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue());
+      actions.callback_queue = action_queue_.get();
+    }
+    action_sub_ = nh_.subscribe(actions);
   }
-  action_sub_ = nh_.subscribe(actions);
   apply_lockstep_cpu(pnh_, action_queue_.get());
 
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
@@ -155,6 +183,7 @@ SimNode::~SimNode() {
   diagnostic_timer_.stop();
   // Waits for a callback in progress in a delivering thread; none starts after.
   action_sub_.shutdown();
+  command_sub_.shutdown();
 }
 
 void SimNode::start_session() {
@@ -172,8 +201,41 @@ void SimNode::start_session() {
   batch_.reward_terms.assign(n * static_cast<std::size_t>(pool_->num_reward_terms()), 0.0);
   pool_->reset(batch_.obs.data());
   std::fill(last_actions_.begin(), last_actions_.end(), 0.0);
-  publish_observation(true);
+  if (robot_) {
+    robot_episode_.clear();  // an episode cut by a reset is not reported
+    publish_robot_state();
+  } else {
+    publish_observation(true);
+  }
   publish_clock_and_tf();
+}
+
+void SimNode::publish_robot_state() {
+  const ros::Time stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
+  const mjData* d = pool_->task(0).data();
+  auto joints = boost::make_shared<sensor_msgs::JointState>();
+  robot_messages_->fill_joint_state(d, stamp, *joints);
+  joint_state_pub_.publish(joints);
+  if (robot_messages_->has_base()) {
+    auto odom = boost::make_shared<nav_msgs::Odometry>();
+    robot_messages_->fill_odometry(d, stamp, *odom);
+    odom_pub_.publish(odom);
+  }
+  last_publish_ = ros::SteadyTime::now();
+}
+
+void SimNode::account_robot_episode() {
+  robot_episode_.add(0, batch_.reward[0], batch_.reward_terms.data());
+  if (!batch_.terminated[0] && !batch_.truncated[0]) return;
+  core::EpisodeSummary e;
+  robot_episode_.end(0, e);
+  e.terminated = batch_.terminated[0] != 0;
+  e.env_steps = static_cast<long>(steps_total_);
+  const ros::Time stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
+  episode_pub_.publish(
+      to_message(e, pool_->task(0).reward_term_names(), stamp, pnh_.getNamespace()));
+  ROS_INFO("ppos_sim: episode return %.3f over %ld steps (%s)", e.episode_return, e.length,
+           e.terminated ? "terminated" : "time limit");
 }
 
 void SimNode::publish_observation(bool is_reset) {
@@ -216,8 +278,41 @@ void SimNode::step_and_publish(const double* actions) {
   ++step_;
   ++steps_total_;
   sim_time_ += pool_->task(0).dt();
-  publish_observation(false);
+  if (robot_) {
+    account_robot_episode();
+    publish_robot_state();
+  } else {
+    publish_observation(false);
+  }
   publish_clock_and_tf();
+}
+
+void SimNode::on_command(const ros::MessageEvent<const std_msgs::Float64MultiArray>& event) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (ended_) return;
+  const std::vector<double>& command = event.getConstMessage()->data;
+  const std::string& sender = event.getPublisherName();
+  ++action_messages_;
+  if (!owner_.empty() && sender != owner_) {
+    ++refused_foreign_;
+    ROS_WARN_THROTTLE(5.0,
+                      "ppos_sim: refused a command published by %s: commands are taken from %s "
+                      "only; %llu refused so far",
+                      sender.c_str(), owner_.c_str(),
+                      static_cast<unsigned long long>(refused_foreign_));
+    return;
+  }
+  try {
+    pool_->task(0).validate_action(command.data(), static_cast<int>(command.size()));
+  } catch (const std::invalid_argument& e) {
+    ++refused_invalid_;
+    ROS_ERROR_THROTTLE(5.0, "ppos_sim: refused a command: %s; %llu refused so far", e.what(),
+                       static_cast<unsigned long long>(refused_invalid_));
+    return;
+  }
+  last_actions_ = command;  // applied from the next step on, until the next command
+  driver_ = sender;
+  last_action_ = ros::SteadyTime::now();
 }
 
 void SimNode::on_action(const ros::MessageEvent<const EnvAction>& event) {
@@ -318,6 +413,7 @@ SimHealth SimNode::health() {
   h.task = task_name_;
   h.node = pnh_.getNamespace();
   h.lockstep = lockstep_;
+  h.robot = robot_;
   h.num_envs = pool_->num_envs();
   h.session = session_;
   h.step = step_;
@@ -345,7 +441,7 @@ bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res.num_envs = static_cast<std::uint32_t>(pool_->num_envs());
   res.reward_term_names = t.reward_term_names();
   res.task_options = task_options_;
-  res.mode = lockstep_ ? "lockstep" : "realtime";
+  res.mode = lockstep_ ? "lockstep" : (robot_ ? "robot" : "realtime");
   res.session = session_;
   res.step = step_;
   res.refused_stale = refused_stale_;

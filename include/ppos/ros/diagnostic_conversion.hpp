@@ -13,6 +13,7 @@
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
 
+#include "ppos/ros/controller_health.hpp"
 #include "ppos/ros/sim_health.hpp"
 #include "ppos/training/trainer_health.hpp"
 
@@ -21,6 +22,12 @@ namespace ppos::nodes {
 /// A simulator node's own status: step rate, refused actions, session (hardware id: the task
 /// and the node).
 void fill_status(const SimHealth& health, diagnostic_msgs::DiagnosticStatus& status);
+
+/// ppos_policy's controller mode: what it sends and why, the age of its state, its topics
+/// (hardware id: the task and the node). ERROR when the state cannot be taken (a joint the
+/// observation needs is missing) or the policy fails; WARN while it holds the safe command
+/// or waits for a first state, enabled; OK while the policy drives or it is disabled.
+void fill_status(const ControllerHealth& health, diagnostic_msgs::DiagnosticStatus& status);
 
 /// The trainer's status of one simulator: its share of the rollout, the time waited on it,
 /// its session (hardware id: its namespace).

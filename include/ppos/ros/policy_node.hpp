@@ -1,9 +1,11 @@
 #pragma once
 /// @file
-/// `ppos_policy`: serves a saved policy, and optionally evaluates it on a simulator node.
+/// `ppos_policy`: serves a saved policy, and optionally evaluates it on a simulator node or
+/// drives a robot with it (controller mode).
 
 #include <ros/ros.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 #include "ppos/core/deterministic_policy.hpp"
 #include "ppos/core/episode_tracker.hpp"
 #include "ppos/evaluation/policy_evaluator.hpp"
+#include "ppos/ros/policy_controller.hpp"
 #include "ppos/training/lockstep_stream.hpp"
 
 namespace ppos::nodes {
@@ -25,9 +28,13 @@ namespace ppos::nodes {
 ///   [10] episodes, from the simulator in namespace `sim` [ppos_sim] (observations of other
 ///   publishers are refused); then stop the node if `shutdown_when_done` [true]. An answer
 ///   lost on the way (the simulator republishes the step) is sent again, as the trainer does.
+/// - `controller` [false]: drive a robot (or ppos_sim in robot mode) through its joint states
+///   and a joint-group command topic, under a watchdog (PolicyController, whose parameters
+///   and topics it documents). Not with `evaluate`.
 ///
 /// Services: `~get_action` (ppos/GetAction), `~env_info`. With evaluate: subscribes
-/// `observations`, publishes `actions` and `~evaluation` (ppos/Evaluation, latched).
+/// `observations`, publishes `actions` and `~evaluation` (ppos/Evaluation, latched). With
+/// controller: `~enable` and the controller's topics.
 class PolicyNode {
  public:
   /// Loads the checkpoint (throws std::runtime_error naming the file when it cannot).
@@ -55,6 +62,8 @@ class PolicyNode {
   std::vector<double> returns_;
   std::vector<int> lengths_;
   bool done_ = false;
+
+  std::unique_ptr<PolicyController> controller_;
 };
 
 }  // namespace ppos::nodes

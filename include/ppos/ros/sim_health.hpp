@@ -31,6 +31,7 @@ struct SimHealth {
   std::string task;      ///< e.g. "InvertedPendulum"
   std::string node;      ///< its node name (or nodelet namespace), e.g. "/ppos_sim"
   bool lockstep = true;  ///< false: realtime mode (steps whether or not actions come)
+  bool robot = false;    ///< robot mode: realtime, with a robot's topics
   int num_envs = 0;      ///< environments stepped together
   std::uint64_t session = 0;
   std::uint64_t step = 0;             ///< index of the last published observation in the session

@@ -5,6 +5,7 @@
 
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
+#include <std_msgs/Float64MultiArray.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -18,8 +19,10 @@
 #include "ppos/EnvInfo.h"
 #include "ppos/EnvObservation.h"
 #include "ppos/Reset.h"
+#include "ppos/core/episode_tracker.hpp"
 #include "ppos/envs/env_pool.hpp"
 #include "ppos/ros/immediate_callback_queue.hpp"
+#include "ppos/ros/robot_state_messages.hpp"
 #include "ppos/ros/sim_health.hpp"
 
 namespace ppos::nodes {
@@ -31,7 +34,9 @@ namespace ppos::nodes {
 /// - `seed` [0]: seed of the environments' random streams.
 /// - `mode` [lockstep]: `lockstep`, each step waits for the action that answers it;
 ///   `realtime`, steps at the model's rate (times `realtime_factor` [1.0]) holding the last
-///   action.
+///   action; `robot`, one environment as a robot: steps in real time (times
+///   `realtime_factor`) holding the last command, with a robot's topics (below) instead of
+///   observations and actions.
 /// - `tf_rate` [20.0]: body poses broadcast per simulated second (0: none); `tf_envs` [1]:
 ///   environments whose bodies are broadcast (frames `envI/<body>`); `world_frame` [world].
 /// - `republish_period` [1.0]: lockstep, seconds after which an unanswered observation is
@@ -63,6 +68,14 @@ namespace ppos::nodes {
 /// `/use_sim_time` is true (stamps are then simulated time), and tf. An action message of the
 /// session's trainer that says the run is over (`finished`) ends the simulator, and its
 /// launch with it (launch_end.hpp).
+/// Robot mode instead publishes, after every step, `joint_states` (sensor_msgs/JointState of
+/// the hinge and slide joints by the model's names) and, for a model with a free joint,
+/// `odom` (nav_msgs/Odometry of the floating base, frame `world_frame`, child frame
+/// `env0/<body>`, twist in the child frame), subscribes `command` (std_msgs/Float64MultiArray,
+/// act_dim values in actuator order, applied from the next step until the next command; a
+/// command of another size or with NaN/Inf is refused and counted), resets at the end of each
+/// episode (termination or time limit) and publishes the episode's return on `~episodes`
+/// (ppos/Episode, env 0).
 /// Services: `~env_info`, `~reset`. Health: a status on `/diagnostics` (diagnostic_updater;
 /// keys and levels in diagnostic_conversion.hpp).
 ///
@@ -77,6 +90,7 @@ class SimNode {
 
  private:
   void on_action(const ros::MessageEvent<const EnvAction>& event);
+  void on_command(const ros::MessageEvent<const std_msgs::Float64MultiArray>& event);
   bool on_env_info(EnvInfo::Request& req, EnvInfo::Response& res);
   bool on_reset(Reset::Request& req, Reset::Response& res);
   void on_realtime_tick(const ros::SteadyTimerEvent& event);
@@ -87,6 +101,10 @@ class SimNode {
   /// Steps the pool with `actions` [N x act_dim] and publishes the outcome.
   void step_and_publish(const double* actions);
   void publish_observation(bool is_reset);
+  /// Robot mode: the joint state (and odometry) of env 0.
+  void publish_robot_state();
+  /// Robot mode: counts env 0's step in `batch_`, and publishes its episode when it ended.
+  void account_robot_episode();
   void publish_clock_and_tf();
   /// Pins the pool's workers to worker_cpus_ (if any); throws naming the parameter.
   void pin_workers();
@@ -104,6 +122,7 @@ class SimNode {
   std::string task_options_;      ///< envs::to_text() of its TaskOptions, for env_info
   std::vector<int> worker_cpus_;  ///< CPUs of the pool's worker threads (empty: not pinned)
   bool lockstep_ = true;
+  bool robot_ = false;  ///< robot mode (realtime stepping, a robot's topics)
   bool use_sim_time_ = false;
   bool publish_clock_ = false;
 
@@ -113,6 +132,12 @@ class SimNode {
   ros::SteadyTimer realtime_timer_, republish_timer_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   ros::Publisher markers_pub_;  ///< ~robot_markers, latched
+
+  // Robot mode.
+  std::unique_ptr<RobotStateMessages> robot_messages_;
+  ros::Publisher joint_state_pub_, odom_pub_, episode_pub_;
+  ros::Subscriber command_sub_;
+  core::EpisodeTracker robot_episode_;
 
   std::uint64_t session_ = 0;
   std::uint64_t step_ = 0;  ///< index of the last published observation

@@ -1,0 +1,199 @@
+// controller.test: ppos_policy in controller mode drives ppos_sim in robot mode over the robot's
+// topics only, and the return the simulator measures in real time is within 10% of the same
+// checkpoint's lockstep evaluation from the same initial states.
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_msgs/Float64MultiArray.h>
+#include <std_srvs/SetBool.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "ppos/Episode.h"
+#include "ppos/Evaluation.h"
+#include "ppos/Reset.h"
+#include "ros_test_support.hpp"
+
+namespace fs = std::filesystem;
+using ppos::test::spin_until;
+
+namespace {
+
+std::string param(const std::string& name) {
+  std::string value;
+  ros::NodeHandle("~").getParam(name, value);
+  return value;
+}
+
+int int_param(const std::string& name) {
+  int value = 0;
+  ros::NodeHandle("~").getParam(name, value);
+  return value;
+}
+
+double mean(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+std::string list(const std::vector<double>& v) {
+  std::string out;
+  for (double x : v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%s%.2f", out.empty() ? "" : ", ", x);
+    out += text;
+  }
+  return out;
+}
+
+/// Topics by the nodes that publish them (`published`) or subscribe them, from the master.
+std::map<std::string, std::set<std::string>> topics_of(bool published) {
+  XmlRpc::XmlRpcValue request, response, payload;
+  request[0] = ros::this_node::getName();
+  std::map<std::string, std::set<std::string>> out;
+  if (!ros::master::execute("getSystemState", request, response, payload, true)) return out;
+  XmlRpc::XmlRpcValue& entries = payload[published ? 0 : 1];
+  for (int i = 0; i < entries.size(); ++i) {
+    const std::string topic = entries[i][0];
+    for (int k = 0; k < entries[i][1].size(); ++k) {
+      out[static_cast<std::string>(entries[i][1][k])].insert(topic);
+    }
+  }
+  return out;
+}
+
+/// A short training of the cart-pole swing-up by ppos_train (built next to this test), whose
+/// final checkpoint appears at `checkpoint` only when complete: the policy nodes load it as
+/// soon as it exists.
+void train(const std::string& checkpoint, int total_steps) {
+  const fs::path binary = fs::read_symlink("/proc/self/exe").parent_path() / "ppos_train";
+  ASSERT_TRUE(fs::exists(binary)) << binary;
+  const std::string written = checkpoint + ".training";
+  const std::string command = binary.string() +
+                              " --task CartPoleSwingUp --randomise=false --seed 0 --total-steps " +
+                              std::to_string(total_steps) +
+                              " --epochs 1 --test-episodes 1 --checkpoint-every 0 --checkpoint " +
+                              written + " > " + checkpoint + ".log 2>&1";
+  const ros::WallTime start = ros::WallTime::now();
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command;
+  std::cout << "trained " << total_steps << " steps in " << (ros::WallTime::now() - start).toSec()
+            << " s" << std::endl;
+  fs::rename(written, checkpoint);
+}
+
+}  // namespace
+
+TEST(Controller, RealTimeReturnIsWithinTenPercentOfTheLockstepEvaluation) {
+  ros::NodeHandle nh;
+  const std::string checkpoint = param("prefix") + ".ckpt";
+  const int episodes = int_param("episodes");
+  const int seed = int_param("seed");
+  ASSERT_GT(episodes, 0);
+
+  std::vector<double> lockstep;
+  ros::Subscriber evaluation_sub = nh.subscribe<ppos::Evaluation>(
+      "/lockstep/ppos_policy/evaluation", 1,
+      [&](const ppos::Evaluation::ConstPtr& m) { lockstep = m->returns; });
+  std::vector<ppos::Episode> real_time;
+  bool counting = false;
+  ros::Subscriber episode_sub =
+      nh.subscribe<ppos::Episode>("/ppos_sim/episodes", 16, [&](const ppos::Episode::ConstPtr& m) {
+        if (counting) real_time.push_back(*m);
+      });
+  long commands = 0;
+  ros::Subscriber command_sub = nh.subscribe<std_msgs::Float64MultiArray>(
+      "/command", 16, [&](const std_msgs::Float64MultiArray::ConstPtr&) { ++commands; });
+
+  train(checkpoint, int_param("total_steps"));
+  if (HasFatalFailure()) return;
+  ASSERT_TRUE(ros::service::waitForService("/ppos_policy/enable", ros::Duration(60.0)));
+  ASSERT_TRUE(spin_until([&] { return command_sub.getNumPublishers() > 0; }, 30.0));
+
+  // Disabled at the start: no command.
+  spin_until([] { return false; }, 0.5);
+  EXPECT_EQ(commands, 0);
+
+  // Over the robot's topics only: the controller reads joint_states and writes command, the
+  // simulator the other way round; neither uses the lockstep stream.
+  const auto published = topics_of(true), subscribed = topics_of(false);
+  const std::set<std::string> own = {"/rosout", "/diagnostics"};
+  const auto without = [&](std::set<std::string> topics) {
+    for (const std::string& t : own) topics.erase(t);
+    return topics;
+  };
+  EXPECT_EQ(without(published.count("/ppos_policy") ? published.at("/ppos_policy")
+                                                    : std::set<std::string>{}),
+            std::set<std::string>{"/command"});
+  EXPECT_EQ(without(subscribed.count("/ppos_policy") ? subscribed.at("/ppos_policy")
+                                                     : std::set<std::string>{}),
+            std::set<std::string>{"/joint_states"});
+  EXPECT_EQ(
+      without(published.count("/ppos_sim") ? published.at("/ppos_sim") : std::set<std::string>{}),
+      (std::set<std::string>{"/joint_states", "/ppos_sim/episodes", "/ppos_sim/robot_markers"}));
+  EXPECT_EQ(
+      without(subscribed.count("/ppos_sim") ? subscribed.at("/ppos_sim") : std::set<std::string>{}),
+      std::set<std::string>{"/command"});
+
+  // Enabled, then the simulator restarted with the seed of the lockstep one: its episodes
+  // start where the lockstep evaluation's did.
+  std_srvs::SetBool enable;
+  enable.request.data = true;
+  ASSERT_TRUE(ros::service::call("/ppos_policy/enable", enable));
+  EXPECT_TRUE(enable.response.success) << enable.response.message;
+  ppos::Reset reset;
+  reset.request.seed = seed;
+  ASSERT_TRUE(ros::service::call("/ppos_sim/reset", reset));
+  ASSERT_TRUE(reset.response.success) << reset.response.message;
+  counting = true;
+  const ros::WallTime start = ros::WallTime::now();
+  const long commands_before = commands;
+  ASSERT_TRUE(spin_until([&] { return static_cast<int>(real_time.size()) >= episodes; },
+                         15.0 * episodes + 30.0))
+      << real_time.size() << " episodes";
+  const double seconds = (ros::WallTime::now() - start).toSec();
+  ASSERT_TRUE(spin_until([&] { return static_cast<int>(lockstep.size()) >= episodes; }, 60.0));
+
+  std::vector<double> returns;
+  for (int i = 0; i < episodes; ++i) {
+    returns.push_back(real_time[static_cast<std::size_t>(i)].episode_return);
+    EXPECT_EQ(real_time[static_cast<std::size_t>(i)].length, 250u);  // the time limit
+  }
+  lockstep.resize(static_cast<std::size_t>(episodes));
+  const double ratio = mean(returns) / mean(lockstep);
+  std::cout << "lockstep returns: " << list(lockstep) << " (mean " << mean(lockstep) << ")\n"
+            << "real-time returns: " << list(returns) << " (mean " << mean(returns) << ", "
+            << seconds << " s, " << commands - commands_before << " commands)\n"
+            << "ratio: " << ratio << std::endl;
+  RecordProperty("lockstep_mean_return", std::to_string(mean(lockstep)));
+  RecordProperty("real_time_mean_return", std::to_string(mean(returns)));
+  RecordProperty("ratio", std::to_string(ratio));
+  EXPECT_GT(mean(lockstep), 20.0) << "the policy has not learnt enough to tell";
+  EXPECT_NEAR(ratio, 1.0, 0.1);
+  // At the control rate: 25 commands per second of the episodes.
+  EXPECT_NEAR(static_cast<double>(commands - commands_before) / seconds, 25.0, 2.5);
+
+  // Disabled: one safe command (zeros), then none.
+  enable.request.data = false;
+  ASSERT_TRUE(ros::service::call("/ppos_policy/enable", enable));
+  spin_until([] { return false; }, 0.3);
+  const long after_disable = commands;
+  spin_until([] { return false; }, 0.5);
+  EXPECT_EQ(commands, after_disable);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_controller");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
