@@ -468,6 +468,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_command_watchdog test/ros/test_command_watchdog.cpp)
   target_link_libraries(test_command_watchdog ppos_nodes)
   ppos_strict_warnings(test_command_watchdog)
+  catkin_add_gtest(test_robot_state_messages test/ros/test_robot_state_messages.cpp)
+  target_link_libraries(test_robot_state_messages ppos_nodes)
+  target_include_directories(test_robot_state_messages PRIVATE ${PROJECT_SOURCE_DIR}/test/envs)
+  ppos_strict_warnings(test_robot_state_messages)
 
   # Through the real nodes: each .test launch file starts its nodes and a gtest node.
   find_package(rostest REQUIRED)

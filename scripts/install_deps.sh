@@ -17,7 +17,8 @@ packages=(
   libdiagnostic-updater-dev libdiagnostic-msgs-dev python3-diagnostic-msgs
   # A robot's topics (ppos_sim's robot mode, ppos_policy's controller mode): joint states,
   # odometry, the enable service (std_srvs/SetBool)
-  libsensor-msgs-dev libnav-msgs-dev libstd-srvs-dev
+  libsensor-msgs-dev libnav-msgs-dev libstd-srvs-dev python3-sensor-msgs python3-nav-msgs
+  python3-std-srvs
   # MuJoCo, and what Debian's MuJoCo CMake config needs (libqhull_r headers, OpenGL)
   libmujoco-dev libqhull-dev libgl-dev libopengl-dev libglx-dev
   # Task files (ppos_taskfile): YAML parsing with line numbers

@@ -2,8 +2,10 @@
 // topics only, and the return the simulator measures in real time is within 10% of the same
 // checkpoint's lockstep evaluation from the same initial states.
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <std_srvs/SetBool.h>
 #include <sys/wait.h>
@@ -22,6 +24,11 @@
 #include "ppos/Episode.h"
 #include "ppos/Evaluation.h"
 #include "ppos/Reset.h"
+#include "ppos/core/checkpoint.hpp"
+#include "ppos/core/deterministic_policy.hpp"
+#include "ppos/envs/measured_observation.hpp"
+#include "ppos/envs/task_registry.hpp"
+#include "ppos/taskfile/task_file_loader.hpp"
 #include "ros_test_support.hpp"
 
 namespace fs = std::filesystem;
@@ -191,9 +198,119 @@ TEST(Controller, RealTimeReturnIsWithinTenPercentOfTheLockstepEvaluation) {
   EXPECT_EQ(commands, after_disable);
 }
 
+namespace {
+
+/// The second controller's /diagnostics status (name "watched/ppos_policy: controller").
+struct WatchedStatus {
+  int level = -1;
+  std::string message;
+};
+
+/// Publishes a joint state of the cart-pole's two joints (or only the slider) every 40 ms
+/// for `seconds`, the slider at `x`, while callbacks are served.
+void publish_states(ros::Publisher& pub, double seconds, bool with_hinge, double x = 0.1) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    sensor_msgs::JointState s;
+    s.header.stamp = ros::Time::now();
+    s.name = {"gripper", "slider"};
+    s.position = {0.0, x};
+    s.velocity = {0.0, 0.0};
+    if (with_hinge) {
+      s.name.push_back("hinge");
+      s.position.push_back(3.0);
+      s.velocity.push_back(0.5);
+    }
+    pub.publish(s);
+    spin_until([] { return false; }, 0.04);
+  }
+}
+
+/// The checkpoint's deterministic action for the state publish_states() sends, computed here
+/// from the task file's own observation: what the controller must send for it, bit for bit.
+std::vector<double> expected_command(const std::string& checkpoint, double x) {
+  ppos::core::DeterministicPolicy policy(ppos::core::load_checkpoint(checkpoint).agent);
+  ppos::envs::TaskOptions nominal;
+  nominal.randomise = false;
+  ppos::envs::MeasuredObservation measured(ppos::envs::make_task("CartPoleSwingUp", "", nominal));
+  EXPECT_EQ(measured.set_joints({"slider", "hinge"}, {x, 3.0}, {0.0, 0.5}), "");
+  std::vector<double> obs(static_cast<std::size_t>(policy.obs_dim()));
+  measured.observe(nullptr, obs.data());
+  return policy.act(obs);
+}
+
+}  // namespace
+
+TEST(Controller, TheWatchdogHoldsTheLastCommandAndAMissingJointSendsNone) {
+  ros::NodeHandle nh;
+  ASSERT_TRUE(ros::service::waitForService("/watched/ppos_policy/enable", ros::Duration(60.0)));
+  std::vector<std::vector<double>> commands;
+  ros::Subscriber command_sub = nh.subscribe<std_msgs::Float64MultiArray>(
+      "/watched/command", 64,
+      [&](const std_msgs::Float64MultiArray::ConstPtr& m) { commands.push_back(m->data); });
+  WatchedStatus status;
+  ros::Subscriber diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 16, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+        for (const auto& s : m->status) {
+          if (s.name == "watched/ppos_policy: controller") status = {s.level, s.message};
+        }
+      });
+  ros::Publisher states = nh.advertise<sensor_msgs::JointState>("/test_joint_states", 4);
+  ASSERT_TRUE(ppos::test::wait_for_subscriber(states, 30.0));
+  ASSERT_TRUE(spin_until([&] { return command_sub.getNumPublishers() > 0; }, 30.0));
+
+  // A joint the observation needs is missing: an error naming it, enabling refused, nothing
+  // sent.
+  status = {};
+  publish_states(states, 2.5, false);
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::ERROR) << status.message;
+  EXPECT_NE(status.message.find("joint 'hinge' is missing"), std::string::npos) << status.message;
+  std_srvs::SetBool enable;
+  enable.request.data = true;
+  ASSERT_TRUE(ros::service::call("/watched/ppos_policy/enable", enable));
+  EXPECT_FALSE(enable.response.success);
+  EXPECT_NE(enable.response.message.find("'hinge'"), std::string::npos) << enable.response.message;
+  publish_states(states, 0.3, false);
+  EXPECT_TRUE(commands.empty());
+
+  // Complete: enabled, the policy's commands, within the bounds.
+  publish_states(states, 0.3, true);
+  ASSERT_TRUE(ros::service::call("/watched/ppos_policy/enable", enable));
+  EXPECT_TRUE(enable.response.success) << enable.response.message;
+  status = {};
+  publish_states(states, 2.5, true);
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::OK) << status.message;
+  ASSERT_GT(commands.size(), 40u);
+  for (const auto& c : commands) {
+    ASSERT_EQ(c.size(), 1u);
+    EXPECT_LE(std::abs(c[0]), 1.0);
+  }
+  const std::vector<double> last_policy = commands.back();
+  const std::string checkpoint = param("prefix") + ".ckpt";
+  EXPECT_EQ(last_policy, expected_command(checkpoint, 0.1));
+
+  // No state: after state_timeout (3 control periods) the last command is held, at the rate.
+  commands.clear();
+  status = {};
+  spin_until([] { return false; }, 2.5);
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::WARN) << status.message;
+  EXPECT_NE(status.message.find("holding the last command"), std::string::npos) << status.message;
+  ASSERT_GT(commands.size(), 50u);
+  for (std::size_t i = 4; i < commands.size(); ++i) EXPECT_EQ(commands[i], last_policy) << i;
+
+  // Fresh state again: the policy resumes (another state, another command).
+  commands.clear();
+  status = {};
+  publish_states(states, 2.5, true, -0.5);
+  EXPECT_EQ(status.level, diagnostic_msgs::DiagnosticStatus::OK) << status.message;
+  ASSERT_GT(commands.size(), 40u);
+  EXPECT_EQ(commands.back(), expected_command(checkpoint, -0.5));
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_controller");
+  ppos::taskfile::install_task_file_loader();  // CartPoleSwingUp is a task file
   ros::NodeHandle nh;
   return RUN_ALL_TESTS();
 }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 #include <string>
 
@@ -132,6 +133,102 @@ TEST(DiagnosticConversion, FailedPoolIsAnErrorAboveEveryWarning) {
   EXPECT_EQ(s.level, DiagnosticStatus::ERROR);
   EXPECT_NE(s.message.find("cannot load model 'x.xml'"), std::string::npos) << s.message;
   EXPECT_EQ(values(s).at("pool error"), "cannot load model 'x.xml'");
+}
+
+TEST(DiagnosticConversion, RobotModeSaysSo) {
+  nodes::SimHealth h = stepping_sim();
+  h.lockstep = false;
+  h.robot = true;
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(values(s).at("mode"), "robot");
+  h.robot = false;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(values(s).at("mode"), "realtime");
+}
+
+/// A controller driving a cart-pole at 25 Hz.
+nodes::ControllerHealth running_controller() {
+  nodes::ControllerHealth h;
+  h.task = "CartPoleSwingUp";
+  h.node = "/ppos_policy";
+  h.joint_states = "/joint_states";
+  h.command = "/command";
+  h.state = nodes::WatchdogState::kRunning;
+  h.enabled = true;
+  h.state_age = 0.012;
+  h.state_timeout = 0.12;
+  h.rate = 25.0;
+  h.policy_commands = 750;
+  h.safe_commands = 3;
+  h.holds = 1;
+  return h;
+}
+
+TEST(DiagnosticConversion, ControllerIsOkWhileThePolicyDrivesOrItIsDisabled) {
+  DiagnosticStatus s;
+  nodes::fill_status(running_controller(), s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK) << s.message;
+  EXPECT_EQ(s.message, "commanding at 25.0 Hz");
+  EXPECT_EQ(s.hardware_id, "CartPoleSwingUp in /ppos_policy");
+  auto v = values(s);
+  EXPECT_EQ(v.at("state"), "running");
+  EXPECT_EQ(v.at("enabled"), "true");
+  EXPECT_EQ(v.at("seconds since state"), "0.012");
+  EXPECT_EQ(v.at("state timeout s"), "0.120");
+  EXPECT_EQ(v.at("safe command"), "zero");
+  EXPECT_EQ(v.at("policy commands"), "750");
+  EXPECT_EQ(v.at("safe commands"), "3");
+  EXPECT_EQ(v.at("holds"), "1");
+  EXPECT_EQ(v.at("joint states topic"), "/joint_states");
+  EXPECT_EQ(v.at("odometry topic"), "none");
+  EXPECT_EQ(v.at("command topic"), "/command");
+  nodes::ControllerHealth h = running_controller();
+  h.state = nodes::WatchdogState::kDisabled;
+  h.enabled = false;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::OK);
+  EXPECT_EQ(s.message, "disabled: no command sent");
+}
+
+TEST(DiagnosticConversion, ControllerWarnsWhileItHoldsTheSafeCommandOrWaits) {
+  nodes::ControllerHealth h = running_controller();
+  h.state = nodes::WatchdogState::kStale;
+  h.state_age = 0.5;
+  h.safe = nodes::SafeCommand::kLast;
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::WARN);
+  EXPECT_EQ(s.message, "holding the last command: state 0.500 s old (state_timeout 0.120 s)");
+  h.state = nodes::WatchdogState::kNotFinite;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::WARN);
+  EXPECT_EQ(s.message, "holding the last command: the state is not finite");
+  h.state = nodes::WatchdogState::kWaiting;
+  h.state_age = std::numeric_limits<double>::infinity();
+  h.odometry = "/odom";
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::WARN);
+  EXPECT_EQ(s.message, "enabled, waiting for a first state on /joint_states and /odom");
+  EXPECT_EQ(values(s).at("seconds since state"), "none");
+}
+
+TEST(DiagnosticConversion, ControllerWithAMissingJointIsAnError) {
+  nodes::ControllerHealth h = running_controller();
+  h.state = nodes::WatchdogState::kWaiting;
+  h.error = "joint 'hinge' is missing in /joint_states";
+  DiagnosticStatus s;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::ERROR);
+  EXPECT_EQ(s.message, "joint 'hinge' is missing in /joint_states; no command from it");
+  EXPECT_EQ(values(s).at("error"), "joint 'hinge' is missing in /joint_states");
+  h.state = nodes::WatchdogState::kStale;  // a complete state came before: held
+  h.state_age = 0.25;
+  nodes::fill_status(h, s);
+  EXPECT_EQ(s.level, DiagnosticStatus::ERROR);
+  EXPECT_EQ(s.message,
+            "joint 'hinge' is missing in /joint_states; holding the zero command: state 0.250 s "
+            "old");
 }
 
 TEST(DiagnosticConversion, CountsSinceAnEarlierReportAreTheDifferences) {
