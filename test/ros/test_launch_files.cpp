@@ -199,6 +199,8 @@ TEST(LaunchFiles, NodeNamesNeverCollide) {
       {"machines", {"train", "ppos machines.launch"}},
       {"evaluate", {"evaluate", "ppos evaluate.launch checkpoint:=/tmp/x.ckpt"}},
       {"serve", {"serve", "ppos serve.launch checkpoint:=/tmp/x.ckpt"}},
+      {"control", {"serve", "ppos control.launch checkpoint:=/tmp/x.ckpt"}},
+      {"sim (mode:=robot)", {"train", "ppos sim.launch mode:=robot"}},
       {"watch", {"watch", "ppos watch.launch checkpoint:=/tmp/x.ckpt"}},
       {"train (num_sims:=3)", {"train", "ppos train.launch num_sims:=3"}},
       {"train (num_sims:=2, nodelet)", {"train", "ppos train.launch num_sims:=2 nodelet:=true"}},
@@ -290,13 +292,45 @@ TEST(TrainLaunch, ArgumentsTheSimulatorRefusesFailTheLaunch) {
 TEST(SimLaunch, ArgumentsTheSimulatorRefusesFailTheLaunch) {
   const std::map<std::string, std::string> cases = {
       {"num_envs:=0", "sim.launch: num_envs:=0 must be a positive integer"},
-      {"num_threads:=x", "sim.launch: num_threads:=x must be a positive integer"}};
+      {"num_threads:=x", "sim.launch: num_threads:=x must be a positive integer"},
+      {"mode:=realtime", "sim.launch: mode:=realtime must be lockstep or robot"}};
   for (const auto& [args, reason] : cases) {
     const LaunchResult r = roslaunch("ppos sim.launch " + args, 90);
     EXPECT_FALSE(r.timed_out) << args << " did not end:\n" << r.output;
     EXPECT_NE(r.status, 0) << args << ":\n" << r.output;
     EXPECT_TRUE(contains(r.output, reason)) << args << ":\n" << r.output;
   }
+}
+
+// control.launch wires the controller to the robot's topics by remapping alone, and passes only
+// the settings given; sim.launch mode:=robot is one environment with the same topics.
+TEST(ControlLaunch, TheRobotsTopicsAreRemapsAndTheDefaultsTheNodes) {
+  const LaunchConfig c = launch_config(
+      "control.launch",
+      "checkpoint:=/tmp/x.ckpt joint_states:=/arm/joint_states command:=/arm/effort/command "
+      "task:=CartPoleSwingUp");
+  EXPECT_EQ(c.remaps.at("/ppos_policy"),
+            (std::vector<std::string>{"joint_states=/arm/joint_states", "odom=odom",
+                                      "command=/arm/effort/command"}))
+      << c.output;
+  const auto p = params_under(c.params, "/ppos_policy/");
+  EXPECT_EQ(p.at("controller"), "True");
+  EXPECT_EQ(p.at("enabled"), "False");
+  EXPECT_EQ(p.at("safe_command"), "'zero'");
+  EXPECT_EQ(p.at("task"), "'CartPoleSwingUp'");
+  EXPECT_EQ(p.count("rate"), 0u);  // the node's default: the task's control rate
+  EXPECT_EQ(p.count("state_timeout"), 0u);
+  EXPECT_EQ(params_under(launch_config("control.launch", "checkpoint:=/tmp/x.ckpt").params,
+                         "/ppos_policy/")
+                .count("task"),
+            0u);  // the checkpoint's
+
+  const LaunchConfig sim = launch_config("sim.launch", "mode:=robot num_envs:=8");
+  EXPECT_EQ(sim.remaps.at("/ppos_sim"),
+            (std::vector<std::string>{"joint_states=joint_states", "odom=odom", "command=command"}))
+      << sim.output;
+  EXPECT_EQ(sim.params.at("/ppos_sim/mode"), "'robot'");
+  EXPECT_EQ(sim.params.at("/ppos_sim/num_envs"), "1");
 }
 
 // The trainer of train.launch local_sim:=false trains with the simulator of a separate
