@@ -442,6 +442,7 @@ if(CATKIN_ENABLE_TESTING)
     test/taskfile/test_task_file_parity.cpp
     test/taskfile/test_task_file_errors.cpp
     test/taskfile/test_randomisation.cpp
+    test/taskfile/test_measured_task_files.cpp
   )
   target_link_libraries(test_taskfile ppos_taskfile)
   target_include_directories(test_taskfile PRIVATE ${PROJECT_SOURCE_DIR}/test/envs)  # random actions

@@ -84,31 +84,37 @@ PolicyController::PolicyController(ros::NodeHandle nh, ros::NodeHandle pnh,
 
   std::string joints;
   for (const envs::ObservedJoint& j : measured_->joints()) joints += " " + j.name;
+  const std::string base = measured_->base() == nullptr ? std::string()
+                                                        : ", base '" + measured_->base()->name +
+                                                              "' from " + odom_sub_.getTopic();
   ROS_INFO(
-      "ppos_policy: controller of %s at %.2f Hz: joints%s from %s%s%s, commands (%d) on %s; "
+      "ppos_policy: controller of %s at %.2f Hz: joints%s from %s%s, %d commands on %s; "
       "state_timeout %.3f s, safe command %s, %s",
-      t.name().c_str(), rate_, joints.c_str(), joint_sub_.getTopic().c_str(),
-      measured_->base() ? (", base '" + measured_->base()->name + "' from ").c_str() : "",
-      measured_->base() ? odom_sub_.getTopic().c_str() : "", t.act_dim(),
-      command_pub_.getTopic().c_str(), timeout, safe.c_str(),
+      t.name().c_str(), rate_, joints.c_str(), joint_sub_.getTopic().c_str(), base.c_str(),
+      t.act_dim(), command_pub_.getTopic().c_str(), timeout, safe.c_str(),
       watchdog_->enabled() ? "enabled" : "disabled until ~enable");
 }
 
 PolicyController::~PolicyController() {
   diagnostic_timer_.stop();
   timer_.stop();
+  // Waits for a callback in progress (a nodelet manager's threads); none starts after.
+  joint_sub_.shutdown();
+  odom_sub_.shutdown();
+  enable_srv_.shutdown();
 }
 
 void PolicyController::on_joint_state(const sensor_msgs::JointState::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string error = measured_->set_joints(msg->name, msg->position, msg->velocity);
   if (!error.empty()) {
-    if (joint_error_.empty()) {
-      ROS_ERROR("ppos_policy: %s: %s: the state is not taken, no command comes from it",
-                joint_sub_.getTopic().c_str(), error.c_str());
+    const std::string fault = error + " in " + joint_sub_.getTopic();
+    if (fault != joint_error_) {
+      ROS_ERROR("ppos_policy: %s: the state is not taken, no command comes from it", fault.c_str());
+    } else {
+      ROS_ERROR_THROTTLE(5.0, "ppos_policy: %s", fault.c_str());
     }
-    ROS_ERROR_THROTTLE(5.0, "ppos_policy: %s: %s", joint_sub_.getTopic().c_str(), error.c_str());
-    joint_error_ = error + " in " + joint_sub_.getTopic();
+    joint_error_ = fault;
     return;
   }
   if (!joint_error_.empty())
