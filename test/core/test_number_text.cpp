@@ -17,7 +17,8 @@ TEST(NumberText, IsTheShortestTextOfTheSameDouble) {
   EXPECT_EQ(shortest_text(5.0), "5");
   EXPECT_EQ(shortest_text(-0.05), "-0.05");
   EXPECT_EQ(shortest_text(1e-8), "1e-08");
-  EXPECT_EQ(shortest_text(3e-4), "0.0003");
+  EXPECT_EQ(shortest_text(3e-4), "3e-04");
+  EXPECT_EQ(shortest_text(0.0025), "0.0025");
   EXPECT_EQ(shortest_text(std::numeric_limits<double>::infinity()), "inf");
   // Whatever the double, the text reads back as it, bit for bit.
   std::mt19937_64 bits(7);

@@ -52,7 +52,7 @@ critic_hidden: [48,      # a flow list over two lines
                 24]
 activation: "relu"       # quoted text
 test_policy: 'stochastic'
-alpha_ppos: 0.3          # a double to the parameter server: 0.29999999999999999
+alpha_ppos: 0.3          # a double to the parameter server, printed back as 0.3
 norm_adv: no             # YAML 1.1: false
 obs_norm: On             # and true
 rollout_steps: 1_28      # YAML 1.1: 128
@@ -100,7 +100,7 @@ TEST(ConfigFileParity, OneUserFileGivesTheNodesAndPposTrainTheSameConfiguration)
   // The file's values, not the presets', in both.
   for (const char* line :
        {"# config.actor_hidden: 32,16\n", "# config.critic_hidden: 48,24\n",
-        "# config.activation: relu\n", "# config.alpha: 0.29999999999999999\n",
+        "# config.activation: relu\n", "# config.alpha: 0.3\n",
         "# config.norm_adv: false\n", "# config.obs_norm: true\n", "# config.rollout_steps: 128\n",
         "# test_policy: stochastic\n", "# epochs: 1\n"}) {
     EXPECT_NE(by_nodes.find(line), std::string::npos) << line << by_nodes;

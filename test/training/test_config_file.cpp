@@ -116,8 +116,8 @@ TEST(ConfigFile, ScalarsTakeYaml11TypesAsRosparamGivesThemToTheNode) {
       {"base60", "90"},
       {"signed", "12"},
       {"not_octal", "012345678"},
-      {"double", "0.29999999999999999"},
-      {"exponent", "0.00029999999999999997"},
+      {"double", "0.3"},
+      {"exponent", "3e-04"},
       {"unsigned_exponent", "1.0e5"},  // text to PyYAML: its exponent has no sign
       {"no_dot", "1e5"},
       {"dot", "1"},
