@@ -228,9 +228,7 @@ TEST(PposTrain, AConfigFileErrorNamesTheFileTheLineAndTheKey) {
       << log;
   log = message_of("repeat: 2\n\neps: [0.1, 0.2]\n");  // checked with the learner's settings
   EXPECT_NE(log.find(where + "3:1: config key 'eps': "), std::string::npos) << log;
-  EXPECT_NE(log.find("'0.10000000000000001,0.20000000000000001' is not a number"),
-            std::string::npos)
-      << log;
+  EXPECT_NE(log.find("'0.1,0.2' is not a number"), std::string::npos) << log;
   log = message_of("repeat:\n");
   EXPECT_NE(log.find(where + "1:1: repeat: no value"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir.path / "run.ckpt"));

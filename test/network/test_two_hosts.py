@@ -313,8 +313,17 @@ class TwoHostTraining(unittest.TestCase):
                         (peer, pport, local, lport, "ppos_sim") in from_b:
                     pairs.add((lport, pport))
             if sim.poll() is not None:
-                self.fail("sim.launch in B ended (status %d) before the training did"
-                          % sim.returncode)
+                if sim.returncode != 0:
+                    self.fail("sim.launch in B ended (status %d) before the training did"
+                              % sim.returncode)
+                # The simulator ends when the trainer tells it that the run is over, which may
+                # be just before the training's launch ends: that one must follow.
+                deadline = time.time() + 60
+                while train.poll() is None and time.time() < deadline:
+                    time.sleep(0.5)
+                if train.poll() is None:
+                    self.fail("sim.launch in B ended (status 0), the training not within 60 s")
+                break
             time.sleep(2)
         if train.poll() is None:
             self.fail("the training did not end within %d s" % TRAINING_LIMIT)

@@ -91,7 +91,9 @@ def test_the_numpy_policy_equals_get_action(checkpoints, served, preset):
         answer = served[preset](observation=list(obs))
         assert answer.success, answer.message
         worst = max(worst, float(np.max(np.abs(np.array(answer.action) - ours))))
-        np.testing.assert_array_equal(policy(obs), ours)  # one or a batch: the same
+        # One observation or a batch: the same to rounding (NumPy's BLAS may take another
+        # summation order for a matrix-vector product than for a matrix product).
+        np.testing.assert_allclose(policy(obs), ours, rtol=0, atol=1e-12)
     assert worst <= 1e-12, "largest difference %g" % worst
 
 
