@@ -445,7 +445,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # ppos_train as a process: signals, exit statuses, checkpoints it must not overwrite.
   catkin_add_gtest(test_ppos_train test/apps/test_ppos_train.cpp)
-  target_link_libraries(test_ppos_train ppos_core)
+  target_link_libraries(test_ppos_train ppos_core ppos_analysis)  # reads its bags
   target_compile_definitions(test_ppos_train PRIVATE
     PPOS_TRAIN_BINARY="${CATKIN_DEVEL_PREFIX}/lib/ppos/ppos_train"
     PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}" PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")
@@ -469,8 +469,10 @@ if(CATKIN_ENABLE_TESTING)
     test/taskfile/test_task_file_errors.cpp
     test/taskfile/test_randomisation.cpp
     test/taskfile/test_measured_task_files.cpp
+    test/taskfile/test_episode_parameter_record.cpp
   )
-  target_link_libraries(test_taskfile ppos_taskfile)
+  # ppos_training: the episode parameters recorded along ppos_train's path.
+  target_link_libraries(test_taskfile ppos_taskfile ppos_training)
   target_include_directories(test_taskfile PRIVATE ${PROJECT_SOURCE_DIR}/test/envs)  # random actions
   target_compile_definitions(test_taskfile PRIVATE PPOS_TEST_TASK_DIR="${PPOS_SOURCE_TASK_DIR}"
     PPOS_TEST_MODEL_DIR="${PPOS_SOURCE_MODEL_DIR}")

@@ -17,5 +17,10 @@ uint8[] truncated            # [num_envs], 1 where the episode hit the time limi
 float64[] final_observations # [num_envs x obs_dim], every env's observation after the step, before any automatic
                              # reset: where terminated or truncated, the episode's last observation; elsewhere
                              # equal to the row of observations (zeros in the is_reset message)
+string[] parameter_names     # the task's randomised parameters (Task::episode_parameters()); empty for a
+                             # task that randomises nothing
+float64[] episode_parameters # [num_envs x num_parameters], the values of the episode each step belonged to:
+                             # where terminated or truncated, the finished episode's (as final_observations);
+                             # elsewhere the episode in progress's (empty in the is_reset message)
 string actions_from          # caller id of the node whose actions produced this step (empty in the is_reset
                              # message): a trainer refuses steps that another node's actions produced

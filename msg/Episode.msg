@@ -11,3 +11,6 @@ uint64 gradient_steps        # trainer's gradient-step (minibatch update) count 
 string[] reward_term_names
 float64[] reward_terms       # per-term sums over the episode, same order as the names
 float64 mean_entropy         # mean policy entropy (nats) over the episode's steps
+string[] parameter_names     # the task's randomised parameters (Task::episode_parameters()), e.g.
+                             # [body_mass/pole, gravity/z]; empty for a task that randomises nothing
+float64[] parameter_values   # the values this episode drew, same order as the names

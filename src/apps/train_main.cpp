@@ -148,6 +148,7 @@ int run(const training::TrainCommand& command) {
   source.first.action_high = task.action_high();
   source.first.reward_term_names = task.reward_term_names();
   source.first.task_options = envs::to_text(task_options);
+  source.first.parameter_names = pool.episode_parameter_names();
   source.log_name = "ppos_train";
   source.update_threads = s.threads;  // the pool and the updates take turns: both get them all
   source.should_stop = [] { return g_signal.load() != 0; };

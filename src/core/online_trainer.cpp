@@ -137,6 +137,10 @@ const StepOutcome& OnlineTrainer::step(int block, const EnvStepView& view) {
     throw std::invalid_argument(
         "OnlineTrainer: a step needs rewards, flags and final observations");
   }
+  if (view.num_episode_parameters < 0) {
+    throw std::invalid_argument("OnlineTrainer: negative number of episode parameters");
+  }
+  const int num_parameters = view.episode_parameters != nullptr ? view.num_episode_parameters : 0;
   Vector& rewards = stream.rewards;
   Vector& terminated = stream.terminated;
   Vector& truncated = stream.truncated;
@@ -164,6 +168,9 @@ const StepOutcome& OnlineTrainer::step(int block, const EnvStepView& view) {
       e.terminated = terminated(i) > 0.5;
       e.env_steps = agent_.env_steps();
       e.gradient_steps = agent_.gradient_steps();
+      // Copied along for the record (the Episode message); a reused slot keeps its capacity.
+      const double* row = view.episode_parameters + static_cast<std::ptrdiff_t>(i) * num_parameters;
+      e.parameter_values.assign(row, row + num_parameters);
       ++episodes_;
     }
   }

@@ -152,6 +152,13 @@ void EnvPool::step_env(int i) {
   if (r.terminated || r.truncated) t.reset(obs);
 }
 
+std::vector<std::string> EnvPool::episode_parameter_names() const {
+  std::vector<std::string> names;
+  names.reserve(static_cast<std::size_t>(num_parameters_));
+  for (const EpisodeParameter& p : tasks_[0]->episode_parameters()) names.push_back(p.name);
+  return names;
+}
+
 void EnvPool::pin_workers(const std::vector<int>& cpus) {
   if (cpus.empty()) throw std::invalid_argument("EnvPool: pin_workers: no CPUs given");
   for (std::size_t w = 0; w < workers_.size(); ++w) {

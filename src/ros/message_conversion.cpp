@@ -7,7 +7,8 @@
 namespace ppos::nodes {
 
 Episode to_message(const core::EpisodeSummary& e, const std::vector<std::string>& reward_term_names,
-                   const ros::Time& stamp, const std::string& sim) {
+                   const ros::Time& stamp, const std::string& sim,
+                   const std::vector<std::string>& parameter_names) {
   Episode msg;
   msg.header.stamp = stamp;
   msg.sim = sim;
@@ -20,6 +21,9 @@ Episode to_message(const core::EpisodeSummary& e, const std::vector<std::string>
   msg.reward_term_names = reward_term_names;
   msg.reward_terms = e.reward_terms;
   msg.mean_entropy = e.mean_entropy;
+  // Empty for a task that randomises nothing: the names only with values to name.
+  if (!e.parameter_values.empty()) msg.parameter_names = parameter_names;
+  msg.parameter_values = e.parameter_values;
   return msg;
 }
 
@@ -91,11 +95,13 @@ RunMessages run_messages(const training::StreamDriver& driver, const training::S
                          const ros::Time& stamp) {
   RunMessages out;
   if (report.num_episodes > 0) {
-    const std::vector<std::string>& names = driver.simulator_info(report.sim).reward_term_names;
+    const training::SimulatorInfo& info = driver.simulator_info(report.sim);
     const std::string& sim = driver.simulator_name(report.sim);
     out.episodes.reserve(static_cast<std::size_t>(report.num_episodes));
-    for (const core::EpisodeSummary& e : report)
-      out.episodes.push_back(to_message(e, names, stamp, sim));
+    for (const core::EpisodeSummary& e : report) {
+      out.episodes.push_back(
+          to_message(e, info.reward_term_names, stamp, sim, info.parameter_names));
+    }
   }
   if (report.update) {
     out.update = to_message(*report.update, report.steps_per_second, report.update_seconds,
@@ -119,12 +125,13 @@ training::SimulatorInfo to_info(const EnvInfo::Response& e) {
   info.action_high = e.action_high;
   info.reward_term_names = e.reward_term_names;
   info.task_options = e.task_options;
+  info.parameter_names = e.parameter_names;
   return info;
 }
 
 EnvObservation to_message(const ObservationFields& f, const envs::StepBatch& batch,
-                          const std::vector<std::string>& reward_term_names,
-                          const ros::Time& stamp) {
+                          const std::vector<std::string>& reward_term_names, const ros::Time& stamp,
+                          const std::vector<std::string>& parameter_names) {
   EnvObservation msg;
   msg.header.stamp = stamp;
   msg.header.frame_id = f.frame_id;
@@ -141,6 +148,8 @@ EnvObservation to_message(const ObservationFields& f, const envs::StepBatch& bat
   msg.terminated = batch.terminated;
   msg.truncated = batch.truncated;
   msg.final_observations = batch.final_obs;
+  msg.parameter_names = parameter_names;
+  if (!f.is_reset) msg.episode_parameters = batch.episode_parameters;
   msg.actions_from = f.actions_from;
   return msg;
 }
@@ -162,6 +171,7 @@ training::ObservationView to_view(const EnvObservation& msg, const std::string& 
   v.final_observations = msg.final_observations;
   v.terminated = msg.terminated;
   v.truncated = msg.truncated;
+  v.episode_parameters = msg.episode_parameters;
   v.received_ns = received_ns;
   return v;
 }

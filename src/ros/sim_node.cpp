@@ -56,6 +56,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   // A task file by its absolute path (or its name in the task search path): what the trainer
   // builds its test environments from and checks every observation against.
   task_name_ = pool_->task_reference();
+  parameter_names_ = pool_->episode_parameter_names();
   pnh_.getParam("worker_cpus", worker_cpus_);
   pin_workers();
   use_sim_time_ = ros::param::param("/use_sim_time", false);
@@ -231,9 +232,12 @@ void SimNode::account_robot_episode() {
   robot_episode_.end(0, e);
   e.terminated = batch_.terminated[0] != 0;
   e.env_steps = static_cast<long>(steps_total_);
+  const auto p = static_cast<std::ptrdiff_t>(pool_->num_episode_parameters());
+  e.parameter_values.assign(batch_.episode_parameters.begin(),
+                            batch_.episode_parameters.begin() + p);  // env 0's: the finished one's
   const ros::Time stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
-  episode_pub_.publish(
-      to_message(e, pool_->task(0).reward_term_names(), stamp, pnh_.getNamespace()));
+  episode_pub_.publish(to_message(e, pool_->task(0).reward_term_names(), stamp, pnh_.getNamespace(),
+                                  parameter_names_));
   ROS_INFO("ppos_sim: episode return %.3f over %ld steps (%s)", e.episode_return, e.length,
            e.terminated ? "terminated" : "time limit");
 }
@@ -251,7 +255,7 @@ void SimNode::publish_observation(bool is_reset) {
   const ros::Time stamp = use_sim_time_ ? ros::Time(sim_time_) : ros::Time::now();
   // Shared pointer: within a nodelet manager subscribers get it without serialisation.
   obs_pub_.publish(boost::make_shared<const EnvObservation>(
-      to_message(f, batch_, pool_->task(0).reward_term_names(), stamp)));
+      to_message(f, batch_, pool_->task(0).reward_term_names(), stamp, parameter_names_)));
   last_was_reset_ = is_reset;
   last_publish_ = ros::SteadyTime::now();
 }
@@ -441,6 +445,7 @@ bool SimNode::on_env_info(EnvInfo::Request&, EnvInfo::Response& res) {
   res.num_envs = static_cast<std::uint32_t>(pool_->num_envs());
   res.reward_term_names = t.reward_term_names();
   res.task_options = task_options_;
+  res.parameter_names = parameter_names_;
   res.mode = lockstep_ ? "lockstep" : (robot_ ? "robot" : "realtime");
   res.session = session_;
   res.step = step_;

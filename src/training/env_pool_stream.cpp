@@ -14,6 +14,9 @@ EnvPoolStream::EnvPoolStream(envs::EnvPool& pool) : pool_(pool) {
   batch_.terminated.assign(n, 0);
   batch_.truncated.assign(n, 0);
   batch_.reward_terms.assign(n * static_cast<std::size_t>(pool_.num_reward_terms()), 0.0);
+  // Sized here so that the view's pointer stays valid: EnvPool::step keeps the size.
+  batch_.episode_parameters.assign(n * static_cast<std::size_t>(pool_.num_episode_parameters()),
+                                   0.0);
   view_.session = 1;
   view_.task = pool_.task_reference();  // a task file's path, as the simulator names it
   view_.num_envs = static_cast<std::uint32_t>(n);
@@ -24,6 +27,7 @@ EnvPoolStream::EnvPoolStream(envs::EnvPool& pool) : pool_(pool) {
   view_.final_observations = batch_.final_obs;
   view_.terminated = batch_.terminated;
   view_.truncated = batch_.truncated;
+  view_.episode_parameters = batch_.episode_parameters;
 }
 
 const ObservationView& EnvPoolStream::reset() {

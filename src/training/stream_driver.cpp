@@ -46,6 +46,11 @@ core::EnvStepView to_step_view(const ObservationView& m) {
     v.truncated = m.truncated.data;
     v.final_observations = m.final_observations.data;
     v.reward_terms = m.reward_terms.size > 0 ? m.reward_terms.data : nullptr;
+    // The row width is the view's own: the sizes of a well-formed message add up.
+    if (m.episode_parameters.size > 0 && m.num_envs > 0) {
+      v.episode_parameters = m.episode_parameters.data;
+      v.num_episode_parameters = static_cast<int>(m.episode_parameters.size / m.num_envs);
+    }
   }
   return v;
 }
@@ -264,8 +269,10 @@ const StepReport& StreamDriver::step(int sim, const ObservationView& m) {
     view.is_reset = true;
   } else {
     const std::size_t terms = s.info.reward_term_names.size();
+    const std::size_t parameters = s.info.parameter_names.size();
     if (m.rewards.size != n || m.terminated.size != n || m.truncated.size != n ||
-        m.final_observations.size != n * d || m.reward_terms.size != n * terms) {
+        m.final_observations.size != n * d || m.reward_terms.size != n * terms ||
+        m.episode_parameters.size != n * parameters) {
       log_(LogLevel::kError, name + ": malformed observation message at step " +
                                  std::to_string(m.step) + "; restarting the stream");
       view.is_reset = true;
@@ -275,6 +282,8 @@ const StepReport& StreamDriver::step(int sim, const ObservationView& m) {
       view.truncated = m.truncated.data;
       view.final_observations = m.final_observations.data;
       view.reward_terms = terms ? m.reward_terms.data : nullptr;
+      view.episode_parameters = parameters ? m.episode_parameters.data : nullptr;
+      view.num_episode_parameters = static_cast<int>(parameters);
     }
   }
   if (s.dropped) {

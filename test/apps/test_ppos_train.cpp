@@ -2,8 +2,9 @@
 // which the run goes on with that evaluation first; a checkpoint that cannot be read is exit
 // status 3 (a sweep sets it aside); an existing checkpoint is not overwritten by a new run; a
 // task file trains (named by its path), a misspelled name in one is an error naming the file,
-// the line and the closest name, and a randomised run reproduces for a seed; a config file's
-// errors name the file, the line and the key.
+// the line and the closest name, and a randomised run reproduces for a seed and records every
+// episode's sampled parameters in its bag; a config file's errors name the file, the line and
+// the key.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -20,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "ppos/analysis/bag_reader.hpp"
 #include "ppos/core/checkpoint.hpp"
 
 namespace fs = std::filesystem;
@@ -191,10 +193,12 @@ TEST(PposTrain, ATaskFileTrainsAndAMisspelledJointIsNamedWithItsLine) {
   std::string runs[2];
   for (int k = 0; k < 2; ++k) {
     const fs::path ckpt = dir.path / ("run" + std::to_string(k) + ".ckpt");
-    const std::vector<std::string> args = {"--task",       good.string(), "--total-steps",   "4096",
-                                           "--epochs",     "2",           "--test-episodes", "2",
-                                           "--threads",    "1",           "--seed",          "5",
-                                           "--checkpoint", ckpt.string()};
+    std::vector<std::string> args = {"--task",       good.string(), "--total-steps",   "4096",
+                                     "--epochs",     "2",           "--test-episodes", "2",
+                                     "--threads",    "1",           "--seed",          "5",
+                                     "--checkpoint", ckpt.string()};
+    // The bag only copies values along: the second run, with one, learns as the first.
+    if (k == 1) args.insert(args.end(), {"--bag", (dir.path / "run.bag").string()});
     ASSERT_EQ(wait_status(start(args, dir.path / "log")), 0) << read(dir.path / "log");
     runs[k] = read(dir.path / ("run" + std::to_string(k) + ".progress.csv"));
     EXPECT_NE(runs[k].find("# task: " + good.string()), std::string::npos) << runs[k];
@@ -204,6 +208,18 @@ TEST(PposTrain, ATaskFileTrainsAndAMisspelledJointIsNamedWithItsLine) {
   EXPECT_EQ(count_rows(runs[0], "update,"), 2);
   EXPECT_EQ(learning_columns(runs[0]), learning_columns(runs[1]));
   EXPECT_NE(learning_columns(runs[0]).find("evaluation,4096,"), std::string::npos);
+
+  // Every episode in the bag names the parameters its environment drew, and their values.
+  const ppos::analysis::RunRecord record =
+      ppos::analysis::read_run_record((dir.path / "run.bag").string());
+  ASSERT_FALSE(record.episodes.empty());
+  for (const ppos::Episode& e : record.episodes) {
+    ASSERT_FALSE(e.parameter_names.empty());
+    EXPECT_EQ(e.parameter_names.front(), "body_mass/pole");
+    ASSERT_EQ(e.parameter_values.size(), e.parameter_names.size());
+    EXPECT_GE(e.parameter_values.front(), 0.5);  // the file's scale range of the pole's mass
+    EXPECT_LE(e.parameter_values.front(), 2.0);
+  }
 }
 
 TEST(PposTrain, AConfigFileErrorNamesTheFileTheLineAndTheKey) {

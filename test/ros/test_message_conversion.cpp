@@ -32,6 +32,22 @@ TEST(MessageConversion, EpisodeCarriesBothCountersAndTheRewardTerms) {
   EXPECT_EQ(m.sim, "");  // in-process (ppos_train): no simulator node
   EXPECT_EQ(nodes::to_message(e, {"forward", "alive"}, ros::Time(5, 6), "/ppos_sim_1").sim,
             "/ppos_sim_1");
+  // A task that randomises nothing: no parameters, whatever names are given.
+  EXPECT_TRUE(m.parameter_names.empty());
+  EXPECT_TRUE(m.parameter_values.empty());
+  EXPECT_TRUE(nodes::to_message(e, {"forward", "alive"}, ros::Time(5, 6), "", {"gravity/z"})
+                  .parameter_names.empty());
+}
+
+TEST(MessageConversion, EpisodeCarriesTheParametersItsEnvironmentDrew) {
+  core::EpisodeSummary e;
+  e.length = 10;
+  e.parameter_values = {1.25, -0.5};
+  const std::vector<std::string> names = {"body_mass/pole", "gravity/z"};
+  const Episode m = nodes::to_message(e, {}, ros::Time(1, 0), "/ppos_sim", names);
+  EXPECT_EQ(m.parameter_names, names);
+  EXPECT_EQ(m.parameter_values, (std::vector<double>{1.25, -0.5}));
+  EXPECT_EQ(m.sim, "/ppos_sim");
 }
 
 TEST(MessageConversion, UpdateStatsCarriesEveryStatisticAndTheTimeBreakdown) {
@@ -134,6 +150,7 @@ TEST(MessageConversion, AnObservationSaysWhoseActionsProducedItAndReadsBackAsAVi
   batch.terminated = {0, 1};
   batch.truncated = {0, 0};
   batch.reward_terms = {0.25, 0.25, -0.5, 0.0};
+  batch.episode_parameters = {1.1, 0.0, 1.3, -2.0};  // env 1's episode ended: its values
   nodes::ObservationFields f;
   f.session = 7;
   f.step = 3;
@@ -142,7 +159,9 @@ TEST(MessageConversion, AnObservationSaysWhoseActionsProducedItAndReadsBackAsAVi
   f.obs_dim = 2;
   f.actions_from = "/ppos_trainer";
   f.frame_id = "world";
-  const EnvObservation m = nodes::to_message(f, batch, {"alive", "cost"}, ros::Time(2, 0));
+  const std::vector<std::string> parameters = {"body_mass/pole", "gravity/z"};
+  const EnvObservation m =
+      nodes::to_message(f, batch, {"alive", "cost"}, ros::Time(2, 0), parameters);
   EXPECT_EQ(m.header.stamp, ros::Time(2, 0));
   EXPECT_EQ(m.header.frame_id, "world");
   EXPECT_EQ(m.session, 7u);
@@ -153,6 +172,8 @@ TEST(MessageConversion, AnObservationSaysWhoseActionsProducedItAndReadsBackAsAVi
   EXPECT_EQ(m.reward_terms, batch.reward_terms);
   EXPECT_EQ(m.reward_term_names, (std::vector<std::string>{"alive", "cost"}));
   EXPECT_EQ(m.actions_from, "/ppos_trainer");
+  EXPECT_EQ(m.parameter_names, parameters);
+  EXPECT_EQ(m.episode_parameters, batch.episode_parameters);
 
   const training::ObservationView v = nodes::to_view(m, "/ppos_sim", 42);
   EXPECT_EQ(v.publisher, "/ppos_sim");
@@ -171,6 +192,19 @@ TEST(MessageConversion, AnObservationSaysWhoseActionsProducedItAndReadsBackAsAVi
   const core::EnvStepView step = training::to_step_view(v);
   EXPECT_EQ(step.rewards, m.rewards.data());
   EXPECT_EQ(step.final_observations, m.final_observations.data());
+  EXPECT_EQ(v.episode_parameters.data, m.episode_parameters.data());
+  EXPECT_EQ(v.episode_parameters.size, 4u);
+  EXPECT_EQ(step.episode_parameters, m.episode_parameters.data());
+  EXPECT_EQ(step.num_episode_parameters, 2);
+
+  // A reset ends no episode: the names, no values.
+  f.is_reset = true;
+  const EnvObservation reset =
+      nodes::to_message(f, batch, {"alive", "cost"}, ros::Time(2, 0), parameters);
+  EXPECT_EQ(reset.parameter_names, parameters);
+  EXPECT_TRUE(reset.episode_parameters.empty());
+  EXPECT_EQ(training::to_step_view(nodes::to_view(reset, "/ppos_sim", 0)).episode_parameters,
+            nullptr);
 }
 
 TEST(MessageConversion, AnActionMessageCarriesTheAnswerOrTheRunsEnd) {
@@ -213,6 +247,7 @@ TEST(MessageConversion, WhatASimulatorRunsComesFromItsEnvInfo) {
   e.action_high = {1, 1, 1};
   e.reward_term_names = {"forward"};
   e.task_options = "clamp_actions = false\n";
+  e.parameter_names = {"body_mass/torso"};
   const training::SimulatorInfo i = nodes::to_info(e);
   EXPECT_EQ(i.node, "/ppos_sim");
   EXPECT_EQ(i.task, "Hopper");
@@ -223,6 +258,7 @@ TEST(MessageConversion, WhatASimulatorRunsComesFromItsEnvInfo) {
   EXPECT_EQ(i.action_high, e.action_high);
   EXPECT_EQ(i.reward_term_names, e.reward_term_names);
   EXPECT_EQ(i.task_options, e.task_options);
+  EXPECT_EQ(i.parameter_names, e.parameter_names);
 }
 
 TEST(MessageConversion, ARecordedStepIsAnObservationTheActionThatLedToItAndItsState) {

@@ -27,6 +27,11 @@ struct EnvStepView {
   const std::uint8_t* truncated = nullptr;     ///< [N]
   const double* final_observations = nullptr;  ///< [N x obs_dim], rows valid where done
   const double* reward_terms = nullptr;        ///< [N x num_terms], or nullptr
+  /// [N x num_episode_parameters], or nullptr: the randomised parameters of the episode each
+  /// step belonged to (the finished episode's where done, as final_observations). Only copied
+  /// into the EpisodeSummary of an episode that ends: the learner never reads them.
+  const double* episode_parameters = nullptr;
+  int num_episode_parameters = 0;  ///< width of episode_parameters' rows (>= 0)
 };
 
 /// A finished training episode: its totals (mean_entropy: of the policies that chose its
@@ -38,6 +43,9 @@ struct EpisodeSummary : EpisodeTotals {
   bool terminated = false;
   long env_steps = 0;       ///< trainer's environment-step count when it ended
   long gradient_steps = 0;  ///< trainer's gradient-step (minibatch update) count when it ended
+  /// The randomised parameters the episode ran with: its row of EnvStepView::episode_parameters
+  /// at the step that ended it (empty when the view had none).
+  std::vector<double> parameter_values;
 };
 
 /// When evaluations fall due: after each epoch of the budget, in the budget's unit

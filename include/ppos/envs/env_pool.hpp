@@ -59,6 +59,9 @@ class EnvPool {
   int num_reward_terms() const { return num_terms_; }
   /// Randomised parameters per episode (Task::episode_parameters(); 0 without randomisation).
   int num_episode_parameters() const { return num_parameters_; }
+  /// The names of StepBatch::episode_parameters' columns, in Task::episode_parameters() order
+  /// (the same for every environment: they come from the one task plan).
+  std::vector<std::string> episode_parameter_names() const;
   /// The task as other processes name it (TaskSource::reference): the name given, or a task
   /// file's absolute path.
   const std::string& task_reference() const { return task_reference_; }

@@ -32,9 +32,11 @@ namespace ppos::nodes {
 // --- The run: what the trainer publishes and bags ---------------------------------------------
 
 /// A finished training episode; `reward_term_names` are the simulator's, in the order of
-/// e.reward_terms; `sim` the namespace of the simulator it ran in (empty: in-process).
+/// e.reward_terms; `sim` the namespace of the simulator it ran in (empty: in-process);
+/// `parameter_names` its task's randomised parameters, in the order of e.parameter_values.
 Episode to_message(const core::EpisodeSummary& e, const std::vector<std::string>& reward_term_names,
-                   const ros::Time& stamp, const std::string& sim = {});
+                   const ros::Time& stamp, const std::string& sim = {},
+                   const std::vector<std::string>& parameter_names = {});
 
 /// An update's statistics, with the collection rate and the update's time (StepOutcome) and
 /// the run's time breakdown so far.
@@ -66,8 +68,9 @@ RunMessages run_messages(const training::StreamDriver& driver, const training::S
 training::SimulatorInfo to_info(const EnvInfo::Response& e);
 
 /// A simulator's observation message of one step of its pool: `batch` as EnvPool::step (or
-/// reset) left it, `reward_term_names` the task's, `actions_from` the caller id of the node whose
-/// actions produced the step ("" for a reset).
+/// reset) left it, `reward_term_names` and `parameter_names` the task's (EnvPool::
+/// episode_parameter_names()), `actions_from` the caller id of the node whose actions produced
+/// the step ("" for a reset). A reset message carries no episode parameters (no episode ended).
 struct ObservationFields {
   std::uint64_t session = 0, step = 0;
   bool is_reset = false;
@@ -77,8 +80,8 @@ struct ObservationFields {
   std::string frame_id;
 };
 EnvObservation to_message(const ObservationFields& f, const envs::StepBatch& batch,
-                          const std::vector<std::string>& reward_term_names,
-                          const ros::Time& stamp);
+                          const std::vector<std::string>& reward_term_names, const ros::Time& stamp,
+                          const std::vector<std::string>& parameter_names = {});
 
 /// What the driver (or the policy node) reads of an observation message published by
 /// `publisher` and received at steady time `received_ns`: views into `msg`, which must outlive

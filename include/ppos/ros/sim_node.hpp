@@ -118,8 +118,11 @@ class SimNode {
   std::string task_name_;
   std::unique_ptr<envs::EnvPool> pool_;
   std::uint64_t seed_ = 0;
-  std::string model_dir_;         ///< "": the package's models/
-  std::string task_options_;      ///< envs::to_text() of its TaskOptions, for env_info
+  std::string model_dir_;     ///< "": the package's models/
+  std::string task_options_;  ///< envs::to_text() of its TaskOptions, for env_info
+  /// The task's randomised parameters (EnvPool::episode_parameter_names(); a pool rebuilt on
+  /// reset runs the same task): env_info's and every observation's, kept to allocate nothing.
+  std::vector<std::string> parameter_names_;
   std::vector<int> worker_cpus_;  ///< CPUs of the pool's worker threads (empty: not pinned)
   bool lockstep_ = true;
   bool robot_ = false;  ///< robot mode (realtime stepping, a robot's topics)

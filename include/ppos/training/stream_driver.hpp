@@ -61,6 +61,9 @@ struct SimulatorInfo {
   std::vector<double> action_low, action_high;
   std::vector<std::string> reward_term_names;
   std::string task_options;  ///< envs::to_text() of its TaskOptions ("": the defaults)
+  /// Its task's randomised parameters (EnvPool::episode_parameter_names()): the columns of
+  /// ObservationView::episode_parameters, the names of its episodes' parameter values.
+  std::vector<std::string> parameter_names;
 };
 
 /// The content of one observation message (ppos/EnvObservation) and its delivery.
@@ -73,6 +76,9 @@ struct ObservationView {
   std::uint32_t num_envs = 0, obs_dim = 0;
   ArrayView<double> observations, rewards, reward_terms, final_observations;
   ArrayView<std::uint8_t> terminated, truncated;
+  /// [num_envs x parameter_names.size()] of the simulator's info (StepBatch::episode_parameters):
+  /// where an episode ended, the values it ran with.
+  ArrayView<double> episode_parameters;
   std::int64_t received_ns = 0;    ///< steady time it arrived (0: now)
   bool delivering_thread = false;  ///< handled in the thread that delivered it (roscpp's network
                                    ///< thread): a long step there blocks reading (health)
