@@ -74,8 +74,9 @@ TEST(EpisodeParameterRecord, FinishedEpisodesCarryTheValuesTheirEnvironmentDrew)
 
   training::EnvPoolStream stream(pool);
   const training::ObservationView* view = &stream.reset();
-  // Per environment, the values of the episode in progress, read from the task itself.
-  std::vector<std::vector<double>> drawn = {values_of(pool.task(0)), values_of(pool.task(1))};
+  // Per environment, the values of the episode that the last step ran, read from the task
+  // itself before the step (a finished environment is reset within the step).
+  std::vector<std::vector<double>> drawn(2);
   std::vector<std::vector<double>> recorded;
   std::set<int> envs_ended;
   for (;;) {
@@ -89,10 +90,9 @@ TEST(EpisodeParameterRecord, FinishedEpisodesCarryTheValuesTheirEnvironmentDrew)
     }
     if (r.run_over) break;
     ASSERT_TRUE(r.send);
-    view = &stream.step(r.actions.actions);
-    // A finished environment was reset at once: its next episode's values.
     for (int i = 0; i < pool.num_envs(); ++i)
       drawn[static_cast<std::size_t>(i)] = values_of(pool.task(i));
+    view = &stream.step(r.actions.actions);
   }
   EXPECT_EQ(recorded.size(), 4u);
   EXPECT_EQ(envs_ended, (std::set<int>{0, 1}));
