@@ -251,7 +251,12 @@ class Writer {
 
   /// How many elements today's field gets from `recorded` (nullptr: the default).
   std::size_t count(const FieldSchema& f, const DecodedField* recorded, const std::string& path) {
-    if (recorded == nullptr) return f.array == ArrayKind::kFixed ? f.fixed_length : 1;
+    if (recorded == nullptr) {
+      // The default: a fixed array of defaults, an empty variable array (a field added to a
+      // message, such as Episode.parameter_values, is empty in an older bag), one value.
+      if (f.array == ArrayKind::kFixed) return f.fixed_length;
+      return f.array == ArrayKind::kVariable ? 0 : 1;
+    }
     const FieldSchema& r = recorded->schema;
     if ((f.array == ArrayKind::kScalar) != (r.array == ArrayKind::kScalar)) {
       refuse(path, f, r, "an array and a single value do not convert");

@@ -63,6 +63,8 @@ ppos::Episode an_episode() {
   e.reward_term_names = {"forward", "ctrl_cost"};
   e.reward_terms = {-10.0, -2.25};
   e.mean_entropy = 8.5;
+  e.parameter_names = {"body_mass/pole", "gravity/z"};
+  e.parameter_values = {1.5, -0.25};
   return e;
 }
 
@@ -83,7 +85,8 @@ TEST(MessageDefinition, TodaysEpisodeParsesWithItsHeader) {
   for (const FieldSchema& f : episode.fields) names.push_back(f.name);
   EXPECT_EQ(names, (std::vector<std::string>{"header", "sim", "env", "episode_return", "length",
                                              "terminated", "env_steps", "gradient_steps",
-                                             "reward_term_names", "reward_terms", "mean_entropy"}));
+                                             "reward_term_names", "reward_terms", "mean_entropy",
+                                             "parameter_names", "parameter_values"}));
   EXPECT_EQ(episode.fields[0].type, FieldType::kMessage);
   EXPECT_EQ(episode.fields[0].message_type, "std_msgs/Header");
   EXPECT_EQ(episode.fields[8].type, FieldType::kString);
@@ -92,9 +95,9 @@ TEST(MessageDefinition, TodaysEpisodeParsesWithItsHeader) {
   ASSERT_EQ(header.fields.size(), 3u);
   EXPECT_EQ(header.fields[1].type, FieldType::kTime);
   // seq 4 + stamp 8 + frame_id 4; sim 4, env 4, return 8, length 4, terminated 1, steps 8 + 8,
-  // two arrays 4 + 4, entropy 8.
+  // two arrays 4 + 4, entropy 8, two more arrays 4 + 4.
   EXPECT_EQ(d.min_size("std_msgs/Header"), 16u);
-  EXPECT_EQ(d.min_size("ppos/Episode"), 16u + 4 + 4 + 8 + 4 + 1 + 8 + 8 + 4 + 4 + 8);
+  EXPECT_EQ(d.min_size("ppos/Episode"), 16u + 4 + 4 + 8 + 4 + 1 + 8 + 8 + 4 + 4 + 8 + 4 + 4);
 }
 
 TEST(MessageDefinition, ConstantsCommentsAliasesAndFixedArrays) {
@@ -198,6 +201,32 @@ TEST(MessageDecoder, AnOlderDefinitionBecomesTodaysByFieldName) {
   ppos::Episode expected = an_episode();
   expected.sim = "";
   expected.gradient_steps = 0;
+  EXPECT_EQ(read, expected);
+}
+
+TEST(MessageDecoder, AnEpisodeRecordedBeforeItsParameterFieldsReadsThemEmpty) {
+  // An Episode of a ppos before the episode parameters were recorded (issue 22 §2).
+  const std::string older = without_line(
+      without_line(ros::message_traits::definition<ppos::Episode>(), "string[] parameter_names"),
+      "float64[] parameter_values");
+  const MessageDefinition old_definition = MessageDefinition::parse("ppos/Episode", older);
+  const std::vector<std::uint8_t> today_bytes = serialize(an_episode());
+  const std::vector<std::uint8_t> old_bytes = encode_message(
+      old_definition,
+      decode_message(today<ppos::Episode>(), today_bytes.data(), today_bytes.size()));
+  // Two names (4 + 14, 4 + 9) and two values (8 + 8), each array with its length (4).
+  EXPECT_EQ(old_bytes.size(), today_bytes.size() - (4 + 4 + 14 + 4 + 9) - (4 + 8 + 8));
+
+  const MessageTranscoder transcoder("ppos/Episode", older,
+                                     ros::message_traits::definition<ppos::Episode>());
+  EXPECT_FALSE(transcoder.same_layout());
+  EXPECT_EQ(transcoder.missing_fields(),
+            (std::vector<std::string>{"parameter_names", "parameter_values"}));
+  const ppos::Episode read =
+      deserialize<ppos::Episode>(transcoder.transcode(old_bytes.data(), old_bytes.size()));
+  ppos::Episode expected = an_episode();
+  expected.parameter_names.clear();
+  expected.parameter_values.clear();
   EXPECT_EQ(read, expected);
 }
 
