@@ -1,5 +1,6 @@
 // ppos_sim through ROS: dimensions, lockstep stepping, refusal of bad and stale actions and of
-// actions from another node than the session's trainer, and reproducible trajectories.
+// actions from another node than the session's trainer, reproducible trajectories, and the
+// episode parameters of a randomised task file.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -95,6 +96,7 @@ TEST_F(SimNodeTest, ReportsTheTaskDimensions) {
   EXPECT_NEAR(r.dt, 0.05, 1e-12);
   ASSERT_EQ(r.action_low.size(), 6u);
   EXPECT_EQ(r.action_low[0], -1.0);
+  EXPECT_TRUE(r.parameter_names.empty());  // a C++ task randomises nothing
 }
 
 TEST_F(SimNodeTest, PublishesObservationsOfTheTaskDimensionStepByStep) {
@@ -208,6 +210,46 @@ TEST(OwnedSimNode, TakesActionsFromTheNamedTrainerOnly) {
   EXPECT_EQ(after.response.refused_foreign, before.response.refused_foreign + 1);
   EXPECT_EQ(after.response.step, before.response.step) << "an action of the test was applied";
   EXPECT_EQ(after.response.session, before.response.session);
+}
+
+TEST(RandomisedSimNode, SendsEachEnvironmentsEpisodeParametersWithEveryStep) {
+  ros::NodeHandle nh;
+  std::vector<ppos::EnvObservation> got;
+  ros::Subscriber sub = nh.subscribe<ppos::EnvObservation>(
+      "/cartpole/observations", 10,
+      [&](const ppos::EnvObservation::ConstPtr& m) { got.push_back(*m); });
+  ros::Publisher pub = nh.advertise<ppos::EnvAction>("/cartpole/actions", 10);
+  ASSERT_TRUE(ros::service::waitForService("/cartpole/ppos_sim/env_info", ros::Duration(30.0)));
+  ppos::EnvInfo info;
+  ASSERT_TRUE(ros::service::call("/cartpole/ppos_sim/env_info", info));
+  const std::vector<std::string>& names = info.response.parameter_names;
+  ASSERT_FALSE(names.empty());
+  EXPECT_EQ(names.front(), "body_mass/pole");
+  ASSERT_TRUE(ppos::test::wait_for_subscriber(pub, 10.0));
+  ASSERT_TRUE(spin_until([&] { return !got.empty(); }, 10.0));  // republished every second
+  const ppos::EnvObservation first = got.back();
+  EXPECT_TRUE(first.is_reset);
+  EXPECT_EQ(first.parameter_names, names);
+  EXPECT_TRUE(first.episode_parameters.empty());  // no episode has run yet
+  ppos::EnvAction a;
+  a.session = first.session;
+  a.step = first.step;
+  a.num_envs = 2;
+  a.act_dim = 1;
+  a.actions = {0.5, -0.5};
+  got.clear();
+  pub.publish(a);
+  ASSERT_TRUE(spin_until([&] { return !got.empty() && got.back().step == first.step + 1; }, 10.0));
+  const ppos::EnvObservation& next = got.back();
+  EXPECT_EQ(next.parameter_names, names);
+  ASSERT_EQ(next.episode_parameters.size(), 2 * names.size());
+  for (int i = 0; i < 2; ++i) {
+    const double pole = next.episode_parameters[static_cast<std::size_t>(i) * names.size()];
+    EXPECT_GE(pole, 0.5) << "env " << i;  // the file's scale range of the pole's mass
+    EXPECT_LE(pole, 2.0) << "env " << i;
+  }
+  // Each environment draws its own.
+  EXPECT_NE(next.episode_parameters[0], next.episode_parameters[names.size()]);
 }
 
 TEST_F(SimNodeTest, LockstepGivesTheSameTrajectoryForTheSameSeed) {
