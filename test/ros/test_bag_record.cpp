@@ -3,6 +3,7 @@
 // episodes play back; that bag cut in half, and the bag of a launch killed with SIGKILL in the
 // middle of its run (the trainer included), still give ppos_analyze every message they hold on
 // disk: all of the first half, every evaluation published until a few seconds before the kill.
+// A randomised task file's bag records the parameters every episode ran with.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -207,6 +208,44 @@ TEST(BagRecord, TheBagOfTwoSimulatorsHoldsTheEpisodesOfBoth) {
   EXPECT_EQ(episodes.size(), 2u) << "episodes of another simulator than ppos_sim_0 and ppos_sim_1";
   ASSERT_EQ(updates.size(), 4u);  // 8192 steps / 2048
   for (const ppos::UpdateStats& u : updates) EXPECT_EQ(u.samples, 2048u) << "update " << u.update;
+  fs::remove(bag_path);
+  fs::remove(bag_path + ".ckpt");
+}
+
+// The randomised tasks/CartPoleSwingUp.yaml through two simulators: each episode in the bag
+// carries the names and the values its environment drew (issue 22 §2), from ppos_sim's
+// observations through the trainer.
+TEST(BagRecord, ARandomisedTaskFilesEpisodesRecordTheirParameters) {
+  const std::string bag_path = prefix() + "_randomised.bag";
+  // 2 x 2 environments, 250-step episodes: 2 per environment in 2048 steps.
+  TrainLaunch launch(
+      {"task:=CartPoleSwingUp", "bag:=" + bag_path, "checkpoint:=" + bag_path + ".ckpt",
+       "output:=screen", "num_sims:=2", "num_envs:=2", "seed:=4", "total_steps:=2048", "epochs:=1",
+       "test_episodes:=1", "tf_rate:=0", "shutdown_when_done:=false"},
+      prefix() + "_randomised.log");
+  ASSERT_TRUE(launch.wait_for_nodes(60.0, {"/ppos_sim_0", "/ppos_sim_1"}))
+      << read_file(prefix() + "_randomised.log");
+  ASSERT_TRUE(
+      spin_until([&] { return fs::exists(bag_path) && !fs::exists(bag_path + ".active"); }, 300.0))
+      << read_file(prefix() + "_randomised.log");
+
+  rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+  std::vector<ppos::Episode> episodes;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    if (auto e = m.instantiate<ppos::Episode>()) episodes.push_back(*e);
+  }
+  bag.close();
+  ASSERT_GE(episodes.size(), 4u);
+  std::set<double> pole_masses;
+  for (const ppos::Episode& e : episodes) {
+    ASSERT_FALSE(e.parameter_names.empty()) << e.sim << " env " << e.env;
+    EXPECT_EQ(e.parameter_names.front(), "body_mass/pole");
+    ASSERT_EQ(e.parameter_values.size(), e.parameter_names.size());
+    EXPECT_GE(e.parameter_values.front(), 0.5);  // the file's scale range of the pole's mass
+    EXPECT_LE(e.parameter_values.front(), 2.0);
+    pole_masses.insert(e.parameter_values.front());
+  }
+  EXPECT_EQ(pole_masses.size(), episodes.size()) << "drawn anew for every episode";
   fs::remove(bag_path);
   fs::remove(bag_path + ".ckpt");
 }
