@@ -47,6 +47,12 @@ endif()
 # Warnings are errors on the project's own targets (not on generated or third-party code).
 function(ppos_strict_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  if(PPOS_SANITIZE)
+    # GCC 12's flow analysis reports libstdc++'s own std::function inside std::regex as "may be
+    # used uninitialized" once the code is instrumented at -O1 (a false positive in a system
+    # header, seen in training/config_file.cpp); the unsanitized builds keep the warning.
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 # ---------------------------------------------------------------------------------------------------

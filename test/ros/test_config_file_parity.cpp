@@ -100,9 +100,9 @@ TEST(ConfigFileParity, OneUserFileGivesTheNodesAndPposTrainTheSameConfiguration)
   // The file's values, not the presets', in both.
   for (const char* line :
        {"# config.actor_hidden: 32,16\n", "# config.critic_hidden: 48,24\n",
-        "# config.activation: relu\n", "# config.alpha: 0.3\n",
-        "# config.norm_adv: false\n", "# config.obs_norm: true\n", "# config.rollout_steps: 128\n",
-        "# test_policy: stochastic\n", "# epochs: 1\n"}) {
+        "# config.activation: relu\n", "# config.alpha: 0.3\n", "# config.norm_adv: false\n",
+        "# config.obs_norm: true\n", "# config.rollout_steps: 128\n", "# test_policy: stochastic\n",
+        "# epochs: 1\n"}) {
     EXPECT_NE(by_nodes.find(line), std::string::npos) << line << by_nodes;
   }
 }
