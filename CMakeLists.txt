@@ -231,7 +231,7 @@ add_library(ppos_training
 )
 # yaml-cpp reads the config files (config/*.yaml, ppos_train --config) as rosparam does; ppos_cli
 # parses ppos_train's flags.
-target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation PRIVATE yaml-cpp ppos_cli)
+target_link_libraries(ppos_training PUBLIC ppos_core ppos_evaluation PRIVATE yaml-cpp ppos_cli ppos_taskfile)
 ppos_strict_warnings(ppos_training)
 
 # ---------------------------------------------------------------------------------------------------

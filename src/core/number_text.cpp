@@ -1,17 +1,12 @@
 #include "ppos/core/number_text.hpp"
 
 #include <charconv>
-#include <cstdio>
 
 namespace ppos::core {
 
 std::string shortest_text(double x) {
-  char text[64];
+  char text[64];  // the longest shortest form of a double is 24 characters
   const std::to_chars_result r = std::to_chars(text, text + sizeof text, x);
-  if (r.ec != std::errc()) {  // 64 characters hold any double; kept for the contract
-    std::snprintf(text, sizeof text, "%.17g", x);
-    return text;
-  }
   std::string out(text, r.ptr);
   // "%g" style exponents as the rest of the package prints them ("1e-08", not "1e-8").
   const std::size_t e = out.find('e');

@@ -9,13 +9,12 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "ppos/taskfile/task_search.hpp"
+
 namespace ppos::training {
 
 std::string task_label(const std::string& task) {
-  const std::filesystem::path path(task);
-  const bool file = task.find('/') != std::string::npos || path.extension() == ".yaml" ||
-                    path.extension() == ".yml";
-  return file ? path.stem().string() : task;
+  return taskfile::is_task_file_path(task) ? std::filesystem::path(task).stem().string() : task;
 }
 
 std::string default_checkpoint_path(const std::string& task, const std::string& method,
