@@ -56,7 +56,10 @@ class Reacher final : public Task {
       dist_sq += diff * diff;
     }
     terms[0] = -std::sqrt(dist_sq);
-    terms[1] = -(ctrl[0] * ctrl[0] + ctrl[1] * ctrl[1]);
+    // Written as the fused multiply-add that GCC contracts it to on x86-64-v3 (where the
+    // archived results were computed), so that a build without FMA (-DPPOS_MARCH=, another
+    // processor) gives the same bits and tasks/Reacher.yaml's `fused: true` matches everywhere.
+    terms[1] = -std::fma(ctrl[0], ctrl[0], ctrl[1] * ctrl[1]);
   }
 
   bool after_step(const double*, double*) override { return false; }
