@@ -11,8 +11,12 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/paths.sh"
 
+# Where the time goes (docs/testing.md quotes these lines of a CI run).
+stage() { echo "run_tests: $1 at $SECONDS s"; }
 bash "$root/scripts/install_deps.sh"
+stage "dependencies installed"
 bash "$root/scripts/build.sh"
+stage "Release build done"
 
 # roscpp resolves the host name; pin it so that nothing depends on DNS.
 export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost:11311}"
@@ -21,13 +25,16 @@ bash "$root/scripts/check_format.sh" "$build/test_results"
 cmake --build "$build" --target tests -j"${PPOS_JOBS:-2}"
 # Run the tests one at a time: the machine has two cores and rostests start nodes.
 cmake --build "$build" --target run_tests -j1 || true
+stage "Release tests done"
 /usr/bin/python3 "$root/test/network/check_loopback.py" "$build" "$devel"
+stage "network check done"
 
 results=("$build/test_results")
 
 if [ "${PPOS_SANITIZERS:-1}" != 0 ]; then
   rm -rf "$build-asan/test_results" "$build-tsan/test_results"
   bash "$root/scripts/sanitizer_tests.sh"
+  stage "sanitizer builds and tests done"
   results+=("$build-asan/test_results" "$build-tsan/test_results")
 fi
 

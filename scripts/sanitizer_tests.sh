@@ -71,6 +71,7 @@ tsan="${build}-tsan"
 # the core's tests pass without the x86-64-v3 instructions of the default build.
 PPOS_SANITIZER_CMAKE_ARGS=(-DPPOS_MARCH= "${PPOS_SANITIZER_CMAKE_ARGS[@]}")
 configure_and_build "$asan" address,undefined test_core test_envs test_training test_taskfile
+echo "sanitizer_tests: ASan build done at $SECONDS s"
 PPOS_SANITIZER_CMAKE_ARGS=("${PPOS_SANITIZER_CMAKE_ARGS[@]:1}")
 # halt_on_error: the first report ends the binary (the crash case above then names it).
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1"
@@ -82,8 +83,10 @@ run_suite "$asan" test_core '-*LqrLearning*:MultiBlock.LearnsInvertedPendulum*'
 run_suite "$asan" test_envs
 run_suite "$asan" test_training
 run_suite "$asan" test_taskfile
+echo "sanitizer_tests: ASan tests done at $SECONDS s"
 
 configure_and_build "$tsan" thread test_core test_envs test_immediate_callback_queue test_training
+echo "sanitizer_tests: TSan build done at $SECONDS s"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 run_suite "$tsan" test_envs 'EnvPool*:ThreadAffinity*'
 run_suite "$tsan" test_core 'ThreadTeam*:UpdateThreads*'
