@@ -16,7 +16,10 @@
      one environment stepped in real time, publishing joint_states (and odom for a model with
      a free joint), taking Float64MultiArray commands on `command`, its episodes' returns on
      ~episodes (docs/interfaces.md, "Controller mode"):
-       roslaunch ppos sim.launch mode:=robot task:=CartPoleSwingUp randomise:=false -->
+       roslaunch ppos sim.launch mode:=robot task:=CartPoleSwingUp randomise:=false
+     The simulator of a training in a namespace (train.launch ns:=NS local_sim:=false) is
+     started in that namespace: ROS_NAMESPACE=NS roslaunch ppos sim.launch (or an include in
+     <group ns="NS">); its tf frames are then NS/env0/<body>. -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum; a task file (path/to/robot.yaml, relative to the launching shell's directory), or the name of one in $PPOS_TASK_PATH or the package's tasks/"/>
   <!-- The node runs in $ROS_HOME: a relative task file path is made absolute here. -->
@@ -40,6 +43,7 @@
   <arg name="odom" default="odom" doc="mode:=robot: the nav_msgs/Odometry topic of a floating base"/>
   <arg name="command" default="command" doc="mode:=robot: the std_msgs/Float64MultiArray topic of the commands it takes"/>
   <arg name="output" default="screen"/>
+  <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock (with index:=k, simulator 0 only: one clock per system) and stamps its messages and tf in simulated time"/>
   <arg name="address" default="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))" doc="the address the node advertises (its ROS_HOSTNAME): by default the launching shell's ROS_HOSTNAME, else ROS_IP, else localhost; machines.launch gives the remote host's own"/>
 
   <arg name="check_num_envs" value="$(eval 1 if str(num_envs).isdigit() and int(num_envs) > 0 else int('sim.launch: num_envs:=%s must be a positive integer' % num_envs))"/>
@@ -53,6 +57,8 @@
   <env name="ROS_HOSTNAME" value="$(arg address)"/>
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
 
+  <!-- false sets it too, so that an earlier launch's true on the same roscore does not survive. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="ppos" type="ppos_sim" name="$(arg ns)" output="$(arg output)" required="true" clear_params="true">
     <!-- One of several: its own topics, named after it, which its env_info tells the trainer. -->
     <remap if="$(eval str(index) != '')" from="observations" to="$(arg ns)/observations"/>
@@ -70,6 +76,7 @@
     <param name="mode" value="$(arg mode)"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>
     <param name="trainer" value="$(arg trainer)"/>
+    <param name="publish_clock" value="$(eval use_sim_time and str(index) in ('', '0'))"/>
     <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="$(arg first_cpu)"/>
     <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(int(first_cpu) + 1, int(first_cpu) + int(num_threads)))))"/>
   </node>

@@ -13,7 +13,12 @@
      num_sims:=K (K > 1) starts K simulators ppos_sim_0..ppos_sim_K-1 instead of ppos_sim, each
      of num_envs environments, seed + k and its own topics ppos_sim_k/observations and
      ppos_sim_k/actions (launch/include/simulators.launch), and gives the trainer their list
-     (~sims); with local_sim:=false none of them is started here (sim.launch index:=k). -->
+     (~sims); with local_sim:=false none of them is started here (sim.launch index:=k).
+     ns:=NS puts the whole training (simulators, trainer, nodelet manager, recorder) in the
+     namespace NS: /NS/ppos_sim, /NS/ppos_trainer, their topics and services, tf frames
+     NS/env0/<body> and, in the episode bag, NS/eval/<body>; several trainings then share one
+     master (an <include> of this file in <group ns="NS"> does the same). use_sim_time:=true
+     sets /use_sim_time: the simulator publishes /clock and every stamp is simulated time. -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum; a task file (path/to/robot.yaml, relative to the launching shell's directory), or the name of one in $PPOS_TASK_PATH or the package's tasks/ (CartPoleSwingUp)"/>
   <!-- The nodes run in $ROS_HOME: a relative task file path is made absolute here; its stem names
@@ -31,7 +36,9 @@
   <arg name="num_threads" default="2" doc="threads stepping the environments; with num_sims:=K > 1 shared out among the K simulators (num_threads / K each, at least 1)"/>
   <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's protocol: gradient-step budget, 10-episode rollouts)"/>
   <arg name="config" default="" doc="a YAML file of your own, loaded after the preset's two (its keys win); not read on resume"/>
-  <arg name="checkpoint" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/ppos_%s_%s_%s%s%s.ckpt' % (task_stem, method, seed, '' if preset == 'default' else '_' + preset, '' if alpha == 'default' or method == 'ppo' else '_a' + str(alpha)))" doc="$ROS_HOME (~/.ros)/ppos_TASK_METHOD_SEED[_PRESET][_aALPHA].ckpt"/>
+  <arg name="ns" default="" doc="namespace of the whole training (empty: the launch's own, the root one unless included in a group): its nodes, topics, services and tf frames (NS/env0/...)"/>
+  <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock (simulator 0 of several), and stamps are simulated time"/>
+  <arg name="checkpoint" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/ppos_%s_%s_%s%s%s' % (task_stem, method, seed, '' if preset == 'default' else '_' + preset, '' if alpha == 'default' or method == 'ppo' else '_a' + str(alpha)) + ('' if str(ns) == '' else '_' + str(ns).strip('/').replace('/', '_')) + '.ckpt')" doc="$ROS_HOME (~/.ros)/ppos_TASK_METHOD_SEED[_PRESET][_aALPHA][_NS].ckpt"/>
   <arg name="overwrite" default="false" doc="start afresh even though the checkpoint exists (replacing it); without it or resume:=true an existing checkpoint ends the launch"/>
   <arg name="checkpoint_every" default="10" doc="updates between checkpoints"/>
   <arg name="resume" default="false" doc="continue from the checkpoint: its configuration and budget (unless total_steps is given); method, seed and alpha must match it"/>
@@ -71,102 +78,11 @@
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
 
-  <param if="$(eval local_sim and num_sims == 1)" name="ppos_sim/trainer" value="$(eval 'ppos_manager' if nodelet else '')"/>  <!-- whose actions the simulator takes: nodelets publish as their manager; empty: the first to answer (set in both modes, so that no earlier launch's value stays; local_sim:=false: sim.launch's trainer argument) -->
-  <group unless="$(arg nodelet)">
-    <node if="$(eval local_sim and num_sims == 1)" pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
-      <param name="task" value="$(arg task_ref)"/>
-      <param name="randomise" value="$(arg randomise)"/>
-      <param name="num_envs" value="$(arg num_envs)"/>
-      <param name="num_threads" value="$(arg num_threads)"/>
-      <param name="seed" value="$(arg seed)"/>
-      <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
-      <param name="mode" value="lockstep"/>
-      <param name="tf_rate" value="$(arg tf_rate)"/>
-      <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
-      <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, int(num_threads)))))"/>
-    </node>
-    <node pkg="ppos" type="ppos_trainer" name="ppos_trainer" output="$(arg output)" required="true" clear_params="true">
-      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
-      <rosparam if="$(eval task_config not in ('', 'none') and not resume)" command="load" file="$(arg task_config)"/>
-      <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
-      <!-- One simulator: its network thread beside the simulator's; several: not pinned, as
-           that thread answers all of them. -->
-      <param if="$(eval cpu_affinity and int(num_sims) == 1)" name="lockstep_cpu" value="0"/>
-      <param name="method" value="$(arg method)"/>
-      <param name="seed" value="$(arg seed)"/>
-      <param if="$(eval total_steps != '')" name="total_steps" value="$(arg total_steps)"/>
-      <param name="alpha" type="str" value="$(arg alpha)"/>
-      <param name="checkpoint" value="$(arg checkpoint)"/>
-      <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
-      <param name="resume" value="$(arg resume)"/>
-      <param if="$(eval epochs != '')" name="epochs" value="$(arg epochs)"/>
-      <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
-      <param name="overwrite" value="$(arg overwrite)"/>
-      <param name="bag" value="$(arg bag)"/>
-      <param name="episode_bag" value="$(arg episode_bag)"/>
-      <param name="record_every" value="$(arg record_every)"/>
-      <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
-      <param name="randomise_tests" value="$(arg randomise_tests)"/>
-      <param if="$(eval num_sims > 1)" name="sims" type="yaml" value="$(arg sims)"/>
-    </node>
-  </group>
-
-  <group if="$(arg nodelet)">
-    <node pkg="nodelet" type="nodelet" name="ppos_manager" args="manager" output="$(arg output)" required="true" clear_params="true">
-      <param name="num_worker_threads" value="4"/>
-    </node>
-    <node if="$(eval local_sim and num_sims == 1)" pkg="nodelet" type="nodelet" name="ppos_sim" args="load ppos/SimNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
-      <param name="task" value="$(arg task_ref)"/>
-      <param name="randomise" value="$(arg randomise)"/>
-      <param name="num_envs" value="$(arg num_envs)"/>
-      <param name="num_threads" value="$(arg num_threads)"/>
-      <param name="seed" value="$(arg seed)"/>
-      <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
-      <param name="mode" value="lockstep"/>
-      <param name="tf_rate" value="$(arg tf_rate)"/>
-    </node>
-    <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
-      <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
-      <rosparam if="$(eval task_config not in ('', 'none') and not resume)" command="load" file="$(arg task_config)"/>
-      <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
-      <param name="method" value="$(arg method)"/>
-      <param name="seed" value="$(arg seed)"/>
-      <param if="$(eval total_steps != '')" name="total_steps" value="$(arg total_steps)"/>
-      <param name="alpha" type="str" value="$(arg alpha)"/>
-      <param name="checkpoint" value="$(arg checkpoint)"/>
-      <param name="checkpoint_every" value="$(arg checkpoint_every)"/>
-      <param name="resume" value="$(arg resume)"/>
-      <param if="$(eval epochs != '')" name="epochs" value="$(arg epochs)"/>
-      <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
-      <param name="overwrite" value="$(arg overwrite)"/>
-      <param name="bag" value="$(arg bag)"/>
-      <param name="episode_bag" value="$(arg episode_bag)"/>
-      <param name="record_every" value="$(arg record_every)"/>
-      <param name="shutdown_when_done" value="$(arg shutdown_when_done)"/>
-      <param name="randomise_tests" value="$(arg randomise_tests)"/>
-      <param if="$(eval num_sims > 1)" name="sims" type="yaml" value="$(arg sims)"/>
-    </node>
-  </group>
-
-  <!-- Simulators 0..K-1 of num_sims:=K > 1 (one recursive include, roslaunch having no loop). -->
-  <include if="$(eval local_sim and num_sims > 1)" file="$(dirname)/include/simulators.launch">
-    <arg name="index" value="0"/>
-    <arg name="num_sims" value="$(arg num_sims)"/>
-    <arg name="task" value="$(arg task_ref)"/>
-    <arg name="randomise" value="$(arg randomise)"/>
-    <arg name="seed" value="$(arg seed)"/>
-    <arg name="num_envs" value="$(arg num_envs)"/>
-    <arg name="num_threads" value="$(arg num_threads)"/>
-    <arg name="tf_rate" value="$(arg tf_rate)"/>
-    <arg name="preset_dir" value="$(arg preset_dir)"/>
-    <arg name="nodelet" value="$(arg nodelet)"/>
-    <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
-    <arg name="output" value="$(arg output)"/>
-  </include>
-
-  <!-- Topics of the user's own, recorded beside the run (the run's bag is the trainer's own:
-       every message of the run is in it, the last evaluation included). Uncompressed chunks of
-       4 KB, as the run bag's: a launch killed with SIGKILL keeps all but the last chunk. -->
-  <node if="$(eval record_topics != '')" pkg="rosbag" type="record" name="ppos_record" output="log"
-        args="--chunksize=4 -O $(arg record_bag) $(arg record_topics)"/>
+  <!-- Like every launch file of the package: false sets it too, so that an earlier launch's true
+       on the same roscore does not survive. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- The nodes, in `ns` (roslaunch refuses an empty ns attribute: without one, they are in the
+       launch's own namespace). -->
+  <include if="$(eval str(ns) != '')" ns="$(arg ns)" file="$(dirname)/include/train_nodes.launch" pass_all_args="true"/>
+  <include unless="$(eval str(ns) != '')" file="$(dirname)/include/train_nodes.launch" pass_all_args="true"/>
 </launch>

@@ -15,6 +15,7 @@
   <arg name="nodelet"/>
   <arg name="cpu_affinity"/>
   <arg name="output"/>
+  <arg name="use_sim_time" default="false" doc="/use_sim_time: simulator 0 alone publishes /clock"/>
   <arg name="name" value="ppos_sim_$(arg index)"/>
   <!-- K simulators on one host share its threads instead of each taking them all: a worker that
        spins for its next job steals the core another simulator needs (2 simulators of 2 threads
@@ -35,6 +36,7 @@
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="first_cpu" value="$(arg first_cpu)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
   </include>
 
   <!-- Nodelets publish as their manager: the simulator takes ppos_manager's actions. -->
@@ -50,6 +52,8 @@
     <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
     <param name="mode" value="lockstep"/>
     <param name="tf_rate" value="$(arg tf_rate)"/>
+    <!-- One clock per system: simulator 0's (the others' steps keep pace with it). -->
+    <param name="publish_clock" value="$(eval use_sim_time and int(index) == 0)"/>
   </node>
 
   <include if="$(eval int(index) + 1 &lt; int(num_sims))" file="$(dirname)/simulators.launch">
@@ -65,5 +69,6 @@
     <arg name="nodelet" value="$(arg nodelet)"/>
     <arg name="cpu_affinity" value="$(arg cpu_affinity)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
   </include>
 </launch>
