@@ -2,6 +2,18 @@
 
 namespace ppos::nodes {
 
+std::string namespace_tf_prefix(const std::string& ns) {
+  return normalised_tf_prefix(ns);
+}
+
+std::string normalised_tf_prefix(const std::string& prefix) {
+  const std::size_t first = prefix.find_first_not_of('/');
+  if (first == std::string::npos) return "";
+  std::string out = prefix.substr(first);
+  if (out.back() != '/') out += '/';
+  return out;
+}
+
 std::vector<std::string> body_frame_names(const mjModel* model, const std::string& prefix) {
   std::vector<std::string> frames(static_cast<std::size_t>(model->nbody));
   for (int b = 1; b < model->nbody; ++b) {

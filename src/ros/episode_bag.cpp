@@ -13,8 +13,9 @@
 
 namespace ppos::nodes {
 
-EpisodeBagWriter::EpisodeBagWriter(const std::string& path, const mjModel* model)
-    : path_(path), time_(1.0), frames_(body_frame_names(model, kEpisodeBodyPrefix)) {
+EpisodeBagWriter::EpisodeBagWriter(const std::string& path, const mjModel* model,
+                                   const std::string& frame_prefix)
+    : path_(path), time_(1.0), frames_(body_frame_names(model, frame_prefix)) {
   bag_.open(path_, rosbag::bagmode::Write);  // throws naming it
   // The geometry once per bag, latched on replay (rosbag play), for RViz. A given connection
   // header replaces rosbag's own, so it carries the type fields too.

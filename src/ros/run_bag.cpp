@@ -1,5 +1,6 @@
 #include "ppos/ros/run_bag.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "ppos/ros/message_conversion.hpp"
@@ -29,7 +30,9 @@ void RunBagWriter::write_message(const std::string& topic, M msg, const ros::Tim
                     {"md5sum", ros::message_traits::md5sum<M>()},
                     {"message_definition", ros::message_traits::definition<M>()},
                     {"latching", latched ? "1" : "0"}});
-  bag_.write(topic, stamp, msg, header);
+  // Under /use_sim_time ros::Time::now() is 0 until the first /clock, and rosbag refuses a
+  // time below ros::TIME_MIN (it throws): such a message is bagged at TIME_MIN instead.
+  bag_.write(topic, std::max(stamp, ros::TIME_MIN), msg, header);
 }
 
 void RunBagWriter::write_run_info(const training::TrainingRun& run, const ros::Time& stamp) {

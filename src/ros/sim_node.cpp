@@ -71,9 +71,12 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   tf_every_ = tf_rate > 0.0 ? std::max(1, static_cast<int>(std::lround(1.0 / (tf_rate * dt)))) : 0;
   tf_envs_ = std::clamp(pnh_.param("tf_envs", 1), 0, num_envs);
   world_frame_ = pnh_.param<std::string>("world_frame", "world");
+  // By default the node's namespace: simulators of trainings in different namespaces share one
+  // tf tree without their frames colliding; in the root namespace the frames stay `env<k>/...`.
+  tf_prefix_ = normalised_tf_prefix(
+      pnh_.param<std::string>("tf_prefix", namespace_tf_prefix(nh_.getNamespace())));
   for (int e = 0; e < tf_envs_; ++e) {
-    body_frames_.push_back(
-        body_frame_names(pool_->task(0).model(), "env" + std::to_string(e) + "/"));
+    body_frames_.push_back(body_frame_names(pool_->task(0).model(), env_frame_prefix(e)));
   }
   if (tf_every_ > 0 && tf_envs_ > 0) tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
 
@@ -93,9 +96,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
                tf_envs_);
     }
     const mjModel* model = pool_->task(e).model();
-    const std::string prefix = "env" + std::to_string(e);
-    const auto env_markers =
-        robot_markers(model, body_frame_names(model, prefix + "/"), world_frame_, prefix);
+    const auto env_markers = robot_markers(model, body_frame_names(model, env_frame_prefix(e)),
+                                           world_frame_, "env" + std::to_string(e));
     markers.markers.insert(markers.markers.end(), env_markers.markers.begin(),
                            env_markers.markers.end());
   }
@@ -105,8 +107,8 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   if (publish_clock_) clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 4);
   if (robot_) {
     // A robot's topics: its joint state and base pose out, a joint-group command in.
-    robot_messages_ =
-        std::make_unique<RobotStateMessages>(pool_->task(0).model(), world_frame_, "env0/");
+    robot_messages_ = std::make_unique<RobotStateMessages>(pool_->task(0).model(), world_frame_,
+                                                           env_frame_prefix(0));
     for (const std::string& joint : robot_messages_->skipped()) {
       ROS_WARN("ppos_sim: joint '%s' (ball, or a second free joint) is not published",
                joint.c_str());
@@ -169,6 +171,10 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   ROS_INFO("ppos_sim: %s x %d (%s, %d threads, seed %llu), obs %d, act %d, dt %.4f s",
            task_name_.c_str(), num_envs, mode.c_str(), pool_->num_threads(),
            static_cast<unsigned long long>(seed_), pool_->obs_dim(), pool_->act_dim(), dt);
+}
+
+std::string SimNode::env_frame_prefix(int env) const {
+  return tf_prefix_ + "env" + std::to_string(env) + "/";
 }
 
 void SimNode::pin_workers() {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ppos/ros/body_transforms.hpp"
 #include "ppos/ros/diagnostic_conversion.hpp"
 #include "ppos/ros/get_action_service.hpp"
 #include "ppos/ros/launch_end.hpp"
@@ -77,8 +78,11 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   }
   const evaluation::PolicyEvaluator* evaluator = driver_->run().evaluator();
   if (evaluator && !settings_.episode_bag.empty()) {
-    episode_bag_ = std::make_unique<EpisodeBagWriter>(settings_.episode_bag,
-                                                      evaluator->pool().task(0).model());
+    // Frames under the trainer's namespace (`a/eval/<body>` in /a): the episodes of trainings
+    // in two namespaces replay side by side; in the root namespace `eval/<body>`, as always.
+    episode_bag_ = std::make_unique<EpisodeBagWriter>(
+        settings_.episode_bag, evaluator->pool().task(0).model(),
+        namespace_tf_prefix(nh_.getNamespace()) + kEpisodeBodyPrefix);
     ROS_INFO("ppos_trainer: recording test episodes to %s", settings_.episode_bag.c_str());
   }
   get_action_srv_ = service_nh_.advertiseService("get_action", &TrainerNode::on_get_action, this);

@@ -22,8 +22,10 @@ namespace ppos::nodes {
 class EpisodeBagWriter {
  public:
   /// Opens `path` (throws rosbag::BagException naming it) and writes the geometry of `model`,
-  /// the test environment's, in the frames "eval/<body>".
-  EpisodeBagWriter(const std::string& path, const mjModel* model);
+  /// the test environment's, in the frames `<frame_prefix><body>` ("eval/<body>"; a trainer in
+  /// namespace /a gives "a/eval/", so that the bags of two trainings play side by side).
+  EpisodeBagWriter(const std::string& path, const mjModel* model,
+                   const std::string& frame_prefix = kEpisodeBodyPrefix);
   ~EpisodeBagWriter();
   EpisodeBagWriter(const EpisodeBagWriter&) = delete;
   EpisodeBagWriter& operator=(const EpisodeBagWriter&) = delete;

@@ -32,7 +32,9 @@ class RunBagWriter {
 
   const std::string& path() const { return path_; }
 
-  /// The run's identity (latched on replay), stamped `stamp`.
+  /// The run's identity (latched on replay), stamped `stamp`. Every message is bagged at its
+  /// stamp, or at ros::TIME_MIN if that is earlier (a zero ros::Time::now() under
+  /// /use_sim_time before the first /clock).
   void write_run_info(const training::TrainingRun& run, const ros::Time& stamp);
   /// What a driver step did: its episodes (named after the simulator), its update and its
   /// evaluation, each as the trainer publishes it.

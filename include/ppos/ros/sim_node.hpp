@@ -38,7 +38,12 @@ namespace ppos::nodes {
 ///   `realtime_factor`) holding the last command, with a robot's topics (below) instead of
 ///   observations and actions.
 /// - `tf_rate` [20.0]: body poses broadcast per simulated second (0: none); `tf_envs` [1]:
-///   environments whose bodies are broadcast (frames `envI/<body>`); `world_frame` [world].
+///   environments whose bodies are broadcast (frames `<tf_prefix>envI/<body>`); `world_frame`
+///   [world].
+/// - `tf_prefix` [the node's namespace without its leading '/', and a trailing '/'; empty in
+///   the root namespace]: prefix of every frame the node names (tf, markers, odometry), so that
+///   simulators in two namespaces never broadcast the same frame: in /a, `a/env0/<body>`; in
+///   /, `env0/<body>`. A '/' is appended when missing.
 /// - `republish_period` [1.0]: lockstep, seconds after which an unanswered observation is
 ///   published again (so a late or restarted subscriber still gets it; 0: never).
 /// - `zero_contact_forces` [false]: Ant/Humanoid contact forces read as zeros (mujoco-py
@@ -59,7 +64,8 @@ namespace ppos::nodes {
 ///   first node whose action it applies (logged); realtime takes anyone's.
 ///   Actions of any other node are refused, counted (`refused_foreign`) and logged.
 /// - `visual_envs` [[0]]: environments whose geometry is published on `~robot_markers`
-///   (visualization_msgs/MarkerArray, latched; one marker per geom in the frames `envK/<body>`).
+///   (visualization_msgs/MarkerArray, latched; one marker per geom in the frames
+///   `<tf_prefix>envK/<body>`, marker namespace `envK`).
 /// - `diagnostic_period` [1.0]: seconds between statuses on /diagnostics (wall clock);
 ///   `diagnostic_stall` [5.0]: seconds without an action after which the status warns.
 ///
@@ -71,13 +77,12 @@ namespace ppos::nodes {
 /// Robot mode instead publishes, after every step, `joint_states` (sensor_msgs/JointState of
 /// the hinge and slide joints by the model's names) and, for a model with a free joint,
 /// `odom` (nav_msgs/Odometry of the floating base, frame `world_frame`, child frame
-/// `env0/<body>`, twist in the child frame), subscribes `command` (std_msgs/Float64MultiArray,
-/// act_dim values in actuator order, applied from the next step until the next command; a
-/// command of another size or with NaN/Inf is refused and counted), resets at the end of each
-/// episode (termination or time limit) and publishes the episode's return on `~episodes`
-/// (ppos/Episode, env 0).
-/// Services: `~env_info`, `~reset`. Health: a status on `/diagnostics` (diagnostic_updater;
-/// keys and levels in diagnostic_conversion.hpp).
+/// `<tf_prefix>env0/<body>`, twist in the child frame), subscribes `command`
+/// (std_msgs/Float64MultiArray, act_dim values in actuator order, applied from the next step until
+/// the next command; a command of another size or with NaN/Inf is refused and counted), resets at
+/// the end of each episode (termination or time limit) and publishes the episode's return on
+/// `~episodes` (ppos/Episode, env 0). Services: `~env_info`, `~reset`. Health: a status on
+/// `/diagnostics` (diagnostic_updater; keys and levels in diagnostic_conversion.hpp).
 ///
 /// In lockstep the action callback runs in the thread that `lockstep_thread` names; the
 /// other callbacks run on the node handle's queue; a mutex keeps them apart.
@@ -108,6 +113,8 @@ class SimNode {
   void publish_clock_and_tf();
   /// Pins the pool's workers to worker_cpus_ (if any); throws naming the parameter.
   void pin_workers();
+  /// The frame prefix of environment `env`'s bodies: `<tf_prefix>env<env>/`.
+  std::string env_frame_prefix(int env) const;
   /// The node's health since the previous call (mutex_ held).
   SimHealth health();
 
@@ -154,6 +161,7 @@ class SimNode {
   int tf_every_ = 0;  ///< steps between tf broadcasts (0: off)
   int tf_envs_ = 1;
   std::string world_frame_;
+  std::string tf_prefix_;                              ///< `~tf_prefix`, normalised
   std::vector<std::vector<std::string>> body_frames_;  ///< per broadcast env, per body
 
   std::string trainer_;  ///< `~trainer`, resolved: the only node whose actions are taken
