@@ -11,7 +11,8 @@
      gives the trainer's CPU time per collected step (TCPROS only: in a nodelet manager the
      simulators share its process), 1 / that (the steps/s one trainer could absorb) and how
      many simulators at this run's rate that is.
-     Everything runs in the namespace ppos_bench, apart from a training's /ppos_sim and /ppos_trainer. -->
+     Everything runs in the namespace ppos_bench, apart from a training's /ppos_sim and /ppos_trainer
+     (and so do the simulators' frames: ppos_bench/env0/<body>, tf off by tf_rate:=0). -->
 <launch>
   <arg name="nodelet" default="false"/>
   <arg name="cpu_affinity" default="false" doc="TCPROS: pin the lockstep threads to CPU 0 and the workers to CPU 1.. (the in-process run likewise)"/>

@@ -3,7 +3,9 @@
        roslaunch ppos evaluate.launch checkpoint:=PATH task:=HalfCheetah episodes:=10
      With realtime:=true the simulator runs at the model's rate (for watching in RViz).
      The nodes run in the namespace `ns` (default ppos_evaluate), so that an evaluation next to a
-     training (/ppos_sim, /ppos_trainer) or a served policy (/ppos_policy) replaces none of them. -->
+     training (/ppos_sim, /ppos_trainer) or a served policy (/ppos_policy) replaces none of them;
+     the simulator's tf frames are under it too (ppos_evaluate/env0/<body>), apart from a
+     training's. -->
 <launch>
   <arg name="checkpoint"/>
   <arg name="task" default="HalfCheetah" doc="the checkpoint's task: a name, or a task file (relative to the launching shell)"/>
@@ -14,13 +16,16 @@
   <arg name="num_envs" default="1"/>
   <arg name="seed" default="1000"/>
   <arg name="realtime" default="false"/>
-  <arg name="ns" default="ppos_evaluate" doc="namespace of the simulator, the policy node and their topics"/>
+  <arg name="ns" default="ppos_evaluate" doc="namespace of the simulator, the policy node and their topics, and the simulator's tf prefix (frames NS/env0/BODY)"/>
+  <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock and stamps in simulated time"/>
   <arg name="output" default="screen"/>
   <!-- Loopback by default (ROS 1 has no authentication; docs/security.md): the nodes advertise
        ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
        server listen on loopback too when that address is a loopback one. -->
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
+  <!-- false sets it too, so that an earlier launch's true on the same roscore does not survive. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <group ns="$(arg ns)">
     <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" required="true" clear_params="true">
       <param name="task" value="$(arg task_ref)"/>

@@ -1,6 +1,9 @@
 <!-- Watch a trained policy walk in RViz at real speed: the simulator in realtime mode with one
      environment, the policy node answering its observations from the checkpoint, and RViz on
-     rviz/ppos.rviz (the robot's markers, a camera following env0/torso).
+     rviz/ppos_watch.rviz (the robot's markers, a camera following ppos_watch/env0/torso).
+     Everything is in the namespace `ns`, and so are the simulator's tf frames (its tf prefix
+     is its namespace: ppos_watch/env0/<body>), so that a watch beside a training on the same
+     master replaces none of its nodes and broadcasts none of its frames (env0/<body>).
        roslaunch ppos watch.launch checkpoint:=$HOME/.ros/ppos_HalfCheetah_ppos_0.ckpt task:=HalfCheetah -->
 <launch>
   <arg name="checkpoint" doc="checkpoint written by ppos_trainer"/>
@@ -12,14 +15,17 @@
   <arg name="episodes" default="1000000" doc="episodes to play before stopping"/>
   <arg name="realtime_factor" default="1.0" doc="simulated seconds per wall-clock second"/>
   <arg name="rviz" default="true" doc="start RViz"/>
-  <arg name="rviz_config" default="$(find ppos)/rviz/ppos.rviz"/>
   <arg name="output" default="screen"/>
-  <arg name="ns" default="ppos_watch" doc="namespace of the simulator, the policy node and RViz (names never collide with a training's)"/>
+  <arg name="ns" default="ppos_watch" doc="namespace of the simulator, the policy node and RViz (names never collide with a training's), and the simulator's tf prefix (frames NS/env0/BODY)"/>
+  <arg name="rviz_config" default="$(find ppos)/rviz/ppos_watch.rviz" doc="its camera follows ppos_watch/env0/torso: with another ns, a copy following NS/env0/torso"/>
+  <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock, and RViz and the stamps follow simulated time"/>
   <!-- Loopback by default (ROS 1 has no authentication; docs/security.md): the nodes advertise
        ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
        server listen on loopback too when that address is a loopback one. -->
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
+  <!-- false sets it too, so that an earlier launch's true on the same roscore does not survive. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
   <group ns="$(arg ns)">
   <node pkg="ppos" type="ppos_sim" name="ppos_sim" output="$(arg output)" clear_params="true">
     <param name="task" value="$(arg task_ref)"/>
@@ -38,7 +44,7 @@
     <param name="evaluate" value="true"/>
     <param name="episodes" value="$(arg episodes)"/>
   </node>
-  <!-- rviz/ppos.rviz names the training's /ppos_sim/robot_markers. -->
+  <!-- rviz/ppos_watch.rviz (as rviz/ppos.rviz) names the training's /ppos_sim/robot_markers. -->
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)">
     <remap from="/ppos_sim/robot_markers" to="ppos_sim/robot_markers"/>
   </node>
