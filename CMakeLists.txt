@@ -524,6 +524,17 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_multi_sim ppos_nodes)
   add_dependencies(test_multi_sim ppos_trainer ppos_sim)
   ppos_strict_warnings(test_multi_sim)
+  # Composing (issue 23): two trainings in two namespaces on one master; replay of an episode
+  # bag on the simulated timeline, and a training under /use_sim_time.
+  add_rostest_gtest(test_namespaces test/ros/namespaces.test test/ros/test_namespaces.cpp)
+  target_link_libraries(test_namespaces ppos_nodes)
+  add_dependencies(test_namespaces ppos_trainer ppos_sim)
+  ppos_strict_warnings(test_namespaces)
+  add_rostest_gtest(test_sim_time_replay test/ros/sim_time_replay.test
+                    test/ros/test_sim_time_replay.cpp)
+  target_link_libraries(test_sim_time_replay ppos_nodes)
+  add_dependencies(test_sim_time_replay ppos_trainer ppos_sim)
+  ppos_strict_warnings(test_sim_time_replay)
   add_rostest(test/ros/two_sims_respawn.test DEPENDENCIES test_multi_sim)
   add_rostest(test/ros/late_sim.test DEPENDENCIES test_multi_sim)
   # The trainer's `~sims` errors, and resume with any number of simulators (TrainerNode in the

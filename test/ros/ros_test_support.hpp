@@ -70,10 +70,11 @@ class TrainLaunch {
     }
   }
 
-  /// Waits until the launch's nodes (the trainer and `sims`) are registered and remembers their
+  /// Waits until the launch's nodes (`trainer` and `sims`) are registered and remembers their
   /// processes.
-  bool wait_for_nodes(double timeout, const std::vector<std::string>& sims = {"/ppos_sim"}) {
-    std::vector<std::string> names = {"/ppos_trainer"};
+  bool wait_for_nodes(double timeout, const std::vector<std::string>& sims = {"/ppos_sim"},
+                      const std::string& trainer = "/ppos_trainer") {
+    std::vector<std::string> names = {trainer};
     names.insert(names.end(), sims.begin(), sims.end());
     return spin_until(
                [&] {
