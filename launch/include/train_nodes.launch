@@ -48,6 +48,7 @@
       <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
+      <param name="publish_clock" value="$(arg use_sim_time)"/>  <!-- as sim.launch sets it -->
       <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="0"/>
       <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, int(num_threads)))))"/>
     </node>
@@ -90,6 +91,7 @@
       <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
+      <param name="publish_clock" value="$(arg use_sim_time)"/>  <!-- as sim.launch sets it -->
     </node>
     <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
       <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>

@@ -194,6 +194,8 @@ TEST(LaunchFiles, NodeNamesNeverCollide) {
   const std::map<std::string, Launch> launches = {
       {"train", {"train", "ppos train.launch"}},
       {"train (nodelet)", {"train", "ppos train.launch nodelet:=true"}},
+      {"train (ns:=a)", {"train a", "ppos train.launch ns:=a"}},
+      {"train (ns:=b, nodelet)", {"train b", "ppos train.launch ns:=b nodelet:=true"}},
       {"train (local_sim:=false)", {"train", "ppos train.launch local_sim:=false"}},
       {"sim", {"train", "ppos sim.launch"}},
       {"machines", {"train", "ppos machines.launch"}},
@@ -553,6 +555,70 @@ TEST(SimLaunch, SimulatorKRunsOnItsOwnTopics) {
   EXPECT_TRUE(subscribed.count("/ppos_sim_1/actions")) << output;
   EXPECT_FALSE(published.count("/observations")) << output;
   EXPECT_FALSE(subscribed.count("/actions")) << output;
+}
+
+// train.launch ns:=NS puts the whole training, in every setup, under /NS: the same nodes,
+// parameters and remappings (all relative) as in the root namespace, each under /NS, apart from
+// the global /use_sim_time; the default (empty) ns changes nothing. A namespaced training's
+// default checkpoint is its own.
+TEST(TrainLaunch, NsPutsTheWholeTrainingInANamespace) {
+  const std::set<std::string> global = {"/use_sim_time", "/rosdistro", "/rosversion"};
+  for (const std::string setup : {"", "nodelet:=true", "num_sims:=2", "num_sims:=2 nodelet:=true",
+                                  "local_sim:=false", "record_topics:=/x"}) {
+    const std::string args = setup + " checkpoint:=/tmp/x.ckpt";
+    const LaunchConfig root = launch_config("train.launch", args);
+    const LaunchConfig empty = launch_config("train.launch", args + " ns:=");
+    EXPECT_EQ(empty.params, root.params) << setup;
+    EXPECT_EQ(empty.remaps, root.remaps) << setup;
+    for (const std::string ns : {"a", "/a/b"}) {
+      const LaunchConfig in_ns = launch_config("train.launch", args + " ns:=" + ns);
+      const std::string under = ns[0] == '/' ? ns : "/" + ns;
+      std::map<std::string, std::string> params;
+      for (const auto& [name, value] : root.params) {
+        params[global.count(name) ? name : under + name] = value;
+      }
+      std::map<std::string, std::vector<std::string>> remaps;
+      for (const auto& [node, node_remaps] : root.remaps) remaps[under + node] = node_remaps;
+      EXPECT_EQ(in_ns.params, params) << setup << " ns:=" << ns << "\n" << in_ns.output;
+      EXPECT_EQ(in_ns.remaps, remaps) << setup << " ns:=" << ns << "\n" << in_ns.output;
+    }
+  }
+  const LaunchConfig a = launch_config("train.launch", "ns:=a task:=Hopper seed:=3");
+  const std::string checkpoint = a.params["/a/ppos_trainer/checkpoint"];
+  EXPECT_NE(checkpoint.find("/ppos_Hopper_ppos_3_a.ckpt'"), std::string::npos) << checkpoint;
+  EXPECT_EQ(launch_nodes("ppos train.launch ns:=a"),
+            (std::set<std::string>{"/a/ppos_sim", "/a/ppos_trainer"}));
+}
+
+// use_sim_time:= sets /use_sim_time (false too: an earlier launch's true does not survive),
+// and one simulator of a training publishes /clock: the only one, or simulator 0 of several.
+TEST(LaunchFiles, UseSimTimeSetsTheParameterAndOneSimulatorPublishesTheClock) {
+  for (const std::string launch :
+       {"train.launch", "sim.launch", "watch.launch checkpoint:=/tmp/x.ckpt",
+        "evaluate.launch checkpoint:=/tmp/x.ckpt"}) {
+    const std::string file = launch.substr(0, launch.find(' '));
+    const std::string args = launch.size() > file.size() ? launch.substr(file.size()) : "";
+    LaunchConfig off = launch_config(file, args);
+    LaunchConfig on = launch_config(file, args + " use_sim_time:=true");
+    EXPECT_EQ(off.params["/use_sim_time"], "False") << launch << "\n" << off.output;
+    EXPECT_EQ(on.params["/use_sim_time"], "True") << launch << "\n" << on.output;
+  }
+  for (const std::string mode : {"", " nodelet:=true"}) {
+    LaunchConfig one = launch_config("train.launch", "use_sim_time:=true" + mode);
+    EXPECT_EQ(one.params["/ppos_sim/publish_clock"], "True") << mode << one.output;
+    LaunchConfig three = launch_config("train.launch", "use_sim_time:=true num_sims:=3" + mode);
+    EXPECT_EQ(three.params["/ppos_sim_0/publish_clock"], "True") << mode << three.output;
+    EXPECT_EQ(three.params["/ppos_sim_1/publish_clock"], "False") << mode << three.output;
+    EXPECT_EQ(three.params["/ppos_sim_2/publish_clock"], "False") << mode << three.output;
+  }
+  EXPECT_EQ(launch_config("sim.launch", "use_sim_time:=true").params["/ppos_sim/publish_clock"],
+            "True");
+  EXPECT_EQ(launch_config("sim.launch", "use_sim_time:=true index:=0")
+                .params["/ppos_sim_0/publish_clock"],
+            "True");
+  EXPECT_EQ(launch_config("sim.launch", "use_sim_time:=true index:=1")
+                .params["/ppos_sim_1/publish_clock"],
+            "False");
 }
 
 class ShortTraining : public ::testing::Test {
