@@ -583,7 +583,7 @@ TEST(TrainLaunch, NsPutsTheWholeTrainingInANamespace) {
       EXPECT_EQ(in_ns.remaps, remaps) << setup << " ns:=" << ns << "\n" << in_ns.output;
     }
   }
-  const LaunchConfig a = launch_config("train.launch", "ns:=a task:=Hopper seed:=3");
+  LaunchConfig a = launch_config("train.launch", "ns:=a task:=Hopper seed:=3");
   const std::string checkpoint = a.params["/a/ppos_trainer/checkpoint"];
   EXPECT_NE(checkpoint.find("/ppos_Hopper_ppos_3_a.ckpt'"), std::string::npos) << checkpoint;
   EXPECT_EQ(launch_nodes("ppos train.launch ns:=a"),

@@ -51,22 +51,26 @@ struct RecordedPose {
   double x = 0.0, y = 0.0, z = 0.0;
 };
 
-/// Writes an InvertedPendulum episode of `steps` steps (a small push on the cart, so that the
-/// pole moves) with EpisodeBagWriter, as a trainer records a test episode.
+/// Writes InvertedPendulum episodes with EpisodeBagWriter, as a trainer records its test
+/// episodes, until they hold at least `steps` states: without a policy the pole falls within
+/// a second, so it takes several (one simulated second apart).
 void write_episode_bag(const std::string& path, int steps) {
   const auto task = ppos::envs::make_task("InvertedPendulum");
-  ppos::training::EpisodeRecording episode;
-  std::vector<double> obs(static_cast<std::size_t>(task->obs_dim()));
-  std::vector<double> action(static_cast<std::size_t>(task->act_dim()), 0.2);
-  task->reset(obs.data());
-  episode.add(0, *task, obs.data(), nullptr, 0.0, false, false);
-  for (int t = 1; t <= steps; ++t) {
-    const ppos::envs::StepOutcome o = task->step(action.data(), task->act_dim(), obs.data());
-    episode.add(t, *task, obs.data(), action.data(), o.reward, o.terminated, o.truncated);
-    if (o.terminated || o.truncated) break;
-  }
   ppos::nodes::EpisodeBagWriter writer(path, task->model());
-  writer.write(episode);
+  std::vector<double> obs(static_cast<std::size_t>(task->obs_dim()));
+  const std::vector<double> action(static_cast<std::size_t>(task->act_dim()), 0.0);
+  for (int states = 0; states < steps;) {
+    ppos::training::EpisodeRecording episode;
+    task->reset(obs.data());
+    episode.add(0, *task, obs.data(), nullptr, 0.0, false, false);
+    for (int t = 1; t <= 1000; ++t) {
+      const ppos::envs::StepOutcome o = task->step(action.data(), task->act_dim(), obs.data());
+      episode.add(t, *task, obs.data(), action.data(), o.reward, o.terminated, o.truncated);
+      if (o.terminated || o.truncated) break;
+    }
+    for (const auto& s : episode.steps) states += s.has_state ? 1 : 0;
+    writer.write(episode);
+  }
   writer.close();
 }
 
@@ -90,11 +94,11 @@ std::vector<RecordedPose> recorded_poses(const std::string& path) {
 TEST(SimTimeReplay, RosbagPlayClockDrivesTfAtTheRecordedSimulatedStamps) {
   ASSERT_TRUE(ros::Time::isSimTime()) << "the test runs under /use_sim_time";
   const std::string bag_path = prefix() + "_episodes.bag";
-  write_episode_bag(bag_path, 60);  // 60 x 0.04 s: 2.4 simulated seconds
+  write_episode_bag(bag_path, 60);  // 60 x 0.04 s, and the pauses: some 5 simulated seconds
   const std::vector<RecordedPose> poses = recorded_poses(bag_path);
-  ASSERT_GE(poses.size(), 30u);
-  // The simulated timeline starts at 1 s (rosbag cannot hold time 0).
-  EXPECT_NEAR(poses.front().stamp.toSec(), 1.04, 1e-9);
+  ASSERT_GE(poses.size(), 60u);
+  // The simulated timeline starts at 1 s (rosbag cannot hold time 0): the reset state first.
+  EXPECT_NEAR(poses.front().stamp.toSec(), 1.0, 1e-9);
 
   ros::NodeHandle nh;
   // Each /clock with the wall time it came at; each tf message with the clock when it came.
@@ -172,12 +176,17 @@ TEST(SimTimeReplay, ATrainingUnderSimTimeRecordsItsRunFromTimeZeroOn) {
   ASSERT_TRUE(fs::exists(bag)) << read_file(log);
   rosbag::Bag run(bag, rosbag::bagmode::Read);
   std::map<std::string, int> count;
+  ros::Time run_info_time;
   for (const rosbag::MessageInstance& m : rosbag::View(run)) {
     ++count[m.getTopic()];
     EXPECT_GE(m.getTime(), ros::TIME_MIN) << m.getTopic();
+    if (m.getTopic() == "/ppos_trainer/run_info") run_info_time = m.getTime();
   }
   run.close();
   EXPECT_EQ(count["/ppos_trainer/run_info"], 1);
+  // Written before the simulator's clock left 0 (it waits for the trainer's first actions):
+  // at ros::TIME_MIN, where rosbag would have refused time 0.
+  EXPECT_EQ(run_info_time, ros::TIME_MIN);
   EXPECT_EQ(count["/ppos_trainer/updates"], 1);  // 2048 steps / (8 envs x 256)
   EXPECT_EQ(count["/ppos_trainer/evaluations"], 1);
   // The episode bag on the simulated timeline, from 1 s on.
