@@ -34,7 +34,8 @@ void expect_marker_matches_geom(const mjModel* m, int g, const Marker& marker,
   SCOPED_TRACE("geom " + std::to_string(g) + " (" + (mj_id2name(m, mjOBJ_GEOM, g) ?: "") + ")");
   const double* size = m->geom_size + 3 * g;
   const int body = m->geom_bodyid[g];
-  // The simulator's tf frames: env<k>/<body name>, "body<i>" for unnamed bodies (Ant's legs).
+  // The simulator's tf frames: <tf prefix>env<k>/<body name>, "body<i>" for unnamed bodies
+  // (Ant's legs).
   const std::string frame = ppos::nodes::body_frame_names(m, env_prefix + "/")[body];
   EXPECT_EQ(marker.header.frame_id, body == 0 ? std::string("world") : frame);
   EXPECT_TRUE(marker.frame_locked);
@@ -139,7 +140,8 @@ TEST_P(RobotMarkersTest, OneMarkerPerGeomInFramesTfResolves) {
       const Marker& marker = r.markers.markers[static_cast<std::size_t>(e * m->ngeom + g)];
       EXPECT_EQ(marker.ns, prefix);
       EXPECT_EQ(marker.id, g);
-      expect_marker_matches_geom(m, g, marker, prefix);
+      // In the simulator's namespace /<task>, its tf prefix: frames <task>/env<k>/<body>.
+      expect_marker_matches_geom(m, g, marker, task + "/" + prefix);
     }
   }
   // Every marker's frame reaches the world frame through the simulator's tf.
