@@ -6,9 +6,11 @@
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <tf2_msgs/TFMessage.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -293,6 +295,33 @@ TEST_F(SimNodeTest, PublishesSimulatedClockAndBodyPoses) {
     EXPECT_TRUE(frames.count(std::string("env0/") + body)) << "no frame env0/" << body;
   }
   EXPECT_EQ(frames.count("env1/torso"), 0u);  // tf_envs defaults to 1
+}
+
+// The frames of the robot markers (and of tf) carry the tf prefix: by default the node's
+// namespace (/rt/ppos_sim: rt/env0/<body>; the root one's are env0/<body>, above), or ~tf_prefix.
+TEST(SimNodeFrames, TheTfPrefixIsTheNamespaceUnlessGiven) {
+  ros::NodeHandle nh;
+  std::map<std::string, std::set<std::string>> frames;  // per simulator
+  std::vector<ros::Subscriber> subs;
+  for (const std::string sim : {"/ppos_sim", "/rt/ppos_sim", "/owned/ppos_sim"}) {
+    subs.push_back(nh.subscribe<visualization_msgs::MarkerArray>(
+        sim + "/robot_markers", 1,
+        [&frames, sim](const visualization_msgs::MarkerArray::ConstPtr& m) {
+          for (const auto& marker : m->markers) frames[sim].insert(marker.header.frame_id);
+        }));
+  }
+  ASSERT_TRUE(spin_until([&] { return frames.size() == 3; }, 20.0)) << frames.size();
+  EXPECT_TRUE(frames["/ppos_sim"].count("env0/torso"));
+  EXPECT_TRUE(frames["/rt/ppos_sim"].count("rt/env0/pole"));
+  EXPECT_TRUE(frames["/owned/ppos_sim"].count("robot_a/env0/torso"));
+  for (const auto& [sim, sim_frames] : frames) {
+    const std::string prefix = sim == "/ppos_sim"      ? "env0/"
+                               : sim == "/rt/ppos_sim" ? "rt/env0/"
+                                                       : "robot_a/env0/";
+    for (const std::string& frame : sim_frames) {
+      EXPECT_TRUE(frame == "world" || frame.rfind(prefix, 0) == 0) << sim << ": " << frame;
+    }
+  }
 }
 
 TEST(RealtimeSimNode, StepsAtTheModelRateWithoutActions) {
