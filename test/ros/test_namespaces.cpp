@@ -2,7 +2,8 @@
 // train.launch included in <group ns="a"> by namespaces.test, training b is train.launch
 // ns:=b started here. Each writes a complete run bag of its own budget (its run_info, every
 // update and evaluation, the episodes of its own simulator), its episode bag in its own
-// frames (a/eval/<body>), its messages on its own topics, and the shared tf tree holds both
+// frames (a/eval/<body>), its messages on its own topics (b runs in a nodelet manager, a over
+// TCPROS), and the shared tf tree holds both
 // simulators' frames, a/env0/<body> and b/env0/<body>, and no unprefixed env0/<body>.
 
 #include <gtest/gtest.h>
@@ -136,9 +137,11 @@ TEST(Namespaces, TwoTrainingsInTwoNamespacesWriteTheirOwnBagsAndFrames) {
 
   const std::string bag_a = prefix() + "_a.bag", bag_b = prefix() + "_b.bag";
   const std::string log_b = prefix() + "_b.log";
+  // b in one nodelet manager (/b/ppos_manager): its simulator takes the actions of the manager
+  // of its own namespace.
   TrainLaunch b(
-      {"ns:=b", "task:=InvertedPendulum", "seed:=2", "total_steps:=4096", "epochs:=2",
-       "test_episodes:=1", "record_episodes:=true", "record_every:=1", "bag:=" + bag_b,
+      {"ns:=b", "nodelet:=true", "task:=InvertedPendulum", "seed:=2", "total_steps:=4096",
+       "epochs:=2", "test_episodes:=1", "record_episodes:=true", "record_every:=1", "bag:=" + bag_b,
        "checkpoint:=" + prefix() + "_b.ckpt", "shutdown_when_done:=false", "output:=screen"},
       log_b);
   ASSERT_TRUE(b.wait_for_nodes(60.0, {"/b/ppos_sim"}, "/b/ppos_trainer")) << read_file(log_b);
