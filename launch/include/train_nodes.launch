@@ -1,6 +1,7 @@
 <!-- The nodes of train.launch (see there): the simulator(s), the trainer, the nodelet manager
-     and the recorder, every name relative, so that train.launch's <group ns="$(arg ns)"> (or a
-     <group ns> around an <include> of train.launch) puts the whole training in one namespace.
+     and the recorder, every name relative, so that train.launch's include of this file in its
+     ns (or a <group ns> around an include of train.launch) puts the whole training in one
+     namespace.
      train.launch gives every argument (pass_all_args) once it has checked them: not meant to
      be run alone. -->
 <launch>
