@@ -18,8 +18,8 @@
      ~episodes (docs/interfaces.md, "Controller mode"):
        roslaunch ppos sim.launch mode:=robot task:=CartPoleSwingUp randomise:=false
      The simulator of a training in a namespace (train.launch ns:=NS local_sim:=false) is
-     started in that namespace: ROS_NAMESPACE=NS roslaunch ppos sim.launch (or an include in
-     <group ns="NS">); its tf frames are then NS/env0/<body>. -->
+     started in that namespace: roslaunch ppos sim.launch namespace:=NS (or an include of this
+     file in <group ns="NS">); its tf frames are then NS/env0/<body>. -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum; a task file (path/to/robot.yaml, relative to the launching shell's directory), or the name of one in $PPOS_TASK_PATH or the package's tasks/"/>
   <!-- The node runs in $ROS_HOME: a relative task file path is made absolute here. -->
@@ -31,6 +31,7 @@
   <arg name="index" default="" doc="empty: the one simulator of a training (ppos_sim, topics /observations and /actions); k: simulator k of several (ppos_sim_k, topics ppos_sim_k/observations and ppos_sim_k/actions, seed + k)"/>
   <arg name="check_index" value="$(eval 1 if str(index) == '' or str(index).isdigit() else int('sim.launch: index:=%s must be empty or an integer >= 0' % index))"/>
   <arg name="ns" default="$(eval 'ppos_sim' if str(index) == '' else 'ppos_sim_%s' % index)" doc="the simulator's name, under which its services (env_info, reset) are: what the trainer's `sim` parameter (or an entry of its `sims` list) names (train.launch: ppos_sim; with index:=k, ppos_sim_k)"/>
+  <arg name="namespace" default="" doc="the namespace of the simulator: its training's (train.launch ns:=NS local_sim:=false); empty: the launch's own"/>
   <arg name="trainer" default="" doc="the caller id whose actions the simulator takes (a trainer in a nodelet manager publishes as its manager: ppos_manager); empty: the first trainer to answer"/>
   <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU first_cpu and the workers to CPUs first_cpu+1..first_cpu+num_threads-1 (for a machine given to the simulator)"/>
   <arg name="first_cpu" default="0" doc="with cpu_affinity: the lockstep thread's CPU (train.launch num_sims:=K gives simulator k its own CPUs)"/>
@@ -59,25 +60,7 @@
 
   <!-- false sets it too, so that an earlier launch's true on the same roscore does not survive. -->
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
-  <node pkg="ppos" type="ppos_sim" name="$(arg ns)" output="$(arg output)" required="true" clear_params="true">
-    <!-- One of several: its own topics, named after it, which its env_info tells the trainer. -->
-    <remap if="$(eval str(index) != '')" from="observations" to="$(arg ns)/observations"/>
-    <remap if="$(eval str(index) != '')" from="actions" to="$(arg ns)/actions"/>
-    <!-- A robot: its topics, remappable (a real robot's names, the controller's). -->
-    <remap if="$(eval mode == 'robot')" from="joint_states" to="$(arg joint_states)"/>
-    <remap if="$(eval mode == 'robot')" from="odom" to="$(arg odom)"/>
-    <remap if="$(eval mode == 'robot')" from="command" to="$(arg command)"/>
-    <param name="task" value="$(arg task_ref)"/>
-    <param name="randomise" value="$(arg randomise)"/>
-    <param name="num_envs" value="$(eval 1 if mode == 'robot' else num_envs)"/>
-    <param name="num_threads" value="$(arg num_threads)"/>
-    <param name="seed" value="$(eval seed if str(index) == '' else int(seed) + int(index))"/>
-    <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
-    <param name="mode" value="$(arg mode)"/>
-    <param name="tf_rate" value="$(arg tf_rate)"/>
-    <param name="trainer" value="$(arg trainer)"/>
-    <param name="publish_clock" value="$(eval use_sim_time and str(index) in ('', '0'))"/>
-    <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="$(arg first_cpu)"/>
-    <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(int(first_cpu) + 1, int(first_cpu) + int(num_threads)))))"/>
-  </node>
+  <!-- The node, in `namespace` (roslaunch refuses an empty ns attribute). -->
+  <include if="$(eval str(namespace) != '')" ns="$(arg namespace)" file="$(dirname)/include/sim_node.launch" pass_all_args="true"/>
+  <include unless="$(eval str(namespace) != '')" file="$(dirname)/include/sim_node.launch" pass_all_args="true"/>
 </launch>

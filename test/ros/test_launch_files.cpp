@@ -588,6 +588,24 @@ TEST(TrainLaunch, NsPutsTheWholeTrainingInANamespace) {
   EXPECT_NE(checkpoint.find("/ppos_Hopper_ppos_3_a.ckpt'"), std::string::npos) << checkpoint;
   EXPECT_EQ(launch_nodes("ppos train.launch ns:=a"),
             (std::set<std::string>{"/a/ppos_sim", "/a/ppos_trainer"}));
+  // Split: sim.launch namespace:=NS starts the simulator of train.launch ns:=NS local_sim:=false.
+  for (const std::string index : {"", "1"}) {
+    // Two simulators on one host share num_threads: 4 gives each sim.launch's 2.
+    const std::string sims = index.empty() ? "" : " num_sims:=2";
+    LaunchConfig whole = launch_config(
+        "train.launch", "ns:=a seed:=7" + sims + (index.empty() ? "" : " num_threads:=4"));
+    LaunchConfig split = launch_config("train.launch", "ns:=a seed:=7 local_sim:=false" + sims);
+    const LaunchConfig sim = launch_config(
+        "sim.launch", "namespace:=a seed:=7" + (index.empty() ? "" : " index:=" + index));
+    const std::string name = index.empty() ? "/a/ppos_sim" : "/a/ppos_sim_" + index;
+    EXPECT_EQ(node_names(sim), std::set<std::string>{name}) << sim.output;
+    for (const auto& [param, value] : sim.params) {
+      if (param.rfind(name + "/", 0) != 0) continue;
+      EXPECT_EQ(whole.params[param], value) << param;
+    }
+    EXPECT_EQ(sim.remaps.at(name), whole.remaps[name]);
+    EXPECT_FALSE(split.remaps.count(name));
+  }
 }
 
 // use_sim_time:= sets /use_sim_time (false too: an earlier launch's true does not survive),
