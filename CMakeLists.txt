@@ -679,6 +679,8 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_rviz_view PRIVATE ${PROJECT_SOURCE_DIR}/include)  # node_pid.hpp
   ppos_strict_warnings(test_rviz_view)
   add_dependencies(test_rviz_view ppos_sim)
+  # The same view through watch.launch's rviz/ppos_watch.rviz and its frames (ppos_watch/env0/...).
+  add_rostest(test/ros/rviz_watch_view.test DEPENDENCIES test_rviz_view)
   # An episode of a real training rendered offscreen, encoded and probed; bad inputs.
   add_rostest_gtest(test_render_episode test/render/render_episode.test
     test/render/test_render_episode.cpp)
