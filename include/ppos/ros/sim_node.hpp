@@ -78,11 +78,12 @@ namespace ppos::nodes {
 /// the hinge and slide joints by the model's names) and, for a model with a free joint,
 /// `odom` (nav_msgs/Odometry of the floating base, frame `world_frame`, child frame
 /// `<tf_prefix>env0/<body>`, twist in the child frame), subscribes `command`
-/// (std_msgs/Float64MultiArray, act_dim values in actuator order, applied from the next step until
-/// the next command; a command of another size or with NaN/Inf is refused and counted), resets at
-/// the end of each episode (termination or time limit) and publishes the episode's return on
-/// `~episodes` (ppos/Episode, env 0). Services: `~env_info`, `~reset`. Health: a status on
-/// `/diagnostics` (diagnostic_updater; keys and levels in diagnostic_conversion.hpp).
+/// (std_msgs/Float64MultiArray, act_dim values in actuator order, applied from the next step
+/// until the next command; a command of another size or with NaN/Inf is refused and counted),
+/// resets at the end of each episode (termination or time limit) and publishes the episode's
+/// return on `~episodes` (ppos/Episode, env 0).
+/// Services: `~env_info`, `~reset`. Health: a status on `/diagnostics` (diagnostic_updater;
+/// keys and levels in diagnostic_conversion.hpp).
 ///
 /// In lockstep the action callback runs in the thread that `lockstep_thread` names; the
 /// other callbacks run on the node handle's queue; a mutex keeps them apart.
