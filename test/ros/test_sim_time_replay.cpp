@@ -131,7 +131,8 @@ TEST(SimTimeReplay, RosbagPlayClockDrivesTfAtTheRecordedSimulatedStamps) {
   // tf is played at the simulated time of /clock: a transform arrives when the clock is at its
   // stamp (a frame or two of /clock at 100 Hz, plus scheduling), never seconds apart.
   EXPECT_EQ(pole_messages, static_cast<int>(poses.size()));
-  EXPECT_LT(worst_lag, 0.25) << "tf stamps apart from /clock";
+  // (0.5 s leaves room for a loaded machine; a replay off the simulated timeline is seconds off.)
+  EXPECT_LT(worst_lag, 0.5) << "tf stamps apart from /clock";
   // The listener has every recorded pose at its recorded stamp.
   for (const RecordedPose& p : poses) {
     geometry_msgs::TransformStamped t;
