@@ -524,6 +524,17 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_multi_sim ppos_nodes)
   add_dependencies(test_multi_sim ppos_trainer ppos_sim)
   ppos_strict_warnings(test_multi_sim)
+  # Composing (issue 23): two trainings in two namespaces on one master; replay of an episode
+  # bag on the simulated timeline, and a training under /use_sim_time.
+  add_rostest_gtest(test_namespaces test/ros/namespaces.test test/ros/test_namespaces.cpp)
+  target_link_libraries(test_namespaces ppos_nodes)
+  add_dependencies(test_namespaces ppos_trainer ppos_sim)
+  ppos_strict_warnings(test_namespaces)
+  add_rostest_gtest(test_sim_time_replay test/ros/sim_time_replay.test
+                    test/ros/test_sim_time_replay.cpp)
+  target_link_libraries(test_sim_time_replay ppos_nodes)
+  add_dependencies(test_sim_time_replay ppos_trainer ppos_sim)
+  ppos_strict_warnings(test_sim_time_replay)
   add_rostest(test/ros/two_sims_respawn.test DEPENDENCIES test_multi_sim)
   add_rostest(test/ros/late_sim.test DEPENDENCIES test_multi_sim)
   # The trainer's `~sims` errors, and resume with any number of simulators (TrainerNode in the
@@ -668,6 +679,8 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_rviz_view PRIVATE ${PROJECT_SOURCE_DIR}/include)  # node_pid.hpp
   ppos_strict_warnings(test_rviz_view)
   add_dependencies(test_rviz_view ppos_sim)
+  # The same view through watch.launch's rviz/ppos_watch.rviz and its frames (ppos_watch/env0/...).
+  add_rostest(test/ros/rviz_watch_view.test DEPENDENCIES test_rviz_view)
   # An episode of a real training rendered offscreen, encoded and probed; bad inputs.
   add_rostest_gtest(test_render_episode test/render/render_episode.test
     test/render/test_render_episode.cpp)

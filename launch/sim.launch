@@ -16,7 +16,10 @@
      one environment stepped in real time, publishing joint_states (and odom for a model with
      a free joint), taking Float64MultiArray commands on `command`, its episodes' returns on
      ~episodes (docs/interfaces.md, "Controller mode"):
-       roslaunch ppos sim.launch mode:=robot task:=CartPoleSwingUp randomise:=false -->
+       roslaunch ppos sim.launch mode:=robot task:=CartPoleSwingUp randomise:=false
+     The simulator of a training in a namespace (train.launch ns:=NS local_sim:=false) is
+     started in that namespace: roslaunch ppos sim.launch namespace:=NS (or an include of this
+     file in <group ns="NS">); its tf frames are then NS/env0/<body>. -->
 <launch>
   <arg name="task" default="HalfCheetah" doc="HalfCheetah, Ant, Humanoid, Swimmer, Reacher, Hopper, Walker2d, InvertedPendulum; a task file (path/to/robot.yaml, relative to the launching shell's directory), or the name of one in $PPOS_TASK_PATH or the package's tasks/"/>
   <!-- The node runs in $ROS_HOME: a relative task file path is made absolute here. -->
@@ -28,6 +31,7 @@
   <arg name="index" default="" doc="empty: the one simulator of a training (ppos_sim, topics /observations and /actions); k: simulator k of several (ppos_sim_k, topics ppos_sim_k/observations and ppos_sim_k/actions, seed + k)"/>
   <arg name="check_index" value="$(eval 1 if str(index) == '' or str(index).isdigit() else int('sim.launch: index:=%s must be empty or an integer >= 0' % index))"/>
   <arg name="ns" default="$(eval 'ppos_sim' if str(index) == '' else 'ppos_sim_%s' % index)" doc="the simulator's name, under which its services (env_info, reset) are: what the trainer's `sim` parameter (or an entry of its `sims` list) names (train.launch: ppos_sim; with index:=k, ppos_sim_k)"/>
+  <arg name="namespace" default="" doc="the namespace of the simulator: its training's (train.launch ns:=NS local_sim:=false); empty: the launch's own"/>
   <arg name="trainer" default="" doc="the caller id whose actions the simulator takes (a trainer in a nodelet manager publishes as its manager: ppos_manager); empty: the first trainer to answer"/>
   <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU first_cpu and the workers to CPUs first_cpu+1..first_cpu+num_threads-1 (for a machine given to the simulator)"/>
   <arg name="first_cpu" default="0" doc="with cpu_affinity: the lockstep thread's CPU (train.launch num_sims:=K gives simulator k its own CPUs)"/>
@@ -40,6 +44,7 @@
   <arg name="odom" default="odom" doc="mode:=robot: the nav_msgs/Odometry topic of a floating base"/>
   <arg name="command" default="command" doc="mode:=robot: the std_msgs/Float64MultiArray topic of the commands it takes"/>
   <arg name="output" default="screen"/>
+  <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock (with index:=k, simulator 0 only: one clock per system) and stamps its messages and tf in simulated time"/>
   <arg name="address" default="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))" doc="the address the node advertises (its ROS_HOSTNAME): by default the launching shell's ROS_HOSTNAME, else ROS_IP, else localhost; machines.launch gives the remote host's own"/>
 
   <arg name="check_num_envs" value="$(eval 1 if str(num_envs).isdigit() and int(num_envs) > 0 else int('sim.launch: num_envs:=%s must be a positive integer' % num_envs))"/>
@@ -53,24 +58,9 @@
   <env name="ROS_HOSTNAME" value="$(arg address)"/>
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>
 
-  <node pkg="ppos" type="ppos_sim" name="$(arg ns)" output="$(arg output)" required="true" clear_params="true">
-    <!-- One of several: its own topics, named after it, which its env_info tells the trainer. -->
-    <remap if="$(eval str(index) != '')" from="observations" to="$(arg ns)/observations"/>
-    <remap if="$(eval str(index) != '')" from="actions" to="$(arg ns)/actions"/>
-    <!-- A robot: its topics, remappable (a real robot's names, the controller's). -->
-    <remap if="$(eval mode == 'robot')" from="joint_states" to="$(arg joint_states)"/>
-    <remap if="$(eval mode == 'robot')" from="odom" to="$(arg odom)"/>
-    <remap if="$(eval mode == 'robot')" from="command" to="$(arg command)"/>
-    <param name="task" value="$(arg task_ref)"/>
-    <param name="randomise" value="$(arg randomise)"/>
-    <param name="num_envs" value="$(eval 1 if mode == 'robot' else num_envs)"/>
-    <param name="num_threads" value="$(arg num_threads)"/>
-    <param name="seed" value="$(eval seed if str(index) == '' else int(seed) + int(index))"/>
-    <rosparam command="load" file="$(arg preset_dir)/sim.yaml"/>
-    <param name="mode" value="$(arg mode)"/>
-    <param name="tf_rate" value="$(arg tf_rate)"/>
-    <param name="trainer" value="$(arg trainer)"/>
-    <param if="$(arg cpu_affinity)" name="lockstep_cpu" value="$(arg first_cpu)"/>
-    <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(int(first_cpu) + 1, int(first_cpu) + int(num_threads)))))"/>
-  </node>
+  <!-- false sets it too, so that an earlier launch's true on the same roscore does not survive. -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- The node, in `namespace` (roslaunch refuses an empty ns attribute). -->
+  <include if="$(eval str(namespace) != '')" ns="$(arg namespace)" file="$(dirname)/include/sim_node.launch" pass_all_args="true"/>
+  <include unless="$(eval str(namespace) != '')" file="$(dirname)/include/sim_node.launch" pass_all_args="true"/>
 </launch>
