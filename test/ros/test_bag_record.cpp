@@ -183,9 +183,11 @@ TEST(BagRecord, TheBagOfTwoSimulatorsHoldsTheEpisodesOfBoth) {
   ros::Subscriber sub = nh.subscribe<ppos::Evaluation>(
       "/ppos_trainer/evaluations", 10,
       [&](const ppos::Evaluation::ConstPtr&) { ++evaluations_seen; });
-  // 2 x 4 environments: rollouts of 256 x 8 = 2048 samples, from both.
+  // 2 x 4 environments: rollouts of 256 x 8 = 2048 samples, from both. A simulator that was not
+  // up at the trainer's first call joins at its next one, a second later: the budget lasts
+  // several seconds, so that both are in the run however the two start.
   TrainLaunch launch(training_args(bag_path,
-                                   "num_sims:=2 num_envs:=4 seed:=5 total_steps:=8192 epochs:=2 "
+                                   "num_sims:=2 num_envs:=4 seed:=5 total_steps:=131072 epochs:=2 "
                                    "test_episodes:=2 tf_rate:=0 shutdown_when_done:=false"),
                      prefix() + "_two_sims.log");
   ASSERT_TRUE(launch.wait_for_nodes(60.0, {"/ppos_sim_0", "/ppos_sim_1"}))
@@ -206,7 +208,7 @@ TEST(BagRecord, TheBagOfTwoSimulatorsHoldsTheEpisodesOfBoth) {
   EXPECT_GT(episodes["/ppos_sim_0"], 0);
   EXPECT_GT(episodes["/ppos_sim_1"], 0);
   EXPECT_EQ(episodes.size(), 2u) << "episodes of another simulator than ppos_sim_0 and ppos_sim_1";
-  ASSERT_EQ(updates.size(), 4u);  // 8192 steps / 2048
+  ASSERT_EQ(updates.size(), 64u);  // 131072 steps / 2048
   for (const ppos::UpdateStats& u : updates) EXPECT_EQ(u.samples, 2048u) << "update " << u.update;
   fs::remove(bag_path);
   fs::remove(bag_path + ".ckpt");
