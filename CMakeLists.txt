@@ -485,8 +485,12 @@ if(CATKIN_ENABLE_TESTING)
   ppos_strict_warnings(test_taskfile)
 
   # The ROS wrappers' own pieces, without a roscore.
-  catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp)
-  target_link_libraries(test_immediate_callback_queue ppos_nodes)
+  # Built from its one source rather than linked to ppos_nodes, so that the TSan build of CI
+  # (scripts/sanitizer_tests.sh) compiles neither the nodes nor the messages for it.
+  catkin_add_gtest(test_immediate_callback_queue test/ros/test_immediate_callback_queue.cpp
+    src/ros/immediate_callback_queue.cpp)
+  target_include_directories(test_immediate_callback_queue SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_immediate_callback_queue ppos_envs ${catkin_LIBRARIES})
   ppos_strict_warnings(test_immediate_callback_queue)
   catkin_add_gtest(test_lockstep_stream test/training/test_lockstep_stream.cpp)
   target_include_directories(test_lockstep_stream PRIVATE ${PROJECT_SOURCE_DIR}/include)
