@@ -26,6 +26,8 @@ for grid_dir in "$root"/docs/results/*/; do
   "$analyze" --out "$out" "$tmp/$grid"/*.csv > "$tmp/$grid.log" 2>&1 || { cat "$tmp/$grid.log"; exit 1; }
   # The per-run CSVs are the progress files again, cell by cell: not committed twice.
   rm -rf "$out/runs"
+  # Runs named by their cell, not by this script's temporary directory: reruns diff clean.
+  sed -i "s#$tmp/$grid/##g" "$out/run_scores.csv"
 done
 # The generated tables of RESULTS.md.
 /usr/bin/python3 - "$root/docs/RESULTS.md" "$root/docs/results" <<'PY'
