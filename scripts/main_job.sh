@@ -12,11 +12,17 @@
 # and stops there.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/paths.sh"
-if [ -z "${ROS_MASTER_URI:-}" ]; then
-  port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-  export ROS_MASTER_URI="http://localhost:$port"
-fi
+# A free port for the master (python3 comes with the dependencies: on a bare machine this runs
+# after install_deps.sh).
+choose_master() {
+  if [ -z "${ROS_MASTER_URI:-}" ]; then
+    local port
+    port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+    export ROS_MASTER_URI="http://localhost:$port"
+  fi
+}
 if [ "${PPOS_MAIN_JOB_DRY_RUN:-0}" = 1 ]; then
+  choose_master
   echo "ROS_MASTER_URI=$ROS_MASTER_URI"
   exit 0
 fi
@@ -28,6 +34,7 @@ out="${PPOS_RUN_DIR:-$root/runs/main_job}"
 
 bash "$root/scripts/install_deps.sh"
 bash "$root/scripts/build.sh"
+choose_master
 # setup.bash reads unset variables; relax -u while sourcing it.
 set +u
 # shellcheck disable=SC1091
