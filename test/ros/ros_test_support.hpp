@@ -10,8 +10,12 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "ppos/ros/node_pid.hpp"
@@ -26,6 +30,31 @@ std::string serialized(const M& m) {
                                      static_cast<std::uint32_t>(bytes.size()));
   ros::serialization::serialize(stream, m);
   return bytes;
+}
+
+/// The test's private parameter `prefix`: the path stem of the files it writes (its .test file
+/// sets it, with $(anon ...) so that runs side by side do not collide).
+inline std::string prefix() {
+  std::string prefix;
+  ros::NodeHandle("~").getParam("prefix", prefix);
+  return prefix;
+}
+
+/// The whole content of the file at `path` ("" when it cannot be read).
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// Removes, beside `stem`, every file and directory whose name starts with its file name: the
+/// bags, logs and checkpoints of a test's launches, and whatever a failed case left.
+inline void remove_files_with_prefix(const std::filesystem::path& stem) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(stem.parent_path(), ec)) {
+    if (entry.path().filename().string().rfind(stem.filename().string(), 0) == 0) {
+      std::filesystem::remove_all(entry.path(), ec);
+    }
+  }
 }
 
 /// Spins the global queue until `done()` or `timeout` seconds of wall time; returns done().

@@ -32,16 +32,12 @@
 #include "ppos/UpdateStats.h"
 #include "ros_test_support.hpp"
 
+using ppos::test::prefix;
+using ppos::test::read_file;
 using ppos::test::spin_until;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string prefix() {
-  std::string prefix;
-  ros::NodeHandle("~").getParam("prefix", prefix);
-  return prefix;
-}
 
 using ppos::test::serialized;
 using ppos::test::TrainLaunch;
@@ -63,11 +59,6 @@ int run_ppos_analyze(const std::string& bag, const std::string& out) {
       analyze.string() + " --no-figures --out " + out + " " + bag + " >" + out + ".log 2>&1";
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 /// The data rows of a CSV file written by ppos_analyze (first field of each row).
@@ -369,11 +360,6 @@ int main(int argc, char** argv) {
   ros::NodeHandle keep_alive;
   const int status = RUN_ALL_TESTS();
   // The logs and checkpoints of the launches, and anything a failed test left.
-  const fs::path stem = prefix();
-  for (const auto& entry : fs::directory_iterator(stem.parent_path())) {
-    if (entry.path().filename().string().rfind(stem.filename().string(), 0) == 0) {
-      fs::remove_all(entry.path());
-    }
-  }
+  ppos::test::remove_files_with_prefix(prefix());
   return status;
 }

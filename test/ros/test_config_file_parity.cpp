@@ -18,21 +18,12 @@
 #include "ros_test_support.hpp"
 
 namespace fs = std::filesystem;
+using ppos::test::prefix;
+using ppos::test::read_file;
 using ppos::test::spin_until;
 using ppos::test::TrainLaunch;
 
 namespace {
-
-std::string prefix() {
-  std::string prefix;
-  ros::NodeHandle("~").getParam("prefix", prefix);
-  return prefix;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 /// The `# ...` lines at the top of a progress file: the run's identity.
 std::string identity_lines(const std::string& progress) {
@@ -131,12 +122,6 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "test_config_file_parity");
   ros::NodeHandle keep_alive;
   const int status = RUN_ALL_TESTS();
-  const fs::path stem = prefix();
-  for (const auto& entry : fs::directory_iterator(stem.parent_path())) {
-    if (entry.path().filename().string().rfind(stem.filename().string(), 0) == 0) {
-      std::error_code ec;
-      fs::remove(entry.path(), ec);
-    }
-  }
+  ppos::test::remove_files_with_prefix(prefix());
   return status;
 }

@@ -27,21 +27,12 @@
 #include "ros_test_support.hpp"
 
 namespace fs = std::filesystem;
+using ppos::test::prefix;
+using ppos::test::read_file;
 using ppos::test::spin_until;
 using ppos::test::TrainLaunch;
 
 namespace {
-
-std::string prefix() {
-  std::string prefix;
-  ros::NodeHandle("~").getParam("prefix", prefix);
-  return prefix;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 bool starts_with(const std::string& s, const std::string& start) {
   return s.compare(0, start.size(), start) == 0;
@@ -184,11 +175,6 @@ int main(int argc, char** argv) {
   ros::NodeHandle keep_alive;
   const int status = RUN_ALL_TESTS();
   // The bags, logs and checkpoints of both trainings.
-  const fs::path stem = prefix();
-  for (const auto& entry : fs::directory_iterator(stem.parent_path())) {
-    if (entry.path().filename().string().rfind(stem.filename().string(), 0) == 0) {
-      fs::remove_all(entry.path());
-    }
-  }
+  ppos::test::remove_files_with_prefix(prefix());
   return status;
 }

@@ -30,20 +30,11 @@
 #include "ros_test_support.hpp"
 
 namespace fs = std::filesystem;
+using ppos::test::prefix;
+using ppos::test::read_file;
 using ppos::test::spin_until;
 
 namespace {
-
-std::string prefix() {
-  std::string prefix;
-  ros::NodeHandle("~").getParam("prefix", prefix);
-  return prefix;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 /// One recorded pose: the stamp of a /tf message of the bag and eval/pole's translation in it.
 struct RecordedPose {
@@ -207,11 +198,6 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "test_sim_time_replay");
   ros::NodeHandle keep_alive;
   const int status = RUN_ALL_TESTS();
-  const fs::path stem = prefix();
-  for (const auto& entry : fs::directory_iterator(stem.parent_path())) {
-    if (entry.path().filename().string().rfind(stem.filename().string(), 0) == 0) {
-      fs::remove_all(entry.path());
-    }
-  }
+  ppos::test::remove_files_with_prefix(prefix());
   return status;
 }

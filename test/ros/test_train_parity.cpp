@@ -21,22 +21,13 @@
 #include "ros_test_support.hpp"
 
 namespace fs = std::filesystem;
+using ppos::test::prefix;
+using ppos::test::read_file;
 using ppos::test::serialized;
 using ppos::test::spin_until;
 using ppos::test::TrainLaunch;
 
 namespace {
-
-std::string prefix() {
-  std::string prefix;
-  ros::NodeHandle("~").getParam("prefix", prefix);
-  return prefix;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 // The fields that say when, not what: stamps and wall-clock times.
 template <class M>
@@ -137,12 +128,6 @@ int main(int argc, char** argv) {
   ros::NodeHandle keep_alive;
   const int status = RUN_ALL_TESTS();
   // The bags, logs and checkpoints of the runs.
-  const fs::path stem = prefix();
-  for (const auto& entry : fs::directory_iterator(stem.parent_path())) {
-    if (entry.path().filename().string().rfind(stem.filename().string(), 0) == 0) {
-      std::error_code ec;
-      fs::remove(entry.path(), ec);
-    }
-  }
+  ppos::test::remove_files_with_prefix(prefix());
   return status;
 }
