@@ -2,10 +2,6 @@
 
 namespace ppos::nodes {
 
-std::string namespace_tf_prefix(const std::string& ns) {
-  return normalised_tf_prefix(ns);
-}
-
 std::string normalised_tf_prefix(const std::string& prefix) {
   const std::size_t first = prefix.find_first_not_of('/');
   if (first == std::string::npos) return "";

@@ -73,8 +73,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
   world_frame_ = pnh_.param<std::string>("world_frame", "world");
   // By default the node's namespace: simulators of trainings in different namespaces share one
   // tf tree without their frames colliding; in the root namespace the frames stay `env<k>/...`.
-  tf_prefix_ = normalised_tf_prefix(
-      pnh_.param<std::string>("tf_prefix", namespace_tf_prefix(nh_.getNamespace())));
+  tf_prefix_ = normalised_tf_prefix(pnh_.param<std::string>("tf_prefix", nh_.getNamespace()));
   for (int e = 0; e < tf_envs_; ++e) {
     body_frames_.push_back(body_frame_names(pool_->task(0).model(), env_frame_prefix(e)));
   }

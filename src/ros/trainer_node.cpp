@@ -82,7 +82,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
     // in two namespaces replay side by side; in the root namespace `eval/<body>`, as always.
     episode_bag_ = std::make_unique<EpisodeBagWriter>(
         settings_.episode_bag, evaluator->pool().task(0).model(),
-        namespace_tf_prefix(nh_.getNamespace()) + kEpisodeBodyPrefix);
+        normalised_tf_prefix(nh_.getNamespace()) + kEpisodeBodyPrefix);
     ROS_INFO("ppos_trainer: recording test episodes to %s", settings_.episode_bag.c_str());
   }
   get_action_srv_ = service_nh_.advertiseService("get_action", &TrainerNode::on_get_action, this);

@@ -14,8 +14,6 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <set>
 #include <string>

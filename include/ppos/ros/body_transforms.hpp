@@ -10,14 +10,11 @@
 
 namespace ppos::nodes {
 
-/// The tf prefix of a node in namespace `ns` (a resolved name): the namespace without its
-/// leading '/' and with a trailing one, "" in the root namespace ("/a/b" -> "a/b/"), so that
-/// the frames of nodes in different namespaces never collide while a node in the root
-/// namespace keeps the frames it always had.
-std::string namespace_tf_prefix(const std::string& ns);
-
 /// `prefix` as a frame prefix: without a leading '/' (tf2 frame ids have none) and ending in
-/// '/' unless empty ("robot" -> "robot/", "/a/" -> "a/").
+/// '/' unless empty ("robot" -> "robot/", "/a/" -> "a/"). Given a node's namespace it is the
+/// node's default tf prefix: "" in the root namespace ("/"), "a/b/" in "/a/b", so that the
+/// frames of nodes in different namespaces never collide while a node in the root namespace
+/// keeps the frames it always had.
 std::string normalised_tf_prefix(const std::string& prefix);
 
 /// Frame names of every body of `model` but the world: `<prefix><body name>` ("body<i>" for
