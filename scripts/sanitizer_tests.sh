@@ -5,7 +5,8 @@
 #               test_envs, test_training (the stream driver, the settings, TrainingRun) and
 #               test_taskfile
 #   BUILD-tsan  -fsanitize=thread: the EnvPool tests (its worker threads),
-#               test_immediate_callback_queue and the driver's reads from any thread
+#               test_immediate_callback_queue, the driver's reads from any thread and its
+#               background evaluations
 # (BUILD is $PPOS_BUILD_DIR, default build/). A sanitizer report aborts the binary; when that
 # leaves no failed case in the XML, a failed case naming the binary and the report's first line
 # is written instead, so that the count shows it. The full output is in DIR/test_results/*.log.
@@ -91,4 +92,4 @@ export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
 run_suite "$tsan" test_envs 'EnvPool*:ThreadAffinity*'
 run_suite "$tsan" test_core 'ThreadTeam*:UpdateThreads*'
 run_suite "$tsan" test_immediate_callback_queue
-run_suite "$tsan" test_training 'StreamDriver.*AnyThread*'
+run_suite "$tsan" test_training 'StreamDriver.*AnyThread*:StreamDriver.Background*:*StreamDriverEvaluations*'

@@ -6,6 +6,7 @@
      be run alone. -->
 <launch>
   <arg name="alpha"/>
+  <arg name="background_evaluation"/>
   <arg name="bag"/>
   <arg name="checkpoint"/>
   <arg name="checkpoint_every"/>
@@ -69,6 +70,7 @@
       <param name="resume" value="$(arg resume)"/>
       <param if="$(eval epochs != '')" name="epochs" value="$(arg epochs)"/>
       <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
+      <param name="background_evaluation" value="$(arg background_evaluation)"/>
       <param name="overwrite" value="$(arg overwrite)"/>
       <param name="bag" value="$(arg bag)"/>
       <param name="episode_bag" value="$(arg episode_bag)"/>
@@ -107,6 +109,7 @@
       <param name="resume" value="$(arg resume)"/>
       <param if="$(eval epochs != '')" name="epochs" value="$(arg epochs)"/>
       <param if="$(eval test_episodes != '')" name="test_episodes" value="$(arg test_episodes)"/>
+      <param name="background_evaluation" value="$(arg background_evaluation)"/>
       <param name="overwrite" value="$(arg overwrite)"/>
       <param name="bag" value="$(arg bag)"/>
       <param name="episode_bag" value="$(arg episode_bag)"/>

@@ -179,7 +179,9 @@ int run(const training::TrainCommand& command) {
   // simulator: ppos_train's bag of a seed equals the nodes' (train_parity.test).
   const auto record = [&](const training::StepReport& report) {
     if (bag) bag->write(driver, report, ros::Time::now());
-    if (episode_bag && report.recording) episode_bag->write(*report.recording);
+    for (const training::EvaluationReport& e : report.evaluations) {
+      if (episode_bag && e.recording) episode_bag->write(*e.recording);
+    }
   };
   log(training::LogLevel::kInfo, run.describe());
   std::signal(SIGINT, on_signal);
@@ -207,6 +209,7 @@ int run(const training::TrainCommand& command) {
     log(training::LogLevel::kWarn, std::string("ppos_train: interrupted (") +
                                        (sig == SIGINT ? "SIGINT" : "SIGTERM") + ") at " +
                                        std::to_string(run.agent().env_steps()) + " steps");
+    record(driver.settle());  // an evaluation beside the training: in the bag, then saved
     if (run.save(run.settings().checkpoint_path, &message))
       log(training::LogLevel::kInfo, "ppos_train: " + message);
     status = 128 + sig;

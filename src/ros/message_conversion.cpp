@@ -107,9 +107,8 @@ RunMessages run_messages(const training::StreamDriver& driver, const training::S
     out.update = to_message(*report.update, report.steps_per_second, report.update_seconds,
                             report.times, stamp);
   }
-  if (report.evaluated) {
-    const training::EvaluationReport& e = report.evaluation;
-    out.evaluation = to_message(e.result, e.epoch, e.env_steps, e.gradient_steps, stamp);
+  for (const training::EvaluationReport& e : report.evaluations) {
+    out.evaluations.push_back(to_message(e.result, e.epoch, e.env_steps, e.gradient_steps, stamp));
   }
   return out;
 }

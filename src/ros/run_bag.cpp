@@ -44,7 +44,7 @@ void RunBagWriter::write(const training::StreamDriver& driver, const training::S
   const RunMessages messages = run_messages(driver, report, stamp);
   for (const Episode& e : messages.episodes) write_message(kEpisodesTopic, e, stamp);
   if (messages.update) write_message(kUpdatesTopic, *messages.update, stamp);
-  if (messages.evaluation) write_message(kEvaluationsTopic, *messages.evaluation, stamp);
+  for (const Evaluation& e : messages.evaluations) write_message(kEvaluationsTopic, e, stamp);
 }
 
 void RunBagWriter::close() {

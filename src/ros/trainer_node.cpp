@@ -127,6 +127,8 @@ TrainerNode::~TrainerNode() {
   // a save_checkpoint call in progress.
   std::lock_guard<std::mutex> lock(mutex_);
   if (driver_ && !driver_->finished()) {
+    // An evaluation running beside the training goes into the bags before they close.
+    record_in_bags(driver_->settle(), ros::Time::now());
     std::string message;
     if (driver_->run().save(driver_->run().settings().checkpoint_path, &message))
       ROS_INFO("ppos_trainer: shutting down: %s", message.c_str());
@@ -229,9 +231,8 @@ EnvAction::ConstPtr TrainerNode::record(const training::StepReport& report,
   const RunMessages messages = run_messages(*driver_, report, now);
   for (const Episode& e : messages.episodes) episode_pub_.publish(e);
   if (messages.update) update_pub_.publish(*messages.update);
-  if (messages.evaluation) evaluation_pub_.publish(*messages.evaluation);
-  if (run_bag_) run_bag_->write(*driver_, report, now);
-  if (report.recording && episode_bag_) episode_bag_->write(*report.recording);
+  for (const Evaluation& e : messages.evaluations) evaluation_pub_.publish(e);
+  record_in_bags(report, now);
   if (report.run_over) {
     // Complete and indexed: every message of the run is in them.
     if (run_bag_) run_bag_->close();
@@ -239,6 +240,13 @@ EnvAction::ConstPtr TrainerNode::record(const training::StepReport& report,
   }
   if (!report.send) return nullptr;
   return boost::make_shared<const EnvAction>(to_message(report.actions, stamp));
+}
+
+void TrainerNode::record_in_bags(const training::StepReport& report, const ros::Time& now) {
+  if (run_bag_) run_bag_->write(*driver_, report, now);
+  for (const training::EvaluationReport& e : report.evaluations) {
+    if (e.recording && episode_bag_) episode_bag_->write(*e.recording);
+  }
 }
 
 void TrainerNode::end_of_run() {
@@ -275,6 +283,7 @@ void TrainerNode::abort_run(const std::string& why) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     driver_->set_error("stopped: " + why);
+    record_in_bags(driver_->settle(), ros::Time::now());
     std::string message;
     if (driver_->run().save(driver_->run().settings().checkpoint_path, &message))
       ROS_INFO("ppos_trainer: %s", message.c_str());

@@ -169,6 +169,13 @@ const StepReport& StreamDriver::start() {
   return report_;
 }
 
+const StepReport& StreamDriver::settle() {
+  report_ = StepReport{};
+  run_->wait_for_evaluation();
+  deliver_evaluations();
+  return report_;
+}
+
 void StreamDriver::answer(Simulator& s, std::uint64_t session, std::uint64_t step,
                           const double* actions, bool finished) {
   report_.send = true;
@@ -332,6 +339,7 @@ const StepReport& StreamDriver::step(int sim, const ObservationView& m) {
   if (m.delivering_thread && (out->update || out->evaluation_due || out->actions == nullptr)) {
     ++health.long_steps_in_network_thread;
   }
+  deliver_evaluations();  // background ones that ended, or were waited for by the update
   if (out->evaluation_due) evaluate(out->epoch);
   health.in_session = true;
   health.session = m.session;
@@ -359,46 +367,58 @@ const StepReport& StreamDriver::step(int sim, const ObservationView& m) {
 }
 
 void StreamDriver::evaluate(long epoch) {
-  const bool record = settings_.record_episodes && epoch % settings_.record_every == 0;
-  if (record) recording_.clear();
-  const evaluation::StepObserver observer =
-      record ? evaluation::StepObserver([this](int t, const envs::Task& task, const double* obs,
-                                               const double* action, double reward, bool terminated,
-                                               bool truncated) {
-        recording_.add(t, task, obs, action, reward, terminated, truncated);
-      })
-             : evaluation::StepObserver();
-  const std::string& name = run_->settings().log_name;
-  evaluation::EvaluationResult r;
-  try {
-    r = run_->evaluate(epoch, observer, settings_.should_stop);
-  } catch (const evaluation::EvaluationInterrupted& e) {
-    report_.evaluation_interrupted = true;
-    log_(LogLevel::kWarn, name + ": the evaluation of epoch " + std::to_string(epoch) + " was " +
-                              e.what() + "; the resumed run runs it first");
-    return;
-  } catch (const std::exception& e) {
-    log_(LogLevel::kError,
-         name + ": evaluation of epoch " + std::to_string(epoch) + " failed: " + e.what());
-    return;
+  // The one before first: its recording is in recording_next_ until it is reported.
+  run_->wait_for_evaluation();
+  deliver_evaluations();
+  evaluation::StepObserver observer;
+  if (settings_.record_episodes && epoch % settings_.record_every == 0) {
+    recording_next_ = std::make_shared<EpisodeRecording>();
+    recording_epoch_ = epoch;
+    observer = [buffer = recording_next_](int t, const envs::Task& task, const double* obs,
+                                          const double* action, double reward, bool terminated,
+                                          bool truncated) {
+      buffer->add(t, task, obs, action, reward, terminated, truncated);
+    };
   }
-  run_health_.has_test_return = true;
-  run_health_.test_epoch = epoch;
-  run_health_.test_return = r.mean_return;
-  const core::PpoAgent& agent = run_->agent();
-  report_.evaluated = true;
-  report_.evaluation.epoch = epoch;
-  report_.evaluation.env_steps = agent.env_steps();
-  report_.evaluation.gradient_steps = agent.gradient_steps();
-  report_.evaluation.result = std::move(r);
-  if (record) {
-    recording_.task = run_->settings().task;  // the simulator's name of it: a task file's path
-    report_.recording = &recording_;
+  run_->start_evaluation(epoch, std::move(observer), settings_.should_stop);
+  deliver_evaluations();
+}
+
+void StreamDriver::deliver_evaluations() {
+  const std::string& name = run_->settings().log_name;
+  while (std::optional<FinishedEvaluation> e = run_->take_evaluation()) {
+    std::shared_ptr<EpisodeRecording> recording;
+    if (recording_next_ && recording_epoch_ == e->epoch) recording = std::move(recording_next_);
+    if (e->interrupted) {
+      report_.evaluation_interrupted = true;
+      log_(LogLevel::kWarn, name + ": the evaluation of epoch " + std::to_string(e->epoch) +
+                                " was " + e->error + "; the resumed run runs it first");
+      continue;
+    }
+    if (!e->error.empty()) {
+      log_(LogLevel::kError,
+           name + ": evaluation of epoch " + std::to_string(e->epoch) + " failed: " + e->error);
+      continue;
+    }
+    run_health_.has_test_return = true;
+    run_health_.test_epoch = e->epoch;
+    run_health_.test_return = e->result.mean_return;
+    EvaluationReport r;
+    r.epoch = e->epoch;
+    r.env_steps = e->env_steps;
+    r.gradient_steps = e->gradient_steps;
+    r.result = std::move(e->result);
+    if (recording) {
+      recording->task = run_->settings().task;  // the simulator's name of it: a task file's path
+      r.recording = std::move(recording);
+    }
+    report_.evaluations.push_back(std::move(r));
   }
 }
 
 void StreamDriver::finish() {
-  report_.final_checkpoint = run_->finish();  // logs the totals
+  report_.final_checkpoint = run_->finish();  // logs the totals, after the last evaluation
+  deliver_evaluations();
   if (!report_.final_checkpoint) run_health_.error = "the final checkpoint could not be written";
   report_.run_over = true;
 }

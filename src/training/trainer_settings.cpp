@@ -279,6 +279,7 @@ std::unique_ptr<TrainingRun> make_run(const TrainerSettings& s, const RunSource&
   run.schedule = s.schedule();
   run.test_episodes = s.test_episodes;
   run.test_threads = s.test_threads;
+  run.background_evaluation = s.background_evaluation;
   run.update_threads = source.update_threads;
   run.model_dir = s.model_dir;
   run.test_policy = evaluation::parse_test_policy(s.test_policy);

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ppos/concurrency/lowest_priority.hpp"
 #include "ppos/core/checkpoint.hpp"
 #include "ppos/core/deterministic_policy.hpp"
 
@@ -51,8 +52,11 @@ std::string RunTimes::breakdown() const {
   const auto part = [&](const char* name, double s) {
     return format("%s %.1f s (%.1f%%)", name, s, all > 0.0 ? 100.0 * s / all : 0.0);
   };
-  return part("simulator", simulator) + ", " + part("acting", acting) + ", " +
-         part("updates", updating) + ", " + part("evaluations", evaluating);
+  std::string out = part("simulator", simulator) + ", " + part("acting", acting) + ", " +
+                    part("updates", updating) + ", " + part("evaluations", evaluating);
+  if (evaluating_beside > 0.0)
+    out += format("; beside them, evaluations %.1f s", evaluating_beside);
+  return out;
 }
 
 TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log)
@@ -74,10 +78,12 @@ TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log
         settings_.test_episodes > 0 ? settings_.test_episodes : kDefaultTestEpisodes;
     envs::TaskOptions test_options = settings_.task_options;
     test_options.randomise = test_options.randomise && settings_.randomise_tests;
+    // Beside the training, on the evaluation's own thread only: workers of its pool would spin
+    // on the cores the training uses (results do not depend on the count).
+    const int test_threads = settings_.background_evaluation ? 1 : settings_.test_threads;
     evaluator_ = std::make_unique<evaluation::PolicyEvaluator>(
-        settings_.task, episodes, settings_.test_threads,
-        trainer_.agent().config().seed + 1000003ULL, settings_.model_dir, test_options,
-        settings_.test_policy);
+        settings_.task, episodes, test_threads, trainer_.agent().config().seed + 1000003ULL,
+        settings_.model_dir, test_options, settings_.test_policy);
   }
   const auto metadata = [&](const char* key) -> long {
     const auto it = settings_.resumed_metadata.find(key);
@@ -110,6 +116,10 @@ TrainingRun::TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log
     progress_ = std::make_unique<ProgressFile>(settings_.progress_path, progress_identity(*this),
                                                trainer_.agent().updates(), evaluated_epoch_);
   }
+}
+
+TrainingRun::~TrainingRun() {
+  if (running_ && running_->result.valid()) running_->result.wait();
 }
 
 std::vector<std::string> progress_identity(const TrainingRun& run) {
@@ -172,11 +182,13 @@ const core::StepOutcome& TrainingRun::step(int block, const core::EnvStepView& v
     TrainingRun& run;
     Clock::time_point begin;
     double update_seconds = 0.0;
+    double waited_seconds = 0.0;  // for a background evaluation
     ~Account() {
       run.outside_since_ = Clock::now();
       run.times_.updating += update_seconds;
-      run.times_.acting +=
-          std::chrono::duration<double>(run.outside_since_ - begin).count() - update_seconds;
+      run.times_.evaluating += waited_seconds;
+      run.times_.acting += std::chrono::duration<double>(run.outside_since_ - begin).count() -
+                           update_seconds - waited_seconds;
     }
   } account{*this, begin};
 
@@ -191,6 +203,13 @@ const core::StepOutcome& TrainingRun::step(int block, const core::EnvStepView& v
   }
   if (out.update) {
     account.update_seconds = out.update_seconds;
+    if (running_) {
+      // The evaluation's row comes before the update's, as in line (its counters are the
+      // epoch's), and the periodic checkpoint below counts it.
+      const Clock::time_point wait_begin = Clock::now();
+      wait_for_evaluation();
+      account.waited_seconds = seconds_since(wait_begin);
+    }
     log_update(*out.update);
     if (progress_) {
       progress_->add_update(*out.update, out.steps_per_second, out.update_seconds, times_,
@@ -240,6 +259,7 @@ evaluation::EvaluationResult TrainingRun::evaluate(long epoch,
                                                    const evaluation::StepObserver& observer,
                                                    const std::function<bool()>& should_stop) {
   if (!evaluator_) throw std::logic_error("TrainingRun::evaluate: the schedule has no epochs");
+  wait_for_evaluation();  // one evaluator, one evaluation at a time, in order
   const Clock::time_point begin = Clock::now();
   struct Account {
     TrainingRun& run;
@@ -252,19 +272,89 @@ evaluation::EvaluationResult TrainingRun::evaluate(long epoch,
   if (started_) times_.simulator += std::chrono::duration<double>(begin - outside_since_).count();
   const core::PpoAgent& agent = trainer_.agent();
   core::DeterministicPolicy policy(agent);  // normaliser statistics frozen as they are now
-  evaluation::EvaluationResult r = evaluator_->evaluate(policy, observer, should_stop);
-  evaluated_epoch_ = std::max(evaluated_epoch_, epoch);
-  if (progress_) progress_->add_evaluation(epoch, agent.env_steps(), agent.gradient_steps(), r);
-  log_(
-      LogLevel::kInfo,
-      format("%s: epoch %ld/%ld at %ld steps, %ld gradient steps: test return %.2f +- %.2f over "
-             "%zu episodes (%.2f s)",
-             settings_.log_name.c_str(), epoch, epochs(), agent.env_steps(), agent.gradient_steps(),
-             r.mean_return, r.std_return, r.returns.size(), seconds_since(begin)));
-  return r;
+  FinishedEvaluation e;
+  e.epoch = epoch;
+  e.env_steps = agent.env_steps();
+  e.gradient_steps = agent.gradient_steps();
+  e.result = evaluator_->evaluate(policy, observer, should_stop);
+  complete(e, seconds_since(begin));
+  return std::move(e.result);
+}
+
+void TrainingRun::complete(FinishedEvaluation& e, double seconds) {
+  evaluated_epoch_ = std::max(evaluated_epoch_, e.epoch);
+  if (progress_) progress_->add_evaluation(e.epoch, e.env_steps, e.gradient_steps, e.result);
+  log_(LogLevel::kInfo,
+       format("%s: epoch %ld/%ld at %ld steps, %ld gradient steps: test return %.2f +- %.2f over "
+              "%zu episodes (%.2f s%s)",
+              settings_.log_name.c_str(), e.epoch, epochs(), e.env_steps, e.gradient_steps,
+              e.result.mean_return, e.result.std_return, e.result.returns.size(), seconds,
+              running_ ? ", beside the training" : ""));
+}
+
+void TrainingRun::start_evaluation(long epoch, evaluation::StepObserver observer,
+                                   const std::function<bool()>& should_stop) {
+  FinishedEvaluation e;
+  e.epoch = epoch;
+  if (!settings_.background_evaluation || !evaluator_) {
+    try {
+      e.result = evaluate(epoch, observer, should_stop);
+    } catch (const evaluation::EvaluationInterrupted& x) {
+      e.interrupted = true;
+      e.error = x.what();
+    } catch (const std::exception& x) {
+      e.error = x.what();
+    }
+    const core::PpoAgent& agent = trainer_.agent();
+    e.env_steps = agent.env_steps();
+    e.gradient_steps = agent.gradient_steps();
+    finished_.push_back(std::move(e));
+    return;
+  }
+  wait_for_evaluation();
+  const core::PpoAgent& agent = trainer_.agent();
+  e.env_steps = agent.env_steps();
+  e.gradient_steps = agent.gradient_steps();
+  auto running = std::make_unique<Running>();
+  running->done = std::move(e);
+  running->begin = Clock::now();
+  // The snapshot is the thread's own; the evaluator is touched by nothing else until it ends.
+  running->result = std::async(
+      std::launch::async, [evaluator = evaluator_.get(), policy = core::DeterministicPolicy(agent),
+                           observer = std::move(observer)]() mutable {
+        concurrency::use_lowest_priority();  // the training's threads come first
+        return evaluator->evaluate(policy, observer);
+      });
+  running_ = std::move(running);
+}
+
+void TrainingRun::wait_for_evaluation() {
+  if (!running_) return;
+  FinishedEvaluation e = std::move(running_->done);
+  try {
+    e.result = running_->result.get();
+  } catch (const std::exception& x) {
+    e.error = x.what();
+  }
+  const double seconds = seconds_since(running_->begin);
+  times_.evaluating_beside += seconds;
+  if (e.error.empty()) complete(e, seconds);
+  running_.reset();
+  finished_.push_back(std::move(e));
+}
+
+std::optional<FinishedEvaluation> TrainingRun::take_evaluation() {
+  if (running_ && running_->result.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    wait_for_evaluation();
+  }
+  if (finished_.empty()) return std::nullopt;
+  FinishedEvaluation e = std::move(finished_.front());
+  finished_.pop_front();
+  return e;
 }
 
 bool TrainingRun::finish() {
+  wait_for_evaluation();
   const core::PpoAgent& agent = trainer_.agent();
   log_(LogLevel::kInfo,
        format("%s: done: %ld steps, %ld gradient steps, %ld updates, %ld episodes in %.1f s",
@@ -278,8 +368,9 @@ bool TrainingRun::finish() {
   return ok;
 }
 
-bool TrainingRun::save(const std::string& path, std::string* message) const {
+bool TrainingRun::save(const std::string& path, std::string* message) {
   if (path.empty()) return false;
+  wait_for_evaluation();
   const core::PpoAgent& agent = trainer_.agent();
   try {
     std::string names;

@@ -1,5 +1,6 @@
 // ppos_train as a process: a signal in the middle of an evaluation leaves a checkpoint from
-// which the run goes on with that evaluation first; a checkpoint that cannot be read is exit
+// which the run goes on with that evaluation first, and waits for one in the background, losing
+// none; a checkpoint that cannot be read is exit
 // status 3 (a sweep sets it aside); an existing checkpoint is not overwritten by a new run; a
 // task file trains (named by its path), a misspelled name in one is an error naming the file,
 // the line and the closest name, and a randomised run reproduces for a seed and records every
@@ -117,6 +118,52 @@ TEST(PposTrain, ASignalDuringAnEvaluationLeavesACheckpointThatRunsItFirstOnResum
   EXPECT_EQ(count_rows(rows, "update,"), 2);
   EXPECT_EQ(count_rows(rows, "evaluation,,1,"), 1) << rows;  // epoch 1, once
   EXPECT_EQ(count_rows(rows, "evaluation,,2,"), 1) << rows;
+}
+
+// A background evaluation is not abandoned: its policy is gone once the training has moved
+// on. A signal waits for it; the evaluations that ran are in the progress file, the bag and
+// the checkpoint's count, and the resumed run does not run them again.
+TEST(PposTrain, ASignalWaitsForABackgroundEvaluationAndLosesNone) {
+  TempDir dir;
+  const fs::path progress = dir.path / "run.progress.csv";
+  const fs::path bag = dir.path / "run.bag";
+  // An epoch per update of 8 x 256 steps, each evaluation 20 HalfCheetah episodes (20,000
+  // steps): the next updates wait for it, and the signal arrives meanwhile.
+  std::vector<std::string> args = {"--task", "HalfCheetah", "--total-steps", "16384"};
+  args.insert(args.end(), {"--epochs", "8", "--test-episodes", "20", "--threads", "1"});
+  args.insert(args.end(),
+              {"--background-evaluation", "--checkpoint", (dir.path / "run.ckpt").string()});
+  std::vector<std::string> first = args;
+  first.insert(first.end(), {"--bag", bag.string()});
+  const pid_t pid = start(first, dir.path / "first.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (count_rows(read(progress), "update,") == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GE(count_rows(read(progress), "update,"), 1) << read(dir.path / "first.log");
+  kill(pid, SIGTERM);
+  EXPECT_EQ(wait_status(pid), 128 + SIGTERM) << read(dir.path / "first.log");
+  const std::string log = read(dir.path / "first.log");
+  EXPECT_EQ(log.find("the resumed run runs it first"), std::string::npos) << log;
+  EXPECT_NE(log.find("beside the training"), std::string::npos) << log;
+  const long evaluated = count_rows(read(progress), "evaluation,");
+  ppos::core::LoadedCheckpoint saved =
+      ppos::core::load_checkpoint((dir.path / "run.ckpt").string());
+  ASSERT_GE(evaluated, 1);
+  EXPECT_LT(saved.agent.updates(), 8) << "the signal came after the run's end";
+  EXPECT_EQ(saved.metadata["evaluated_epoch"], std::to_string(evaluated));
+  EXPECT_EQ(saved.metadata["evaluated_epoch"], std::to_string(saved.agent.updates()));
+  EXPECT_EQ(static_cast<long>(ppos::analysis::read_run_record(bag.string()).evaluations.size()),
+            evaluated);
+
+  std::vector<std::string> resume = args;
+  resume.push_back("--resume");
+  EXPECT_EQ(wait_status(start(resume, dir.path / "second.log")), 0)
+      << read(dir.path / "second.log");
+  const std::string rows = read(progress);
+  EXPECT_EQ(count_rows(rows, "update,"), 8);
+  for (int epoch = 1; epoch <= 8; ++epoch) {
+    EXPECT_EQ(count_rows(rows, "evaluation,," + std::to_string(epoch) + ","), 1) << rows;
+  }
 }
 
 TEST(PposTrain, AnUnreadableCheckpointToResumeIsExitStatusThree) {

@@ -73,8 +73,10 @@ TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
       "/ppos_trainer/evaluations", 10,
       [&](const ppos::Evaluation::ConstPtr&) { ++evaluations_seen; });
   {
+    // The nodes evaluate beside the training, ppos_train in line: the same numbers either way.
     std::vector<std::string> args = {"bag:=" + nodes_bag, "checkpoint:=" + nodes_bag + ".ckpt",
-                                     "seed:=3", "shutdown_when_done:=false"};
+                                     "seed:=3", "shutdown_when_done:=false",
+                                     "background_evaluation:=true"};
     std::istringstream words(kRun);
     for (std::string w; words >> w;) args.push_back(w);
     TrainLaunch launch(args, prefix() + "_nodes.log");

@@ -8,8 +8,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstring>
+#include <fstream>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -52,9 +55,13 @@ training::SimulatorInfo info_of(const envs::EnvPool& pool, const std::string& no
 }
 
 std::unique_ptr<training::TrainingRun> make_run(const envs::EnvPool& pool, int rollout_width,
-                                                long total_steps, int epochs = 0) {
+                                                long total_steps, int epochs = 0,
+                                                bool background_evaluation = false,
+                                                const std::string& progress_path = "") {
   const envs::Task& t = pool.task(0);
   training::RunSettings s;
+  s.background_evaluation = background_evaluation;
+  s.progress_path = progress_path;
   s.task = t.name();
   s.reward_term_names = t.reward_term_names();
   s.schedule = core::EpochSchedule{epochs, 0};
@@ -260,12 +267,15 @@ TEST(StreamDriver, RefusesASimulatorOfAnotherTaskNamingIt) {
             std::string::npos);
 }
 
-TEST(StreamDriver, RecordsTestEpisodeZeroOfEveryRecordEveryThEvaluation) {
+class StreamDriverEvaluations : public ::testing::TestWithParam<bool> {};
+
+TEST_P(StreamDriverEvaluations, RecordsTestEpisodeZeroOfEveryRecordEveryThEvaluation) {
   Sim sim(2, 1, "/sim");
   training::DriverSettings settings;
   settings.record_episodes = true;
   settings.record_every = 2;
-  StreamDriver driver(make_run(sim.pool, 2, 256, /*epochs=*/4), {"/ppos_sim"}, settings, {});
+  StreamDriver driver(make_run(sim.pool, 2, 256, /*epochs=*/4, GetParam()), {"/ppos_sim"}, settings,
+                      {});
   driver.join(0, info_of(sim.pool, "/sim"));
   const training::StepReport* r = &driver.step(0, sim.reset());
   std::vector<long> evaluated, recorded;
@@ -275,23 +285,121 @@ TEST(StreamDriver, RecordsTestEpisodeZeroOfEveryRecordEveryThEvaluation) {
     training::ActionsOut a;
     a.actions = actions.data();
     r = &driver.step(0, sim.step(a));
-    if (r->evaluated) evaluated.push_back(r->evaluation.epoch);
-    if (r->recording) {
-      recorded.push_back(r->evaluation.epoch);
-      const training::EpisodeRecording& e = *r->recording;
-      EXPECT_EQ(e.task, "InvertedPendulum");
-      ASSERT_GE(e.steps.size(), 2u);
-      EXPECT_EQ(e.steps.front().t, 0);
-      EXPECT_TRUE(e.steps.front().action.empty());
-      EXPECT_TRUE(e.steps.front().has_state);
-      EXPECT_EQ(e.steps.back().has_state, !e.steps.back().done());
-      EXPECT_TRUE(e.steps.back().done());
-      EXPECT_EQ(static_cast<long>(e.steps.size()) - 1,
-                static_cast<long>(r->evaluation.result.lengths[0]));
+    for (const training::EvaluationReport& e : r->evaluations) {
+      evaluated.push_back(e.epoch);
+      if (!e.recording) continue;
+      recorded.push_back(e.epoch);
+      const training::EpisodeRecording& rec = *e.recording;
+      EXPECT_EQ(rec.task, "InvertedPendulum");
+      ASSERT_GE(rec.steps.size(), 2u);
+      EXPECT_EQ(rec.steps.front().t, 0);
+      EXPECT_TRUE(rec.steps.front().action.empty());
+      EXPECT_TRUE(rec.steps.front().has_state);
+      EXPECT_EQ(rec.steps.back().has_state, !rec.steps.back().done());
+      EXPECT_TRUE(rec.steps.back().done());
+      EXPECT_EQ(static_cast<long>(rec.steps.size()) - 1, static_cast<long>(e.result.lengths[0]));
     }
   }
   EXPECT_EQ(evaluated, (std::vector<long>{1, 2, 3, 4}));
   EXPECT_EQ(recorded, (std::vector<long>{2, 4}));
+}
+
+INSTANTIATE_TEST_SUITE_P(InLineAndInTheBackground, StreamDriverEvaluations, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& info) {
+                           return info.param ? "Background" : "InLine";
+                         });
+
+namespace {
+
+/// What a driven run produced: its evaluations (epoch, counters, every return's bits, the
+/// recording's steps), its progress file and its learner.
+struct DrivenRun {
+  std::vector<std::string> evaluations;
+  std::string progress, learner;
+  int reports_with_two = 0;  ///< steps that reported more than one evaluation
+  double beside = 0.0;       ///< seconds of evaluations beside the training
+};
+
+std::string bits(double x) {
+  std::uint64_t u = 0;
+  std::memcpy(&u, &x, sizeof u);
+  return std::to_string(u);
+}
+
+DrivenRun drive(bool background, const std::string& progress_path) {
+  Sim sim(2, 7, "/sim");
+  training::DriverSettings settings;
+  settings.record_episodes = true;
+  settings.record_every = 1;
+  // 64-sample rollouts and an epoch every 40 steps: epochs end between updates and at them.
+  StreamDriver driver(make_run(sim.pool, 2, 1000, /*epochs=*/25, background, progress_path),
+                      {"/ppos_sim"}, settings, {});
+  driver.join(0, info_of(sim.pool, "/sim"));
+  DrivenRun out;
+  std::vector<double> actions;
+  const auto take = [&](const training::StepReport& r) {
+    if (r.evaluations.size() > 1) ++out.reports_with_two;
+    for (const training::EvaluationReport& e : r.evaluations) {
+      std::string line = std::to_string(e.epoch) + " " + std::to_string(e.env_steps) + " " +
+                         std::to_string(e.gradient_steps);
+      for (double x : e.result.returns) line += " " + bits(x);
+      if (e.recording) {
+        for (const training::RecordedStep& step : e.recording->steps) {
+          for (double x : step.observation) line += " " + bits(x);
+          line += " " + bits(step.reward);
+        }
+      }
+      out.evaluations.push_back(line);
+    }
+  };
+  const training::StepReport* r = &driver.step(0, sim.reset());
+  take(*r);
+  while (!r->run_over) {
+    actions.assign(r->actions.actions, r->actions.actions + 2);
+    training::ActionsOut a;
+    a.actions = actions.data();
+    r = &driver.step(0, sim.step(a));
+    take(*r);
+  }
+  out.learner = state_of(driver.run().agent());
+  out.beside = driver.run().times().evaluating_beside;
+  std::ifstream in(progress_path);
+  std::stringstream text;
+  text << in.rdbuf();
+  // The time columns differ from run to run; every other field must not.
+  for (std::string row; std::getline(text, row);) {
+    if (row.rfind("update,", 0) == 0) {
+      std::vector<std::string> fields;
+      std::stringstream cells(row);
+      for (std::string f; std::getline(cells, f, ',');) fields.push_back(f);
+      for (std::size_t k : {16u, 17u, 18u, 19u, 20u, 21u}) {
+        if (k < fields.size()) fields[k] = "t";
+      }
+      row.clear();
+      for (const std::string& f : fields) row += f + ",";
+    }
+    out.progress += row + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+// Background evaluations change when the work is done, not what it gives: the same
+// evaluations (counters, returns, recorded steps, bit for bit), progress rows in the same
+// order, the same learner.
+TEST(StreamDriver, BackgroundEvaluationsGiveEveryNumberAndRowOfEvaluationsInLine) {
+  const std::string dir = ::testing::TempDir();
+  const DrivenRun in_line = drive(false, dir + "ppos_in_line.progress.csv");
+  const DrivenRun background = drive(true, dir + "ppos_background.progress.csv");
+  ASSERT_EQ(in_line.evaluations.size(), 25u);
+  EXPECT_EQ(in_line.reports_with_two, 0);
+  EXPECT_EQ(in_line.beside, 0.0);
+  EXPECT_GT(background.beside, 0.0);  // they did run on their thread
+  EXPECT_EQ(background.evaluations, in_line.evaluations);
+  EXPECT_EQ(background.progress, in_line.progress);
+  EXPECT_EQ(background.learner, in_line.learner);
+  EXPECT_NE(in_line.progress.find("\nevaluation,"), std::string::npos);
 }
 
 // The driver adds no number of its own: the same steps through TrainingRun alone give the

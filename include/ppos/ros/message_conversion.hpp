@@ -53,11 +53,11 @@ Evaluation to_message(const evaluation::EvaluationResult& r, long epoch, long en
 RunInfo run_info_message(const training::TrainingRun& run, const ros::Time& stamp);
 
 /// The messages of one StreamDriver step: its episodes (named after the simulator), its update
-/// and its evaluation, as the trainer publishes them on ~episodes, ~updates, ~evaluations.
+/// and its evaluations, as the trainer publishes them on ~episodes, ~updates, ~evaluations.
 struct RunMessages {
   std::vector<Episode> episodes;
   std::optional<UpdateStats> update;
-  std::optional<Evaluation> evaluation;
+  std::vector<Evaluation> evaluations;
 };
 RunMessages run_messages(const training::StreamDriver& driver, const training::StepReport& report,
                          const ros::Time& stamp);

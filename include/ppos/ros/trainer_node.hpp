@@ -75,6 +75,8 @@ class TrainerNode {
   /// Publishes and bags what a driver call did (the lock held: the report is the driver's).
   /// Returns the answer to send, if any.
   EnvAction::ConstPtr record(const training::StepReport& report, const ros::Time& stamp);
+  /// The run bag's and the episode bag's part of record().
+  void record_in_bags(const training::StepReport& report, const ros::Time& now);
   void end_of_run();
   void update_long_step_flags();
   void abort_run(const std::string& why);

@@ -13,7 +13,7 @@
 ///     publish(driver.start());                   // a pending evaluation; the end at once
 ///     on each observation message m of simulator k:
 ///       const StepReport& r = driver.step(k, view_of(m));
-///       publish(r);   // r.episodes, r.update, r.evaluation, r.recording: as messages, a bag
+///       publish(r);   // r.episodes, r.update, r.evaluations: as messages, a bag
 ///       if (r.send) send(k, r.actions);         // the answer (or the end: r.actions.finished)
 ///       if (r.request_reset) call_reset_service(k);
 ///
@@ -115,8 +115,10 @@ enum class Verdict {
 /// An evaluation that ran.
 struct EvaluationReport {
   long epoch = 0;                          ///< 1 for the first
-  long env_steps = 0, gradient_steps = 0;  ///< the learner's when it ran
+  long env_steps = 0, gradient_steps = 0;  ///< the learner's when its epoch ended
   evaluation::EvaluationResult result;
+  /// Test episode 0, step by step, when this evaluation was recorded (else null).
+  std::shared_ptr<const EpisodeRecording> recording;
 };
 
 /// Everything one call of the driver did. Valid until the next call.
@@ -136,13 +138,12 @@ struct StepReport {
   const core::UpdateStats* update = nullptr;
   double steps_per_second = 0.0, update_seconds = 0.0;
   RunTimes times;
-  /// The evaluation that ran at this step (an epoch ended, or start()'s pending one).
-  bool evaluated = false;
-  EvaluationReport evaluation;
+  /// The evaluations that ended at this step, oldest first: an epoch's that ended here or,
+  /// with background evaluations, earlier (two when the last epoch's follows the one before
+  /// at the run's end), or start()'s pending one.
+  std::vector<EvaluationReport> evaluations;
   /// An evaluation that was abandoned (the run is being stopped): it is still pending.
   bool evaluation_interrupted = false;
-  /// Test episode 0 of the evaluation, step by step, when this evaluation was recorded.
-  const EpisodeRecording* recording = nullptr;
   /// The run has just ended: its totals logged, its final checkpoint written (or the error
   /// in health().error).
   bool run_over = false;
@@ -197,6 +198,10 @@ class StreamDriver {
   /// Called once, after the first join: runs the evaluation that a stopped run left pending,
   /// and ends a run whose budget is spent already.
   const StepReport& start();
+  /// Waits for an evaluation running beside the training (RunSettings::background_evaluation)
+  /// and reports it: a caller that stops a run records this before it saves and closes its
+  /// bags, so that nothing computed is lost. Nothing to report when none runs.
+  const StepReport& settle();
   /// One observation message of simulator `sim` (joined): see StepReport.
   const StepReport& step(int sim, const ObservationView& view);
   /// Drops the simulators that left their actions unanswered for sim_timeout (blocks), warns
@@ -244,8 +249,11 @@ class StreamDriver {
   void check_same_task(const Simulator& s) const;
   /// A log line at most every 5 s per `key` (the rest counted in the next one).
   void throttled(LogLevel level, const std::string& key, const std::string& line);
-  /// Runs the evaluation of `epoch` into report_ (logged; an error leaves the run going).
+  /// Starts the evaluation of `epoch` (TrainingRun::start_evaluation()); one that has ended
+  /// goes into report_ (logged; an error leaves the run going).
   void evaluate(long epoch);
+  /// Puts the evaluations that have ended into report_.
+  void deliver_evaluations();
   /// Ends the run (final checkpoint) into report_.
   void finish();
   /// The answer of `s` to step (session, step): its last actions, or the end.
@@ -258,7 +266,10 @@ class StreamDriver {
   std::deque<Simulator> sims_;  ///< a deque: LockstepStream is not movable
   int reference_ = -1;          ///< the first simulator joined: its task is the run's
   StepReport report_;
-  EpisodeRecording recording_;
+  /// The recording of a running evaluation (`recording_epoch_`), filled by its observer (on
+  /// the evaluation's thread in the background).
+  std::shared_ptr<EpisodeRecording> recording_next_;
+  long recording_epoch_ = 0;
   TrainerHealth run_health_;  ///< test return and error, kept up to date
   long reported_env_steps_ = 0;
   std::int64_t reported_at_ns_ = 0;

@@ -83,6 +83,10 @@ enum SettingPlace : unsigned {
     "options")                                                                                     \
   X(int, test_threads, 2, positive, kNodeParameter | kTrainFlag, "--test-threads",                 \
     "threads stepping the test episodes")                                                          \
+  X(bool, background_evaluation, false, boolean, kNodeParameter | kTrainFlag,                      \
+    "--background-evaluation",                                                                     \
+    "evaluations on a thread of their own, at nice 19, beside the training, of the policy "        \
+    "the epoch ended with: the same numbers, in less time where a core is idle")                   \
   X(int, num_threads, 0, count, kNodeParameter, "",                                                \
     "threads computing each update's gradients (0: the machine's cores; results are "              \
     "bit-identical for any count)")                                                                \

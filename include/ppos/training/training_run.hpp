@@ -9,7 +9,8 @@
 ///     TrainingRun run(settings, agent, log);
 ///     for (view = first observations; ; view = next step) {
 ///       const core::StepOutcome& out = run.step(0, view);  // out's episodes, update
-///       if (out.evaluation_due) run.evaluate(out.epoch);    // the result
+///       if (out.evaluation_due) run.start_evaluation(out.epoch);
+///       while (auto e = run.take_evaluation()) publish(*e);  // the ones that ended
 ///       if (out.finished) { run.finish(); break; }          // final checkpoint
 ///       send(*out.actions);
 ///     }
@@ -17,9 +18,12 @@
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <deque>
 #include <functional>
+#include <future>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,6 +73,16 @@ struct RunSettings {
   /// Threads computing an update's gradients (core::PpoAgent::set_update_threads): results are
   /// bit-identical for any count, so it is not part of the learner's configuration.
   int update_threads = 1;
+  /// Evaluations on a thread of their own, beside the training, of a snapshot of the policy
+  /// taken when the epoch ended: on a machine with a core to spare (the trainer node's beside
+  /// one simulator) they cost the run no wall-clock time. Every number is the same as in line
+  /// (the test environments and their streams are the evaluator's alone, the snapshot is the
+  /// policy the epoch ended with), and so is the order of the progress file's rows: an
+  /// evaluation is waited for before the next update's row, checkpoint or the run's end. Such
+  /// an evaluation is not abandoned when the run is stopped (its policy is gone by then). It
+  /// runs at nice 19 (concurrency::use_lowest_priority()) on its one thread (test_threads is
+  /// not used).
+  bool background_evaluation = false;
   std::string model_dir;  ///< MJCF directory of the test environments ("" : the default)
   std::string log_name = "ppos_trainer";  ///< prefix of the log lines
 };
@@ -79,10 +93,23 @@ struct RunTimes {
                             ///< simulator node and the transport (trainer node)
   double acting = 0.0;      ///< in step() but not updating: choosing actions, storing steps
   double updating = 0.0;    ///< PPO updates
-  double evaluating = 0.0;  ///< test episodes
+  double evaluating = 0.0;  ///< test episodes (in the background: waiting for them)
+  /// Background evaluations: their own time, beside the training (not part of total()).
+  double evaluating_beside = 0.0;
   double total() const { return simulator + acting + updating + evaluating; }
-  /// "simulator 12.3 s (45.1%), acting ..., updates ..., evaluations ...".
+  /// "simulator 12.3 s (45.1%), acting ..., updates ..., evaluations ..." and, with background
+  /// evaluations, "; beside them, evaluations 4.1 s".
   std::string breakdown() const;
+};
+
+/// An evaluation that has ended (TrainingRun::take_evaluation()).
+struct FinishedEvaluation {
+  long epoch = 0;
+  long env_steps = 0;       ///< the learner's when the epoch ended: its policy was evaluated
+  long gradient_steps = 0;  ///< likewise
+  evaluation::EvaluationResult result;
+  bool interrupted = false;  ///< abandoned (should_stop): the epoch is still pending
+  std::string error;         ///< why it failed ("" : it ran); the run goes on without it
 };
 
 /// Drives one run: see the file comment.
@@ -93,6 +120,10 @@ class TrainingRun {
   /// the evaluator (test environments seeded with the learner's seed + 1000003) when the
   /// schedule has epochs. Throws std::invalid_argument for negative settings.
   TrainingRun(RunSettings settings, core::PpoAgent agent, LogSink log);
+  /// Waits for a background evaluation (its outcome is dropped: save() or finish() first).
+  ~TrainingRun();
+  TrainingRun(const TrainingRun&) = delete;
+  TrainingRun& operator=(const TrainingRun&) = delete;
 
   /// Takes one step of `block` (see core::OnlineTrainer::step(); block 0 in lockstep) and does
   /// the run's part: remembers the returns of the episodes that ended for the progress log,
@@ -109,6 +140,18 @@ class TrainingRun {
   /// one (pending_evaluation()).
   evaluation::EvaluationResult evaluate(long epoch, const evaluation::StepObserver& observer = {},
                                         const std::function<bool()>& should_stop = {});
+  /// The evaluation of `epoch` as RunSettings::background_evaluation says: in line (evaluate(),
+  /// its outcome then ready for take_evaluation(), errors and interruption included), or
+  /// started on a thread of its own with a snapshot of the policy, after waiting for the one
+  /// before. In the background `observer` is called on that thread and `should_stop` is not
+  /// asked.
+  void start_evaluation(long epoch, evaluation::StepObserver observer = {},
+                        const std::function<bool()>& should_stop = {});
+  /// An evaluation that has ended and was not taken yet, oldest first; nothing when none has
+  /// (a background one still running is not waited for).
+  std::optional<FinishedEvaluation> take_evaluation();
+  /// Waits for a background evaluation, if one runs; take_evaluation() then has it.
+  void wait_for_evaluation();
   /// The epoch that ended without its evaluation (a run stopped or killed between an epoch's
   /// end and its evaluation's): the caller runs it first when the run goes on; 0 if none.
   long pending_evaluation() const {
@@ -121,7 +164,8 @@ class TrainingRun {
 
   /// Writes the checkpoint (the learner and the run's metadata) to `path`. Returns false and
   /// logs on failure; `message` (optional) says what happened.
-  bool save(const std::string& path, std::string* message = nullptr) const;
+  /// Waits for a background evaluation first, so that the checkpoint counts it.
+  bool save(const std::string& path, std::string* message = nullptr);
 
   /// True if the next step of `block` may update, end an epoch or end the run: the caller that
   /// must stay responsive runs it where blocking is harmless.
@@ -171,6 +215,16 @@ class TrainingRun {
   long start_env_steps_ = 0;  ///< environment steps then
   RunTimes times_;
   long evaluated_epoch_ = 0;  ///< the last epoch whose evaluation ran (saved in checkpoints)
+  /// The background evaluation running, if any (RunSettings::background_evaluation).
+  struct Running {
+    FinishedEvaluation done;  ///< epoch and counters now; the result when it ends
+    std::future<evaluation::EvaluationResult> result;
+    Clock::time_point begin;
+  };
+  std::unique_ptr<Running> running_;
+  std::deque<FinishedEvaluation> finished_;  ///< ended, not yet taken
+  /// Records an evaluation that ran: evaluated epoch, progress row, log line.
+  void complete(FinishedEvaluation& e, double seconds);
   std::unique_ptr<ProgressFile> progress_;
   EpisodeWindow episodes_since_update_;
 };
