@@ -20,7 +20,7 @@ import time
 STEP = 100
 VALUE_FLAGS = {"--task", "--method", "--seed", "--preset", "--alpha", "--bag", "--checkpoint",
                "--progress", "--config", "--total-steps", "--threads", "--num-envs", "--epochs",
-               "--test-episodes", "--checkpoint-every"}
+               "--test-episodes", "--checkpoint-every", "--test-threads"}
 HEADER = "kind,update,epoch,env_steps\n"
 
 

@@ -366,10 +366,16 @@ def test_the_command_has_every_setting_and_progress_and_resume_only_when_asked(t
     text = " ".join(cmd)
     for part in ("--task Swimmer", "--method ppos", "--seed 0", "--preset default",
                  "--alpha default", "--total-steps 500", "--epochs 2", "--test-episodes 3",
-                 "--checkpoint-every 1", "--threads 1", "--bag " + files.bag,
+                 "--checkpoint-every 1", "--threads 1", "--test-threads 1", "--bag " + files.bag,
                  "--checkpoint " + files.checkpoint):
         assert part in text
     assert "--resume" not in cmd and "--progress" not in cmd
+    # A grid's own --test-threads is kept, not doubled.
+    cell = grid.cells[1]
+    cell.settings["train_args"] = ["--test-threads=2"]
+    cmd = train_command(cell, files, "t", resume=False)
+    assert "--test-threads" not in cmd and cmd[-1] == "--test-threads=2"
+    cell.settings["train_args"] = []
     cmd = train_command(grid.cells[1], files, "t", resume=True, progress=True)
     assert cmd[-1] == "--resume"
     assert cmd[cmd.index("--progress") + 1] == files.progress

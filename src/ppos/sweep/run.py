@@ -83,7 +83,15 @@ def train_command(cell, files, binary, resume, progress=False):
     for key, flag in flags.items():
         if cell.settings.get(key) is not None:
             cmd += [flag, str(cell.settings[key])]
-    cmd += list(cell.settings.get("train_args", []))
+    train_args = list(cell.settings.get("train_args", []))
+    if cell.settings.get("threads") is not None and not any(
+            a.split("=")[0] == "--test-threads" for a in train_args):
+        # The test episodes on as many threads as the rest: cells run side by side, one per
+        # core, and a second test thread's pool worker would spin on the other cell's core
+        # (two HalfCheetah cells at once: 62 s a pair with 2 test threads, 26 s with 1). The
+        # count changes no number (EnvPool's results do not depend on it).
+        cmd += ["--test-threads", str(cell.settings["threads"])]
+    cmd += train_args
     if resume:
         cmd.append("--resume")
     return cmd
