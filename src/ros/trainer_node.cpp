@@ -111,6 +111,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
 TrainerNode::~TrainerNode() {
   diagnostic_timer_.stop();
   end_timer_.stop();
+  watchdog_.stop();  // its callback takes the lock and reads the driver
   // The links outlive the deferred calls that point at them: intake stops, the observation in
   // hand (if any) finishes under the lock, the queued calls go, and only then do the links end.
   // (Links cleared first let a queued call run on a freed link: another trainer of the same
