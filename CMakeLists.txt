@@ -732,6 +732,9 @@ if(CATKIN_ENABLE_TESTING)
   # scripts/main_job.sh runs its master on a port of its own unless ROS_MASTER_URI is set.
   catkin_run_tests_target(python main_job_port python-main_job_port.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-main_job_port.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_main_job.py")
+  # scripts/spread_tests.py (the paper's spread claim, make_results.sh): Pitman-Morgan, Holm.
+  catkin_run_tests_target(python spread_tests python-spread_tests.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-spread_tests.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_spread_tests.py")
   # The installed headers are self-contained: none includes a header that is not installed.
   catkin_run_tests_target(python public_headers python-public_headers.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/packaging/check_public_headers.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-public_headers.xml ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/public_headers.txt")

@@ -28,6 +28,8 @@ for grid_dir in "$root"/docs/results/*/; do
   rm -rf "$out/runs"
   # Runs named by their cell, not by this script's temporary directory: reruns diff clean.
   sed -i "s#$tmp/$grid/##g" "$out/run_scores.csv"
+  # The spread claim, paired by seed (ppos_analyze's run scores).
+  /usr/bin/python3 "$root/scripts/spread_tests.py" "$out/run_scores.csv" > "$out/spread_tests.md"
 done
 # The generated tables of RESULTS.md.
 /usr/bin/python3 - "$root/docs/RESULTS.md" "$root/docs/results" <<'PY'
