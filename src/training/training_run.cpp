@@ -294,8 +294,12 @@ void TrainingRun::complete(FinishedEvaluation& e, double seconds) {
 
 void TrainingRun::start_evaluation(long epoch, evaluation::StepObserver observer,
                                    const std::function<bool()>& should_stop) {
+  // The epoch's counters: an evaluation, in line or beside, leaves the learner as it is.
+  const core::PpoAgent& agent = trainer_.agent();
   FinishedEvaluation e;
   e.epoch = epoch;
+  e.env_steps = agent.env_steps();
+  e.gradient_steps = agent.gradient_steps();
   if (!settings_.background_evaluation || !evaluator_) {
     try {
       e.result = evaluate(epoch, observer, should_stop);
@@ -305,16 +309,10 @@ void TrainingRun::start_evaluation(long epoch, evaluation::StepObserver observer
     } catch (const std::exception& x) {
       e.error = x.what();
     }
-    const core::PpoAgent& agent = trainer_.agent();
-    e.env_steps = agent.env_steps();
-    e.gradient_steps = agent.gradient_steps();
     finished_.push_back(std::move(e));
     return;
   }
   wait_for_evaluation();
-  const core::PpoAgent& agent = trainer_.agent();
-  e.env_steps = agent.env_steps();
-  e.gradient_steps = agent.gradient_steps();
   auto running = std::make_unique<Running>();
   running->done = std::move(e);
   running->begin = Clock::now();

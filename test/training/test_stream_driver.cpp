@@ -19,6 +19,7 @@
 
 #include "ppos/core/binary_io.hpp"
 #include "ppos/training/env_pool_stream.hpp"
+#include "ppos/training/progress_file.hpp"
 #include "ppos/training/stream_driver.hpp"
 
 using namespace ppos;
@@ -366,14 +367,21 @@ DrivenRun drive(bool background, const std::string& progress_path) {
   std::ifstream in(progress_path);
   std::stringstream text;
   text << in.rdbuf();
-  // The time columns differ from run to run; every other field must not.
+  // The time columns (steps_per_second, *_seconds) differ from run to run; no other may.
+  const std::vector<std::string>& columns = training::progress_columns();
+  const auto is_time = [](const std::string& name) {
+    const std::string suffix = "_seconds";
+    return name == "steps_per_second" ||
+           (name.size() > suffix.size() &&
+            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0);
+  };
   for (std::string row; std::getline(text, row);) {
     if (row.rfind("update,", 0) == 0) {
       std::vector<std::string> fields;
       std::stringstream cells(row);
       for (std::string f; std::getline(cells, f, ',');) fields.push_back(f);
-      for (std::size_t k : {16u, 17u, 18u, 19u, 20u, 21u}) {
-        if (k < fields.size()) fields[k] = "t";
+      for (std::size_t k = 0; k < fields.size() && k < columns.size(); ++k) {
+        if (is_time(columns[k])) fields[k] = "t";
       }
       row.clear();
       for (const std::string& f : fields) row += f + ",";
