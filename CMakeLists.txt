@@ -314,6 +314,7 @@ add_library(ppos_analysis
   src/analysis/bag_recovery.cpp
   src/analysis/bag_reader.cpp
   src/analysis/progress_reader.cpp
+  src/analysis/first_test_episodes.cpp
   src/analysis/gnuplot_figures.cpp
   src/analysis/analysis_options.cpp
   src/analysis/analysis_pipeline.cpp
@@ -348,6 +349,7 @@ if(CATKIN_ENABLE_TESTING)
     test/analysis/test_paired_tests.cpp
     test/analysis/test_table1_readings.cpp
     test/analysis/test_claims.cpp
+    test/analysis/test_first_test_episodes.cpp
   )
   target_link_libraries(test_analysis ppos_analysis ppos_training)
   # The bags of old message definitions (test/analysis/data/make_old_definition_bags.py).

@@ -34,3 +34,9 @@ action_scaling: true
 total_steps: 250000        # environment steps
 budget_unit: env_steps
 rollout_episodes: 0        # fixed-length rollouts of rollout_steps
+# Evaluations (the trainer's own): 100 epochs of deterministic test episodes, from the same
+# initial states each time. One episode of 1,000 steps each keeps a HalfCheetah run's
+# evaluations at about a sixth of its time (28% with two); tasks of short or cheap episodes
+# play two (Reacher.yaml, Humanoid.yaml). What one episode does to the Table 1 statistic's noise:
+# docs/RESULTS.md, "Evaluation noise".
+test_episodes: 1

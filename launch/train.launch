@@ -48,7 +48,7 @@
   <!-- Empty unless given, like test_episodes: an epochs key of config:=FILE then holds, as it
        does for ppos_train's config file. -->
   <arg name="epochs" default="" doc="evaluations over the budget; empty: the config's, else 100 (the paper's epochs)"/>
-  <arg name="test_episodes" default="" doc="test episodes per evaluation; empty: the preset's (default: 2; paper: 100, played by the policy's samples)"/>
+  <arg name="test_episodes" default="" doc="test episodes per evaluation; empty: the preset's (default: 1; paper: 100, played by the policy's samples)"/>
   <arg name="background_evaluation" default="false" doc="evaluations on a thread of their own, at nice 19, beside the training: the same numbers, in less time only where a core is idle (not on 2 cores, where the simulator's and the updates' threads use both: docs/benchmarks.md)"/>
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>

@@ -9,21 +9,43 @@ analyze="$devel/lib/ppos/ppos_analyze"
 [ -x "$analyze" ] || { echo "make_results: build first (bash scripts/build.sh)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# The test episodes per evaluation TASK's preset plays now (config[/paper]/TASK.yaml, else its
+# base.yaml). Each task's cells are scored by their first that many (ppos_analyze
+# --test-episodes): deterministic evaluations re-seed every test environment, so that is what a
+# run of the preset scores, whatever the archived cell played (the recommended cells archived
+# by 2026-12-24 played 2); the paper's 100 stochastic episodes are all its cells have.
+preset_test_episodes() {  # PRESET_DIR TASK
+  local n=""
+  [ -f "$1/$2.yaml" ] && n=$(sed -n 's/^test_episodes: *\([0-9][0-9]*\).*/\1/p' "$1/$2.yaml")
+  [ -n "$n" ] || n=$(sed -n 's/^test_episodes: *\([0-9][0-9]*\).*/\1/p' "$1/base.yaml")
+  echo "$n"
+}
 for grid_dir in "$root"/docs/results/*/; do
   grid=$(basename "$grid_dir")
   [ -d "$grid_dir/cells" ] || continue
   mkdir -p "$tmp/$grid"
   n=0
+  preset_dir="$root/config"
+  [ "$grid" = paper ] && preset_dir="$root/config/paper"
+  declare -A episodes=()
   for cell in "$grid_dir"/cells/*/; do
     [ -f "$cell/progress.csv.gz" ] || continue
     gunzip -c "$cell/progress.csv.gz" > "$tmp/$grid/$(basename "$cell").csv"
+    task=$(basename "$cell"); task=${task%%_*}
+    episodes[$task]=$(preset_test_episodes "$preset_dir" "$task")
     n=$((n + 1))
   done
+  rescore=()
+  for task in "${!episodes[@]}"; do
+    [ -n "${episodes[$task]}" ] && rescore+=(--test-episodes "$task=${episodes[$task]}")
+  done
+  unset episodes
   [ "$n" -gt 0 ] || continue
   out="$grid_dir/analysis"
   rm -rf "$out"
   echo "== $grid: $n cells -> docs/results/$grid/analysis"
-  "$analyze" --out "$out" "$tmp/$grid"/*.csv > "$tmp/$grid.log" 2>&1 || { cat "$tmp/$grid.log"; exit 1; }
+  echo "   test episodes per evaluation: ${rescore[*]:-as recorded}"
+  "$analyze" --out "$out" "${rescore[@]}" "$tmp/$grid"/*.csv > "$tmp/$grid.log" 2>&1 || { cat "$tmp/$grid.log"; exit 1; }
   # The per-run CSVs are the progress files again, cell by cell: not committed twice.
   rm -rf "$out/runs"
   # Runs named by their cell, not by this script's temporary directory: reruns diff clean.

@@ -29,8 +29,10 @@ struct AnalyzeFlags {
   CLI::App app;
   std::vector<std::string> runs;
   std::string out, window, bins, x, gnuplot;
+  std::vector<std::string> test_episodes;
   bool no_figures = false;
-  CLI::Option *out_option, *window_option, *bins_option, *x_option, *gnuplot_option;
+  CLI::Option *out_option, *window_option, *bins_option, *x_option, *gnuplot_option,
+      *test_episodes_option;
 
   AnalyzeFlags() {
     app.description(
@@ -47,6 +49,13 @@ struct AnalyzeFlags {
                                    "evaluations (epochs) averaged around each run's best one for "
                                    "Table 1 (default 50, the paper's)")
                         ->type_name("N");
+    test_episodes_option =
+        app.add_option("--test-episodes", test_episodes,
+                       "score every evaluation by its first N test episodes, as a run of N "
+                       "per evaluation would have scored it (deterministic test episodes, from "
+                       "progress files: a bag does not record its test policy; default: all); "
+                       "TASK=N: that task's runs only (repeatable; N alone: the other tasks)")
+            ->type_name("[TASK=]N");
     bins_option = app.add_option("--bins", bins,
                                  "environment-step bins of the aggregated curves, per task "
                                  "(default 100)")
@@ -64,6 +73,9 @@ struct AnalyzeFlags {
       opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     }
     app.get_option("RUN")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    // One value per occurrence (a run after it stays a run), every occurrence kept.
+    test_episodes_option->allow_extra_args(false)->multi_option_policy(
+        CLI::MultiOptionPolicy::TakeAll);
     app.footer(
         "Files below the output directory:\n"
         "  table1.md, table1.csv     Table 1 (per run: the mean test return over the --window\n"
@@ -114,6 +126,17 @@ AnalysisOptions parse_command_line(int argc, const char* const* argv) {
     if (options.out_dir.empty()) throw UsageError("--out needs a directory");
   }
   if (flags.window_option->count() > 0) options.window = positive_integer("--window", flags.window);
+  for (const std::string& given : flags.test_episodes) {
+    const auto eq = given.find('=');
+    const std::string task = eq == std::string::npos ? "" : given.substr(0, eq);
+    if (eq == 0) throw UsageError("--test-episodes " + given + ": no task before '='");
+    if (options.test_episodes.count(task) > 0) {
+      throw UsageError("--test-episodes " + given + ": " +
+                       (task.empty() ? std::string("N") : task) + " given twice");
+    }
+    options.test_episodes[task] = positive_integer(
+        "--test-episodes", eq == std::string::npos ? given : given.substr(eq + 1));
+  }
   if (flags.bins_option->count() > 0) options.bins = positive_integer("--bins", flags.bins);
   if (flags.x_option->count() > 0) {
     try {

@@ -7,6 +7,7 @@
 #include "ppos/analysis/bag_reader.hpp"
 #include "ppos/analysis/claims.hpp"
 #include "ppos/analysis/curves.hpp"
+#include "ppos/analysis/first_test_episodes.hpp"
 #include "ppos/analysis/gnuplot_figures.hpp"
 #include "ppos/analysis/method_comparison.hpp"
 #include "ppos/analysis/output_files.hpp"
@@ -27,7 +28,11 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
   std::vector<RunRecord> runs;
   for (const std::string& bag : options.bags) {
     try {
-      runs.push_back(is_progress_file(bag) ? read_progress_record(bag) : read_run_record(bag));
+      RunRecord run = is_progress_file(bag) ? read_progress_record(bag) : read_run_record(bag);
+      auto episodes = options.test_episodes.find(run.identity.task);
+      if (episodes == options.test_episodes.end()) episodes = options.test_episodes.find("");
+      if (episodes != options.test_episodes.end()) keep_first_test_episodes(run, episodes->second);
+      runs.push_back(std::move(run));
       for (const std::string& warning : runs.back().warnings) {
         err << kTool << ": warning: " << bag << ": " << warning << "\n";
       }

@@ -219,6 +219,9 @@ RunRecord read_progress_record(const std::string& path) {
   const auto eps = config.find("eps = ");
   id.eps = eps == std::string::npos ? 0.2 : std::atof(config.c_str() + eps + 6);
   id.config = config;
+  if (const auto it = identity.find("test_policy"); it != identity.end()) {
+    run.test_policy = it->second;
+  }
   std::stable_sort(
       run.evaluations.begin(), run.evaluations.end(),
       [](const ppos::Evaluation& a, const ppos::Evaluation& b) { return a.epoch < b.epoch; });

@@ -41,6 +41,15 @@ TEST(CommandLine, OptionsAndDefaults) {
   EXPECT_EQ(parse({"--x", "gradient_steps", "a.bag"}).x_axis, XAxis::kGradientSteps);
   EXPECT_EQ(parse({"--x=env_steps", "a.bag"}).x_axis, XAxis::kEnvSteps);
   EXPECT_THROW(parse({"--x", "updates", "a.bag"}), UsageError);
+  EXPECT_TRUE(defaults.test_episodes.empty());
+  EXPECT_EQ(parse({"--test-episodes", "2", "a.bag"}).test_episodes,
+            (std::map<std::string, std::size_t>{{"", 2}}));
+  EXPECT_EQ(parse({"--test-episodes", "Reacher=3", "--test-episodes=1", "a.bag"}).test_episodes,
+            (std::map<std::string, std::size_t>{{"", 1}, {"Reacher", 3}}));
+  EXPECT_THROW(parse({"--test-episodes", "0", "a.bag"}), UsageError);
+  EXPECT_THROW(parse({"--test-episodes", "Reacher=0", "a.bag"}), UsageError);
+  EXPECT_THROW(parse({"--test-episodes", "=2", "a.bag"}), UsageError);
+  EXPECT_THROW(parse({"--test-episodes", "2", "--test-episodes", "3", "a.bag"}), UsageError);
   EXPECT_EQ(parse({"--", "--odd-name.bag"}).bags, (std::vector<std::string>{"--odd-name.bag"}));
   // The usage text names every file the analysis writes.
   for (const char* file : {"table1.md", "comparison.md", "paired_tests.md", "cell_bootstrap.csv",

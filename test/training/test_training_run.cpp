@@ -35,6 +35,7 @@ struct PoolRun {
   std::vector<std::string> lines;
   std::unique_ptr<training::TrainingRun> run;
   long evaluations = 0, updates = 0, episodes = 0;
+  std::vector<evaluation::EvaluationResult> results;  ///< one per evaluation, in epoch order
 
   PoolRun(training::RunSettings s, core::PpoAgent agent) {
     s.task = "InvertedPendulum";
@@ -57,7 +58,7 @@ struct PoolRun {
       episodes += out.num_episodes;
       updates += out.update ? 1 : 0;
       if (out.evaluation_due) {
-        run->evaluate(out.epoch);
+        results.push_back(run->evaluate(out.epoch));
         ++evaluations;
       }
       if (out.finished) break;
@@ -127,6 +128,59 @@ TEST(TrainingRun, EpochsOfAFixedLengthAndTheDefaultTestEpisodes) {
   EXPECT_EQ(r.run->epochs(), 2);
   r.train();
   EXPECT_EQ(r.evaluations, 2);
+}
+
+TEST(TrainingRun, ADeterministicEvaluationsFirstEpisodesAreThoseOfAShorterOne) {
+  // Deterministic evaluations re-seed every test environment (EnvPool::reset), and environment i
+  // has its own stream: the first K episodes of an N-episode evaluation are, bit for bit, what a
+  // K-episode evaluation plays. That is what lets ppos_analyze --test-episodes K score archived
+  // runs as a run with fewer test episodes would have scored them. The training does not see the
+  // evaluator: the checkpoints are the same bytes. Stochastic evaluations draw every
+  // environment's actions from one stream, so theirs are other episodes.
+  std::vector<std::vector<evaluation::EvaluationResult>> by_episodes;
+  std::vector<std::string> checkpoints;
+  for (int episodes : {1, 3}) {
+    training::RunSettings s;
+    s.schedule = core::EpochSchedule{4, 0};
+    s.test_episodes = episodes;
+    s.test_threads = 1;
+    s.checkpoint_path = temp_path("subset_" + std::to_string(episodes) + ".ckpt");
+    envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+    PoolRun r(s, PoolRun::agent(probe, 400));
+    r.train();
+    ASSERT_EQ(r.results.size(), 4u);
+    by_episodes.push_back(r.results);
+    std::ifstream in(s.checkpoint_path, std::ios::binary);
+    checkpoints.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    std::remove(s.checkpoint_path.c_str());
+  }
+  EXPECT_EQ(checkpoints[0], checkpoints[1]);
+  bool any_short = false;
+  for (std::size_t e = 0; e < 4; ++e) {
+    ASSERT_EQ(by_episodes[0][e].returns.size(), 1u);
+    ASSERT_EQ(by_episodes[1][e].returns.size(), 3u);
+    EXPECT_EQ(by_episodes[0][e].returns[0], by_episodes[1][e].returns[0]) << "evaluation " << e;
+    EXPECT_EQ(by_episodes[0][e].lengths[0], by_episodes[1][e].lengths[0]) << "evaluation " << e;
+    // Episodes that end early (the pendulum falls): the other environments' ends and resets
+    // after them did not reach environment 0.
+    any_short = any_short || by_episodes[1][e].lengths[0] < 1000;
+  }
+  EXPECT_TRUE(any_short);
+
+  std::vector<double> stochastic_first;
+  for (int episodes : {1, 3}) {
+    training::RunSettings s;
+    s.schedule = core::EpochSchedule{1, 0};
+    s.test_episodes = episodes;
+    s.test_threads = 1;
+    s.test_policy = evaluation::TestPolicy::kStochastic;
+    envs::EnvPool probe("InvertedPendulum", 2, 1, 5);
+    PoolRun r(s, PoolRun::agent(probe, 400));
+    r.train();
+    ASSERT_EQ(r.results.size(), 1u);
+    stochastic_first.push_back(r.results[0].returns[0]);
+  }
+  EXPECT_NE(stochastic_first[0], stochastic_first[1]);
 }
 
 TEST(TrainingRun, ResumeRefusesAnotherTaskOtherSettingsAndTakesANewBudget) {

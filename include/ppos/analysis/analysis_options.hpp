@@ -3,6 +3,7 @@
 /// Command line of ppos_analyze.
 
 #include <cstddef>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +20,10 @@ struct AnalysisOptions {
   std::size_t window = kDefaultWindow;    ///< evaluations averaged around the best (Table 1)
   std::size_t bins = kDefaultBins;        ///< grid bins per task for the aggregated curves
   XAxis x_axis = XAxis::kEnvSteps;        ///< what the curves are drawn against (--x)
+  /// Per task, the test episodes each evaluation is scored by: its first N, as a run of N per
+  /// evaluation would have been scored (keep_first_test_episodes()). Key "": every task not
+  /// named. A task in neither: as recorded.
+  std::map<std::string, std::size_t> test_episodes;
   bool figures = true;                    ///< draw PNGs with gnuplot
   std::string gnuplot = "gnuplot";        ///< gnuplot executable
 };

@@ -33,6 +33,9 @@ struct RunRecord {
   /// One per update, in the order of `updates`: the progress file's train_* columns, or derived
   /// from `episodes` for a bag (training_returns_from_episodes()).
   std::vector<TrainingReturn> training_returns;
+  /// "deterministic" or "stochastic": the policy that played the test episodes, as a progress
+  /// file's identity says; empty for a bag (RunInfo does not record it).
+  std::string test_policy;
   /// True when the bag had to be recovered by scanning (unindexed or truncated file).
   bool recovered = false;
   /// Problems that did not stop the analysis of this bag (truncation, duplicates, ...).

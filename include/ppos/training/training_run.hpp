@@ -38,11 +38,14 @@ namespace ppos::training {
 /// "gradient_steps".
 std::string budget_unit_name(const core::PpoConfig& config);
 
-/// Test episodes per evaluation when none are asked for: two (one per test thread). The
-/// Table 1 statistic averages 50 evaluations, so its noise from the episodes' starting states is
-/// small beside the spread over seeds, and evaluations stay a small share of a run's time
-/// (docs/benchmarks.md); the paper's protocol asks for its 100 (config/paper/base.yaml).
-inline constexpr int kDefaultTestEpisodes = 2;
+/// Test episodes per evaluation when none are asked for: one. The Table 1 statistic averages
+/// 50 evaluations, so its noise from the evaluations is small beside the spread over seeds
+/// (docs/RESULTS.md, "Evaluation noise"), and in line the evaluations of a recommended
+/// HalfCheetah run are a sixth of its time rather than 28% with two (docs/benchmarks.md). The
+/// first episode of a deterministic evaluation does not depend on how many it plays, so runs
+/// of two episodes are scored as runs of one (ppos_analyze --test-episodes 1). The paper's
+/// protocol asks for its 100 (config/paper/base.yaml).
+inline constexpr int kDefaultTestEpisodes = 1;
 
 /// What a run does besides learning. Defaults are the trainer node's and train.launch's.
 struct RunSettings {
