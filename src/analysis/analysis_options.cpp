@@ -134,8 +134,8 @@ AnalysisOptions parse_command_line(int argc, const char* const* argv) {
       throw UsageError("--test-episodes " + given + ": " +
                        (task.empty() ? std::string("N") : task) + " given twice");
     }
-    options.test_episodes[task] = positive_integer(
-        "--test-episodes", eq == std::string::npos ? given : given.substr(eq + 1));
+    options.test_episodes[task] =
+        positive_integer("--test-episodes", eq == std::string::npos ? given : given.substr(eq + 1));
   }
   if (flags.bins_option->count() > 0) options.bins = positive_integer("--bins", flags.bins);
   if (flags.x_option->count() > 0) {

@@ -54,9 +54,8 @@ void write_run(const std::string& path, std::size_t episodes, const std::string&
       returns.push_back(10.0 * static_cast<double>(epoch) + 100.0 * static_cast<double>(i) +
                         static_cast<double>(seed) + peak + 0.1);
     }
-    file.add_evaluation(
-        epoch, 1000 * epoch, 10 * epoch,
-        evaluation::summarize_episodes(returns, std::vector<int>(episodes, 1000)));
+    file.add_evaluation(epoch, 1000 * epoch, 10 * epoch,
+                        evaluation::summarize_episodes(returns, std::vector<int>(episodes, 1000)));
   }
 }
 
@@ -75,7 +74,7 @@ TEST(FirstTestEpisodes, KeepsTheFirstReturnsAndTheirMeanAndStd) {
   EXPECT_EQ(e.returns[0], before.returns[0]);
   EXPECT_EQ(e.returns[1], before.returns[1]);
   EXPECT_DOUBLE_EQ(e.mean_return, (before.returns[0] + before.returns[1]) / 2.0);
-  EXPECT_DOUBLE_EQ(e.std_return, 50.0);  // two returns 100 apart: population std 50
+  EXPECT_DOUBLE_EQ(e.std_return, 50.0);    // two returns 100 apart: population std 50
   EXPECT_TRUE(std::isnan(e.mean_length));  // the episodes' own lengths are not recorded
   // As many as were played: nothing changes, the mean length included.
   analysis::keep_first_test_episodes(run, 2);
@@ -95,7 +94,7 @@ TEST(FirstTestEpisodes, RefusesTooFewEpisodesStochasticOnesAndRunsOfUnknownPolic
     FAIL() << "3 of 2 episodes";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(dir.file("det.csv") + ": --test-episodes 3: evaluation 1 "
-                                         "has 2 test episodes"),
+                                                               "has 2 test episodes"),
               std::string::npos)
         << e.what();
   }
@@ -153,6 +152,7 @@ TEST(FirstTestEpisodes, AnalysedRunsOfThreeEpisodesScoreAsRunsOfOne) {
   // A task's own N wins over the others' N.
   EXPECT_EQ(analyse(three, "other_task", {"--test-episodes", "Reacher=2", "--test-episodes", "1"}),
             recorded_one);
-  EXPECT_EQ(analyse(three, "own_task", {"--test-episodes", "1", "--test-episodes", "HalfCheetah=3"}),
-            as_recorded);
+  EXPECT_EQ(
+      analyse(three, "own_task", {"--test-episodes", "1", "--test-episodes", "HalfCheetah=3"}),
+      as_recorded);
 }

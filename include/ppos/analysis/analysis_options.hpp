@@ -24,8 +24,8 @@ struct AnalysisOptions {
   /// evaluation would have been scored (keep_first_test_episodes()). Key "": every task not
   /// named. A task in neither: as recorded.
   std::map<std::string, std::size_t> test_episodes;
-  bool figures = true;                    ///< draw PNGs with gnuplot
-  std::string gnuplot = "gnuplot";        ///< gnuplot executable
+  bool figures = true;              ///< draw PNGs with gnuplot
+  std::string gnuplot = "gnuplot";  ///< gnuplot executable
 };
 
 /// A command line that cannot be used; what() says why.

@@ -75,7 +75,7 @@ enum SettingPlace : unsigned {
     "run (the epochs divide the budget) or per_epoch (each epoch counts its own total_steps / "    \
     "epochs from 0 and the run ends after the epochs: the paper's Tianshou trainer)")              \
   X(int, test_episodes, 0, count, kNodeParameter | kTrainFlag | kConfigFile, "--test-episodes",    \
-    "test episodes per evaluation (0: 1, the default preset's)")                                  \
+    "test episodes per evaluation (0: 1, the default preset's)")                                   \
   X(std::string, test_policy, "deterministic", test_policy,                                        \
     kNodeParameter | kTrainFlag | kConfigFile, "--test-policy",                                    \
     "deterministic (mean actions from fixed initial states) or stochastic (sampled, fresh "        \
