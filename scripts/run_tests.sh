@@ -23,6 +23,20 @@ export ROS_HOSTNAME=localhost ROS_MASTER_URI="${ROS_MASTER_URI:-http://localhost
 rm -rf "$build/test_results"
 bash "$root/scripts/check_format.sh" "$build/test_results"
 cmake --build "$build" --target tests -j"${PPOS_JOBS:-2}"
+stage "Release test targets built"
+# The sanitizer builds compile at nice 19 while the Release suites run: those wait on nodes,
+# timers and sockets much of the time, and they pass beside work at nice 19 (the grids' cells
+# on this machine). The sanitized suites run after the network check.
+sanitizers="${PPOS_SANITIZERS:-1}"
+if [ "$sanitizers" != 0 ]; then
+  rm -rf "$build-asan/test_results" "$build-tsan/test_results"
+  # A session of its own, so that the whole build (cmake, make, the compilers) can be stopped
+  # with this script (a CI timeout, ^C): no build is left running on its own.
+  PPOS_SANITIZER_STAGE=build setsid nice -n 19 bash "$root/scripts/sanitizer_tests.sh" \
+    >"$build/sanitizer_build.log" 2>&1 &
+  sanitizer_build=$!
+  trap 'kill -- -"$sanitizer_build" 2>/dev/null || true' EXIT
+fi
 # Run the tests one at a time: the machine has two cores and rostests start nodes.
 cmake --build "$build" --target run_tests -j1 || true
 stage "Release tests done"
@@ -31,10 +45,17 @@ stage "network check done"
 
 results=("$build/test_results")
 
-if [ "${PPOS_SANITIZERS:-1}" != 0 ]; then
-  rm -rf "$build-asan/test_results" "$build-tsan/test_results"
-  bash "$root/scripts/sanitizer_tests.sh"
-  stage "sanitizer builds and tests done"
+if [ "$sanitizers" != 0 ]; then
+  if wait "$sanitizer_build"; then
+    stage "sanitizer builds done (beside the Release tests)"
+  else
+    # Their suites then find no binary, and each counts as a failed case.
+    tail -n 40 "$build/sanitizer_build.log"
+    echo "run_tests: the sanitizer builds failed (the log: $build/sanitizer_build.log)"
+  fi
+  trap - EXIT
+  PPOS_SANITIZER_STAGE=test bash "$root/scripts/sanitizer_tests.sh"
+  stage "sanitizer tests done"
   results+=("$build-asan/test_results" "$build-tsan/test_results")
 fi
 

@@ -10,14 +10,22 @@
 # (BUILD is $PPOS_BUILD_DIR, default build/). A sanitizer report aborts the binary; when that
 # leaves no failed case in the XML, a failed case naming the binary and the report's first line
 # is written instead, so that the count shows it. The full output is in DIR/test_results/*.log.
-# Exits 0; the count decides.
+# Exits 0; the count decides. PPOS_SANITIZER_STAGE=build only builds (scripts/run_tests.sh runs
+# that at nice 19 beside the Release suites), =test only runs the suites of those builds; the
+# default, all, does both.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${PPOS_BUILD_DIR:-$root/build}"
 jobs="${PPOS_JOBS:-2}"
+stage="${PPOS_SANITIZER_STAGE:-all}"
+case "$stage" in
+  all | build | test) ;;
+  *) echo "sanitizer_tests: PPOS_SANITIZER_STAGE=$stage is not all, build or test" >&2; exit 2 ;;
+esac
 
 # -O1 keeps the sanitized tests quick; Debug keeps Eigen's and the standard library's asserts.
 configure_and_build() {  # DIR SANITIZERS TARGET...
+  [ "$stage" != test ] || return 0
   local dir="$1" sanitize="$2"
   shift 2
   mkdir -p "$dir"
@@ -47,6 +55,7 @@ EOF
 }
 
 run_suite() {  # DIR NAME [GTEST_FILTER]
+  [ "$stage" != build ] || return 0
   local dir="$1" name="$2" filter="${3:-*}" results="$1/test_results/ppos"
   local tag
   tag="$(basename "$dir")"
