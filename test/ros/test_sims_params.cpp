@@ -155,6 +155,10 @@ TEST(SimsParams, SimulatorOfAnotherTaskNeverJoinsAndIsReportedAsAnError) {
         << "stopped at " << updates.size() << " updates";
     spin_until([] { return false; }, 2.0);  // the last messages and a status of the finished run
   }
+  // No callback runs from here on: one waiting for `mutex` while this thread held it and
+  // joined the spinner's threads was a deadlock (the simulators' /rosout and /diagnostics
+  // messages go on coming).
+  spinner.stop();
   std::lock_guard<std::mutex> lock(mutex);
   ASSERT_EQ(updates.size(), static_cast<std::size_t>(kUpdates));
   for (const ppos::UpdateStats& u : updates) {
@@ -173,7 +177,6 @@ TEST(SimsParams, SimulatorOfAnotherTaskNeverJoinsAndIsReportedAsAnError) {
   std::string checkpoint;
   ros::NodeHandle("~").getParam("checkpoint", checkpoint);
   std::remove(checkpoint.c_str());
-  spinner.stop();
 }
 
 int main(int argc, char** argv) {
