@@ -38,9 +38,10 @@ namespace ppos::training {
 /// "gradient_steps".
 std::string budget_unit_name(const core::PpoConfig& config);
 
-/// Test episodes per evaluation when none are asked for: one. The Table 1 statistic averages
-/// 50 evaluations, so its noise from the evaluations is small beside the spread over seeds
-/// (docs/RESULTS.md, "Evaluation noise"), and in line the evaluations of a recommended
+/// Test episodes per evaluation when none are asked for: one. A score's noise from its one
+/// initial state is then 4-20% of the spread over seeds on HalfCheetah, Ant and Humanoid (more
+/// on Swimmer and Reacher, whose config/Reacher.yaml plays two: docs/RESULTS.md, "Evaluation
+/// noise"), and in line the evaluations of a recommended
 /// HalfCheetah run are a sixth of its time rather than 28% with two (docs/benchmarks.md). The
 /// first episode of a deterministic evaluation does not depend on how many it plays, so runs
 /// of two episodes are scored as runs of one (ppos_analyze --test-episodes 1). The paper's
