@@ -1,9 +1,10 @@
 #include "ppos/analysis/first_test_episodes.hpp"
 
-#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "ppos/analysis/seed_statistics.hpp"
 
 namespace ppos::analysis {
 
@@ -29,13 +30,8 @@ void keep_first_test_episodes(RunRecord& run, std::size_t episodes) {
                      std::to_string(episodes) + " plays"));
     }
     e.returns.resize(episodes);
-    double sum = 0.0;
-    for (double r : e.returns) sum += r;
-    const double count = static_cast<double>(episodes);
-    e.mean_return = sum / count;
-    double squares = 0.0;
-    for (double r : e.returns) squares += (r - e.mean_return) * (r - e.mean_return);
-    e.std_return = std::sqrt(squares / count);
+    e.mean_return = mean(e.returns);
+    e.std_return = population_std(e.returns);  // as PolicyEvaluator's summary: n denominator
     e.mean_length = std::numeric_limits<double>::quiet_NaN();
     e.episodes = static_cast<std::uint32_t>(episodes);
   }
