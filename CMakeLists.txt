@@ -39,8 +39,11 @@ endif()
 # aborts the test binary instead of going on (-fno-sanitize-recover), so that it fails the test.
 set(PPOS_SANITIZE "" CACHE STRING "Sanitizers for -fsanitize= (empty: none)")
 if(PPOS_SANITIZE)
+  # -g1: line tables, enough for the reports' stacks to name file and line; full debug
+  # information (-g) costs a third more compile time (scripts/sanitizer_tests.sh builds two
+  # such trees on every CI run).
   add_compile_options(-fsanitize=${PPOS_SANITIZE} -fno-sanitize-recover=all
-    -fno-omit-frame-pointer -g)
+    -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${PPOS_SANITIZE})
 endif()
 
@@ -435,6 +438,18 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_core PRIVATE PPOS_GOLDEN_ARITHMETIC=1)
   endif()
   ppos_strict_warnings(test_core)
+
+  # The ThreadSanitizer tree's suite (scripts/sanitizer_tests.sh): the files whose tests run
+  # threads (ThreadTeam and the update threads, EnvPool's workers, the stream driver's reads
+  # from any thread and its background evaluations), so that the instrumented tree compiles 5
+  # test files, not the 40 of test_core, test_envs and test_training.
+  if(PPOS_SANITIZE MATCHES "thread")
+    catkin_add_gtest(test_concurrency test/core/test_main.cpp
+      test/concurrency/test_spin_until.cpp test/core/test_update_threads.cpp
+      test/envs/test_env_pool.cpp test/training/test_stream_driver.cpp)
+    target_link_libraries(test_concurrency ppos_training)
+    ppos_strict_warnings(test_concurrency)
+  endif()
 
   # The per-step functions allocate nothing: malloc is replaced by a counter in this binary only.
   catkin_add_gtest(test_hot_path_allocations test/core/test_hot_path_allocations.cpp)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs the dependencies, builds, then runs a short real training of the
 # default task through the ROS nodes (PPOS on HalfCheetah, the paper's 250,000-step budget,
-# the default settings: config/base.yaml + config/HalfCheetah.yaml) while recording a bag,
+# the default settings: config/base.yaml + config/HalfCheetah.yaml; the simulator and the
+# trainer in one nodelet manager, train.launch nodelet:=true) while recording a bag,
 # analyses the bag into the paper's table and figures, and queries the trained policy through
 # the get_action service.
 #
@@ -46,10 +47,13 @@ bag="$out/${task}_${method}_${seed}.bag"
 checkpoint="$out/${task}_${method}_${seed}.ckpt"
 rm -f "$bag" "$checkpoint"
 
-echo "== 1/3 training: $method on $task, seed $seed, $steps steps (roslaunch ppos train.launch)"
+echo "== 1/3 training: $method on $task, seed $seed, $steps steps (roslaunch ppos train.launch nodelet:=true)"
 start=$(date +%s)
+# One nodelet manager: the lockstep's 31,250 round trips (8 environments x 250,000 / 8 steps)
+# go through roscpp's intra-process delivery instead of loopback TCP, the same numbers bit for
+# bit (train_parity.test) in about 1.5 s less on this 2-core machine (docs/benchmarks.md).
 roslaunch ppos train.launch task:="$task" method:="$method" seed:=$seed total_steps:="$steps" \
-  bag:="$bag" checkpoint:="$checkpoint" 2>&1 | grep --line-buffered -E 'ppos_(trainer|sim)|ERROR|FATAL' \
+  bag:="$bag" checkpoint:="$checkpoint" nodelet:=true 2>&1 | grep --line-buffered -E 'ppos_(trainer|sim)|ERROR|FATAL' \
   | sed -u -e 's/\x1b\[[0-9;]*m//g' -e 's/^\[ *\([A-Z]*\)\] \[[0-9.]*\]: /[\1] /'
 echo "training took $(( $(date +%s) - start )) s; bag: $bag"
 [ -s "$bag" ] || { echo "main_job: no bag was written" >&2; exit 1; }

@@ -4,9 +4,10 @@
 #   BUILD-asan  -fsanitize=address,undefined: test_core (but its long learning runs),
 #               test_envs, test_training (the stream driver, the settings, TrainingRun) and
 #               test_taskfile
-#   BUILD-tsan  -fsanitize=thread: the EnvPool tests (its worker threads),
-#               test_immediate_callback_queue, the driver's reads from any thread and its
-#               background evaluations
+#   BUILD-tsan  -fsanitize=thread: test_concurrency (that tree's own suite, of the test files
+#               that run threads: ThreadTeam and the update threads, EnvPool's workers, the
+#               driver's reads from any thread and its background evaluations) and
+#               test_immediate_callback_queue
 # (BUILD is $PPOS_BUILD_DIR, default build/). A sanitizer report aborts the binary; when that
 # leaves no failed case in the XML, a failed case naming the binary and the report's first line
 # is written instead, so that the count shows it. The full output is in DIR/test_results/*.log.
@@ -23,14 +24,15 @@ case "$stage" in
   *) echo "sanitizer_tests: PPOS_SANITIZER_STAGE=$stage is not all, build or test" >&2; exit 2 ;;
 esac
 
-# -O1 keeps the sanitized tests quick; Debug keeps Eigen's and the standard library's asserts.
+# -O1 keeps the sanitized tests quick; Debug keeps Eigen's and the standard library's asserts;
+# PPOS_SANITIZE adds -g1 (line tables, for the reports' stacks).
 configure_and_build() {  # DIR SANITIZERS TARGET...
   [ "$stage" != test ] || return 0
   local dir="$1" sanitize="$2"
   shift 2
   mkdir -p "$dir"
   cmake -S "$root" -B "$dir" \
-    -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DCMAKE_C_FLAGS_DEBUG="-O1 -g" \
+    -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1" -DCMAKE_C_FLAGS_DEBUG="-O1" \
     -DPPOS_SANITIZE="$sanitize" -DCATKIN_ENABLE_TESTING=ON \
     -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
     "${PPOS_SANITIZER_CMAKE_ARGS[@]}" >"$dir/configure.log" 2>&1 || { cat "$dir/configure.log"; exit 1; }
@@ -95,10 +97,9 @@ run_suite "$asan" test_training
 run_suite "$asan" test_taskfile
 echo "sanitizer_tests: ASan tests done at $SECONDS s"
 
-configure_and_build "$tsan" thread test_core test_envs test_immediate_callback_queue test_training
+configure_and_build "$tsan" thread test_concurrency test_immediate_callback_queue
 echo "sanitizer_tests: TSan build done at $SECONDS s"
 export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
-run_suite "$tsan" test_envs 'EnvPool*:ThreadAffinity*'
-run_suite "$tsan" test_core 'ThreadTeam*:UpdateThreads*'
+run_suite "$tsan" test_concurrency \
+  'EnvPool*:ThreadAffinity*:ThreadTeam*:UpdateThreads*:SpinUntil*:StreamDriver.*AnyThread*:StreamDriver.Background*:*StreamDriverEvaluations*'
 run_suite "$tsan" test_immediate_callback_queue
-run_suite "$tsan" test_training 'StreamDriver.*AnyThread*:StreamDriver.Background*:*StreamDriverEvaluations*'

@@ -48,9 +48,10 @@ class NodeletOf : public nodelet::Nodelet {
   std::unique_ptr<Node> node_;
 };
 
-// In one manager the lockstep callbacks run in the publishing thread: the trainer's action
-// publish steps the simulator right there, and only the observation goes through a manager
-// thread (the queue never recurses), one thread hand-off per step instead of two.
+// In one manager the simulator's action callback runs in the publishing thread, and the
+// trainer answers a simulator of its own process on its link's lockstep thread: the trainer's
+// action publish steps the simulator right there, whose observation joins that same thread's
+// queue, so the lockstep runs on one thread with no hand-off per step (SimulatorLink::connect()).
 class SimNodelet : public NodeletOf<SimNode, LockstepThread::kDelivering> {};
 class TrainerNodelet : public NodeletOf<TrainerNode, LockstepThread::kDelivering> {};
 class PolicyNodelet : public NodeletOf<PolicyNode> {};

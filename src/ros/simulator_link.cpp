@@ -21,6 +21,7 @@ SimulatorLink::~SimulatorLink() {
   poll_timer_.stop();
   client_spinner_.stop();
   shutdown();
+  if (lockstep_spinner_) lockstep_spinner_->stop();
 }
 
 void SimulatorLink::poll_env_info(InfoCallback on_info) {
@@ -43,7 +44,8 @@ void SimulatorLink::poll_env_info(InfoCallback on_info) {
                                          [poll](const ros::SteadyTimerEvent&) { poll(); });
 }
 
-void SimulatorLink::connect(const EnvInfo::Response& info, MessageCallback on_message) {
+void SimulatorLink::connect(const EnvInfo::Response& info, MessageCallback on_message,
+                            bool own_thread) {
   obs_topic_ = info.observations_topic.empty() ? "observations" : info.observations_topic;
   action_pub_ =
       nh_.advertise<EnvAction>(info.actions_topic.empty() ? "actions" : info.actions_topic, 4);
@@ -54,8 +56,14 @@ void SimulatorLink::connect(const EnvInfo::Response& info, MessageCallback on_me
         on_message(*this, event, training::steady_ns());
       });
   options.transport_hints = ros::TransportHints().tcpNoDelay();
-  queue_ = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue());
-  options.callback_queue = queue_.get();
+  if (own_thread) {
+    options.callback_queue = &lockstep_queue_;
+    lockstep_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &lockstep_queue_);
+    lockstep_spinner_->start();
+  } else {
+    queue_ = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue());
+    options.callback_queue = queue_.get();
+  }
   sub_ = nh_.subscribe(options);
 }
 

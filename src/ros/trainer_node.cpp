@@ -151,10 +151,19 @@ bool TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
     ROS_ERROR_THROTTLE(30.0, "%s", e.what());  // on /diagnostics too, as long as it is refused
     return false;
   }
-  sim.connect(info, [this](SimulatorLink& s, const ros::MessageEvent<const EnvObservation>& event,
-                           std::int64_t received_ns) { on_message(s, event, received_ns); });
-  apply_lockstep_cpu(
-      pnh_, lockstep_thread_ == LockstepThread::kDelivering ? sim.delivering_queue() : nullptr);
+  // A simulator of this process (a nodelet of this manager: nodelets publish under the
+  // manager's name, as this trainer does) steps in the thread that publishes its actions, so
+  // its link gets a lockstep thread of its own (SimulatorLink::connect()).
+  const bool same_process =
+      lockstep_thread_ == LockstepThread::kDelivering && info.node == ros::this_node::getName();
+  sim.connect(
+      info,
+      [this](SimulatorLink& s, const ros::MessageEvent<const EnvObservation>& event,
+             std::int64_t received_ns) { on_message(s, event, received_ns); },
+      same_process);
+  apply_lockstep_cpu(pnh_, lockstep_thread_ == LockstepThread::kDelivering && !same_process
+                               ? sim.delivering_queue()
+                               : nullptr);
   if (sims_->size() > 1) {
     ROS_INFO("ppos_trainer: simulator %s (%s, %u envs) joins; observations on %s", sim.ns().c_str(),
              info.node.c_str(), info.num_envs, sim.observations_topic().c_str());
@@ -165,6 +174,12 @@ bool TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
 void TrainerNode::on_message(SimulatorLink& sim,
                              const ros::MessageEvent<const EnvObservation>& event,
                              std::int64_t received_ns) {
+  // On the link's own thread every step runs there, the long ones too: that thread reads
+  // nothing else, and the services have their own.
+  if (sim.own_thread()) {
+    handle(sim, event, received_ns, /*here=*/false);
+    return;
+  }
   // A long step running, this simulator's next one long, or older messages of it still queued:
   // the spinner takes it (in order), and this thread goes on reading.
   if (lockstep_thread_ == LockstepThread::kSpinner ||

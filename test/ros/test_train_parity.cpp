@@ -1,8 +1,9 @@
 // ppos_train and the nodes give the same bag numbers for a seed: a short training through
-// train.launch (simulator and trainer nodes in lockstep, the trainer's bag) and the same through
-// ppos_train, read with ppos_analyze's reader; every non-timing field of every RunInfo, Episode,
-// UpdateStats and Evaluation message must be equal (==, through their serialization). A third run
-// with another seed must differ, so the comparison can fail.
+// train.launch (simulator and trainer nodes in lockstep, the trainer's bag; as two processes and
+// in one nodelet manager) and the same through ppos_train, read with ppos_analyze's reader; every
+// non-timing field of every RunInfo, Episode, UpdateStats and Evaluation message must be equal (==,
+// through their serialization). A third run with another seed must differ, so the comparison can
+// fail.
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -63,31 +64,42 @@ int run_ppos_train(const std::string& flags, const std::string& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-}  // namespace
-
-TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
+/// Trains seed 3 through train.launch with `extra` launch arguments on this master, to its
+/// end; returns the trainer's bag.
+ppos::analysis::RunRecord train_through_the_nodes(const std::string& name,
+                                                  const std::vector<std::string>& extra) {
   ros::NodeHandle nh;
-  const std::string nodes_bag = prefix() + "_nodes.bag";
+  const std::string bag = prefix() + "_" + name + ".bag";
   int evaluations_seen = 0;
   ros::Subscriber sub = nh.subscribe<ppos::Evaluation>(
       "/ppos_trainer/evaluations", 10,
       [&](const ppos::Evaluation::ConstPtr&) { ++evaluations_seen; });
   {
-    // The nodes evaluate beside the training, ppos_train in line: the same numbers either way.
-    std::vector<std::string> args = {"bag:=" + nodes_bag, "checkpoint:=" + nodes_bag + ".ckpt",
-                                     "seed:=3", "shutdown_when_done:=false",
-                                     "background_evaluation:=true"};
+    std::vector<std::string> args = {"bag:=" + bag, "checkpoint:=" + bag + ".ckpt", "seed:=3",
+                                     "shutdown_when_done:=false"};
+    args.insert(args.end(), extra.begin(), extra.end());
     std::istringstream words(kRun);
     for (std::string w; words >> w;) args.push_back(w);
-    TrainLaunch launch(args, prefix() + "_nodes.log");
-    ASSERT_TRUE(launch.wait_for_nodes(60.0)) << read_file(prefix() + "_nodes.log");
-    ASSERT_TRUE(spin_until([&] { return evaluations_seen >= 4; }, 300.0))
+    const std::string log = prefix() + "_" + name + ".log";
+    TrainLaunch launch(args, log);
+    EXPECT_TRUE(launch.wait_for_nodes(60.0)) << read_file(log);
+    EXPECT_TRUE(spin_until([&] { return evaluations_seen >= 4; }, 300.0))
         << evaluations_seen << " evaluations\n"
-        << read_file(prefix() + "_nodes.log");
+        << read_file(log);
     // The trainer writes the bag itself and completes it at the end of the run.
-    ASSERT_TRUE(spin_until(
-        [&] { return fs::exists(nodes_bag) && !fs::exists(nodes_bag + ".active"); }, 30.0));
+    EXPECT_TRUE(spin_until([&] { return fs::exists(bag) && !fs::exists(bag + ".active"); }, 30.0));
   }
+  return ppos::analysis::read_run_record(bag);
+}
+
+}  // namespace
+
+TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
+  // Two processes over TCPROS, evaluating beside the training; one nodelet manager (the main
+  // job's way), in line; ppos_train in line: the same numbers every way.
+  const ppos::analysis::RunRecord nodes =
+      train_through_the_nodes("nodes", {"background_evaluation:=true"});
+  const ppos::analysis::RunRecord nodelets = train_through_the_nodes("nodelets", {"nodelet:=true"});
 
   const auto train = [&](const std::string& name, int seed) {
     const std::string bag = prefix() + "_" + name + ".bag";
@@ -99,7 +111,6 @@ TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
         << read_file(prefix() + "_" + name + ".log");
     return ppos::analysis::read_run_record(bag);
   };
-  const ppos::analysis::RunRecord nodes = ppos::analysis::read_run_record(nodes_bag);
   const ppos::analysis::RunRecord same = train("train", 3);
   const ppos::analysis::RunRecord other = train("other_seed", 4);
 
@@ -116,6 +127,12 @@ TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
   EXPECT_EQ(first_difference(nodes.evaluations, same.evaluations), -1);
   for (std::size_t i = 0; i < std::min(nodes.evaluations.size(), same.evaluations.size()); ++i)
     EXPECT_EQ(nodes.evaluations[i].returns, same.evaluations[i].returns) << "epoch " << i + 1;
+
+  EXPECT_FALSE(nodelets.recovered);
+  EXPECT_EQ(serialized(without_times(nodelets.identity)), serialized(without_times(same.identity)));
+  EXPECT_EQ(first_difference(nodelets.episodes, same.episodes), -1);
+  EXPECT_EQ(first_difference(nodelets.updates, same.updates), -1);
+  EXPECT_EQ(first_difference(nodelets.evaluations, same.evaluations), -1);
 
   // Another seed: other numbers from the first episode on (so the comparison above can fail).
   EXPECT_EQ(first_difference(nodes.episodes, other.episodes), 0);

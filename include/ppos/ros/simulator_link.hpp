@@ -3,7 +3,8 @@
 /// One simulator as the trainer node talks to it: the service calls it makes to it (env_info
 /// until it answers, reset) on a thread of the simulator's own, so that a simulator that never
 /// answers stalls no other and none of the trainer's work; its observations, stamped in the
-/// thread that delivers them; its actions publisher.
+/// thread that delivers them (or, for a simulator in the same process, run on a lockstep
+/// thread of the link's own); its actions publisher.
 
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
@@ -50,10 +51,22 @@ class SimulatorLink {
   void poll_env_info(InfoCallback on_info);
   /// Advertises the actions and subscribes to the observations of the topics `info` names (an
   /// old simulator's: `actions` and `observations`); `on_message` takes every observation.
-  void connect(const EnvInfo::Response& info, MessageCallback on_message);
+  ///
+  /// `own_thread`: `on_message` runs on a thread of the link's own instead of where the
+  /// message is delivered. For a simulator in the same process (nodelets of one manager) whose
+  /// action callback runs where the actions are published (LockstepThread::kDelivering), the
+  /// whole lockstep then runs on that one thread: the answer steps the simulator there, its
+  /// observation joins the queue of the thread that is running, and the next step starts
+  /// when the callback returns, with no thread woken per step. Delivered where it is
+  /// published, the observation would instead go to another thread each step (a callback
+  /// queue never runs a callback inside another), and waking it costs tens of microseconds on
+  /// a virtual machine.
+  void connect(const EnvInfo::Response& info, MessageCallback on_message, bool own_thread = false);
   /// The queue that runs the observation callback where messages are delivered (null before
-  /// connect()).
+  /// connect(), and with its own thread).
   ImmediateCallbackQueue* delivering_queue() const { return queue_.get(); }
+  /// connect() gave the observations a thread of the link's own.
+  bool own_thread() const { return lockstep_spinner_ != nullptr; }
   const std::string& observations_topic() const { return obs_topic_; }
   void publish(const EnvAction::ConstPtr& actions) { action_pub_.publish(actions); }
   /// Asks for fresh episodes (its reset service), on the link's thread.
@@ -76,6 +89,8 @@ class SimulatorLink {
   ros::AsyncSpinner client_spinner_;
   ros::SteadyTimer poll_timer_;
   std::unique_ptr<ImmediateCallbackQueue> queue_;
+  ros::CallbackQueue lockstep_queue_;                    ///< connect()'s own_thread
+  std::unique_ptr<ros::AsyncSpinner> lockstep_spinner_;  ///< its one thread
   ros::Subscriber sub_;
   ros::Publisher action_pub_;
 };

@@ -44,9 +44,12 @@ namespace ppos::nodes {
 /// Threads: observations are stamped where they are delivered (roscpp's network thread over
 /// TCPROS) and, with LockstepThread::kDelivering, answered there, except the steps that update,
 /// evaluate or end the run, which run on the node handle's queue (the spinner), as every step
-/// does with kSpinner. The services have a thread of their own (get_action answers during
-/// updates), and so has each simulator for the service calls the trainer makes to it
-/// (env_info while it is not up, reset): a simulator that never answers stalls only its own.
+/// does with kSpinner. A simulator in the same process (kDelivering, a nodelet of the same
+/// manager) is answered, every step, on a lockstep thread of its link's own, where its action
+/// callback then steps it too (SimulatorLink::connect()). The services have a thread of their own
+/// (get_action answers during updates), and so has each simulator for the service calls the trainer
+/// makes to it (env_info while it is not up, reset): a simulator that never answers stalls only its
+/// own.
 ///
 /// At the end of the budget (shutdown_when_done), the trainer writes its final checkpoint,
 /// completes its bags, answers the simulators' next steps with EnvAction::finished (they end)
