@@ -16,3 +16,5 @@ uint32 act_dim
 uint32 num_envs
 string ppos_version
 string config                # the learner's full configuration, "key = value" lines
+string test_policy           # deterministic or stochastic: what plays the evaluations' test episodes ("" in bags recorded before it was added)
+uint32 test_episodes         # test episodes per evaluation (0: no evaluations; also in bags recorded before it was added)

@@ -52,8 +52,8 @@ struct AnalyzeFlags {
     test_episodes_option =
         app.add_option("--test-episodes", test_episodes,
                        "score every evaluation by its first N test episodes, as a run of N "
-                       "per evaluation would have scored it (deterministic test episodes, from "
-                       "progress files: a bag does not record its test policy; default: all); "
+                       "per evaluation would have scored it (deterministic test episodes only; "
+                       "bags recorded before 2026-12-25 do not say which; default: all); "
                        "TASK=N: that task's runs only (repeatable; N alone: the other tasks)")
             ->type_name("[TASK=]N");
     bins_option = app.add_option("--bins", bins,

@@ -18,13 +18,14 @@ void keep_first_test_episodes(RunRecord& run, std::size_t episodes) {
       throw std::invalid_argument(where + "evaluation " + std::to_string(e.epoch) + " has " +
                                   std::to_string(played) + " test episodes");
     }
-    if (run.test_policy != "deterministic") {
+    const std::string& policy = run.identity.test_policy;
+    if (policy != "deterministic") {
       throw std::invalid_argument(
           where +
-          (run.test_policy.empty()
-               ? std::string("the run does not record which policy played its test episodes (a "
-                             "bag does not; its progress file does)")
-               : "its test episodes are " + run.test_policy +
+          (policy.empty()
+               ? std::string("the run does not record which policy played its test episodes (its "
+                             "run_info is older than the field test_policy)")
+               : "its test episodes are " + policy +
                      ": they share one stream of action noise, so their first " +
                      std::to_string(episodes) + " are not what an evaluation of " +
                      std::to_string(episodes) + " plays"));

@@ -219,8 +219,13 @@ RunRecord read_progress_record(const std::string& path) {
   const auto eps = config.find("eps = ");
   id.eps = eps == std::string::npos ? 0.2 : std::atof(config.c_str() + eps + 6);
   id.config = config;
+  // Both in every progress file (since eb1fa9f, where the files began); missing, they read as
+  // an older bag's run_info has them: "" and 0.
   if (const auto it = identity.find("test_policy"); it != identity.end()) {
-    run.test_policy = it->second;
+    id.test_policy = it->second;
+  }
+  if (const auto it = identity.find("test_episodes"); it != identity.end()) {
+    id.test_episodes = static_cast<std::uint32_t>(q.count(it->second, "test_episodes"));
   }
   std::stable_sort(
       run.evaluations.begin(), run.evaluations.end(),

@@ -88,6 +88,8 @@ RunInfo run_info_message(const training::TrainingRun& run, const ros::Time& stam
   msg.num_envs = static_cast<std::uint32_t>(agent.num_envs());
   msg.ppos_version = PPOS_VERSION;
   msg.config = agent.config().to_text();
+  msg.test_policy = evaluation::to_string(run.settings().test_policy);
+  msg.test_episodes = static_cast<std::uint32_t>(run.evaluator() ? run.evaluator()->episodes() : 0);
   return msg;
 }
 

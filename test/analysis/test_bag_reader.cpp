@@ -14,6 +14,7 @@
 #include "ppos/analysis/bag_reader.hpp"
 #include "ppos/analysis/bag_recovery.hpp"
 #include "ppos/analysis/curves.hpp"
+#include "ppos/analysis/first_test_episodes.hpp"
 #include "test_support.hpp"
 
 namespace ppos::analysis {
@@ -368,14 +369,23 @@ TEST(OldDefinitions, EpisodesRecordedBeforeSimAreReadWithSimEmpty) {
   const RunRecord run = read_run_record(bag);
   EXPECT_FALSE(run.recovered);
   expect_old_fixture_run(run, true);
-  // One warning, for the one topic whose definition changed since.
-  ASSERT_EQ(run.warnings.size(), 1u) << ::testing::PrintToString(run.warnings);
-  EXPECT_NE(run.warnings[0].find("topic /ppos_trainer/episodes: recorded by another definition "
-                                 "of ppos/Episode"),
-            std::string::npos)
-      << run.warnings[0];
-  EXPECT_NE(run.warnings[0].find("not in it, read as empty or 0: sim"), std::string::npos)
-      << run.warnings[0];
+  // A warning for each of the two topics whose definitions changed since.
+  ASSERT_EQ(run.warnings.size(), 2u) << ::testing::PrintToString(run.warnings);
+  EXPECT_TRUE(mentions(run.warnings, "topic /ppos_trainer/episodes: recorded by another "
+                                     "definition of ppos/Episode"));
+  EXPECT_TRUE(mentions(run.warnings, "not in it, read as empty or 0: sim"));
+  EXPECT_TRUE(mentions(run.warnings, "not in it, read as empty or 0: test_policy, test_episodes"));
+  // What played its test episodes is unknown: they are not cut.
+  EXPECT_EQ(run.identity.test_policy, "");
+  EXPECT_EQ(run.identity.test_episodes, 0u);
+  RunRecord cut = run;
+  try {
+    keep_first_test_episodes(cut, 1);
+    ADD_FAILURE() << "an old bag's evaluations cut";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("older than the field test_policy"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(OldDefinitions, TheFirstDefinitionsReadWithTheirNewerFieldsAtZero) {
@@ -384,7 +394,8 @@ TEST(OldDefinitions, TheFirstDefinitionsReadWithTheirNewerFieldsAtZero) {
   expect_old_fixture_run(run, false);
   EXPECT_EQ(run.warnings.size(), 4u) << ::testing::PrintToString(run.warnings);
   EXPECT_TRUE(mentions(run.warnings, "read as empty or 0: sim, gradient_steps"));
-  EXPECT_TRUE(mentions(run.warnings, "read as empty or 0: budget_unit, env_steps, gradient_steps"));
+  EXPECT_TRUE(mentions(run.warnings, "read as empty or 0: budget_unit, env_steps, gradient_steps, "
+                                     "test_policy, test_episodes"));
   EXPECT_TRUE(mentions(run.warnings,
                        "read as empty or 0: gradient_steps, simulator_seconds, acting_seconds, "
                        "updating_seconds, evaluating_seconds"));

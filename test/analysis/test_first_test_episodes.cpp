@@ -65,7 +65,8 @@ TEST(FirstTestEpisodes, KeepsTheFirstReturnsAndTheirMeanAndStd) {
   TempDir dir;
   write_run(dir.file("three.csv"), 3, "deterministic", 0);
   analysis::RunRecord run = analysis::read_progress_record(dir.file("three.csv"));
-  EXPECT_EQ(run.test_policy, "deterministic");
+  EXPECT_EQ(run.identity.test_policy, "deterministic");
+  EXPECT_EQ(run.identity.test_episodes, 3u);
   const ppos::Evaluation before = run.evaluations[9];
   analysis::keep_first_test_episodes(run, 2);
   const ppos::Evaluation& e = run.evaluations[9];
@@ -109,7 +110,7 @@ TEST(FirstTestEpisodes, RefusesTooFewEpisodesStochasticOnesAndRunsOfUnknownPolic
   }
   analysis::keep_first_test_episodes(sto, 2);  // all of them: the run as it was
   analysis::RunRecord unknown = analysis::read_progress_record(dir.file("det.csv"));
-  unknown.test_policy.clear();  // as a bag's
+  unknown.identity.test_policy.clear();  // as an old bag's
   try {
     analysis::keep_first_test_episodes(unknown, 1);
     FAIL() << "a run of unknown test policy cut";

@@ -5,7 +5,8 @@
 // task file trains (named by its path), a misspelled name in one is an error naming the file,
 // the line and the closest name, and a randomised run reproduces for a seed and records every
 // episode's sampled parameters in its bag; a config file's errors name the file, the line and
-// the key.
+// the key; a bag's run_info says what played the test episodes, so that ppos_analyze
+// --test-episodes scores bags as it does progress files.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -23,6 +24,8 @@
 #include <vector>
 
 #include "ppos/analysis/bag_reader.hpp"
+#include "ppos/analysis/first_test_episodes.hpp"
+#include "ppos/analysis/progress_reader.hpp"
 #include "ppos/core/checkpoint.hpp"
 
 namespace fs = std::filesystem;
@@ -300,4 +303,39 @@ TEST(PposTrain, AConfigFileErrorNamesTheFileTheLineAndTheKey) {
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+TEST(PposTrain, ABagRecordsItsTestPolicyAndEpisodesAndIsScoredByItsFirstEpisodes) {
+  TempDir dir;
+  for (const std::string policy : {"deterministic", "stochastic"}) {
+    const fs::path bag = dir.path / (policy + ".bag");
+    const fs::path ckpt = dir.path / (policy + ".ckpt");
+    ASSERT_EQ(wait_status(start({"--task", "InvertedPendulum", "--total-steps", "4096", "--epochs",
+                                 "2", "--test-episodes", "3", "--test-policy", policy,
+                                 "--threads", "1", "--bag", bag.string(), "--checkpoint",
+                                 ckpt.string()},
+                                dir.path / "log")),
+              0)
+        << read(dir.path / "log");
+    ppos::analysis::RunRecord from_bag = ppos::analysis::read_run_record(bag.string());
+    EXPECT_EQ(from_bag.identity.test_policy, policy);
+    EXPECT_EQ(from_bag.identity.test_episodes, 3u);
+    ASSERT_EQ(from_bag.evaluations.size(), 2u);
+    ASSERT_EQ(from_bag.evaluations[1].returns.size(), 3u);
+    if (policy == "stochastic") {
+      EXPECT_THROW(ppos::analysis::keep_first_test_episodes(from_bag, 1), std::invalid_argument);
+      continue;
+    }
+    // Scored by its first episode, the bag gives what its progress file gives.
+    ppos::analysis::RunRecord from_progress = ppos::analysis::read_progress_record(
+        (dir.path / (policy + ".progress.csv")).string());
+    EXPECT_EQ(from_progress.identity.test_policy, policy);
+    ppos::analysis::keep_first_test_episodes(from_bag, 1);
+    ppos::analysis::keep_first_test_episodes(from_progress, 1);
+    for (std::size_t e = 0; e < 2; ++e) {
+      ASSERT_EQ(from_bag.evaluations[e].returns.size(), 1u);
+      EXPECT_EQ(from_bag.evaluations[e].returns, from_progress.evaluations[e].returns);
+      EXPECT_EQ(from_bag.evaluations[e].mean_return, from_progress.evaluations[e].mean_return);
+    }
+  }
 }

@@ -26,16 +26,15 @@ using nodes::kUpdatesTopic;
 /// Everything the analysis uses from one bag.
 struct RunRecord {
   std::string source;      ///< path of the bag it was read from (used in every message about it)
-  ppos::RunInfo identity;  ///< the run's identity (its first run_info)
+  /// The run's identity (its first run_info). Its test_policy is "deterministic" or
+  /// "stochastic", empty in bags recorded before RunInfo had the field.
+  ppos::RunInfo identity;
   std::vector<ppos::Evaluation> evaluations;  ///< sorted by epoch, one per epoch
   std::vector<ppos::Episode> episodes;        ///< sorted by env_steps
   std::vector<ppos::UpdateStats> updates;     ///< sorted by update
   /// One per update, in the order of `updates`: the progress file's train_* columns, or derived
   /// from `episodes` for a bag (training_returns_from_episodes()).
   std::vector<TrainingReturn> training_returns;
-  /// "deterministic" or "stochastic": the policy that played the test episodes, as a progress
-  /// file's identity says; empty for a bag (RunInfo does not record it).
-  std::string test_policy;
   /// True when the bag had to be recovered by scanning (unindexed or truncated file).
   bool recovered = false;
   /// Problems that did not stop the analysis of this bag (truncation, duplicates, ...).
