@@ -371,8 +371,9 @@ TEST(OldDefinitions, EpisodesRecordedBeforeSimAreReadWithSimEmpty) {
   expect_old_fixture_run(run, true);
   // A warning for each of the two topics whose definitions changed since.
   ASSERT_EQ(run.warnings.size(), 2u) << ::testing::PrintToString(run.warnings);
-  EXPECT_TRUE(mentions(run.warnings, "topic /ppos_trainer/episodes: recorded by another "
-                                     "definition of ppos/Episode"));
+  EXPECT_TRUE(mentions(run.warnings,
+                       "topic /ppos_trainer/episodes: recorded by another "
+                       "definition of ppos/Episode"));
   EXPECT_TRUE(mentions(run.warnings, "not in it, read as empty or 0: sim"));
   EXPECT_TRUE(mentions(run.warnings, "not in it, read as empty or 0: test_policy, test_episodes"));
   // What played its test episodes is unknown: they are not cut.
@@ -394,8 +395,9 @@ TEST(OldDefinitions, TheFirstDefinitionsReadWithTheirNewerFieldsAtZero) {
   expect_old_fixture_run(run, false);
   EXPECT_EQ(run.warnings.size(), 4u) << ::testing::PrintToString(run.warnings);
   EXPECT_TRUE(mentions(run.warnings, "read as empty or 0: sim, gradient_steps"));
-  EXPECT_TRUE(mentions(run.warnings, "read as empty or 0: budget_unit, env_steps, gradient_steps, "
-                                     "test_policy, test_episodes"));
+  EXPECT_TRUE(mentions(run.warnings,
+                       "read as empty or 0: budget_unit, env_steps, gradient_steps, "
+                       "test_policy, test_episodes"));
   EXPECT_TRUE(mentions(run.warnings,
                        "read as empty or 0: gradient_steps, simulator_seconds, acting_seconds, "
                        "updating_seconds, evaluating_seconds"));

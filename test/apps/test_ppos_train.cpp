@@ -311,9 +311,8 @@ TEST(PposTrain, ABagRecordsItsTestPolicyAndEpisodesAndIsScoredByItsFirstEpisodes
     const fs::path bag = dir.path / (policy + ".bag");
     const fs::path ckpt = dir.path / (policy + ".ckpt");
     ASSERT_EQ(wait_status(start({"--task", "InvertedPendulum", "--total-steps", "4096", "--epochs",
-                                 "2", "--test-episodes", "3", "--test-policy", policy,
-                                 "--threads", "1", "--bag", bag.string(), "--checkpoint",
-                                 ckpt.string()},
+                                 "2", "--test-episodes", "3", "--test-policy", policy, "--threads",
+                                 "1", "--bag", bag.string(), "--checkpoint", ckpt.string()},
                                 dir.path / "log")),
               0)
         << read(dir.path / "log");
@@ -327,8 +326,8 @@ TEST(PposTrain, ABagRecordsItsTestPolicyAndEpisodesAndIsScoredByItsFirstEpisodes
       continue;
     }
     // Scored by its first episode, the bag gives what its progress file gives.
-    ppos::analysis::RunRecord from_progress = ppos::analysis::read_progress_record(
-        (dir.path / (policy + ".progress.csv")).string());
+    ppos::analysis::RunRecord from_progress =
+        ppos::analysis::read_progress_record((dir.path / (policy + ".progress.csv")).string());
     EXPECT_EQ(from_progress.identity.test_policy, policy);
     ppos::analysis::keep_first_test_episodes(from_bag, 1);
     ppos::analysis::keep_first_test_episodes(from_progress, 1);

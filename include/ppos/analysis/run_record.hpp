@@ -25,7 +25,7 @@ using nodes::kUpdatesTopic;
 
 /// Everything the analysis uses from one bag.
 struct RunRecord {
-  std::string source;      ///< path of the bag it was read from (used in every message about it)
+  std::string source;  ///< path of the bag it was read from (used in every message about it)
   /// The run's identity (its first run_info). Its test_policy is "deterministic" or
   /// "stochastic", empty in bags recorded before RunInfo had the field.
   ppos::RunInfo identity;
