@@ -14,7 +14,7 @@
      Everything runs in the namespace ppos_bench, apart from a training's /ppos_sim and /ppos_trainer
      (and so do the simulators' frames: ppos_bench/env0/<body>, tf off by tf_rate:=0). -->
 <launch>
-  <arg name="nodelet" default="false"/>
+  <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager"/>
   <arg name="cpu_affinity" default="false" doc="TCPROS: pin the lockstep threads to CPU 0 and the workers to CPU 1.. (the in-process run likewise)"/>
   <arg name="num_threads" default="2" doc="threads of the in-process pool, and of the simulators together (train.launch num_threads)"/>
   <arg name="num_sims" default="1" doc="simulators of 8 environments each (train.launch num_sims)"/>

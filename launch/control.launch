@@ -23,7 +23,7 @@
   <arg name="enabled" default="false" doc="send commands from the start (else after ~enable)"/>
   <arg name="wait_for_checkpoint" default="0" doc="seconds to wait for the checkpoint to appear"/>
   <arg name="ns" default="/" doc="namespace of the policy node (/: /ppos_policy)"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="screen or log: where the nodes' output goes"/>
   <!-- Loopback by default (ROS 1 has no authentication; docs/security.md), as serve.launch. -->
   <env name="ROS_HOSTNAME" value="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))"/>
   <env name="LD_PRELOAD" value="$(eval optenv('LD_PRELOAD', '') if 'libppos_loopback_bind' in optenv('LD_PRELOAD', '') else (optenv('LD_PRELOAD', '') + ' libppos_loopback_bind.so').strip())"/>

@@ -7,18 +7,18 @@
      the simulator's tf frames are under it too (ppos_evaluate/env0/<body>), apart from a
      training's. -->
 <launch>
-  <arg name="checkpoint"/>
+  <arg name="checkpoint" doc="the checkpoint to evaluate (required)"/>
   <arg name="task" default="HalfCheetah" doc="the checkpoint's task: a name, or a task file (relative to the launching shell)"/>
   <!-- The checkpoint names a task file by its absolute path; the node runs in $ROS_HOME. -->
   <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
   <arg name="randomise" default="false" doc="a task file's domain randomisation (default: the nominal model)"/>
-  <arg name="episodes" default="10"/>
-  <arg name="num_envs" default="1"/>
-  <arg name="seed" default="1000"/>
-  <arg name="realtime" default="false"/>
+  <arg name="episodes" default="10" doc="deterministic test episodes of the evaluation"/>
+  <arg name="num_envs" default="1" doc="environments of the simulator"/>
+  <arg name="seed" default="1000" doc="the simulator's seed: the episodes' initial states"/>
+  <arg name="realtime" default="false" doc="run the simulator at the model's rate (for watching in RViz) instead of in lockstep"/>
   <arg name="ns" default="ppos_evaluate" doc="namespace of the simulator, the policy node and their topics, and the simulator's tf prefix (frames NS/env0/BODY)"/>
   <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock and stamps in simulated time"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="screen or log: where the nodes' output goes"/>
   <!-- Loopback by default (ROS 1 has no authentication; docs/security.md): the nodes advertise
        ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
        server listen on loopback too when that address is a loopback one. -->

@@ -27,22 +27,22 @@
   <arg name="sim_user" default="$(optenv USER root)" doc="the ssh user on SIM_HOST"/>
   <arg name="sim_env_loader" default="/opt/ppos/env.sh" doc="the env-loader script on SIM_HOST (see above)"/>
   <arg name="sim_host_2" default="" doc="a second simulator host (empty: none), as ssh reaches it"/>
-  <arg name="sim_address_2" default="$(arg sim_host_2)"/>
-  <arg name="sim_user_2" default="$(arg sim_user)"/>
-  <arg name="sim_env_loader_2" default="$(arg sim_env_loader)"/>
+  <arg name="sim_address_2" default="$(arg sim_host_2)" doc="the address of the second simulator host as roslaunch reaches it (default: sim_host_2)"/>
+  <arg name="sim_user_2" default="$(arg sim_user)" doc="the ssh user on the second simulator host (default: sim_user)"/>
+  <arg name="sim_env_loader_2" default="$(arg sim_env_loader)" doc="the env-loader script on the second simulator host (default: sim_env_loader)"/>
   <arg name="num_sims" value="$(eval 1 if sim_host_2 == '' else 2)"/>
 
   <!-- The training's arguments, passed to both sides (same names and defaults as train.launch). -->
-  <arg name="task" default="HalfCheetah"/>
-  <arg name="method" default="ppos"/>
-  <arg name="seed" default="0"/>
-  <arg name="total_steps" default=""/>
-  <arg name="alpha" default="default"/>
-  <arg name="preset" default="default"/>
-  <arg name="num_envs" default="8"/>
-  <arg name="num_threads" default="2"/>
-  <arg name="bag" default=""/>
-  <arg name="tf_rate" default="20.0"/>
+  <arg name="task" default="HalfCheetah" doc="as train.launch's task"/>
+  <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
+  <arg name="seed" default="0" doc="as train.launch's seed (simulator k: seed + k)"/>
+  <arg name="total_steps" default="" doc="as train.launch's (empty: the config's)"/>
+  <arg name="alpha" default="default" doc="default, auto or a number, as train.launch's"/>
+  <arg name="preset" default="default" doc="default or paper, as train.launch's"/>
+  <arg name="num_envs" default="8" doc="environments per simulator"/>
+  <arg name="num_threads" default="2" doc="threads stepping each simulator's environments"/>
+  <arg name="bag" default="" doc="the run's bag, written by the trainer on this host (empty: none)"/>
+  <arg name="tf_rate" default="20.0" doc="body poses on /tf per simulated second, as train.launch's (0: none)"/>
 
   <!-- Master and trainer on this host. -->
   <include file="$(find ppos)/launch/train.launch">

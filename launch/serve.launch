@@ -4,7 +4,7 @@
 <launch>
   <arg name="checkpoint" doc="checkpoint written by ppos_trainer"/>
   <arg name="ns" default="/" doc="namespace of the policy node (/: /ppos_policy)"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="screen or log: where the node's output goes"/>
   <!-- Loopback by default (ROS 1 has no authentication; docs/security.md): the nodes advertise
        ROS_HOSTNAME, else ROS_IP, else localhost, and libppos_loopback_bind makes their XML-RPC
        server listen on loopback too when that address is a loopback one. -->

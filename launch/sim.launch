@@ -35,15 +35,15 @@
   <arg name="trainer" default="" doc="the caller id whose actions the simulator takes (a trainer in a nodelet manager publishes as its manager: ppos_manager); empty: the first trainer to answer"/>
   <arg name="cpu_affinity" default="false" doc="pin the lockstep thread to CPU first_cpu and the workers to CPUs first_cpu+1..first_cpu+num_threads-1 (for a machine given to the simulator)"/>
   <arg name="first_cpu" default="0" doc="with cpu_affinity: the lockstep thread's CPU (train.launch num_sims:=K gives simulator k its own CPUs)"/>
-  <arg name="tf_rate" default="20.0"/>
+  <arg name="tf_rate" default="20.0" doc="body poses on /tf per simulated second, of the simulator's first tf_envs environments (default 1; 0: none)"/>
   <arg name="preset" default="default" doc="the training's preset: its sim.yaml (default: actions clamped into the control ranges; paper: Gym -v2's raw actions and zero contact forces)"/>
-  <arg name="preset_dir" default="$(eval find('ppos') + '/config' + ('' if preset == 'default' else '/' + preset))"/>
+  <arg name="preset_dir" default="$(eval find('ppos') + '/config' + ('' if preset == 'default' else '/' + preset))" doc="the directory of the preset's sim.yaml (default: config/ or config/paper/ by preset)"/>
   <arg name="mode" default="lockstep" doc="lockstep (for a trainer) or robot (a robot's topics, in real time)"/>
   <arg name="check_mode" value="$(eval 1 if mode in ('lockstep', 'robot') else int('sim.launch: mode:=%s must be lockstep or robot' % mode))"/>
   <arg name="joint_states" default="joint_states" doc="mode:=robot: the sensor_msgs/JointState topic it publishes"/>
   <arg name="odom" default="odom" doc="mode:=robot: the nav_msgs/Odometry topic of a floating base"/>
   <arg name="command" default="command" doc="mode:=robot: the std_msgs/Float64MultiArray topic of the commands it takes"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="screen or log: where the node's output goes"/>
   <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock (with index:=k, simulator 0 only: one clock per system) and stamps its messages and tf in simulated time"/>
   <arg name="address" default="$(eval optenv('ROS_HOSTNAME', optenv('ROS_IP', 'localhost')))" doc="the address the node advertises (its ROS_HOSTNAME): by default the launching shell's ROS_HOSTNAME, else ROS_IP, else localhost; machines.launch gives the remote host's own"/>
 

@@ -29,10 +29,10 @@
   <arg name="randomise" default="true" doc="a task file's domain randomisation in the training environments"/>
   <arg name="randomise_tests" default="false" doc="also in the trainer's test environments (default: the nominal model)"/>
   <arg name="method" default="ppos" doc="ppo, pporb or ppos"/>
-  <arg name="seed" default="0"/>
+  <arg name="seed" default="0" doc="the run's seed: networks, sampling and the simulator's environments (simulator k: seed + k)"/>
   <arg name="total_steps" default="" doc="the budget, in the config's budget_unit (default preset: environment steps; paper: gradient steps); empty: the config's (250000; 1000000 for Humanoid, and with the default preset Hopper, Walker2d), or on resume:=true the checkpoint's"/>
   <arg name="alpha" default="default" doc="default (alpha_ppos / alpha_pporb of the config; on resume the checkpoint's), auto (alpha(|O|) rule) or a number"/>
-  <arg name="num_envs" default="8"/>
+  <arg name="num_envs" default="8" doc="environments per simulator (the trainer's rollout width)"/>
   <arg name="num_threads" default="2" doc="threads stepping the environments; with num_sims:=K > 1 shared out among the K simulators (num_threads / K each, at least 1)"/>
   <arg name="preset" default="default" doc="default: config/base.yaml + config/TASK.yaml (recommended); paper: config/paper/base.yaml + config/paper/TASK.yaml (the paper's protocol: gradient-step budget, 10-episode rollouts)"/>
   <arg name="config" default="" doc="a YAML file of your own, loaded after the preset's two (its keys win); not read on resume"/>
@@ -57,9 +57,9 @@
   <arg name="local_sim" default="true" doc="start the simulator here; false: the trainer only, for a simulator started by sim.launch, possibly on another host"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager (the whole lockstep on one thread: the main job's setting, faster on few cores)"/>
   <arg name="cpu_affinity" default="false" doc="TCPROS: pin both nodes' lockstep threads to CPU 0 and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run); num_sims:=K > 1: simulator k's threads to CPUs from k x num_threads / K on, the trainer not pinned"/>
-  <arg name="tf_rate" default="20.0"/>
+  <arg name="tf_rate" default="20.0" doc="body poses on /tf per simulated second, of the simulator's first tf_envs environments (default 1; 0: none)"/>
   <arg name="shutdown_when_done" default="true" doc="stop the trainer (and the launch) at the end of the budget"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="screen or log: where the nodes' output goes"/>
 
   <!-- The preset's files; the task file holds only what differs from the base. -->
   <arg name="preset_dir" value="$(eval find('ppos') + '/config' + ('' if preset == 'default' else '/' + preset))"/>

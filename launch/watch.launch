@@ -11,11 +11,11 @@
   <!-- The checkpoint names a task file by its absolute path; the node runs in $ROS_HOME. -->
   <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
   <arg name="randomise" default="false" doc="a task file's domain randomisation (default: the nominal model)"/>
-  <arg name="seed" default="1000"/>
+  <arg name="seed" default="1000" doc="the simulator's seed: the episodes' initial states"/>
   <arg name="episodes" default="1000000" doc="episodes to play before stopping"/>
   <arg name="realtime_factor" default="1.0" doc="simulated seconds per wall-clock second"/>
   <arg name="rviz" default="true" doc="start RViz"/>
-  <arg name="output" default="screen"/>
+  <arg name="output" default="screen" doc="screen or log: where the nodes' output goes"/>
   <arg name="ns" default="ppos_watch" doc="namespace of the simulator, the policy node and RViz (names never collide with a training's), and the simulator's tf prefix (frames NS/env0/BODY)"/>
   <arg name="rviz_config" default="$(find ppos)/rviz/ppos_watch.rviz" doc="its camera follows ppos_watch/env0/torso: with another ns, a copy following NS/env0/torso"/>
   <arg name="use_sim_time" default="false" doc="set /use_sim_time: the simulator publishes /clock, and RViz and the stamps follow simulated time"/>
