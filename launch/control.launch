@@ -13,7 +13,7 @@
   <arg name="checkpoint" doc="checkpoint written by ppos_train or ppos_trainer"/>
   <arg name="task" default="" doc="the task whose observation is built: a name or a task file (relative to the launching shell); empty: the checkpoint's"/>
   <!-- The node runs in $ROS_HOME: a relative task file path is made absolute here. -->
-  <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)"/>
+  <arg name="task_ref" value="$(eval task if not (task.endswith('.yaml') or task.endswith('.yml') or '/' in task) or task.startswith('/') else optenv('PWD', '.') + '/' + task)" doc="(computed) the task as the node reads it: a relative task file made absolute"/>
   <arg name="joint_states" default="joint_states" doc="the robot's sensor_msgs/JointState topic"/>
   <arg name="odom" default="odom" doc="the robot's nav_msgs/Odometry topic (read only when the observation needs a floating base)"/>
   <arg name="command" default="command" doc="the std_msgs/Float64MultiArray topic of the commands (a joint-group controller's command)"/>

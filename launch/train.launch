@@ -52,7 +52,7 @@
   <arg name="background_evaluation" default="false" doc="evaluations on a thread of their own, at nice 19, beside the training: the same numbers, in less time only where a core is idle (not on 2 cores, where the simulator's and the updates' threads use both: docs/benchmarks.md)"/>
   <arg name="record_episodes" default="false" doc="also write test episodes step by step (observations, actions, rewards, tf) to BAG_episodes.bag"/>
   <arg name="record_every" default="10" doc="evaluations between recorded test episodes"/>
-  <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')"/>
+  <arg name="episode_bag" default="$(eval (bag[:-4] if bag.endswith('.bag') else bag) + '_episodes.bag' if record_episodes and bag != '' else '')" doc="the bag of recorded test episodes (default: BAG_episodes.bag with record_episodes:=true and a bag, else none)"/>
   <arg name="num_sims" default="1" doc="simulators feeding the trainer, each of num_envs environments; 1: ppos_sim on /observations and /actions; K > 1: ppos_sim_0..ppos_sim_K-1, seeds seed + k, topics ppos_sim_k/observations and ppos_sim_k/actions"/>
   <arg name="local_sim" default="true" doc="start the simulator here; false: the trainer only, for a simulator started by sim.launch, possibly on another host"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager (the whole lockstep on one thread: the main job's setting, faster on few cores)"/>
