@@ -58,8 +58,10 @@ void SimulatorLink::connect(const EnvInfo::Response& info, MessageCallback on_me
   options.transport_hints = ros::TransportHints().tcpNoDelay();
   if (own_thread) {
     options.callback_queue = &lockstep_queue_;
-    lockstep_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &lockstep_queue_);
-    lockstep_spinner_->start();
+    if (!lockstep_spinner_) {  // a second connect() keeps the thread
+      lockstep_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &lockstep_queue_);
+      lockstep_spinner_->start();
+    }
   } else {
     queue_ = std::make_unique<ImmediateCallbackQueue>(nh_.getCallbackQueue());
     options.callback_queue = queue_.get();
