@@ -1,0 +1,14 @@
+# Drawn by ppos_analyze; run from the output directory: gnuplot figures/Ant_evaluation_return.gp
+set terminal pngcairo size 900,600 noenhanced font ',11'
+set output 'figures/Ant_evaluation_return.png'
+set datafile separator ','
+set grid
+set key below horizontal
+set style fill transparent solid 0.2 noborder
+set title "Ant (|O|=111): evaluation return (deterministic test episodes)\nmean over seeds, shaded: 60% confidence band of the mean, thin: each seed"
+set xlabel 'environment steps'
+set ylabel 'evaluation return (deterministic test episodes)'
+set format x '%.0s%c'
+plot for [c=2:3] 'aggregate/Ant_ppo_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#801f77b4' notitle, \
+     'aggregate/Ant_ppo_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#1f77b4' notitle, \
+     'aggregate/Ant_ppo_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'PPO (n=2)'
