@@ -6,7 +6,7 @@ set grid
 set key below horizontal
 set style fill transparent solid 0.2 noborder
 $ppos << EOD
-111,0.05,Ant
+111,0.3,Ant
 EOD
 set title 'best alpha (highest Table 1 statistic) against observation dimension'
 set xlabel 'observation dimension |O|'
