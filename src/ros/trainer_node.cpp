@@ -161,9 +161,9 @@ bool TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
       [this](SimulatorLink& s, const ros::MessageEvent<const EnvObservation>& event,
              std::int64_t received_ns) { on_message(s, event, received_ns); },
       same_process);
-  apply_lockstep_cpu(pnh_, lockstep_thread_ == LockstepThread::kDelivering && !same_process
-                               ? sim.delivering_queue()
-                               : nullptr);
+  // With its own thread the link has no delivering queue (null): nothing to pin.
+  apply_lockstep_cpu(
+      pnh_, lockstep_thread_ == LockstepThread::kDelivering ? sim.delivering_queue() : nullptr);
   if (sims_->size() > 1) {
     ROS_INFO("ppos_trainer: simulator %s (%s, %u envs) joins; observations on %s", sim.ns().c_str(),
              info.node.c_str(), info.num_envs, sim.observations_topic().c_str());

@@ -114,25 +114,22 @@ TEST(TrainParity, PposTrainAndTheNodesGiveTheSameBagNumbersForASeed) {
   const ppos::analysis::RunRecord same = train("train", 3);
   const ppos::analysis::RunRecord other = train("other_seed", 4);
 
-  EXPECT_FALSE(nodes.recovered);
   EXPECT_FALSE(same.recovered);
   ASSERT_EQ(nodes.evaluations.size(), 4u);
   EXPECT_GT(nodes.episodes.size(), 50u);
   EXPECT_GE(nodes.updates.size(), 7u);  // 16,384 steps in rollouts of 8 x 256
   EXPECT_GT(nodes.updates.back().gradient_steps, 0u);
 
-  EXPECT_EQ(serialized(without_times(nodes.identity)), serialized(without_times(same.identity)));
-  EXPECT_EQ(first_difference(nodes.episodes, same.episodes), -1);
-  EXPECT_EQ(first_difference(nodes.updates, same.updates), -1);
-  EXPECT_EQ(first_difference(nodes.evaluations, same.evaluations), -1);
-  for (std::size_t i = 0; i < std::min(nodes.evaluations.size(), same.evaluations.size()); ++i)
-    EXPECT_EQ(nodes.evaluations[i].returns, same.evaluations[i].returns) << "epoch " << i + 1;
-
-  EXPECT_FALSE(nodelets.recovered);
-  EXPECT_EQ(serialized(without_times(nodelets.identity)), serialized(without_times(same.identity)));
-  EXPECT_EQ(first_difference(nodelets.episodes, same.episodes), -1);
-  EXPECT_EQ(first_difference(nodelets.updates, same.updates), -1);
-  EXPECT_EQ(first_difference(nodelets.evaluations, same.evaluations), -1);
+  for (const ppos::analysis::RunRecord* run : {&nodes, &nodelets}) {
+    SCOPED_TRACE(run->source);
+    EXPECT_FALSE(run->recovered);
+    EXPECT_EQ(serialized(without_times(run->identity)), serialized(without_times(same.identity)));
+    EXPECT_EQ(first_difference(run->episodes, same.episodes), -1);
+    EXPECT_EQ(first_difference(run->updates, same.updates), -1);
+    EXPECT_EQ(first_difference(run->evaluations, same.evaluations), -1);
+    for (std::size_t i = 0; i < std::min(run->evaluations.size(), same.evaluations.size()); ++i)
+      EXPECT_EQ(run->evaluations[i].returns, same.evaluations[i].returns) << "epoch " << i + 1;
+  }
 
   // Another seed: other numbers from the first episode on (so the comparison above can fail).
   EXPECT_EQ(first_difference(nodes.episodes, other.episodes), 0);
