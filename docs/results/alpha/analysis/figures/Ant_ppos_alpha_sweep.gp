@@ -13,7 +13,7 @@ plot for [c=2:6] 'aggregate/Ant_ppos_alpha0_evaluation_return_seeds.csv' skip 1 
      for [c=2:6] 'aggregate/Ant_ppos_alpha0.05_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80377eb8' notitle, \
      for [c=2:6] 'aggregate/Ant_ppos_alpha0.1_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#804daf4a' notitle, \
      for [c=2:6] 'aggregate/Ant_ppos_alpha0.2_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80984ea3' notitle, \
-     for [c=2:2] 'aggregate/Ant_ppos_alpha0.3_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80ff7f00' notitle, \
+     for [c=2:4] 'aggregate/Ant_ppos_alpha0.3_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80ff7f00' notitle, \
      'aggregate/Ant_ppos_alpha0_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#e41a1c' notitle, \
      'aggregate/Ant_ppos_alpha0_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#e41a1c' title 'alpha=0 (n=5)', \
      'aggregate/Ant_ppos_alpha0.05_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#377eb8' notitle, \
@@ -23,4 +23,4 @@ plot for [c=2:6] 'aggregate/Ant_ppos_alpha0_evaluation_return_seeds.csv' skip 1 
      'aggregate/Ant_ppos_alpha0.2_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#984ea3' notitle, \
      'aggregate/Ant_ppos_alpha0.2_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#984ea3' title 'alpha=0.2 (n=5)', \
      'aggregate/Ant_ppos_alpha0.3_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#ff7f00' notitle, \
-     'aggregate/Ant_ppos_alpha0.3_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#ff7f00' title 'alpha=0.3 (n=1)'
+     'aggregate/Ant_ppos_alpha0.3_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#ff7f00' title 'alpha=0.3 (n=3)'
