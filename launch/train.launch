@@ -56,7 +56,7 @@
   <arg name="num_sims" default="1" doc="simulators feeding the trainer, each of num_envs environments; 1: ppos_sim on /observations and /actions; K > 1: ppos_sim_0..ppos_sim_K-1, seeds seed + k, topics ppos_sim_k/observations and ppos_sim_k/actions"/>
   <arg name="local_sim" default="true" doc="start the simulator here; false: the trainer only, for a simulator started by sim.launch, possibly on another host"/>
   <arg name="nodelet" default="false" doc="run both nodes in one nodelet manager (the whole lockstep on one thread: the main job's setting, faster on few cores)"/>
-  <arg name="cpu_affinity" default="false" doc="TCPROS: pin both nodes' lockstep threads to CPU 0 and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run); num_sims:=K > 1: simulator k's threads to CPUs from k x num_threads / K on, the trainer not pinned"/>
+  <arg name="cpu_affinity" default="false" doc="pin the lockstep threads to CPU 0 (over TCPROS both nodes'; nodelet:=true the trainer's, which also steps the simulator) and the simulator's workers to CPUs 1..num_threads-1 (for a machine given to the run); num_sims:=K > 1: simulator k's threads to CPUs from k x num_threads / K on (nodelet:=true its workers), the trainer not pinned"/>
   <arg name="tf_rate" default="20.0" doc="body poses on /tf per simulated second, of the simulator's first tf_envs environments (default 1; 0: none)"/>
   <arg name="shutdown_when_done" default="true" doc="stop the trainer (and the launch) at the end of the budget"/>
   <arg name="output" default="screen" doc="screen or log: where the nodes' output goes"/>

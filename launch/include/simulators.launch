@@ -54,6 +54,8 @@
     <param name="tf_rate" value="$(arg tf_rate)"/>
     <!-- One clock per system: simulator 0's (the others' steps keep pace with it). -->
     <param name="publish_clock" value="$(eval use_sim_time and int(index) == 0)"/>
+    <!-- Its lockstep thread is the trainer's link thread, not pinned with several simulators. -->
+    <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(int(first_cpu) + 1, int(first_cpu) + int(sim_threads)))))"/>
   </node>
 
   <include if="$(eval int(index) + 1 &lt; int(num_sims))" file="$(dirname)/simulators.launch">

@@ -95,11 +95,15 @@
       <param name="mode" value="lockstep"/>
       <param name="tf_rate" value="$(arg tf_rate)"/>
       <param name="publish_clock" value="$(arg use_sim_time)"/>  <!-- as sim.launch sets it -->
+      <!-- Its lockstep thread is the trainer's (the trainer's lockstep_cpu pins it). -->
+      <param if="$(arg cpu_affinity)" name="worker_cpus" type="yaml" value="$(eval str(list(range(1, int(num_threads)))))"/>
     </node>
     <node pkg="nodelet" type="nodelet" name="ppos_trainer" args="load ppos/TrainerNodelet ppos_manager" output="$(arg output)" required="true" clear_params="true">
       <rosparam unless="$(arg resume)" command="load" file="$(arg preset_dir)/base.yaml"/>
       <rosparam if="$(eval task_config not in ('', 'none') and not resume)" command="load" file="$(arg task_config)"/>
       <rosparam if="$(eval config != '' and not resume)" command="load" file="$(arg config)"/>
+      <!-- One simulator nodelet: the link's thread, which also steps it; several: not pinned. -->
+      <param if="$(eval cpu_affinity and int(num_sims) == 1 and local_sim)" name="lockstep_cpu" value="0"/>
       <param name="method" value="$(arg method)"/>
       <param name="seed" value="$(arg seed)"/>
       <param if="$(eval total_steps != '')" name="total_steps" value="$(arg total_steps)"/>

@@ -12,6 +12,7 @@
 
 #include "ppos/core/closest_name.hpp"
 #include "ppos/core/number_text.hpp"
+#include "ppos/envs/thread_affinity.hpp"
 
 namespace ppos::nodes {
 
@@ -116,22 +117,28 @@ void check_known_parameters(const std::string& ns, const std::vector<std::string
                               "parameters");
 }
 
-void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue) {
+int lockstep_cpu_parameter(const ros::NodeHandle& pnh) {
   const int cpu = pnh.param("lockstep_cpu", -1);
+  if (cpu < 0) return -1;
+  try {
+    envs::require_available_cpu(cpu);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("parameter '" + pnh.resolveName("lockstep_cpu") + "': " + e.what());
+  }
+  return cpu;
+}
+
+void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue) {
+  const int cpu = lockstep_cpu_parameter(pnh);
   if (cpu < 0) return;
-  const std::string name = pnh.resolveName("lockstep_cpu");
   if (queue == nullptr) {
     ROS_WARN(
         "%s is set, but this node does not run lockstep callbacks where they are "
         "delivered (realtime mode, or built that way): not pinned",
-        name.c_str());
+        pnh.resolveName("lockstep_cpu").c_str());
     return;
   }
-  try {
-    queue->pin_delivering_thread(cpu);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("parameter '" + name + "': " + e.what());
-  }
+  queue->pin_delivering_thread(cpu);
 }
 
 }  // namespace ppos::nodes

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "ppos/Reset.h"
+#include "ppos/envs/thread_affinity.hpp"
 #include "ppos/training/stream_driver.hpp"
 
 namespace ppos::nodes {
@@ -67,6 +68,26 @@ void SimulatorLink::connect(const EnvInfo::Response& info, MessageCallback on_me
     options.callback_queue = queue_.get();
   }
   sub_ = nh_.subscribe(options);
+}
+
+void SimulatorLink::pin_own_thread(int cpu) {
+  if (!own_thread()) {
+    throw std::logic_error("SimulatorLink::pin_own_thread: the link of " + ns_ +
+                           " has no thread of its own");
+  }
+  envs::require_available_cpu(cpu);
+  // Run by the lockstep thread itself, before the observations queued after it.
+  const std::string ns = ns_;
+  lockstep_queue_.addCallback(boost::make_shared<DeferredCall>([cpu, ns] {
+    try {
+      envs::pin_current_thread(cpu);
+      ROS_INFO("ppos_trainer: pinned the lockstep thread of simulator %s to CPU %d", ns.c_str(),
+               cpu);
+    } catch (const std::exception& e) {
+      ROS_ERROR("ppos_trainer: could not pin the lockstep thread of simulator %s: %s", ns.c_str(),
+                e.what());
+    }
+  }));
 }
 
 void SimulatorLink::request_reset() {

@@ -40,6 +40,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   std::set<std::string> known = training::TrainerSettings::keys(training::kNodeParameter);
   for (const std::string& key : core::PpoConfig::keys()) known.insert(key);
   check_known_parameters(pnh_.getNamespace(), names, known);
+  lockstep_cpu_parameter(pnh_);  // a CPU this machine lacks fails now, not at connect()
   settings_ = read_trainer_settings(pnh_);
   const training::SettingNames naming = parameter_names(pnh_);
   if (!settings_.checkpoint.empty()) {  // the whole run goes there: fail now, not at the end
@@ -161,9 +162,13 @@ bool TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
       [this](SimulatorLink& s, const ros::MessageEvent<const EnvObservation>& event,
              std::int64_t received_ns) { on_message(s, event, received_ns); },
       same_process);
-  // With its own thread the link has no delivering queue (null): nothing to pin.
-  apply_lockstep_cpu(
-      pnh_, lockstep_thread_ == LockstepThread::kDelivering ? sim.delivering_queue() : nullptr);
+  if (sim.own_thread()) {
+    const int cpu = lockstep_cpu_parameter(pnh_);
+    if (cpu >= 0) sim.pin_own_thread(cpu);
+  } else {
+    apply_lockstep_cpu(
+        pnh_, lockstep_thread_ == LockstepThread::kDelivering ? sim.delivering_queue() : nullptr);
+  }
   if (sims_->size() > 1) {
     ROS_INFO("ppos_trainer: simulator %s (%s, %u envs) joins; observations on %s", sim.ns().c_str(),
              info.node.c_str(), info.num_envs, sim.observations_topic().c_str());

@@ -487,7 +487,7 @@ TEST(LaunchFiles, SeveralSimulatorsSplitLikeOne) {
 
 // cpu_affinity:=true with num_sims:=K: simulator k's lockstep thread and workers on CPUs of
 // their own (from k x num_threads / K on), the trainer unpinned; with one simulator, both
-// lockstep threads on CPU 0 and the workers on 1..num_threads-1.
+// lockstep threads on CPU 0 and the workers on 1..num_threads-1. Likewise with nodelets.
 TEST(TrainLaunch, CpuAffinityGivesEachSimulatorItsOwnCpus) {
   LaunchConfig one = launch_config("train.launch", "cpu_affinity:=true num_threads:=3");
   EXPECT_EQ(one.params["/ppos_sim/lockstep_cpu"], "0") << one.output;
@@ -511,6 +511,22 @@ TEST(TrainLaunch, CpuAffinityGivesEachSimulatorItsOwnCpus) {
     EXPECT_EQ(three.params[sim + "/num_threads"], "1") << sim << three.output;
     EXPECT_EQ(three.params[sim + "/lockstep_cpu"], cpu) << sim << three.output;
     EXPECT_EQ(three.params[sim + "/worker_cpus"], "[]") << sim << three.output;
+  }
+
+  // Nodelets: the simulator steps on the trainer's link thread, which the trainer pins; with
+  // several simulators only their workers are pinned.
+  LaunchConfig nodelet =
+      launch_config("train.launch", "nodelet:=true cpu_affinity:=true num_threads:=3");
+  EXPECT_EQ(nodelet.params["/ppos_trainer/lockstep_cpu"], "0") << nodelet.output;
+  EXPECT_FALSE(nodelet.params.count("/ppos_sim/lockstep_cpu")) << nodelet.output;
+  EXPECT_EQ(nodelet.params["/ppos_sim/worker_cpus"], "[1, 2]") << nodelet.output;
+  LaunchConfig nodelets =
+      launch_config("train.launch", "nodelet:=true cpu_affinity:=true num_sims:=2 num_threads:=4");
+  EXPECT_FALSE(nodelets.params.count("/ppos_trainer/lockstep_cpu")) << nodelets.output;
+  for (const auto& [sim, cpus] :
+       std::map<std::string, std::string>{{"/ppos_sim_0", "[1]"}, {"/ppos_sim_1", "[3]"}}) {
+    EXPECT_FALSE(nodelets.params.count(sim + "/lockstep_cpu")) << sim << nodelets.output;
+    EXPECT_EQ(nodelets.params[sim + "/worker_cpus"], cpus) << sim << nodelets.output;
   }
 }
 

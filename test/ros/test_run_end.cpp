@@ -2,7 +2,7 @@
 // starting a master of its own, which alone would keep it running): the trainer writes its bag
 // and checkpoint, tells the simulator that the run is over, every process ends, roslaunch
 // exits 0 with no "REQUIRED process [...] has died!" banner, and the bag's last evaluation is
-// the run's last. Also with both nodes in one nodelet manager.
+// the run's last. Also with both nodes in one nodelet manager, pinned.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -107,12 +107,20 @@ TEST(RunEnd, AFinishedTrainLaunchExitsZeroWithoutTheBannerAndItsBagHoldsTheLastE
   fs::remove(bag + ".progress.csv");
 }
 
-TEST(RunEnd, AFinishedTrainLaunchOfNodeletsEndsTheSameWay) {
+// Pinned, as cpu_affinity:=true asks: in one manager the simulator steps on the trainer's link
+// thread, which the trainer pins.
+TEST(RunEnd, AFinishedTrainLaunchOfPinnedNodeletsEndsTheSameWay) {
   const std::string bag = temp("nodelets.bag");
   const Launch r = run_train_launch(
-      std::string(kRun) + "nodelet:=true bag:=" + bag + " checkpoint:=" + bag + ".ckpt",
+      std::string(kRun) + "nodelet:=true cpu_affinity:=true num_threads:=1 bag:=" + bag +
+          " checkpoint:=" + bag + ".ckpt",
       temp("nodelets.log"));
   expect_a_successful_end(r, bag);
+  EXPECT_NE(r.output.find("pinned the lockstep thread of simulator /ppos_sim to CPU 0"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("not pinned"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("could not pin"), std::string::npos) << r.output;
   for (const std::string& f : {bag, bag + ".ckpt", temp("nodelets.log")}) fs::remove(f);
   fs::remove(bag + ".progress.csv");
 }

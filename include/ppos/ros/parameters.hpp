@@ -54,6 +54,10 @@ void check_known_parameters(const std::string& ns, const std::vector<std::string
 using training::check_writable_file;
 using training::resume_conflicts;
 
+/// The private parameter `lockstep_cpu`: -1 (its default) when unset or negative. Throws
+/// std::invalid_argument naming the parameter for a CPU that is not available.
+int lockstep_cpu_parameter(const ros::NodeHandle& pnh);
+
 /// Applies the private parameter `lockstep_cpu` (default -1: not pinned): pins the thread
 /// that runs `queue`'s callbacks. `queue` is null when the node does not run its lockstep
 /// callbacks where they are delivered; a set `lockstep_cpu` is then ignored with a warning.

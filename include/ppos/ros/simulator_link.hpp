@@ -67,6 +67,10 @@ class SimulatorLink {
   ImmediateCallbackQueue* delivering_queue() const { return queue_.get(); }
   /// connect() gave the observations a thread of the link's own.
   bool own_thread() const { return lockstep_spinner_ != nullptr; }
+  /// Pins the link's own lockstep thread to `cpu` (checked at once: throws
+  /// std::invalid_argument for a CPU that is not available), from its next callback on; a
+  /// failure then is logged. Throws std::logic_error without own_thread().
+  void pin_own_thread(int cpu);
   const std::string& observations_topic() const { return obs_topic_; }
   void publish(const EnvAction::ConstPtr& actions) { action_pub_.publish(actions); }
   /// Asks for fresh episodes (its reset service), on the link's thread.

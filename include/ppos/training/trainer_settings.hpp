@@ -132,7 +132,8 @@ enum SettingPlace : unsigned {
   X(double, diagnostic_period, 1.0, seconds, kNodeParameter, "",                                   \
     "seconds between statuses on /diagnostics (wall clock)")                                       \
   X(int, lockstep_cpu, -1, cpu, kNodeParameter, "",                                                \
-    "CPU to pin the thread that answers observations to (over TCPROS roscpp's network thread); "   \
+    "CPU to pin the thread that answers observations to (over TCPROS roscpp's network thread; "    \
+    "for a simulator nodelet of the same manager the link's own thread, which also steps it); "    \
     "-1: not pinned")
 
 /// One setting as the documentation shows it.
