@@ -727,6 +727,8 @@ TEST_F(ShortTraining, ResumeRefusesAnotherMethodSeedOrAlpha) {
 TEST(TrainLaunch, BadTrainerParametersStopTheLaunchAtStart) {
   const std::string config = temp_path("typo.yaml");
   std::ofstream(config) << "learnig_rate: 1.0e-3\n";
+  const std::string cpu = temp_path("cpu.yaml");
+  std::ofstream(cpu) << "lockstep_cpu: 4096\n";
   const std::string dir = temp_path("a_directory");
   fs::create_directories(dir);
   const std::string checkpoint = " checkpoint:=" + temp_path("bad.ckpt");
@@ -737,6 +739,7 @@ TEST(TrainLaunch, BadTrainerParametersStopTheLaunchAtStart) {
       {"checkpoint_every:=-1" + checkpoint,
        "parameter '/ppos_trainer/checkpoint_every' must be >= 0, got -1"},
       {"alpha:=-0.5" + checkpoint, "alpha must be a finite number >= 0, got -0.5"},
+      {"config:=" + cpu + checkpoint, "parameter '/ppos_trainer/lockstep_cpu': CPU 4096 is not"},
       {"checkpoint:=" + dir, "'" + dir + "' is a directory"}};
   for (const auto& [args, reason] : cases) {
     const LaunchResult r = roslaunch(kShortRun + args);
@@ -745,6 +748,7 @@ TEST(TrainLaunch, BadTrainerParametersStopTheLaunchAtStart) {
     EXPECT_TRUE(contains(r.output, "REQUIRED process [ppos_trainer")) << args << ":\n" << r.output;
   }
   fs::remove(config);
+  fs::remove(cpu);
   fs::remove_all(dir);
 }
 
