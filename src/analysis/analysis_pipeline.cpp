@@ -67,6 +67,8 @@ int run_analysis(const AnalysisOptions& options, std::ostream& out, std::ostream
         {"comparison.csv", method_comparison_csv(table)},
         {"paired_tests.md", paired_tests_markdown(table)},
         {"paired_tests.csv", paired_tests_csv(table)},
+        {"alpha_rule.md", alpha_rule_markdown(table)},
+        {"alpha_rule.csv", alpha_rule_csv(table)},
         {"cell_bootstrap.csv", cell_bootstrap_csv(table)},
         {"readings.md", readings_markdown(table)},
         {"readings.csv", readings_csv(table)},

@@ -256,7 +256,7 @@ std::vector<Figure> figure_scripts(const std::vector<RunGroup>& groups, const Ta
         if (!has_data(*group, metric)) continue;
         std::string title = display_method(group->key.method);
         if (group->key.alpha && row.alpha_count.at(group->key.method) > 1) {
-          title += " alpha=" + format_alpha(*group->key.alpha);
+          title += " alpha=" + alpha_label(*group->key.alpha, group->runs);
         }
         lines.push_back(group_line(*group, metric, method_colour(group->key.method),
                                    title + seeds_text(*group)));
@@ -281,9 +281,9 @@ std::vector<Figure> figure_scripts(const std::vector<RunGroup>& groups, const Ta
       for (const RunGroup& group : groups) {
         if (group.key.task != task || group.key.method != method) continue;
         if (!has_data(group, CurveMetric::kEvaluationReturn)) continue;
-        lines.push_back(
-            group_line(group, CurveMetric::kEvaluationReturn, kSweepColours[colour++ % 8],
-                       "alpha=" + format_alpha(group.key.alpha.value_or(0.0)) + seeds_text(group)));
+        lines.push_back(group_line(
+            group, CurveMetric::kEvaluationReturn, kSweepColours[colour++ % 8],
+            "alpha=" + alpha_label(group.key.alpha.value_or(0.0), group.runs) + seeds_text(group)));
       }
       const std::string name = file_name_safe(task) + "_" + file_name_safe(method) + "_alpha_sweep";
       figures.push_back(

@@ -54,6 +54,84 @@ std::string number(double value) {
   return format_significant(value);
 }
 
+/// `mine` − `other` on the seeds both have.
+PairedComparison compare_cells(const Table1Cell& mine, const Table1Cell& other) {
+  PairedComparison c;
+  c.ppos = &mine;
+  c.rival = &other;
+  const std::map<std::uint64_t, double> ours = scores_by_seed(mine);
+  std::vector<double> differences;
+  for (const auto& [seed, score] : scores_by_seed(other)) {
+    const auto found = ours.find(seed);
+    if (found == ours.end()) continue;
+    c.seeds.push_back(seed);
+    differences.push_back(found->second - score);
+  }
+  if (!differences.empty()) c.test = paired_t_test(differences);
+  return c;
+}
+
+/// Holm's adjustment over the comparisons that have a p value.
+void adjust_family(std::vector<PairedComparison>& comparisons) {
+  std::vector<double> p;
+  for (const PairedComparison& c : comparisons) p.push_back(c.test.p_value);
+  const std::vector<double> adjusted = holm_adjust(p);
+  for (std::size_t k = 0; k < comparisons.size(); ++k) comparisons[k].p_holm = adjusted[k];
+}
+
+std::ptrdiff_t tests_in(const std::vector<PairedComparison>& comparisons) {
+  return std::count_if(comparisons.begin(), comparisons.end(),
+                       [](const auto& c) { return !std::isnan(c.test.p_value); });
+}
+
+const char* const kTableHead =
+    "| task | comparison | pairs | mean d [95% CI] | t | dof | p | p (Holm) | g [95% CI] "
+    "|\n|---|---|---|---|---|---|---|---|---|\n";
+
+const char* const kEffectSize =
+    "g: Hedges' g_z = J(pairs − 1) · mean(d) / sd(d), with the exact 95% interval of the "
+    "population mean(d)/sd(d) from the noncentral t (not shrunk by J; none below 3 pairs)";
+
+/// One Markdown row per comparison: d = `ppos` − `rival`.
+std::string comparison_rows(const Table1& table, const std::vector<PairedComparison>& comparisons) {
+  std::ostringstream md;
+  for (const PairedComparison& c : comparisons) {
+    const PairedTest& t = c.test;
+    md << "| " << c.ppos->key.task << " | " << cell_method_label(table, *c.ppos) << " − "
+       << cell_method_label(table, *c.rival) << " | " << t.n << " | ";
+    if (t.n == 0) {
+      md << "— | | | | | |\n";
+      continue;
+    }
+    md << format_with_interval(t.mean_difference, t.ci_low, t.ci_high) << " | "
+       << (t.n < 2 ? "" : number(t.t)) << " | " << (t.n < 2 ? "" : number(t.dof)) << " | "
+       << format_p_value(t.p_value) << " | " << format_p_value(c.p_holm) << " | "
+       << (std::isnan(t.hedges_g) ? std::string("—")
+                                  : format_with_interval(t.hedges_g, t.g_low, t.g_high))
+       << " |\n";
+  }
+  return md.str();
+}
+
+std::string comparisons_csv(const std::vector<PairedComparison>& comparisons) {
+  std::ostringstream csv;
+  csv << "task,method,alpha,vs_method,vs_alpha,pairs,seeds,mean_difference,std_difference,"
+         "ci95_low,ci95_high,t,dof,p_value,p_holm,hedges_g,g_ci95_low,g_ci95_high\n";
+  for (const PairedComparison& c : comparisons) {
+    const PairedTest& t = c.test;
+    std::string seeds;
+    for (std::uint64_t seed : c.seeds) seeds += (seeds.empty() ? "" : ";") + std::to_string(seed);
+    csv << cell_csv_key(*c.ppos) << "," << csv_field(c.rival->key.method) << ","
+        << cell_alpha_text(*c.rival) << "," << t.n << "," << seeds;
+    for (double x : {t.mean_difference, t.std_difference, t.ci_low, t.ci_high, t.t, t.dof,
+                     t.p_value, c.p_holm, t.hedges_g, t.g_low, t.g_high}) {
+      csv << "," << csv_number(x);
+    }
+    csv << "\n";
+  }
+  return csv.str();
+}
+
 }  // namespace
 
 double hedges_correction(double dof) {
@@ -114,37 +192,41 @@ std::vector<PairedComparison> paired_comparisons(const Table1& table) {
   for (const Table1Row& row : table.rows) {
     for (const Table1Cell& ppos : table.cells) {
       if (ppos.key.task != row.task || ppos.key.method != "ppos") continue;
-      const std::map<std::uint64_t, double> ours = scores_by_seed(ppos);
       for (const char* rival_method : kRivals) {
         for (const Table1Cell& rival : table.cells) {
           if (rival.key.task != row.task || rival.key.method != rival_method) continue;
-          PairedComparison c;
-          c.ppos = &ppos;
-          c.rival = &rival;
-          std::vector<double> differences;
-          for (const auto& [seed, score] : scores_by_seed(rival)) {
-            const auto mine = ours.find(seed);
-            if (mine == ours.end()) continue;
-            c.seeds.push_back(seed);
-            differences.push_back(mine->second - score);
-          }
-          if (!differences.empty()) c.test = paired_t_test(differences);
-          comparisons.push_back(std::move(c));
+          comparisons.push_back(compare_cells(ppos, rival));
         }
       }
     }
   }
-  std::vector<double> p;
-  for (const PairedComparison& c : comparisons) p.push_back(c.test.p_value);
-  const std::vector<double> adjusted = holm_adjust(p);
-  for (std::size_t k = 0; k < comparisons.size(); ++k) comparisons[k].p_holm = adjusted[k];
+  adjust_family(comparisons);
+  return comparisons;
+}
+
+std::vector<PairedComparison> alpha_rule_comparisons(const Table1& table) {
+  std::vector<PairedComparison> comparisons;
+  for (const Table1Row& row : table.rows) {
+    for (const auto& [method, count] : row.alpha_count) {
+      if (count < 2) continue;
+      for (const Table1Cell& rule : table.cells) {
+        if (rule.key.task != row.task || rule.key.method != method || !cell_alpha_is_auto(rule)) {
+          continue;
+        }
+        for (const Table1Cell& other : table.cells) {
+          if (other.key.task == row.task && other.key.method == method && &other != &rule) {
+            comparisons.push_back(compare_cells(other, rule));
+          }
+        }
+      }
+    }
+  }
+  adjust_family(comparisons);
   return comparisons;
 }
 
 std::string paired_tests_markdown(const Table1& table) {
   const std::vector<PairedComparison> comparisons = paired_comparisons(table);
-  const auto tests = std::count_if(comparisons.begin(), comparisons.end(),
-                                   [](const auto& c) { return !std::isnan(c.test.p_value); });
   std::ostringstream md;
   if (comparisons.empty()) {
     md << "Paired comparisons of the Table 1 scores by seed: no task has runs of PPOS and of PPO "
@@ -157,28 +239,11 @@ std::string paired_tests_markdown(const Table1& table) {
           "networks and environment streams, so PPOS and each rival are compared on the seeds "
           "both ran: d = PPOS − rival, seed by seed. t: paired t-test, two-sided, dof = pairs − "
           "1; p (Holm): Holm's step-down adjustment over the "
-       << tests
-       << " tests of this table (all tasks, both rivals); g: Hedges' g_z = J(pairs − 1) · "
-          "mean(d) / sd(d), with the exact 95% interval of the population mean(d)/sd(d) from the "
-          "noncentral t (not shrunk by J; none below 3 pairs).\n\n"
-          "| task | comparison | pairs | mean d [95% CI] | t | dof | p | p (Holm) | g [95% CI] "
-          "|\n|---|---|---|---|---|---|---|---|---|\n";
+       << tests_in(comparisons) << " tests of this table (all tasks, both rivals); " << kEffectSize
+       << ".\n\n"
+       << kTableHead;
   }
-  for (const PairedComparison& c : comparisons) {
-    const PairedTest& t = c.test;
-    md << "| " << c.ppos->key.task << " | " << cell_method_label(table, *c.ppos) << " − "
-       << cell_method_label(table, *c.rival) << " | " << t.n << " | ";
-    if (t.n == 0) {
-      md << "— | | | | | |\n";
-      continue;
-    }
-    md << format_with_interval(t.mean_difference, t.ci_low, t.ci_high) << " | "
-       << (t.n < 2 ? "" : number(t.t)) << " | " << (t.n < 2 ? "" : number(t.dof)) << " | "
-       << format_p_value(t.p_value) << " | " << format_p_value(c.p_holm) << " | "
-       << (std::isnan(t.hedges_g) ? std::string("—")
-                                  : format_with_interval(t.hedges_g, t.g_low, t.g_high))
-       << " |\n";
-  }
+  md << comparison_rows(table, comparisons);
   md << "\nPer cell: the mean Table 1 score over seeds with its 95% percentile-bootstrap "
         "interval ("
      << kBootstrapResamples << " resamples of the seeds, generator seed " << kBootstrapSeed
@@ -193,22 +258,27 @@ std::string paired_tests_markdown(const Table1& table) {
 }
 
 std::string paired_tests_csv(const Table1& table) {
-  std::ostringstream csv;
-  csv << "task,method,alpha,vs_method,vs_alpha,pairs,seeds,mean_difference,std_difference,"
-         "ci95_low,ci95_high,t,dof,p_value,p_holm,hedges_g,g_ci95_low,g_ci95_high\n";
-  for (const PairedComparison& c : paired_comparisons(table)) {
-    const PairedTest& t = c.test;
-    std::string seeds;
-    for (std::uint64_t seed : c.seeds) seeds += (seeds.empty() ? "" : ";") + std::to_string(seed);
-    csv << cell_csv_key(*c.ppos) << "," << csv_field(c.rival->key.method) << ","
-        << cell_alpha_text(*c.rival) << "," << t.n << "," << seeds;
-    for (double x : {t.mean_difference, t.std_difference, t.ci_low, t.ci_high, t.t, t.dof,
-                     t.p_value, c.p_holm, t.hedges_g, t.g_low, t.g_high}) {
-      csv << "," << csv_number(x);
-    }
-    csv << "\n";
+  return comparisons_csv(paired_comparisons(table));
+}
+
+std::string alpha_rule_markdown(const Table1& table) {
+  const std::vector<PairedComparison> comparisons = alpha_rule_comparisons(table);
+  if (comparisons.empty()) {
+    return "The alpha rule: no method was run with several alpha values one of which is `auto`, "
+           "nothing to compare.\n";
   }
-  return csv.str();
+  std::ostringstream md;
+  md << "The alpha rule, alpha(|O|) = 0.3333 exp(−0.0048 |O|) (`alpha: auto`), against every "
+        "other alpha of the sweep, paired by seed: d = that alpha − auto, on the Table 1 "
+        "scores. t: paired t-test, two-sided, dof = pairs − 1; p (Holm): Holm's step-down "
+        "adjustment over the "
+     << tests_in(comparisons) << " tests of this table; " << kEffectSize << ".\n\n"
+     << kTableHead << comparison_rows(table, comparisons);
+  return md.str();
+}
+
+std::string alpha_rule_csv(const Table1& table) {
+  return comparisons_csv(alpha_rule_comparisons(table));
 }
 
 std::string cell_bootstrap_csv(const Table1& table) {

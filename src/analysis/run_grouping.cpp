@@ -101,6 +101,13 @@ std::vector<std::string> grouping_warnings(const std::vector<RunGroup>& groups) 
   return warnings;
 }
 
+std::string alpha_label(double alpha, const std::vector<const RunRecord*>& runs) {
+  const bool all_auto = !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const auto* run) {
+    return run->identity.alpha_setting == "auto";
+  });
+  return format_alpha(alpha) + (all_auto ? " (auto)" : "");
+}
+
 std::string describe_group(const GroupKey& key) {
   std::string text = key.task + " " + display_method(key.method);
   if (key.alpha) text += " alpha=" + format_alpha(*key.alpha);

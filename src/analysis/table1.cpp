@@ -14,12 +14,19 @@ namespace ppos::analysis {
 
 namespace {
 
+/// The alpha of `cell` as shown: "0.3", or "0.195633 (auto)" (alpha_label()).
+std::string cell_alpha_label(const Table1Cell& cell) {
+  std::vector<const RunRecord*> runs;
+  for (const RunScore& score : cell.runs) runs.push_back(score.run);
+  return alpha_label(cell.key.alpha.value_or(0.0), runs);
+}
+
 /// `mean ± std (n=seeds[, alpha=a])`; the std of a single seed is "n/a".
 std::string cell_text(const Table1Cell& cell, bool with_alpha) {
   std::string text = format_significant(cell.summary.mean) + " ± ";
   text += cell.summary.n < 2 ? std::string("n/a") : format_significant(cell.summary.std);
   text += " (n=" + std::to_string(cell.summary.n);
-  if (with_alpha && cell.key.alpha) text += ", alpha=" + format_alpha(*cell.key.alpha);
+  if (with_alpha && cell.key.alpha) text += ", alpha=" + cell_alpha_label(cell);
   return text + ")";
 }
 
@@ -131,10 +138,17 @@ std::string cell_method_label(const Table1& table, const Table1Cell& cell) {
     if (row.task != cell.key.task || !cell.key.alpha) continue;
     const auto count = row.alpha_count.find(cell.key.method);
     if (count != row.alpha_count.end() && count->second > 1) {
-      label += " alpha=" + format_alpha(*cell.key.alpha);
+      label += " alpha=" + cell_alpha_label(cell);
     }
   }
   return label;
+}
+
+bool cell_alpha_is_auto(const Table1Cell& cell) {
+  return cell.key.alpha && !cell.runs.empty() &&
+         std::all_of(cell.runs.begin(), cell.runs.end(), [](const RunScore& score) {
+           return score.run->identity.alpha_setting == "auto";
+         });
 }
 
 std::string cell_alpha_text(const Table1Cell& cell) {
@@ -212,8 +226,8 @@ std::string alpha_sweep_markdown(const Table1& table) {
         if (cell.key.task != row.task || cell.key.method != method) continue;
         const std::string text = cell_text(cell, false);
         md << "| " << row.task << " | " << row.obs_dim << " | " << display_method(method) << " | "
-           << format_alpha(cell.key.alpha.value_or(0.0)) << " | "
-           << (row.shown.at(method) == i ? bold(text) : text) << " |\n";
+           << cell_alpha_label(cell) << " | " << (row.shown.at(method) == i ? bold(text) : text)
+           << " |\n";
       }
     }
   }

@@ -164,5 +164,55 @@ TEST(PairedTests, TheTablePairsBySeedAndAdjustsOverEveryTest) {
   EXPECT_NE(cells.find("HalfCheetah,ppo,,5,"), std::string::npos) << cells;
 }
 
+// The alpha rule's family: every other alpha of PPOS against its `auto` cell, seed by seed,
+// Holm over that family alone (PPO is not in it). The differences are those of the table test
+// above: alpha 0.3 − auto = PPOS − PPO there, alpha 0.1 − auto = PPOS − PPORB there.
+TEST(PairedTests, TheAlphaRuleIsComparedWithEveryOtherAlphaOfItsSweep) {
+  std::vector<RunRecord> runs;
+  const auto add = [&](double alpha, const std::string& setting,
+                       const std::vector<std::uint64_t>& seeds, const std::vector<double>& scores) {
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+      RunRecord run;
+      run.source = setting + "_" + std::to_string(seeds[k]);
+      run.identity = test_support::identity("Ant", "ppos", alpha, seeds[k], setting);
+      run.evaluations.push_back(test_support::evaluation(1, 1000, scores[k]));
+      runs.push_back(run);
+    }
+  };
+  const double rule = 0.3333 * std::exp(-0.0048 * 111);
+  add(rule, "auto", {0, 1, 2, 3, 4}, kPpo);
+  add(0.3, "0.3", {0, 1, 2, 3, 4}, kPpos);
+  add(0.1, "0.1", {1, 2, 3}, {2551.5, 2850.75, 2323.0});
+  add_runs(runs, "ppo", {0, 1, 2, 3, 4}, kPpo);
+  Table1 table = compute_table1(group_runs(runs), 50);
+  const std::vector<PairedComparison> c = alpha_rule_comparisons(table);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(*c[0].ppos->key.alpha, 0.1);
+  EXPECT_TRUE(cell_alpha_is_auto(*c[0].rival));
+  EXPECT_EQ(c[0].seeds, (std::vector<std::uint64_t>{1, 2, 3}));
+  EXPECT_NEAR(c[0].test.mean_difference, 61.583333333333336, 1e-9);
+  expect_relative(c[0].test.p_value, 0.44819745531774824, 1e-9);
+  expect_relative(c[0].p_holm, 0.44819745531774824, 1e-9);
+  EXPECT_EQ(*c[1].ppos->key.alpha, 0.3);
+  EXPECT_DOUBLE_EQ(c[1].test.mean_difference, 147.95);
+  expect_relative(c[1].p_holm, 0.09383615302764271, 1e-9);
+
+  const std::string md = alpha_rule_markdown(table);
+  EXPECT_NE(md.find("over the 2 tests of this table"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Ant | PPOS alpha=0.3 − PPOS alpha=0.195633 (auto) | 5 | 147.9 [3.257, "
+                    "292.6] | 2.839 | 4.000 | 0.0469 | 0.0938 | 1.013 [0.01529, 2.454] |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(alpha_rule_csv(table).find("Ant,ppos,0.3,ppos,0.195633,5,0;1;2;3;4,147.95,"),
+            std::string::npos)
+      << alpha_rule_csv(table);
+
+  // One run of the rule's value given by hand: the cell is no longer the rule's.
+  runs[0].identity.alpha_setting = "0.195633";
+  table = compute_table1(group_runs(runs), 50);
+  EXPECT_TRUE(alpha_rule_comparisons(table).empty());
+  EXPECT_EQ(alpha_rule_markdown(table).rfind("The alpha rule: no method was run", 0), 0u);
+}
+
 }  // namespace
 }  // namespace ppos::analysis

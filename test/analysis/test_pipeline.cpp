@@ -84,9 +84,9 @@ TEST(Pipeline, BadInputsAreReportedAndTheOthersStillAnalysed) {
   }
   EXPECT_EQ(test_support::read_file(options.out_dir + "/table1.md"),
             test_support::hand_computed_table1());
-  for (const char* file :
-       {"paired_tests.md", "paired_tests.csv", "cell_bootstrap.csv", "readings.md", "readings.csv",
-        "claims.md", "claims.csv", "aggregate/HalfCheetah_ppo_entropy_seeds.csv"}) {
+  for (const char* file : {"paired_tests.md", "paired_tests.csv", "alpha_rule.md", "alpha_rule.csv",
+                           "cell_bootstrap.csv", "readings.md", "readings.csv", "claims.md",
+                           "claims.csv", "aggregate/HalfCheetah_ppo_entropy_seeds.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/" + file)) << file;
   }
   // HalfCheetah, seeds 1 and 2: PPOS scores 10 and 14, PPO 5 and 7; d = 5, 7: t = 6 on 1 dof,

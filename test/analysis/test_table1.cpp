@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "ppos/analysis/bag_reader.hpp"
 #include "ppos/analysis/table1.hpp"
@@ -151,6 +152,40 @@ TEST(Table1, SeveralAlphaValuesShowTheBestAndASweepTable) {
             "Table 1).\n\n| task | obs dim | method | alpha | return |\n|---|---|---|---|---|\n"
             "| Ant | 111 | PPOS | 0.1 | 15.00 ± 7.071 (n=2) |\n"
             "| Ant | 111 | PPOS | 0.2 | **35.00 ± 7.071 (n=2)** |\n");
+}
+
+// `alpha: auto` cells say so wherever their alpha is shown; a group that mixes it with the same
+// value given explicitly does not.
+TEST(Table1, AnAutoAlphaIsMarkedInTheSweepAndTheLabels) {
+  const double rule = 0.3333 * std::exp(-0.0048 * 111);  // Ant's |O| = 111
+  std::vector<RunRecord> runs;
+  const std::tuple<double, std::string, double> runs_of[] = {
+      {rule, "auto", 30}, {rule, "auto", 40}, {0.3, "0.3", 10}, {0.3, "0.3", 20}};
+  std::uint64_t seed = 0;
+  for (const auto& [alpha, setting, score] : runs_of) {
+    RunRecord run;
+    run.source = "ant_" + std::to_string(seed);
+    run.identity = test_support::identity("Ant", "ppos", alpha, ++seed % 2, setting);
+    run.evaluations.push_back(test_support::evaluation(1, 1000, score));
+    runs.push_back(run);
+  }
+  const std::vector<RunGroup> groups = group_runs(runs);
+  Table1 table = compute_table1(groups, 50);
+  const std::string sweep = alpha_sweep_markdown(table);
+  EXPECT_NE(sweep.find("| Ant | 111 | PPOS | 0.195633 (auto) | **35.00 ± 7.071 (n=2)** |"),
+            std::string::npos)
+      << sweep;
+  EXPECT_NE(sweep.find("| Ant | 111 | PPOS | 0.3 | 15.00 ± 7.071 (n=2) |"), std::string::npos)
+      << sweep;
+  EXPECT_NE(table1_markdown(table).find("(n=2, alpha=0.195633 (auto))"), std::string::npos);
+  ASSERT_EQ(table.cells.size(), 2u);
+  EXPECT_EQ(cell_method_label(table, table.cells[0]), "PPOS alpha=0.195633 (auto)");
+  EXPECT_EQ(cell_method_label(table, table.cells[1]), "PPOS alpha=0.3");
+
+  runs[1].identity.alpha_setting = "0.195633";  // the rule's value, given by hand
+  table = compute_table1(group_runs(runs), 50);
+  EXPECT_EQ(cell_method_label(table, table.cells[0]), "PPOS alpha=0.195633");
+  EXPECT_EQ(alpha_label(0.5, {}), "0.5");
 }
 
 TEST(RunGrouping, WarnsAboutTheSameSeedTwiceAndMixedSettings) {

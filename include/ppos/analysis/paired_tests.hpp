@@ -81,6 +81,21 @@ std::string paired_tests_markdown(const Table1& table);
 /// (seeds ';'-separated).
 std::string paired_tests_csv(const Table1& table);
 
+/// The alpha rule (the paper's alpha(|O|) = 0.3333 exp(-0.0048 |O|), `alpha: auto`): per task
+/// and method run with several alpha values, one of them auto (cell_alpha_is_auto()), every
+/// other alpha against the auto cell on the seeds both have. In each comparison `ppos` is the
+/// other alpha's cell and `rival` the auto cell (d = that alpha − auto); Holm's adjustment is
+/// over every comparison of this family. Empty when no method has such an auto cell.
+std::vector<PairedComparison> alpha_rule_comparisons(const Table1& table);
+
+/// Markdown of alpha_rule_comparisons(), laid out as paired_tests_markdown()'s table; a sentence
+/// saying there is nothing to compare when it is empty.
+std::string alpha_rule_markdown(const Table1& table);
+
+/// CSV of alpha_rule_comparisons(), with paired_tests_csv()'s columns (vs_alpha: the auto
+/// cell's value).
+std::string alpha_rule_csv(const Table1& table);
+
 /// CSV of every cell's bootstrap interval: task,method,alpha,seeds,mean,boot_ci95_low,
 /// boot_ci95_high.
 std::string cell_bootstrap_csv(const Table1& table);

@@ -48,6 +48,11 @@ std::vector<RunGroup> group_runs(const std::vector<RunRecord>& runs);
 /// two bags with the same identity (the same seed counted twice). Each names the bags.
 std::vector<std::string> grouping_warnings(const std::vector<RunGroup>& groups);
 
+/// format_alpha(`alpha`), followed by " (auto)" when every one of `runs` was given `alpha: auto`
+/// (the paper's rule, 0.3333 exp(-0.0048 |O|), of the task's observation size) and there is at
+/// least one.
+std::string alpha_label(double alpha, const std::vector<const RunRecord*>& runs);
+
 /// "HalfCheetah PPOS" or, when alpha matters, "HalfCheetah PPOS alpha=0.3".
 std::string describe_group(const GroupKey& key);
 

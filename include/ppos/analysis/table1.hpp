@@ -86,6 +86,9 @@ std::vector<double> cell_scores(const Table1Cell& cell);
 /// that method with several alpha values.
 std::string cell_method_label(const Table1& table, const Table1Cell& cell);
 
+/// Every run of `cell` was given `alpha: auto` (the paper's rule of the observation size).
+bool cell_alpha_is_auto(const Table1Cell& cell);
+
 /// The alpha of `cell` as a CSV field: format_alpha(), empty for a method without alpha.
 std::string cell_alpha_text(const Table1Cell& cell);
 
