@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ppos/analysis/bootstrap.hpp"
 #include "ppos/analysis/curves.hpp"
 #include "ppos/analysis/output_files.hpp"
 
@@ -191,6 +192,66 @@ const RunGroup* find_group(const std::vector<RunGroup>& groups, const GroupKey& 
   return nullptr;
 }
 
+/// The sweep of `method` on `row`'s task in numbers: each alpha's Table 1 score per seed (a
+/// thin line joins one seed's scores, as every alpha ran the same seeds) and their mean with
+/// its 95% bootstrap interval, beside the paper's rule (dashed) and PPO's mean (dotted) when
+/// the task has PPO cells.
+std::string alpha_scores_plot(const std::string& name, const Table1& table, const Table1Row& row,
+                              const std::string& method, const std::string& terminal,
+                              const GnuplotOptions& options) {
+  std::ostringstream gp;
+  gp << preamble(name, terminal, options);
+  std::map<std::uint64_t, std::vector<std::pair<double, double>>> by_seed;  // (alpha, score)
+  std::ostringstream means;
+  std::string ppo_mean;
+  double max_alpha = 0.0;
+  for (const Table1Cell& cell : table.cells) {
+    if (cell.key.task != row.task) continue;
+    if (cell.key.method == "ppo") ppo_mean = csv_number(cell.summary.mean);
+    if (cell.key.method != method || !cell.key.alpha) continue;
+    const double alpha = *cell.key.alpha;
+    max_alpha = std::max(max_alpha, alpha);
+    for (const RunScore& score : cell.runs) {
+      by_seed[score.run->identity.seed].push_back({alpha, score.score});
+    }
+    const BootstrapInterval b = bootstrap_mean_interval(cell_scores(cell));
+    means << csv_number(alpha) << "," << csv_number(b.mean) << ","
+          << csv_number(std::isnan(b.low) ? b.mean : b.low) << ","
+          << csv_number(std::isnan(b.high) ? b.mean : b.high) << "\n";
+  }
+  gp << "$seeds << EOD\n";
+  for (auto& [seed, points] : by_seed) {
+    std::sort(points.begin(), points.end());
+    for (const auto& [alpha, score] : points)
+      gp << csv_number(alpha) << "," << csv_number(score) << "\n";
+    gp << "\n";  // a blank line ends one seed's line
+  }
+  gp << "EOD\n$means << EOD\n" << means.str() << "EOD\n";
+  const double rule = paper_alpha_regression(row.obs_dim);
+  gp << "set title "
+     << quoted_lines({row.task + " (|O|=" + std::to_string(row.obs_dim) +
+                          "): " + display_method(method) + " Table 1 statistic per alpha",
+                      "thin: each seed; points: mean over seeds, bars: 95% "
+                      "bootstrap interval"})
+     << "\n";
+  gp << "set xlabel 'alpha'\nset ylabel 'Table 1 statistic (evaluation return)'\n";
+  gp << "set xrange [-0.02:" << csv_number(std::max(max_alpha, rule) * 1.08 + 0.02) << "]\n";
+  gp << "set arrow from " << csv_number(rule) << ", graph 0 to " << csv_number(rule)
+     << ", graph 1 nohead dt 2 lw 1.5 lc rgb 'black'\n";
+  // No band between the alphas: nothing was run there.
+  gp << "plot $seeds using 1:2 with linespoints lw 0.8 pt 7 ps 0.5 lc rgb '#60707070' title "
+        "'each seed', \\\n     $means using 1:2:3:4 with yerrorbars pt 7 "
+     << "ps 1.3 lw 1.5 lc rgb " << quoted(method_colour(method)) << " title "
+     << quoted(display_method(method) + " mean") << ", \\\n     1/0 with lines dt 2 lw 1.5 lc rgb "
+     << "'black' title " << quoted("the paper's rule: alpha = " + format_alpha(rule));
+  if (!ppo_mean.empty()) {
+    gp << ", \\\n     " << ppo_mean << " with lines dt 3 lw 1.5 lc rgb "
+       << quoted(method_colour("ppo")) << " title 'PPO mean'";
+  }
+  gp << "\n";
+  return gp.str();
+}
+
 std::string seeds_text(const RunGroup& group) {
   return " (n=" + std::to_string(group.runs.size()) + ")";
 }
@@ -291,6 +352,9 @@ std::vector<Figure> figure_scripts(const std::vector<RunGroup>& groups, const Ta
            band_plot(name,
                      task + dims + ": " + display_method(method) + " evaluation return per alpha",
                      metric_label(CurveMetric::kEvaluationReturn), lines, "", terminal, options)});
+      const std::string scores =
+          file_name_safe(task) + "_" + file_name_safe(method) + "_alpha_scores";
+      figures.push_back({scores, alpha_scores_plot(scores, table, row, method, terminal, options)});
     }
   }
 

@@ -99,6 +99,40 @@ TEST(GnuplotFigures, EverySeedIsAThinLineUnderTheMeanAndItsBand) {
   ADD_FAILURE() << "no Ant_entropy figure";
 }
 
+// The sweep's scores per alpha: one line per seed through its alphas, the means with their
+// bootstrap intervals, the paper's rule at Ant's |O| and PPO's mean.
+TEST(GnuplotFigures, TheAlphaScoresShowEverySeedTheMeansTheRuleAndPpo) {
+  std::vector<RunRecord> runs;
+  const auto add = [&](const std::string& method, double alpha, std::uint64_t seed, double score) {
+    RunRecord run;
+    run.source = method + std::to_string(alpha) + "_" + std::to_string(seed);
+    run.identity = test_support::identity("Ant", method, alpha, seed);
+    run.evaluations.push_back(test_support::evaluation(1, 1000, score));
+    runs.push_back(run);
+  };
+  for (std::uint64_t seed = 0; seed < 2; ++seed) {
+    add("ppos", 0.1, seed, 10.0 + static_cast<double>(seed));
+    add("ppos", 0.3, seed, 30.0 + static_cast<double>(seed));
+    add("ppo", 0.2, seed, 5.0);
+  }
+  const std::vector<RunGroup> groups = group_runs(runs);
+  const Table1 table = compute_table1(groups, 50);
+  for (const Figure& figure : figure_scripts(groups, table, "png", GnuplotOptions{})) {
+    if (figure.name != "Ant_ppos_alpha_scores") continue;
+    const std::string& gp = figure.script;
+    // Seed 0 through alpha 0.1 and 0.3, a blank line, then seed 1.
+    EXPECT_NE(gp.find("$seeds << EOD\n0.1,10\n0.3,30\n\n0.1,11\n0.3,31\n\nEOD\n"),
+              std::string::npos)
+        << gp;
+    EXPECT_NE(gp.find("$means << EOD\n0.1,10.5,10,11\n0.3,30.5,30,31\nEOD\n"), std::string::npos)
+        << gp;
+    EXPECT_NE(gp.find("set arrow from 0.195633"), std::string::npos) << gp;
+    EXPECT_NE(gp.find("5 with lines dt 3"), std::string::npos) << gp;  // PPO's mean
+    return;
+  }
+  ADD_FAILURE() << "no Ant_ppos_alpha_scores figure";
+}
+
 TEST(GnuplotFigures, PngsAreDrawn) {
   if (!detect_png_terminal("gnuplot")) GTEST_SKIP() << "gnuplot with a png terminal not found";
   TempDir dir;
@@ -111,7 +145,7 @@ TEST(GnuplotFigures, PngsAreDrawn) {
   for (const char* name :
        {"HalfCheetah_evaluation_return", "HalfCheetah_training_return", "HalfCheetah_entropy",
         "HalfCheetah_clip_fraction", "HalfCheetah_max_ratio_deviation", "Ant_evaluation_return",
-        "Ant_ppos_alpha_sweep", "alpha_vs_obs_dim"}) {
+        "Ant_ppos_alpha_sweep", "Ant_ppos_alpha_scores", "alpha_vs_obs_dim"}) {
     const std::string png = options.out_dir + "/figures/" + name + ".png";
     EXPECT_TRUE(is_png(png)) << png;
     EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/figures/" + name + ".gp")) << name;

@@ -4,8 +4,9 @@
 /// evaluation return (Fig. 3), training episode return, policy entropy (Fig. 4), clip fraction
 /// and max |r - 1| over environment steps, one line per method with its shaded 60% band over a
 /// thin line per seed; for
-/// a method run with several alpha values the reward curves per alpha (Fig. 5); and the best
-/// alpha against the observation dimension with the paper's regression (Fig. 6).
+/// a method run with several alpha values the reward curves per alpha (Fig. 5) and the Table 1
+/// statistic against alpha (every seed, the means, the paper's rule); and the best alpha
+/// against the observation dimension with the paper's regression (Fig. 6).
 ///
 /// gnuplot runs as a subprocess on a generated script, in the output directory; the scripts
 /// are kept next to the PNGs (`figures/<name>.gp`, paths relative to the output directory) so
