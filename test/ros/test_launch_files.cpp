@@ -15,12 +15,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 namespace fs = std::filesystem;
 
@@ -54,18 +57,6 @@ LaunchResult roslaunch(const std::string& args, int limit = 150) {
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.timed_out = r.status == 124 || r.status == 128 + 9;
   return r;
-}
-
-/// `roslaunch --nodes ARGS`: the node names the launch would start.
-std::set<std::string> launch_nodes(const std::string& args) {
-  const LaunchResult r = roslaunch("--nodes " + args, 60);
-  EXPECT_EQ(r.status, 0) << args << ":\n" << r.output;
-  std::set<std::string> nodes;
-  std::istringstream lines(r.output);
-  for (std::string line; std::getline(lines, line);) {
-    if (!line.empty() && line[0] == '/') nodes.insert(line);
-  }
-  return nodes;
 }
 
 /// A `roslaunch ARGS` running in the background (output to a file) until stop().
@@ -127,25 +118,87 @@ struct LaunchConfig {
   std::string output;
 };
 
+/// roslaunch's own loader in one Python process for the whole test program, fed a launch file
+/// and its arguments per line: a configuration costs about 0.2 s there, against 0.8 s in a
+/// process of its own (Python's and roslaunch's imports), and this suite reads about 80.
+class LaunchConfigReader {
+ public:
+  static LaunchConfigReader& instance() {
+    static LaunchConfigReader reader;
+    return reader;
+  }
+  /// The loader's lines for `file` (a launch file of the package) with `args` (NAME:=VALUE
+  /// words), and 0, or a traceback and 1 when it refuses them; -1 when the reader has died.
+  std::pair<int, std::string> read(const std::string& file, const std::string& args) {
+    if (to_ == nullptr || from_ == nullptr) return {-1, "the launch config reader did not start"};
+    std::fprintf(to_, "%s %s\n", file.c_str(), args.c_str());
+    std::fflush(to_);
+    std::string output;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof(buffer), from_) != nullptr) {
+      if (buffer[0] == '\x1e') return {std::atoi(buffer + 1), output};  // the end of one answer
+      output += buffer;
+    }
+    return {-1, output + "(the launch config reader ended)"};
+  }
+
+ private:
+  static constexpr const char* kScript =
+      "import shlex, sys, traceback, rospkg, roslaunch.config\n"
+      "launch_dir = rospkg.RosPack().get_path('ppos') + '/launch/'\n"
+      "for request in sys.stdin:\n"
+      "    words = shlex.split(request)\n"
+      "    lines, status = [], 0\n"
+      "    try:\n"
+      "        sys.argv = ['launch'] + words[1:]\n"
+      // Machines unassigned, as `roslaunch --nodes` leaves them: assigning resolves each
+      // machine's address, and machines.launch's default hosts do not exist.
+      "        config = roslaunch.config.load_config_default([launch_dir + words[0]], None,\n"
+      "                                                      assign_machines=False)\n"
+      "        for n in config.nodes:\n"
+      "            name = n.namespace + n.name\n"
+      "            lines.append(' '.join(['node', name] + [a + '=' + b for a, b in "
+      "n.remap_args]))\n"
+      "            machine = config.machines.get(n.machine_name) if n.machine_name else None\n"
+      "            lines.append('machine %s %s' % (name, machine.address if machine else "
+      "'localhost'))\n"
+      "        for name, p in sorted(config.params.items()):\n"
+      "            lines.append('param %s %r' % (name, p.value))\n"
+      "    except BaseException:\n"  // SystemExit too: roslaunch exits on some errors
+      "        lines, status = [traceback.format_exc()], 1\n"
+      "    sys.stdout.write(''.join(l + '\\n' for l in lines) + '\\x1e%d\\n' % status)\n"
+      "    sys.stdout.flush()\n";
+
+  LaunchConfigReader() {
+    int requests[2], answers[2];
+    if (::pipe(requests) != 0 || ::pipe(answers) != 0) return;
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(requests[0], STDIN_FILENO);
+      ::dup2(answers[1], STDOUT_FILENO);
+      for (int fd : {requests[0], requests[1], answers[0], answers[1]}) ::close(fd);
+      ::execl("/usr/bin/python3", "python3", "-c", kScript, static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(requests[0]);
+    ::close(answers[1]);
+    to_ = ::fdopen(requests[1], "w");
+    from_ = ::fdopen(answers[0], "r");
+  }
+  ~LaunchConfigReader() {
+    if (to_ != nullptr) std::fclose(to_);  // end of input: the reader ends
+    if (from_ != nullptr) std::fclose(from_);
+    if (pid_ > 0) ::waitpid(pid_, nullptr, 0);
+  }
+
+  pid_t pid_ = -1;
+  FILE* to_ = nullptr;
+  FILE* from_ = nullptr;
+};
+
 LaunchConfig launch_config(const std::string& file, const std::string& args) {
-  const std::string script =
-      "import sys, rospkg, roslaunch.config\n"
-      "path = rospkg.RosPack().get_path('ppos') + '/launch/' + sys.argv[1]\n"
-      "sys.argv = ['launch'] + sys.argv[2:]\n"
-      "config = roslaunch.config.load_config_default([path], None)\n"
-      "for n in config.nodes:\n"
-      "    print('node', n.namespace + n.name, *[a + '=' + b for a, b in n.remap_args])\n"
-      "    print('machine', n.namespace + n.name, n.machine.address)\n"
-      "for name, p in sorted(config.params.items()):\n"
-      "    print('param', name, repr(p.value))\n";
-  const std::string path = temp_path("launch_config.py");
-  std::ofstream(path) << script;
   LaunchConfig c;
-  const int status =
-      run_command("/usr/bin/python3 " + path + " " + file + " " + args + " 2>&1", c.output);
-  if (status == -1) return c;
-  c.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  fs::remove(path);
+  std::tie(c.status, c.output) = LaunchConfigReader::instance().read(file, args);
   std::istringstream lines(c.output);
   for (std::string line; std::getline(lines, line);) {
     std::istringstream words(line);
@@ -164,6 +217,17 @@ LaunchConfig launch_config(const std::string& file, const std::string& args) {
   }
   EXPECT_EQ(c.status, 0) << file << " " << args << ":\n" << c.output;
   return c;
+}
+
+/// The node names `roslaunch ppos FILE ARGS` would start (`command`: "ppos FILE ARGS").
+std::set<std::string> launch_nodes(const std::string& command) {
+  std::istringstream words(command);
+  std::string package, file, args, word;
+  words >> package >> file;
+  while (words >> word) args += (args.empty() ? "" : " ") + word;
+  std::set<std::string> nodes;
+  for (const auto& [name, remaps] : launch_config(file, args).remaps) nodes.insert(name);
+  return nodes;
 }
 
 /// The parameters of `params` under `prefix` (a node's full name and '/'), named relative to it.
