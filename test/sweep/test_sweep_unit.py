@@ -19,9 +19,9 @@ from ppos.sweep.analysis import run_analysis
 from ppos.sweep.archive import Archive
 from ppos.sweep.cells import CellFiles, CellLock, cell_state, lock_held, next_action, read_json, \
     write_json
-from ppos.sweep.cli import default_out, main
-from ppos.sweep.grid import GridError, load_grid, parse_only, prepare_out, preset_grid_path, \
-    selected_cells
+from ppos.sweep.cli import default_out, main, parse_args
+from ppos.sweep.grid import GridError, load_grid, ordered_cells, parse_only, parse_order, \
+    prepare_out, preset_grid_path, selected_cells
 from ppos.sweep.progress import grid_progress, progress_line
 from ppos.sweep.run import CellRun, run_local, run_one_cell, train_command
 from ppos.sweep.slurm import sbatch_scripts
@@ -181,6 +181,29 @@ def test_only_fields_match_together_and_bad_selections_are_errors():
             parse_only([spec])
     with pytest.raises(GridError, match="matches no cell"):
         selected_cells(grid, parse_only(["task=Halfcheetah"]))
+
+
+def test_order_seed_takes_every_task_and_method_to_a_seed_before_the_next():
+    grid = load_grid(preset_grid_path("paper"))
+    cells = selected_cells(grid, parse_only(["task=HalfCheetah,Reacher", "seed=3-4"]))
+    by_seed = ordered_cells(cells, parse_order("seed"))
+    assert [c.name for c in by_seed] == [
+        "%s_%s_paper_s%d" % (task, method, seed) for seed in (3, 4)
+        for task in ("HalfCheetah", "Reacher") for method in ("ppo", "pporb", "ppos")]
+    # Two fields: seeds first, then methods; the tasks of one seed and method keep the grid's
+    # order (HalfCheetah before Reacher).
+    assert [c.name for c in ordered_cells(cells, parse_order("seed,method"))][:3] == [
+        "HalfCheetah_ppo_paper_s3", "Reacher_ppo_paper_s3", "HalfCheetah_pporb_paper_s3"]
+    assert sorted(c.index for c in by_seed) == [c.index for c in cells]  # the same cells
+    for spec in ("colour", "seed,seed", "seed,", ""):
+        with pytest.raises(GridError, match="--order"):
+            parse_order(spec)
+
+
+def test_order_is_refused_for_a_slurm_array(capsys):
+    with pytest.raises(SystemExit):
+        parse_args(["--preset", "smoke", "--slurm", "--order", "seed"])
+    assert "Slurm array starts its tasks by index" in capsys.readouterr().err
 
 
 def test_the_default_results_directory_honours_ros_home(monkeypatch):

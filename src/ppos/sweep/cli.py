@@ -9,8 +9,8 @@ from ppos.sweep.analysis import run_analysis
 from ppos.sweep.archive import Archive
 from ppos.sweep.binaries import resolve, trainer_writes_progress
 from ppos.sweep.cells import cell_state
-from ppos.sweep.grid import GridError, load_grid, parse_only, prepare_out, preset_grid_path, \
-    selected_cells
+from ppos.sweep.grid import GridError, load_grid, ordered_cells, parse_only, parse_order, \
+    prepare_out, preset_grid_path, selected_cells
 from ppos.sweep.progress import print_status
 from ppos.sweep.run import DEFAULT_GRACE, StopSignals, default_jobs, run_local, run_one_cell
 from ppos.sweep.slurm import submit_slurm
@@ -54,6 +54,12 @@ def parse_args(argv):
                    help="run (or submit) only the cells whose FIELD (task, method, seed, alpha, "
                         "preset) is one of the comma-separated VALUES (seeds also A-B); "
                         "repeatable, every one must match. Status and analysis cover the grid")
+    p.add_argument("--order", metavar="FIELD[,FIELD...]",
+                   help="start the cells sorted by these fields in turn (task, method, seed, "
+                        "alpha, preset; each field's values in the order the grid lists them), "
+                        "not in the grid's order: `--order seed` takes every task and method to "
+                        "a seed before the next seed. Local runs only (a Slurm array starts its "
+                        "tasks by index)")
     p.add_argument("--partition", help="--slurm: the partition")
     p.add_argument("--time", dest="time_limit", help="--slurm: time limit per cell (sbatch --time)")
     p.add_argument("--max-parallel", type=int, help="--slurm: array tasks at once (--array=...%%N)")
@@ -69,6 +75,8 @@ def parse_args(argv):
         p.error("--jobs must be positive")
     if args.max_parallel is not None and args.max_parallel <= 0:
         p.error("--max-parallel must be positive")
+    if args.order is not None and (args.slurm or args.cell is not None):
+        p.error("--order orders a local run's cells; a Slurm array starts its tasks by index")
     if not 1 <= args.grace <= 65535:
         p.error("--grace must be 1..65535 seconds (sbatch --signal's range)")
     return args
@@ -92,6 +100,8 @@ def main(argv=None):
                 print("%4d %-12s %s" % (cell.index, cell_state(out, cell, archive), cell.name))
             return 0
         cells = selected_cells(grid, parse_only(args.only))
+        if args.order is not None:
+            cells = ordered_cells(cells, parse_order(args.order))
         stored_grid = prepare_out(grid, out)
         if args.analyze:
             return run_analysis(grid, out, analyze_binary, archive)

@@ -332,6 +332,32 @@ def parse_only(specs):
     return selection
 
 
+def parse_order(spec):
+    """--order FIELD[,FIELD...] as a list of fields (each one of ONLY_FIELDS, once)."""
+    fields = spec.split(",")
+    if not all(f in ONLY_FIELDS for f in fields) or len(set(fields)) != len(fields):
+        raise GridError("--order %s: expected FIELD[,FIELD...], each once, with FIELD one of %s"
+                        % (spec, ", ".join(ONLY_FIELDS)))
+    return fields
+
+
+def ordered_cells(cells, fields):
+    """`cells` sorted by their values of `fields` in turn, each field's values ranked in the order
+    `cells` first show them (seeds ascending, tasks and methods as the grid lists them); cells
+    alike in every field keep their order. `--order seed` runs every selected task and method to
+    a seed before any starts the next seed: breadth first, as a grid that grows by seeds wants,
+    with no core left idle between the seeds as separate sweeps would leave it."""
+    ranks = {field: {} for field in fields}
+    for cell in cells:
+        for field in fields:
+            ranks[field].setdefault(_value(cell, field), len(ranks[field]))
+    return sorted(cells, key=lambda c: tuple(ranks[f][_value(c, f)] for f in fields))
+
+
+def _value(cell, field):
+    return cell.task_name if field == "task" else str(getattr(cell, field))
+
+
 def _matches(cell, field, values):
     # A task file is selected by its name (the cell names') or by the path the grid resolved.
     if field == "task":
