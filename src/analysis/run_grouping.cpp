@@ -105,7 +105,11 @@ std::string alpha_label(double alpha, const std::vector<const RunRecord*>& runs)
   const bool all_auto = !runs.empty() && std::all_of(runs.begin(), runs.end(), [](const auto* run) {
     return run->identity.alpha_setting == "auto";
   });
-  return format_alpha(alpha) + (all_auto ? " (auto)" : "");
+  return alpha_label(alpha, all_auto);
+}
+
+std::string alpha_label(double alpha, bool given_auto) {
+  return format_alpha(alpha) + (given_auto ? " (auto)" : "");
 }
 
 std::string describe_group(const GroupKey& key) {

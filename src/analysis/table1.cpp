@@ -14,11 +14,9 @@ namespace ppos::analysis {
 
 namespace {
 
-/// The alpha of `cell` as shown: "0.3", or "0.195633 (auto)" (alpha_label()).
+/// The alpha of `cell` as shown: "0.3", or "0.195633 (auto)".
 std::string cell_alpha_label(const Table1Cell& cell) {
-  std::vector<const RunRecord*> runs;
-  for (const RunScore& score : cell.runs) runs.push_back(score.run);
-  return alpha_label(cell.key.alpha.value_or(0.0), runs);
+  return alpha_label(cell.key.alpha.value_or(0.0), cell_alpha_is_auto(cell));
 }
 
 /// `mean ± std (n=seeds[, alpha=a])`; the std of a single seed is "n/a".

@@ -128,8 +128,7 @@ int lockstep_cpu_parameter(const ros::NodeHandle& pnh) {
   return cpu;
 }
 
-void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue) {
-  const int cpu = lockstep_cpu_parameter(pnh);
+void apply_lockstep_cpu(const ros::NodeHandle& pnh, int cpu, ImmediateCallbackQueue* queue) {
   if (cpu < 0) return;
   if (queue == nullptr) {
     ROS_WARN(

@@ -137,7 +137,7 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread lockste
     }
     action_sub_ = nh_.subscribe(actions);
   }
-  apply_lockstep_cpu(pnh_, action_queue_.get());
+  apply_lockstep_cpu(pnh_, lockstep_cpu_parameter(pnh_), action_queue_.get());
 
   info_srv_ = pnh_.advertiseService("env_info", &SimNode::on_env_info, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimNode::on_reset, this);

@@ -40,7 +40,7 @@ TrainerNode::TrainerNode(ros::NodeHandle nh, ros::NodeHandle pnh, LockstepThread
   std::set<std::string> known = training::TrainerSettings::keys(training::kNodeParameter);
   for (const std::string& key : core::PpoConfig::keys()) known.insert(key);
   check_known_parameters(pnh_.getNamespace(), names, known);
-  lockstep_cpu_parameter(pnh_);  // a CPU this machine lacks fails now, not at connect()
+  lockstep_cpu_ = lockstep_cpu_parameter(pnh_);  // a CPU this machine lacks fails now
   settings_ = read_trainer_settings(pnh_);
   const training::SettingNames naming = parameter_names(pnh_);
   if (!settings_.checkpoint.empty()) {  // the whole run goes there: fail now, not at the end
@@ -163,11 +163,11 @@ bool TrainerNode::connect(SimulatorLink& sim, const EnvInfo::Response& info) {
              std::int64_t received_ns) { on_message(s, event, received_ns); },
       same_process);
   if (sim.own_thread()) {
-    const int cpu = lockstep_cpu_parameter(pnh_);
-    if (cpu >= 0) sim.pin_own_thread(cpu);
+    if (lockstep_cpu_ >= 0) sim.pin_own_thread(lockstep_cpu_);
   } else {
     apply_lockstep_cpu(
-        pnh_, lockstep_thread_ == LockstepThread::kDelivering ? sim.delivering_queue() : nullptr);
+        pnh_, lockstep_cpu_,
+        lockstep_thread_ == LockstepThread::kDelivering ? sim.delivering_queue() : nullptr);
   }
   if (sims_->size() > 1) {
     ROS_INFO("ppos_trainer: simulator %s (%s, %u envs) joins; observations on %s", sim.ns().c_str(),

@@ -52,6 +52,8 @@ std::vector<std::string> grouping_warnings(const std::vector<RunGroup>& groups);
 /// (the paper's rule, 0.3333 exp(-0.0048 |O|), of the task's observation size) and there is at
 /// least one.
 std::string alpha_label(double alpha, const std::vector<const RunRecord*>& runs);
+/// format_alpha(`alpha`), followed by " (auto)" when `given_auto`.
+std::string alpha_label(double alpha, bool given_auto);
 
 /// "HalfCheetah PPOS" or, when alpha matters, "HalfCheetah PPOS alpha=0.3".
 std::string describe_group(const GroupKey& key);

@@ -58,10 +58,10 @@ using training::resume_conflicts;
 /// std::invalid_argument naming the parameter for a CPU that is not available.
 int lockstep_cpu_parameter(const ros::NodeHandle& pnh);
 
-/// Applies the private parameter `lockstep_cpu` (default -1: not pinned): pins the thread
-/// that runs `queue`'s callbacks. `queue` is null when the node does not run its lockstep
-/// callbacks where they are delivered; a set `lockstep_cpu` is then ignored with a warning.
-/// Throws std::invalid_argument naming the parameter for a CPU that is not available.
-void apply_lockstep_cpu(const ros::NodeHandle& pnh, ImmediateCallbackQueue* queue);
+/// Applies `cpu`, the node's lockstep_cpu_parameter() (-1: not pinned): pins the thread that
+/// runs `queue`'s callbacks. `queue` is null when the node does not run its lockstep callbacks
+/// where they are delivered; a set `lockstep_cpu` is then ignored with a warning naming the
+/// parameter of `pnh`.
+void apply_lockstep_cpu(const ros::NodeHandle& pnh, int cpu, ImmediateCallbackQueue* queue);
 
 }  // namespace ppos::nodes

@@ -95,6 +95,7 @@ class TrainerNode {
   std::unique_ptr<ros::AsyncSpinner> service_spinner_;
   training::TrainerSettings settings_;
   LockstepThread lockstep_thread_ = LockstepThread::kSpinner;
+  int lockstep_cpu_ = -1;  ///< ~lockstep_cpu, read once at start (-1: not pinned)
 
   /// Guards driver_ (and the run), the bags and the publishing order of a step.
   std::mutex mutex_;
