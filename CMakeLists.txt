@@ -752,6 +752,10 @@ if(CATKIN_ENABLE_TESTING)
   # scripts/spread_tests.py (the paper's spread claim, make_results.sh): Pitman-Morgan, Holm.
   catkin_run_tests_target(python spread_tests python-spread_tests.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-spread_tests.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_spread_tests.py")
+  # scripts/seeds_needed.py (make_results.sh): the paired t-test's power against a simulation,
+  # Cohen's counts, the std's upper bound, the table from ppos_analyze's files.
+  catkin_run_tests_target(python seeds_needed python-seeds_needed.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-seeds_needed.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_seeds_needed.py")
   # The installed headers are self-contained: none includes a header that is not installed.
   catkin_run_tests_target(python public_headers python-public_headers.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/packaging/check_public_headers.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-public_headers.xml ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/public_headers.txt")

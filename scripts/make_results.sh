@@ -52,6 +52,10 @@ for grid_dir in "$root"/docs/results/*/; do
   sed -i "s#$tmp/$grid/##g" "$out/run_scores.csv"
   # The spread claim, paired by seed (ppos_analyze's run scores).
   /usr/bin/python3 "$root/scripts/spread_tests.py" "$out/run_scores.csv" > "$out/spread_tests.md"
+  # How many seeds each paired comparison would need (ppos_analyze's paired tests).
+  if [ -f "$out/paired_tests.csv" ]; then
+    /usr/bin/python3 "$root/scripts/seeds_needed.py" "$out" > "$out/seeds_needed.md"
+  fi
 done
 # The generated tables of RESULTS.md.
 /usr/bin/python3 - "$root/docs/RESULTS.md" "$root/docs/results" <<'PY'
