@@ -756,6 +756,9 @@ if(CATKIN_ENABLE_TESTING)
   # Cohen's counts, the std's upper bound, the table from ppos_analyze's files.
   catkin_run_tests_target(python seeds_needed python-seeds_needed.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-seeds_needed.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_seeds_needed.py")
+  # scripts/grid_costs.py (docs/benchmarks.md): a resumed cell's time over all its attempts.
+  catkin_run_tests_target(python grid_costs python-grid_costs.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/sweep/junit_runner.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-grid_costs.xml ${PROJECT_SOURCE_DIR}/test/scripts/test_grid_costs.py")
   # The installed headers are self-contained: none includes a header that is not installed.
   catkin_run_tests_target(python public_headers python-public_headers.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/packaging/check_public_headers.py ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/python-public_headers.xml ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/public_headers.txt")

@@ -7,9 +7,11 @@ mj_step rate `ppos_bench_envs` measures: its "raw steps/s" column).
     ppos_bench_envs 1 > /tmp/bench_envs.txt
     scripts/grid_costs.py --bench /tmp/bench_envs.txt docs/results/*/cells > costs.md
 
-Cells of one task and preset are summarised together (median seconds and range); a cell that
-was resumed reports the time of all its attempts (cell.json) but the breakdown of its last
-(the progress file's times restart with each attempt), which the table says.
+Cells of one task and preset are summarised together (median seconds and range). A resumed
+cell's breakdown is summed over its attempts (the progress file's times restart with each);
+where that sum exceeds the seconds cell.json recorded (an attempt that died with its sweep
+recorded none before ppos_sweep counted it at the resume), the sum is the cell's time, which
+the table says ("timed by their breakdown").
 """
 
 import argparse
@@ -33,6 +35,22 @@ def raw_rates(path):
     return rates
 
 
+PARTS = ("simulator", "acting", "updating", "evaluating")
+
+
+def attempt_breakdowns(updates):
+    """The time breakdown ({part: seconds}) of each attempt of a run, from its update rows: the
+    breakdown is cumulative within an attempt and starts again with a resumed one, so a total
+    that falls marks the next attempt; each attempt's is its last row's (to its checkpoint)."""
+    ends, previous = [], None
+    for row in updates:
+        parts = {k: float(row[k + "_seconds"]) for k in PARTS}
+        if previous is not None and sum(parts.values()) < sum(previous.values()):
+            ends.append(previous)
+        previous = parts
+    return ends + [previous] if previous is not None else ends
+
+
 def read_cell(directory):
     spec = json.load(open(os.path.join(directory, "cell.json")))
     with gzip.open(os.path.join(directory, "progress.csv.gz"), "rt") as f:
@@ -42,8 +60,15 @@ def read_cell(directory):
     evaluations = [r for r in rows if r["kind"] == "evaluation"]
     last = updates[-1]
     test_steps = sum(float(e["test_episodes"]) * float(e["test_length"]) for e in evaluations)
-    parts = {k: float(last[k + "_seconds"]) for k in ("simulator", "acting", "updating", "evaluating")}
-    return {"task": spec["cell"]["task"], "preset": spec["cell"]["preset"], "seconds": spec["seconds"],
+    attempts = attempt_breakdowns(updates)
+    parts = {k: sum(a[k] for a in attempts) for k in PARTS}
+    # An attempt that died with its sweep (a machine or session stopped) recorded no seconds
+    # in cell.json (ppos_sweep before 2026-12-25, 08:00 UTC): where the breakdown, summed over
+    # the attempts, is longer than the recorded time, it is the better count.
+    recorded = float(spec["seconds"])
+    from_breakdown = sum(parts.values()) > recorded
+    return {"task": spec["cell"]["task"], "preset": spec["cell"]["preset"],
+            "seconds": max(recorded, sum(parts.values())), "from_breakdown": from_breakdown,
             "attempts": spec.get("attempts", 1), "env_steps": float(last["env_steps"]),
             "test_steps": test_steps, "parts": parts, "host": spec.get("cpu", "?")}
 
@@ -73,8 +98,13 @@ def main(argv):
         share = statistics.median(c["parts"]["evaluating"] / max(1e-9, sum(c["parts"].values()))
                                   for c in group)
         resumed = sum(1 for c in group if c["attempts"] > 1)
+        counted = sum(1 for c in group if c["from_breakdown"])
+        note = ""
+        if resumed:
+            note = " (%d resumed%s)" % (
+                resumed, ", %d timed by their breakdown" % counted if counted else "")
         print("| %s | %s | %d%s | %.0f [%.0f, %.0f] | %.3gM + %.3gM | %.0f s | %.1fx | %.0f%% |" % (
-            preset, task, len(group), " (%d resumed)" % resumed if resumed else "",
+            preset, task, len(group), note,
             statistics.median(seconds), min(seconds), max(seconds),
             statistics.median(c["env_steps"] for c in group) / 1e6,
             statistics.median(c["test_steps"] for c in group) / 1e6, limit,

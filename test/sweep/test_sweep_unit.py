@@ -473,6 +473,39 @@ def test_a_resume_sets_the_bag_aside_and_joins_it_from_the_run_info(two_cells, m
     assert "attempt0.bag: 3 messages up to step 200" in log      # run_info, 100, 200
 
 
+def test_an_attempt_killed_with_its_sweep_is_counted_to_its_last_write(two_cells, monkeypatch):
+    """The sweep and its training SIGKILLed (a machine or session stopped): the attempt never
+    recorded its end. The resume counts it up to the last write of its progress file or
+    checkpoint, and the cell's seconds are both attempts'."""
+    grid, out = two_cells
+    cell = grid.cells[0]
+    files = cell_files(out, cell)
+    monkeypatch.setenv("FAKE_TRAIN_SECONDS", "5")
+    first = CellRun(out, cell, FAKE_TRAIN)
+    assert first.begin() == "start"
+    wait_for(lambda: (open(files.checkpoint).read() if os.path.isfile(files.checkpoint) else "")
+             .startswith("fake-ckpt 300"), 30, "the checkpoint at 300", interval=0.01)
+    first.process.kill()  # no poll(): as if this sweep had died with it
+    first.process.wait()
+    first.lock.release()
+    started = read_json(files.spec)["attempts"][0]["started"]
+    assert "seconds" not in read_json(files.spec)["attempts"][0]
+    os.utime(files.progress, (started + 40.0, started + 40.0))
+    os.utime(files.checkpoint, (started + 42.5, started + 42.5))  # the last write
+    if os.path.exists(files.bag + ".active"):
+        os.utime(files.bag + ".active", (started + 10.0, started + 10.0))
+    monkeypatch.setenv("FAKE_TRAIN_SECONDS", "0.1")
+    assert run_local(grid, out, FAKE_TRAIN, jobs=1, analyze_binary="unused", cells=[cell],
+                     analyze=False) == 0
+    attempts = read_json(files.spec)["attempts"]
+    assert [a["resume"] for a in attempts] == [False, True]
+    assert attempts[0]["end_unrecorded"] is True
+    assert attempts[0]["seconds"] == pytest.approx(42.5)
+    assert "end_unrecorded" not in attempts[1]
+    done = read_json(files.done)
+    assert done["seconds"] == pytest.approx(42.5 + attempts[1]["seconds"])
+
+
 def test_status_counts_and_time_left_from_the_finished_cells_rate(two_cells):
     grid, out = two_cells
     write_json(cell_files(out, grid.cells[0]).done, {"seconds": 30.0})

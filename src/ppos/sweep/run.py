@@ -116,6 +116,20 @@ def quarantine(path):
     return target
 
 
+def unrecorded_end(files, attempt):
+    """The seconds of an attempt that died with its sweep (SIGKILL, a machine or a session
+    stopped) and so never recorded its end: up to the last write of the cell's files by its
+    training (progress rows, checkpoint, bag), at most an update short of its death. The
+    work after its checkpoint is done again by the next attempt, which counts it there."""
+    writes = [os.path.getmtime(path) for path in
+              (files.progress, files.checkpoint, files.bag + ".active")
+              if os.path.isfile(path)]
+    started = attempt.get("started")
+    if started is None or not writes:
+        return {"seconds": 0.0, "end_unrecorded": True}
+    return {"seconds": max(0.0, max(writes) - started), "end_unrecorded": True}
+
+
 class CellRun:
     """A cell run by this process: its lock, its attempts' processes, and how it ended.
 
@@ -179,6 +193,8 @@ class CellRun:
         self.resumed = resume
         meta = read_json(self.files.spec) or {}
         attempts = meta.get("attempts", [])
+        if resume and attempts and "seconds" not in attempts[-1]:
+            attempts[-1].update(unrecorded_end(self.files, attempts[-1]))
         if resume:
             # ppos_train writes a new bag from the checkpoint on: the interrupted attempt's
             # goes to parts/, to be joined when the cell is done. The progress file stays: a
