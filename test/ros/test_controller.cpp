@@ -108,9 +108,12 @@ TEST(Controller, RealTimeReturnIsWithinTenPercentOfTheLockstepEvaluation) {
   ASSERT_GT(episodes, 0);
 
   std::vector<double> lockstep;
+  double lockstep_length = 0.0;  // the lockstep episodes' mean length
   ros::Subscriber evaluation_sub = nh.subscribe<ppos::Evaluation>(
-      "/lockstep/ppos_policy/evaluation", 1,
-      [&](const ppos::Evaluation::ConstPtr& m) { lockstep = m->returns; });
+      "/lockstep/ppos_policy/evaluation", 1, [&](const ppos::Evaluation::ConstPtr& m) {
+        lockstep = m->returns;
+        lockstep_length = m->mean_length;
+      });
   std::vector<ppos::Episode> real_time;
   bool counting = false;
   ros::Subscriber episode_sub =
@@ -120,6 +123,21 @@ TEST(Controller, RealTimeReturnIsWithinTenPercentOfTheLockstepEvaluation) {
   long commands = 0;
   ros::Subscriber command_sub = nh.subscribe<std_msgs::Float64MultiArray>(
       "/command", 16, [&](const std_msgs::Float64MultiArray::ConstPtr&) { ++commands; });
+  // The controller's watchdog, as its /diagnostics status counts it: holds and safe commands
+  // (a state that came late) would make the real-time episodes another experiment.
+  std::string watchdog = "(no status)";
+  ros::Subscriber diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 16, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+        for (const auto& s : m->status) {
+          if (s.name != "ppos_policy: controller") continue;
+          watchdog.clear();
+          for (const auto& kv : s.values) {
+            if (kv.key == "holds" || kv.key == "safe commands") {
+              watchdog += (watchdog.empty() ? "" : ", ") + kv.value + " " + kv.key;
+            }
+          }
+        }
+      });
 
   train(checkpoint, int_param("total_steps"));
   if (HasFatalFailure()) return;
@@ -180,14 +198,20 @@ TEST(Controller, RealTimeReturnIsWithinTenPercentOfTheLockstepEvaluation) {
   std::cout << "lockstep returns: " << list(lockstep) << " (mean " << mean(lockstep) << ")\n"
             << "real-time returns: " << list(returns) << " (mean " << mean(returns) << ", "
             << seconds << " s, " << commands - commands_before << " commands)\n"
-            << "ratio: " << ratio << std::endl;
+            << "ratio: " << ratio << "\nthe watchdog: " << watchdog << std::endl;
   RecordProperty("lockstep_mean_return", std::to_string(mean(lockstep)));
   RecordProperty("real_time_mean_return", std::to_string(mean(returns)));
   RecordProperty("ratio", std::to_string(ratio));
-  EXPECT_GT(mean(lockstep), 20.0) << "the policy has not learnt enough to tell";
-  EXPECT_NEAR(ratio, 1.0, 0.1);
+  // What a failure needs to be read (rostest keeps the test's output out of CI's log).
+  const std::string seen =
+      "lockstep returns " + list(lockstep) + " (mean length " + std::to_string(lockstep_length) +
+      "), real-time returns " + list(returns) + " in " + std::to_string(seconds) + " s, " +
+      std::to_string(commands - commands_before) + " commands; the watchdog: " + watchdog;
+  EXPECT_GT(mean(lockstep), 20.0) << "the policy has not learnt enough to tell; " << seen;
+  EXPECT_EQ(lockstep_length, 250.0) << "the lockstep episodes were cut; " << seen;
+  EXPECT_NEAR(ratio, 1.0, 0.1) << seen;
   // At the control rate: 25 commands per second of the episodes.
-  EXPECT_NEAR(static_cast<double>(commands - commands_before) / seconds, 25.0, 2.5);
+  EXPECT_NEAR(static_cast<double>(commands - commands_before) / seconds, 25.0, 2.5) << seen;
 
   // Disabled: one safe command (zeros), then none.
   enable.request.data = false;
