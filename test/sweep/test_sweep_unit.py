@@ -443,6 +443,18 @@ def test_a_trainer_that_exits_0_without_a_bag_has_failed(two_cells):
     assert "wrote no" in open(CellFiles(out, grid.cells[0]).log).read()
 
 
+def started_until_checkpoint_300(out, cell, monkeypatch, seconds):
+    """A first attempt of `cell` (the fake training's budget taking `seconds`), running, its
+    checkpoint at step 300."""
+    files = cell_files(out, cell)
+    monkeypatch.setenv("FAKE_TRAIN_SECONDS", seconds)
+    first = CellRun(out, cell, FAKE_TRAIN)
+    assert first.begin() == "start"
+    wait_for(lambda: (open(files.checkpoint).read() if os.path.isfile(files.checkpoint) else "")
+             .startswith("fake-ckpt 300"), 30, "the checkpoint at 300", interval=0.01)
+    return first
+
+
 def test_a_resume_sets_the_bag_aside_and_joins_it_from_the_run_info(two_cells, monkeypatch):
     """Attempt 0 is stopped after step 300 with its checkpoint at 200 (as with checkpoints
     every few updates); attempt 1 resumes from 200: the joined bag has attempt 0's messages up
@@ -450,11 +462,7 @@ def test_a_resume_sets_the_bag_aside_and_joins_it_from_the_run_info(two_cells, m
     grid, out = two_cells
     cell = grid.cells[0]
     files = cell_files(out, cell)
-    monkeypatch.setenv("FAKE_TRAIN_SECONDS", "2.5")
-    first = CellRun(out, cell, FAKE_TRAIN)
-    assert first.begin() == "start"
-    wait_for(lambda: (open(files.checkpoint).read() if os.path.isfile(files.checkpoint) else "")
-             .startswith("fake-ckpt 300"), 30, "the checkpoint at 300", interval=0.01)
+    first = started_until_checkpoint_300(out, cell, monkeypatch, seconds="2.5")
     first.stop()
     wait_for(lambda: first.poll() is not None, 30, "the first attempt to stop")
     assert first.interrupted
@@ -480,11 +488,7 @@ def test_an_attempt_killed_with_its_sweep_is_counted_to_its_last_write(two_cells
     grid, out = two_cells
     cell = grid.cells[0]
     files = cell_files(out, cell)
-    monkeypatch.setenv("FAKE_TRAIN_SECONDS", "5")
-    first = CellRun(out, cell, FAKE_TRAIN)
-    assert first.begin() == "start"
-    wait_for(lambda: (open(files.checkpoint).read() if os.path.isfile(files.checkpoint) else "")
-             .startswith("fake-ckpt 300"), 30, "the checkpoint at 300", interval=0.01)
+    first = started_until_checkpoint_300(out, cell, monkeypatch, seconds="5")
     first.process.kill()  # no poll(): as if this sweep had died with it
     first.process.wait()
     first.lock.release()
