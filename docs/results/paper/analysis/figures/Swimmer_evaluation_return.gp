@@ -9,12 +9,12 @@ set title "Swimmer (|O|=8): evaluation return (deterministic test episodes)\nmea
 set xlabel 'environment steps'
 set ylabel 'evaluation return (deterministic test episodes)'
 set format x '%.0s%c'
-plot for [c=2:5] 'aggregate/Swimmer_ppo_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#801f77b4' notitle, \
-     for [c=2:5] 'aggregate/Swimmer_pporb_alpha0.3_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#802ca02c' notitle, \
-     for [c=2:5] 'aggregate/Swimmer_ppos_alpha0.3_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80d62728' notitle, \
+plot for [c=2:6] 'aggregate/Swimmer_ppo_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#801f77b4' notitle, \
+     for [c=2:6] 'aggregate/Swimmer_pporb_alpha0.3_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#802ca02c' notitle, \
+     for [c=2:6] 'aggregate/Swimmer_ppos_alpha0.3_evaluation_return_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80d62728' notitle, \
      'aggregate/Swimmer_ppo_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#1f77b4' notitle, \
-     'aggregate/Swimmer_ppo_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'PPO (n=4)', \
+     'aggregate/Swimmer_ppo_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'PPO (n=5)', \
      'aggregate/Swimmer_pporb_alpha0.3_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#2ca02c' notitle, \
-     'aggregate/Swimmer_pporb_alpha0.3_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#2ca02c' title 'PPORB (n=4)', \
+     'aggregate/Swimmer_pporb_alpha0.3_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#2ca02c' title 'PPORB (n=5)', \
      'aggregate/Swimmer_ppos_alpha0.3_evaluation_return.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#d62728' notitle, \
-     'aggregate/Swimmer_ppos_alpha0.3_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#d62728' title 'PPOS (n=4)'
+     'aggregate/Swimmer_ppos_alpha0.3_evaluation_return.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#d62728' title 'PPOS (n=5)'

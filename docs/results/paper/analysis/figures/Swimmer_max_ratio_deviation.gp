@@ -9,13 +9,13 @@ set title "Swimmer (|O|=8): max |r-1|\nmean over seeds, shaded: 60% confidence b
 set xlabel 'environment steps'
 set ylabel 'max |r-1|'
 set format x '%.0s%c'
-plot for [c=2:5] 'aggregate/Swimmer_ppo_max_ratio_deviation_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#801f77b4' notitle, \
-     for [c=2:5] 'aggregate/Swimmer_pporb_alpha0.3_max_ratio_deviation_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#802ca02c' notitle, \
-     for [c=2:5] 'aggregate/Swimmer_ppos_alpha0.3_max_ratio_deviation_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80d62728' notitle, \
+plot for [c=2:6] 'aggregate/Swimmer_ppo_max_ratio_deviation_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#801f77b4' notitle, \
+     for [c=2:6] 'aggregate/Swimmer_pporb_alpha0.3_max_ratio_deviation_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#802ca02c' notitle, \
+     for [c=2:6] 'aggregate/Swimmer_ppos_alpha0.3_max_ratio_deviation_seeds.csv' skip 1 using 1:c with lines lw 0.7 lc rgb '#80d62728' notitle, \
      'aggregate/Swimmer_ppo_max_ratio_deviation.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#1f77b4' notitle, \
-     'aggregate/Swimmer_ppo_max_ratio_deviation.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'PPO (n=4)', \
+     'aggregate/Swimmer_ppo_max_ratio_deviation.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'PPO (n=5)', \
      'aggregate/Swimmer_pporb_alpha0.3_max_ratio_deviation.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#2ca02c' notitle, \
-     'aggregate/Swimmer_pporb_alpha0.3_max_ratio_deviation.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#2ca02c' title 'PPORB (n=4)', \
+     'aggregate/Swimmer_pporb_alpha0.3_max_ratio_deviation.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#2ca02c' title 'PPORB (n=5)', \
      'aggregate/Swimmer_ppos_alpha0.3_max_ratio_deviation.csv' skip 1 using 1:4:5 with filledcurves lc rgb '#d62728' notitle, \
-     'aggregate/Swimmer_ppos_alpha0.3_max_ratio_deviation.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#d62728' title 'PPOS (n=4)', \
+     'aggregate/Swimmer_ppos_alpha0.3_max_ratio_deviation.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#d62728' title 'PPOS (n=5)', \
      0.2 with lines dt 2 lw 1 lc rgb 'black' title 'eps (clip range)'
